@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(triprtd VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the caller says otherwise: the simulator and planners are only
+# meaningful (and the benchmarks only honest) with optimisation on.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TRIPRTD_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(TRIPRTD_BUILD_TESTS "Build the unit tests" ON)
+option(TRIPRTD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(TriprtdTargets)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)          # header-only: odeint, math root finding
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(libs)
+add_subdirectory(tools)
+
+if(TRIPRTD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

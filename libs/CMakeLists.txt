@@ -1,0 +1,3 @@
+# Layered, never including upward: common -> biped -> (gait -> stumble -> reach -> ...).
+add_subdirectory(common)
+add_subdirectory(biped)

@@ -1,0 +1,154 @@
+#pragma once
+/// Hybrid simulation of walking: single-support dynamics under a controller, heel strike
+/// located by root finding on the integrator's dense output, impact map, relabel, repeat.
+///
+/// Integration uses Boost.Odeint's dense-output Dormand–Prince 5(4) with adaptive error
+/// control; the guard (swing-foot height) is bracketed between accepted steps and solved
+/// with TOMS 748 on the continuous extension, never by the step size.
+
+#include <string>
+#include <vector>
+
+#include "triprtd/biped/impact.h"
+#include "triprtd/biped/model.h"
+
+namespace triprtd::biped {
+
+/// What a controller knows about the step in progress.
+struct ControlContext {
+  int step_index = 0;          ///< 0 for the first step
+  double step_start_time = 0;  ///< [s]
+};
+
+/// Joint-torque controller. Compute() is called inside the integrator (several times per
+/// step, at trial stages), so it must depend only on its arguments and on state changed in
+/// OnStepStart().
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual Torques Compute(double t, const BipedState& x, const ControlContext& context) = 0;
+  /// Whether heel strike may end the step now (a toe catch masks it). Default: always.
+  virtual bool GuardEnabled(double /*t*/, const BipedState& /*x*/,
+                            const ControlContext& /*context*/) {
+    return true;
+  }
+  /// Called once when a step starts (at t0 and after every impact).
+  virtual void OnStepStart(double /*t*/, const BipedState& /*x*/,
+                           const ControlContext& /*context*/) {}
+};
+
+/// Why a simulation ended in a fall.
+enum class FallReason {
+  kNone,
+  kHipTooLow,             ///< hip height below the threshold
+  kTorsoBeyondLimit,      ///< |q_h1| beyond the limit
+  kPhaseNotIncreasing,    ///< θ̇ ≤ 0 mid-step
+  kSwingFootScuff,        ///< swing foot below ground while the guard is masked, or behind
+                          ///< the stance foot at contact
+  kInadmissibleContact,   ///< impact or stance-foot contact violates unilateral/friction limits
+  kStepTooLong,           ///< step time beyond the limit (3× nominal by default)
+  kIntegratorFailure,     ///< non-finite state or step size collapse
+};
+const char* ToString(FallReason reason);
+
+/// Limits that define a fall.
+struct FallCriteria {
+  double min_hip_height = 0.45;        ///< [m]
+  double max_torso_angle = 1.2;        ///< |q_h1| limit [rad]
+  double phase_rate_min = 0.0;         ///< fall if θ̇ ≤ this after guard_min_step_time [rad/s]
+  double scuff_depth = 1e-4;           ///< swing-foot penetration counted as a scuff [m]
+  double nominal_step_time = 1.0;      ///< [s]
+  double max_step_time_factor = 3.0;   ///< step time limit = factor × nominal
+  bool check_stance_contact = true;    ///< single-support GRF unilateral and in the friction cone
+};
+
+struct SimulatorConfig {
+  int max_steps = 10;              ///< stop after this many impacts
+  double max_time = 20.0;          ///< [s]
+  double rel_tol = 1e-9;           ///< integrator relative tolerance
+  double abs_tol = 1e-9;           ///< integrator absolute tolerance
+  double initial_dt = 1e-3;        ///< [s]
+  double max_dt = 1e-2;            ///< bounds the guard bracket width [s]
+  double min_dt = 1e-12;           ///< smaller steps mean the integrator failed [s]
+  double guard_tolerance = 1e-10;  ///< |swing-foot height| at the located event [m]
+  double guard_min_step_time = 0.05;  ///< guard masked this long after each impact [s]
+  double sample_interval = 0.0;    ///< > 0: record samples at this interval [s]
+  FallCriteria fall;
+
+  /// Throws ContractViolation naming the bad field.
+  void Validate() const;
+};
+
+enum class EventKind { kHeelStrike, kFall, kTimeLimit, kStepLimit };
+
+struct Event {
+  double time = 0;
+  EventKind kind = EventKind::kHeelStrike;
+  std::string detail;
+};
+
+/// One completed (or aborted) step.
+struct StepRecord {
+  int index = 0;
+  bool prosthesis_in_stance = true;
+  double start_time = 0;       ///< [s]
+  double end_time = 0;         ///< heel strike (or abort) time [s]
+  double duration() const { return end_time - start_time; }
+  BipedState start_state;      ///< post-impact state that began the step
+  BipedState pre_impact;       ///< state at heel strike
+  BipedState post_impact;      ///< relabelled post-impact state
+  double guard_residual = 0;   ///< swing-foot height at the located event [m]
+  double step_length = 0;      ///< swing-foot x relative to the stance foot at impact [m]
+  Vec2 impulse = Vec2::Zero(); ///< impact impulse on the new stance foot [N·s]
+  bool impact_admissible = false;
+  double min_normal_force = 0; ///< smallest stance GRF normal seen at accepted steps [N]
+  double max_abs_torque = 0;   ///< [N·m]
+};
+
+/// A dense-output sample of the trajectory.
+struct Sample {
+  double t = 0;
+  int step_index = 0;
+  BipedState x;
+  Torques u = Torques::Zero();
+  double stance_foot_x = 0;  ///< world x of the stance foot [m]
+};
+
+struct SimulationResult {
+  enum class Status { kCompletedSteps, kTimeLimit, kFell };
+  Status status = Status::kTimeLimit;
+  FallReason fall_reason = FallReason::kNone;
+  std::string fall_detail;
+  std::vector<StepRecord> steps;  ///< completed steps (impacts), plus an aborted one on a fall
+  std::vector<Event> events;
+  std::vector<Sample> samples;
+  BipedState final_state;
+  double final_time = 0;
+  double final_stance_foot_x = 0;
+  long rhs_evaluations = 0;
+  long integrator_steps = 0;
+  bool fell() const { return status == Status::kFell; }
+};
+const char* ToString(SimulationResult::Status status);
+
+/// Simulates from `x0` at `t0` until max_steps impacts, max_time or a fall. Throws
+/// ContractViolation for a non-finite initial state (naming the coordinate) or a bad config;
+/// every other outcome, including integrator failure, is reported in the result.
+SimulationResult Simulate(const BipedModel& model, const BipedState& x0, Controller* controller,
+                          const SimulatorConfig& config, double t0 = 0.0);
+
+/// Integrates single support only (no guard, no fall checks) from t0 to tf; for tests and
+/// for offline stages that need the continuous flow.
+BipedState IntegrateSingleSupport(const BipedModel& model, const BipedState& x0,
+                                  Controller* controller, double t0, double tf, double rel_tol,
+                                  double abs_tol);
+
+/// A controller that applies zero torque.
+class ZeroTorqueController final : public Controller {
+ public:
+  Torques Compute(double, const BipedState&, const ControlContext&) override {
+    return Torques::Zero();
+  }
+};
+
+}  // namespace triprtd::biped

@@ -1,0 +1,401 @@
+#include "triprtd/biped/hybrid_simulator.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include <boost/math/tools/toms748_solve.hpp>
+#include <boost/numeric/odeint.hpp>
+
+#include "triprtd/biped/phase.h"
+#include "triprtd/common/check.h"
+
+namespace triprtd::biped {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using OdeState = std::array<double, kNx>;
+
+OdeState Pack(const BipedState& s) {
+  OdeState out;
+  for (int i = 0; i < kNq; ++i) {
+    out[i] = s.q[i];
+    out[kNq + i] = s.qd[i];
+  }
+  return out;
+}
+
+BipedState Unpack(const OdeState& x, bool prosthesis_in_stance) {
+  BipedState s;
+  for (int i = 0; i < kNq; ++i) {
+    s.q[i] = x[i];
+    s.qd[i] = x[kNq + i];
+  }
+  s.prosthesis_in_stance = prosthesis_in_stance;
+  return s;
+}
+
+bool AllFinite(const OdeState& x) {
+  for (double v : x) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+// The single-support vector field under a controller; counts evaluations.
+struct SingleSupportField {
+  const BipedModel* model;
+  Controller* controller;
+  const ControlContext* context;
+  bool prosthesis_in_stance;
+  long* evaluations;
+
+  void operator()(const OdeState& x, OdeState& dxdt, double t) const {
+    ++*evaluations;
+    const BipedState s = Unpack(x, prosthesis_in_stance);
+    const Torques u = controller->Compute(t, s, *context);
+    const Vec5 qdd = model->ForwardDynamics(s.q, s.qd, u, prosthesis_in_stance);
+    for (int i = 0; i < kNq; ++i) {
+      dxdt[i] = x[kNq + i];
+      dxdt[kNq + i] = qdd[i];
+    }
+  }
+};
+
+using Stepper = odeint::runge_kutta_dopri5<OdeState>;
+using DenseStepper = odeint::result_of::make_dense_output<Stepper>::type;
+
+std::string Fmt(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+class Run {
+ public:
+  Run(const BipedModel& model, Controller* controller, const SimulatorConfig& config)
+      : model_(model), controller_(controller), config_(config),
+        dense_(odeint::make_dense_output(config.abs_tol, config.rel_tol, config.max_dt,
+                                         Stepper())) {}
+
+  SimulationResult Execute(const BipedState& x0, double t0) {
+    pis_ = x0.prosthesis_in_stance;
+    BeginStep(x0, t0);
+    t0_ = t0;
+    RecordSample(t0, x0);
+    next_sample_index_ = 1;
+
+    while (true) {
+      const SingleSupportField field{&model_, controller_, &context_, pis_,
+                                     &result_.rhs_evaluations};
+      const std::pair<double, double> interval = dense_.do_step(field);
+      ++result_.integrator_steps;
+      const double t_old = interval.first;
+      double t_new = interval.second;
+      const OdeState& x_new = dense_.current_state();
+
+      if (!AllFinite(x_new)) {
+        return FallAt(last_good_time_, last_good_, FallReason::kIntegratorFailure,
+                      "state became non-finite after t = " + Fmt(last_good_time_) +
+                          " s (controller or dynamics returned NaN/inf)");
+      }
+      if (t_new - t_old < config_.min_dt) {
+        return FallAt(last_good_time_, last_good_, FallReason::kIntegratorFailure,
+                      "step size collapsed to " + Fmt(t_new - t_old) + " s");
+      }
+
+      // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
+      const BipedState s_new = Unpack(x_new, pis_);
+      const double h_new = SwingFootHeight(model_, s_new.q, pis_);
+      const bool guard_on = t_new - context_.step_start_time >= config_.guard_min_step_time &&
+                            controller_->GuardEnabled(t_new, s_new, context_);
+      if (guard_on && h_old_ > 0.0 && h_new <= 0.0) {
+        const double t_hit = LocateGuard(t_old, t_new, h_old_, h_new);
+        RecordSamplesUpTo(t_hit, /*inclusive=*/false);
+        if (std::optional<SimulationResult> done = HeelStrike(t_hit); done) return *done;
+        continue;
+      }
+      if (!guard_on && h_new < -config_.fall.scuff_depth) {
+        return Fall(t_new, FallReason::kSwingFootScuff,
+                    "swing foot " + Fmt(-h_new) + " m below ground while the guard is masked");
+      }
+      h_old_ = h_new;
+
+      if (t_new >= config_.max_time) {
+        RecordSamplesUpTo(config_.max_time, /*inclusive=*/true);
+        OdeState x_end;
+        dense_.calc_state(config_.max_time, x_end);
+        FinishAt(config_.max_time, Unpack(x_end, pis_), SimulationResult::Status::kTimeLimit);
+        result_.events.push_back({config_.max_time, EventKind::kTimeLimit, ""});
+        return std::move(result_);
+      }
+      RecordSamplesUpTo(t_new, /*inclusive=*/true);
+      if (std::optional<SimulationResult> fell = CheckFall(t_new, s_new); fell) return *fell;
+      last_good_ = s_new;
+      last_good_time_ = t_new;
+    }
+  }
+
+ private:
+  void BeginStep(const BipedState& x, double t) {
+    context_.step_start_time = t;
+    context_.step_index = static_cast<int>(result_.steps.size());
+    current_ = StepRecord{};
+    current_.index = context_.step_index;
+    current_.prosthesis_in_stance = x.prosthesis_in_stance;
+    current_.start_time = t;
+    current_.start_state = x;
+    current_.min_normal_force = std::numeric_limits<double>::infinity();
+    controller_->OnStepStart(t, x, context_);
+    h_old_ = SwingFootHeight(model_, x.q, pis_);
+    last_good_ = x;
+    last_good_time_ = t;
+    dense_.initialize(Pack(x), t, config_.initial_dt);
+  }
+
+  double HeightAt(double t) {
+    OdeState x;
+    dense_.calc_state(t, x);
+    return SwingFootHeight(model_, Unpack(x, pis_).q, pis_);
+  }
+
+  double LocateGuard(double t_lo, double t_hi, double h_lo, double h_hi) {
+    if (h_hi == 0.0) return t_hi;
+    std::uintmax_t max_iter = 100;
+    const auto bracket = boost::math::tools::toms748_solve(
+        [this](double t) { return HeightAt(t); }, t_lo, t_hi, h_lo, h_hi,
+        boost::math::tools::eps_tolerance<double>(50), max_iter);
+    // Take the bracket end with the smaller residual (the event lies between them).
+    const double a = bracket.first, b = bracket.second;
+    return std::abs(HeightAt(a)) <= std::abs(HeightAt(b)) ? a : b;
+  }
+
+  std::optional<SimulationResult> HeelStrike(double t_hit) {
+    OdeState x_hit;
+    dense_.calc_state(t_hit, x_hit);
+    const BipedState pre = Unpack(x_hit, pis_);
+    const Vec2 foot = model_.Position(Point::kSwingFoot, pre.q, pis_);
+    const double foot_vy = SwingFootVerticalVelocity(model_, pre.q, pre.qd, pis_);
+    current_.end_time = t_hit;
+    current_.pre_impact = pre;
+    current_.guard_residual = foot.y();
+    current_.step_length = foot.x();
+    if (std::abs(foot.y()) > config_.guard_tolerance) {
+      return Fall(t_hit, FallReason::kIntegratorFailure,
+                  "heel-strike root not resolved: |height| = " + Fmt(std::abs(foot.y())) + " m");
+    }
+    if (foot.x() <= 0.0) {
+      return Fall(t_hit, FallReason::kSwingFootScuff,
+                  "swing foot touched down behind the stance foot (x = " + Fmt(foot.x()) + " m)");
+    }
+    if (foot_vy >= 0.0) {
+      return Fall(t_hit, FallReason::kSwingFootScuff, "swing foot contact without downward velocity");
+    }
+    const ImpactResult impact = ApplyImpact(model_, pre);
+    current_.post_impact = impact.post;
+    current_.impulse = impact.impulse;
+    current_.impact_admissible = impact.admissible();
+    if (!impact.admissible()) {
+      std::string why;
+      if (!impact.normal_impulse_positive) why += "normal impulse " + Fmt(impact.impulse.y()) + " <= 0; ";
+      if (!impact.within_friction_cone) why += "impulse outside friction cone; ";
+      if (!impact.old_stance_lifts_off) why += "old stance foot does not lift off; ";
+      return Fall(t_hit, FallReason::kInadmissibleContact, "impact: " + why);
+    }
+    result_.events.push_back({t_hit, EventKind::kHeelStrike,
+                              "step " + std::to_string(current_.index) + ", length " +
+                                  Fmt(foot.x()) + " m"});
+    result_.steps.push_back(current_);
+    stance_foot_x_ += foot.x();
+    pis_ = impact.post.prosthesis_in_stance;
+    if (static_cast<int>(result_.steps.size()) >= config_.max_steps) {
+      FinishAt(t_hit, impact.post, SimulationResult::Status::kCompletedSteps);
+      result_.events.push_back({t_hit, EventKind::kStepLimit, ""});
+      context_.step_index = static_cast<int>(result_.steps.size());  // the post-impact sample
+      RecordSample(t_hit, impact.post);                               // opens the next step
+
+      return std::move(result_);
+    }
+    BeginStep(impact.post, t_hit);
+    return std::nullopt;
+  }
+
+  std::optional<SimulationResult> CheckFall(double t, const BipedState& s) {
+    const FallCriteria& f = config_.fall;
+    const double time_in_step = t - context_.step_start_time;
+    const double hip_height = model_.Position(Point::kHip, s.q, pis_).y();
+    if (hip_height < f.min_hip_height) {
+      return Fall(t, FallReason::kHipTooLow, "hip height " + Fmt(hip_height) + " m");
+    }
+    if (std::abs(s.q[kTorso]) > f.max_torso_angle) {
+      return Fall(t, FallReason::kTorsoBeyondLimit, "torso angle " + Fmt(s.q[kTorso]) + " rad");
+    }
+    if (time_in_step >= config_.guard_min_step_time && PhaseRate(s.qd) <= f.phase_rate_min) {
+      return Fall(t, FallReason::kPhaseNotIncreasing,
+                  "theta rate " + Fmt(PhaseRate(s.qd)) + " rad/s");
+    }
+    if (time_in_step > f.max_step_time_factor * f.nominal_step_time) {
+      return Fall(t, FallReason::kStepTooLong, "step time " + Fmt(time_in_step) + " s");
+    }
+    const Torques u = controller_->Compute(t, s, context_);
+    current_.max_abs_torque = std::max(current_.max_abs_torque, u.cwiseAbs().maxCoeff());
+    if (f.check_stance_contact) {
+      const Vec5 qdd = model_.ForwardDynamics(s.q, s.qd, u, pis_);
+      const Vec2 grf = model_.StanceGroundReaction(s.q, s.qd, qdd, pis_);
+      current_.min_normal_force = std::min(current_.min_normal_force, grf.y());
+      if (grf.y() <= 0.0) {
+        return Fall(t, FallReason::kInadmissibleContact,
+                    "stance foot unloads (normal force " + Fmt(grf.y()) + " N)");
+      }
+      if (std::abs(grf.x()) > model_.params().friction_coefficient * grf.y()) {
+        return Fall(t, FallReason::kInadmissibleContact,
+                    "stance foot slips (|Ft|/Fn = " + Fmt(std::abs(grf.x()) / grf.y()) + ")");
+      }
+    }
+    return std::nullopt;
+  }
+
+  // A fall at time t inside the current integrator step (state from the dense output).
+  SimulationResult Fall(double t, FallReason reason, std::string detail) {
+    OdeState x;
+    dense_.calc_state(t, x);
+    return FallAt(t, Unpack(x, pis_), reason, std::move(detail));
+  }
+
+  SimulationResult FallAt(double t, const BipedState& x, FallReason reason, std::string detail) {
+    current_.end_time = t;
+    result_.steps.push_back(current_);
+    result_.fall_reason = reason;
+    result_.fall_detail = std::move(detail);
+    result_.events.push_back({t, EventKind::kFall,
+                              std::string(ToString(reason)) + ": " + result_.fall_detail});
+    FinishAt(t, x, SimulationResult::Status::kFell);
+    return std::move(result_);
+  }
+
+  void FinishAt(double t, const BipedState& x, SimulationResult::Status status) {
+    result_.status = status;
+    result_.final_time = t;
+    result_.final_state = x;
+    result_.final_stance_foot_x = stance_foot_x_;
+  }
+
+  void RecordSample(double t, const BipedState& s) {
+    if (config_.sample_interval <= 0.0) return;
+    Sample sample;
+    sample.t = t;
+    sample.step_index = context_.step_index;
+    sample.x = s;
+    sample.u = controller_->Compute(t, s, context_);
+    sample.stance_foot_x = stance_foot_x_;
+    result_.samples.push_back(sample);
+  }
+
+  // Samples on the grid t0 + k·interval up to t_end, from the dense output of the current
+  // integrator step (the grid is computed from k, so it does not drift).
+  void RecordSamplesUpTo(double t_end, bool inclusive) {
+    if (config_.sample_interval <= 0.0) return;
+    const double slack = 1e-12 * std::max(1.0, std::abs(t_end));
+    while (true) {
+      const double ts = t0_ + static_cast<double>(next_sample_index_) * config_.sample_interval;
+      if (!(ts < t_end - slack || (inclusive && ts <= t_end + slack))) break;
+      OdeState x;
+      dense_.calc_state(std::min(ts, dense_.current_time()), x);
+      RecordSample(ts, Unpack(x, pis_));
+      ++next_sample_index_;
+    }
+  }
+
+  const BipedModel& model_;
+  Controller* controller_;
+  const SimulatorConfig& config_;
+  DenseStepper dense_;
+  SimulationResult result_;
+  StepRecord current_;
+  ControlContext context_;
+  bool pis_ = true;
+  double h_old_ = 0.0;
+  BipedState last_good_;  // last accepted state that passed every check
+  double last_good_time_ = 0.0;
+  double stance_foot_x_ = 0.0;
+  double t0_ = 0.0;
+  long next_sample_index_ = 0;
+};
+
+}  // namespace
+
+const char* ToString(FallReason reason) {
+  switch (reason) {
+    case FallReason::kNone: return "none";
+    case FallReason::kHipTooLow: return "hip_too_low";
+    case FallReason::kTorsoBeyondLimit: return "torso_beyond_limit";
+    case FallReason::kPhaseNotIncreasing: return "phase_not_increasing";
+    case FallReason::kSwingFootScuff: return "swing_foot_scuff";
+    case FallReason::kInadmissibleContact: return "inadmissible_contact";
+    case FallReason::kStepTooLong: return "step_too_long";
+    case FallReason::kIntegratorFailure: return "integrator_failure";
+  }
+  return "unknown";
+}
+
+const char* ToString(SimulationResult::Status status) {
+  switch (status) {
+    case SimulationResult::Status::kCompletedSteps: return "completed_steps";
+    case SimulationResult::Status::kTimeLimit: return "time_limit";
+    case SimulationResult::Status::kFell: return "fell";
+  }
+  return "unknown";
+}
+
+void SimulatorConfig::Validate() const {
+  TRIPRTD_THROW_UNLESS(max_steps >= 1, "SimulatorConfig.max_steps must be >= 1, got " << max_steps);
+  TRIPRTD_THROW_UNLESS(max_time > 0, "SimulatorConfig.max_time must be > 0, got " << max_time);
+  TRIPRTD_THROW_UNLESS(rel_tol > 0 && abs_tol > 0,
+                       "SimulatorConfig.rel_tol/abs_tol must be > 0, got " << rel_tol << ", " << abs_tol);
+  TRIPRTD_THROW_UNLESS(initial_dt > 0 && max_dt >= initial_dt,
+                       "SimulatorConfig: need 0 < initial_dt <= max_dt, got " << initial_dt << ", " << max_dt);
+  TRIPRTD_THROW_UNLESS(guard_tolerance > 0 && guard_tolerance <= 1e-9,
+                       "SimulatorConfig.guard_tolerance must be in (0, 1e-9] m, got " << guard_tolerance);
+  TRIPRTD_THROW_UNLESS(guard_min_step_time >= 0,
+                       "SimulatorConfig.guard_min_step_time must be >= 0, got " << guard_min_step_time);
+  TRIPRTD_THROW_UNLESS(sample_interval >= 0,
+                       "SimulatorConfig.sample_interval must be >= 0, got " << sample_interval);
+  TRIPRTD_THROW_UNLESS(fall.nominal_step_time > 0 && fall.max_step_time_factor > 0,
+                       "SimulatorConfig.fall: nominal_step_time and max_step_time_factor must be > 0");
+}
+
+SimulationResult Simulate(const BipedModel& model, const BipedState& x0, Controller* controller,
+                          const SimulatorConfig& config, double t0) {
+  TRIPRTD_THROW_UNLESS(controller != nullptr, "Simulate: controller is null");
+  config.Validate();
+  ThrowUnlessFinite(x0.q, "Simulate: initial state q", kCoordinateNames.data());
+  ThrowUnlessFinite(x0.qd, "Simulate: initial state qd", kCoordinateNames.data());
+  TRIPRTD_THROW_UNLESS(std::isfinite(t0), "Simulate: t0 is not finite");
+  Run run(model, controller, config);
+  return run.Execute(x0, t0);
+}
+
+BipedState IntegrateSingleSupport(const BipedModel& model, const BipedState& x0,
+                                  Controller* controller, double t0, double tf, double rel_tol,
+                                  double abs_tol) {
+  TRIPRTD_THROW_UNLESS(controller != nullptr, "IntegrateSingleSupport: controller is null");
+  TRIPRTD_THROW_UNLESS(tf >= t0, "IntegrateSingleSupport: tf " << tf << " < t0 " << t0);
+  ThrowUnlessFinite(x0.q, "IntegrateSingleSupport: initial state q", kCoordinateNames.data());
+  ThrowUnlessFinite(x0.qd, "IntegrateSingleSupport: initial state qd", kCoordinateNames.data());
+  long evaluations = 0;
+  ControlContext context;
+  context.step_start_time = t0;
+  const SingleSupportField field{&model, controller, &context, x0.prosthesis_in_stance,
+                                 &evaluations};
+  OdeState x = Pack(x0);
+  odeint::integrate_adaptive(odeint::make_controlled(abs_tol, rel_tol, Stepper()), field, x, t0,
+                             tf, 1e-3);
+  if (!AllFinite(x)) throw std::runtime_error("IntegrateSingleSupport: state became non-finite");
+  return Unpack(x, x0.prosthesis_in_stance);
+}
+
+}  // namespace triprtd::biped

@@ -1,0 +1,235 @@
+#include "triprtd/biped/model.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "triprtd/common/check.h"
+
+namespace triprtd::biped {
+namespace {
+
+// Link unit vectors e(φ) = (sin φ, −cos φ) (proximal → distal for legs) and their
+// derivatives e'(φ) = (cos φ, sin φ), as the columns of 2×5 matrices.
+struct LinkTrig {
+  Vec5 phi, s, c;
+  explicit LinkTrig(const Vec5& q) : phi(BipedModel::LinkAngles(q)) {
+    for (int j = 0; j < kNumLinks; ++j) {
+      s[j] = std::sin(phi[j]);
+      c[j] = std::cos(phi[j]);
+    }
+  }
+};
+
+Vec2 Combine(const Eigen::Matrix<double, 1, 5>& coeff, const Vec5& x_part, const Vec5& y_part) {
+  return Vec2(coeff.dot(x_part), coeff.dot(y_part));
+}
+
+}  // namespace
+
+Point LinkCom(Link link) {
+  switch (link) {
+    case Link::kTorso: return Point::kTorsoCom;
+    case Link::kStanceFemur: return Point::kStanceFemurCom;
+    case Link::kStanceTibia: return Point::kStanceTibiaCom;
+    case Link::kSwingFemur: return Point::kSwingFemurCom;
+    case Link::kSwingTibia: return Point::kSwingTibiaCom;
+  }
+  throw ContractViolation("LinkCom: unknown link");
+}
+
+const Mat5& BipedModel::LinkAngleMap() {
+  // Rows: torso, stance femur, stance tibia, swing femur, swing tibia.
+  // Columns: q_h1, q_h2, q_h3, q_h4, q_p1.
+  static const Mat5 a = [] {
+    Mat5 m;
+    m << 1, 0, 0, 0, 0,  //
+        1, 1, 0, 0, 0,   //
+        1, 1, 0, 0, 1,   //
+        1, 0, 1, 0, 0,   //
+        1, 0, 1, 1, 0;
+    return m;
+  }();
+  return a;
+}
+
+Vec5 BipedModel::LinkAngles(const Vec5& q) { return LinkAngleMap() * q; }
+
+BipedModel::BipedModel(BipedParams params) : params_(std::move(params)) {
+  if (Result<void> valid = params_.Validate(); !valid) {
+    throw ContractViolation("BipedModel: invalid parameters '" + params_.name +
+                            "': " + valid.error().message);
+  }
+  const double lf = params_.femur.length;
+  const double lt = params_.tibia.length;
+  for (int flag = 0; flag < 2; ++flag) {
+    const bool pis = flag == 1;
+    const LinkParams& stance_tibia = pis ? params_.prosthetic_tibia : params_.tibia;
+    const LinkParams& swing_tibia = pis ? params_.tibia : params_.prosthetic_tibia;
+    auto& c = coefficients_[flag];
+    auto set = [&](Point p, double torso, double sf, double st, double wf, double wt) {
+      c[static_cast<int>(p)] << torso, sf, st, wf, wt;
+    };
+    // The torso points up: its proximal→distal direction is −e(φ_torso).
+    set(Point::kStanceFoot, 0, 0, 0, 0, 0);
+    set(Point::kStanceKnee, 0, 0, -lt, 0, 0);
+    set(Point::kHip, 0, -lf, -lt, 0, 0);
+    set(Point::kHead, -params_.torso.length, -lf, -lt, 0, 0);
+    set(Point::kSwingKnee, 0, -lf, -lt, lf, 0);
+    set(Point::kSwingFoot, 0, -lf, -lt, lf, lt);
+    set(Point::kTorsoCom, -params_.torso.com, -lf, -lt, 0, 0);
+    set(Point::kStanceFemurCom, 0, -lf + params_.femur.com, -lt, 0, 0);
+    set(Point::kStanceTibiaCom, 0, 0, -lt + stance_tibia.com, 0, 0);
+    set(Point::kSwingFemurCom, 0, -lf, -lt, params_.femur.com, 0);
+    set(Point::kSwingTibiaCom, 0, -lf, -lt, lf, swing_tibia.com);
+
+    link_masses_[flag] << params_.torso.mass, params_.femur.mass, stance_tibia.mass,
+        params_.femur.mass, swing_tibia.mass;
+    link_inertias_[flag] << params_.torso.inertia, params_.femur.inertia, stance_tibia.inertia,
+        params_.femur.inertia, swing_tibia.inertia;
+
+    mass_coupling_[flag].setZero();
+    mass_moment_[flag].setZero();
+    Coefficients com = Coefficients::Zero();
+    const double total = link_masses_[flag].sum();
+    for (int l = 0; l < kNumLinks; ++l) {
+      const Coefficients& ci = c[static_cast<int>(LinkCom(static_cast<Link>(l)))];
+      const double m = link_masses_[flag][l];
+      mass_coupling_[flag] += m * ci.transpose() * ci;
+      mass_moment_[flag] += m * ci.transpose();
+      com += (m / total) * ci;
+    }
+    c[static_cast<int>(Point::kCom)] = com;
+    total_mass_ = total;  // identical for both flags
+  }
+}
+
+double BipedModel::link_mass(Link link, bool prosthesis_in_stance) const {
+  return link_masses_[prosthesis_in_stance ? 1 : 0][static_cast<int>(link)];
+}
+
+double BipedModel::link_inertia(Link link, bool prosthesis_in_stance) const {
+  return link_inertias_[prosthesis_in_stance ? 1 : 0][static_cast<int>(link)];
+}
+
+Vec2 BipedModel::Position(Point point, const Vec5& q, bool prosthesis_in_stance) const {
+  const LinkTrig t(q);
+  return Combine(coefficients(point, prosthesis_in_stance), t.s, -t.c);
+}
+
+std::array<Vec2, kNumPoints> BipedModel::AllPositions(const Vec5& q,
+                                                      bool prosthesis_in_stance) const {
+  const LinkTrig t(q);
+  std::array<Vec2, kNumPoints> out;
+  for (int p = 0; p < kNumPoints; ++p) {
+    out[p] = Combine(coefficients(static_cast<Point>(p), prosthesis_in_stance), t.s, -t.c);
+  }
+  return out;
+}
+
+Mat2x5 BipedModel::Jacobian(Point point, const Vec5& q, bool prosthesis_in_stance) const {
+  const LinkTrig t(q);
+  const Coefficients& k = coefficients(point, prosthesis_in_stance);
+  // ∂/∂φ_j of c_j e(φ_j) = c_j e'(φ_j); chain rule through φ = A q.
+  Mat2x5 d_dphi;
+  d_dphi.row(0) = k.cwiseProduct(t.c.transpose());
+  d_dphi.row(1) = k.cwiseProduct(t.s.transpose());
+  return d_dphi * LinkAngleMap();
+}
+
+Vec2 BipedModel::JacobianDotTimesVelocity(Point point, const Vec5& q, const Vec5& qd,
+                                          bool prosthesis_in_stance) const {
+  const LinkTrig t(q);
+  const Vec5 w = LinkAngleMap() * qd;
+  const Coefficients kw2 = coefficients(point, prosthesis_in_stance).cwiseProduct(
+      w.cwiseAbs2().transpose());
+  // e''(φ) = −e(φ), so J̇q̇ = Σ_j c_j e''(φ_j) φ̇_j² = −Σ_j c_j φ̇_j² e(φ_j).
+  return -Combine(kw2, t.s, -t.c);
+}
+
+DynamicsTerms BipedModel::Dynamics(const Vec5& q, const Vec5& qd,
+                                   bool prosthesis_in_stance) const {
+  const int flag = prosthesis_in_stance ? 1 : 0;
+  const LinkTrig t(q);
+  const Mat5& a = LinkAngleMap();
+  const Mat5& mc = mass_coupling_[flag];
+  // cos(φ_j − φ_k) = c_j c_k + s_j s_k;  sin(φ_k − φ_j) = s_k c_j − c_k s_j.
+  const Mat5 cos_diff = t.c * t.c.transpose() + t.s * t.s.transpose();
+  const Mat5 sin_diff = t.c * t.s.transpose() - t.s * t.c.transpose();
+  Mat5 inner = cos_diff.cwiseProduct(mc);
+  inner.diagonal() += link_inertias_[flag];
+  const Vec5 w = a * qd;
+  DynamicsTerms out;
+  out.mass_matrix.noalias() = a.transpose() * inner * a;
+  out.coriolis.noalias() = -a.transpose() * (sin_diff.cwiseProduct(mc) * w.cwiseAbs2());
+  out.gravity.noalias() =
+      a.transpose() * (params_.gravity * mass_moment_[flag].cwiseProduct(t.s));
+  return out;
+}
+
+Mat5 BipedModel::MassMatrix(const Vec5& q, bool prosthesis_in_stance) const {
+  return Dynamics(q, Vec5::Zero(), prosthesis_in_stance).mass_matrix;
+}
+
+Vec5 BipedModel::CoriolisTimesVelocity(const Vec5& q, const Vec5& qd,
+                                       bool prosthesis_in_stance) const {
+  return Dynamics(q, qd, prosthesis_in_stance).coriolis;
+}
+
+Vec5 BipedModel::Gravity(const Vec5& q, bool prosthesis_in_stance) const {
+  return Dynamics(q, Vec5::Zero(), prosthesis_in_stance).gravity;
+}
+
+Eigen::Matrix<double, 5, 4> BipedModel::InputMatrix() {
+  Eigen::Matrix<double, 5, 4> b = Eigen::Matrix<double, 5, 4>::Zero();
+  b.bottomRows<4>().setIdentity();
+  return b;
+}
+
+Vec5 BipedModel::ForwardDynamics(const Vec5& q, const Vec5& qd, const Torques& u,
+                                 bool prosthesis_in_stance) const {
+  const DynamicsTerms d = Dynamics(q, qd, prosthesis_in_stance);
+  Vec5 rhs = -d.coriolis - d.gravity;
+  rhs.tail<4>() += u;  // B u without forming B
+  return d.mass_matrix.llt().solve(rhs);
+}
+
+Vec5 BipedModel::InverseDynamics(const Vec5& q, const Vec5& qd, const Vec5& qdd,
+                                 bool prosthesis_in_stance) const {
+  const DynamicsTerms d = Dynamics(q, qd, prosthesis_in_stance);
+  return d.mass_matrix * qdd + d.coriolis + d.gravity;
+}
+
+Vec2 BipedModel::StanceGroundReaction(const Vec5& q, const Vec5& qd, const Vec5& qdd,
+                                      bool prosthesis_in_stance) const {
+  const Vec2 a_com = Jacobian(Point::kCom, q, prosthesis_in_stance) * qdd +
+                     JacobianDotTimesVelocity(Point::kCom, q, qd, prosthesis_in_stance);
+  return total_mass_ * (a_com + Vec2(0.0, params_.gravity));
+}
+
+double BipedModel::KineticEnergy(const Vec5& q, const Vec5& qd, bool prosthesis_in_stance) const {
+  return 0.5 * qd.dot(MassMatrix(q, prosthesis_in_stance) * qd);
+}
+
+double BipedModel::PotentialEnergy(const Vec5& q, bool prosthesis_in_stance) const {
+  return total_mass_ * params_.gravity * Position(Point::kCom, q, prosthesis_in_stance).y();
+}
+
+double BipedModel::TotalEnergy(const BipedState& x) const {
+  return KineticEnergy(x.q, x.qd, x.prosthesis_in_stance) +
+         PotentialEnergy(x.q, x.prosthesis_in_stance);
+}
+
+Vec5 FromTextbookConfiguration(const Vec5& book) {
+  // Book order (stance hip, swing hip, stance knee, swing knee, torso); its hip angles are
+  // measured from the torso axis, so a straight-down femur reads π there and 0 here.
+  Vec5 q;
+  q[kTorso] = book[4];
+  q[kStanceHip] = book[0] - M_PI;
+  q[kSwingHip] = book[1] - M_PI;
+  q[kSwingKnee] = book[3];
+  q[kStanceKnee] = book[2];
+  return q;
+}
+
+}  // namespace triprtd::biped

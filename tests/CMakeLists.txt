@@ -1,0 +1,5 @@
+add_subdirectory(libs)
+if(TRIPRTD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+triprtd_cc_test(NAME biped_test
+  SRCS
+    hybrid_simulator_test.cc
+    impact_test.cc
+    joint_pd_controller_test.cc
+    model_test.cc
+    params_test.cc
+    phase_test.cc
+  DEPS triprtd::biped)
+target_include_directories(biped_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,228 @@
+#include "triprtd/biped/hybrid_simulator.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "support/biped_fixtures.h"
+#include "triprtd/biped/joint_pd_controller.h"
+#include "triprtd/biped/phase.h"
+#include "triprtd/common/check.h"
+
+namespace triprtd::biped {
+namespace {
+
+SimulatorConfig OneStepConfig() {
+  SimulatorConfig config;
+  config.max_steps = 1;
+  config.max_time = 3.0;
+  config.sample_interval = 0.002;
+  return config;
+}
+
+TEST(HybridSimulatorTest, PassiveDynamicsConserveEnergy) {
+  const BipedModel model(RabbitParams());
+  ZeroTorqueController zero;
+  BipedState x0;
+  x0.q << 0.05, -0.1, 0.2, -0.3, -0.05;
+  x0.qd << -0.5, 0.3, 0.4, -0.2, 0.1;
+  const double e0 = model.TotalEnergy(x0);
+  BipedState x = x0;
+  double worst = 0.0;
+  for (int k = 1; k <= 8; ++k) {  // 2 s in 0.25 s pieces, checking along the way
+    x = IntegrateSingleSupport(model, x, &zero, 0.25 * (k - 1), 0.25 * k, 1e-12, 1e-12);
+    worst = std::max(worst, std::abs(model.TotalEnergy(x) - e0) / std::abs(e0));
+  }
+  EXPECT_LE(worst, 1e-6);
+  // The motion was not trivial: the chain collapsed and swung.
+  EXPECT_GT((x.q - x0.q).norm(), 0.5);
+}
+
+TEST(HybridSimulatorTest, LocatesHeelStrikeByRootFindingIndependentOfStepSize) {
+  const BipedModel model(RabbitParams());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  JointPdController pd(testing::SteppingPdConfig());
+  SimulatorConfig coarse = OneStepConfig();
+  coarse.max_dt = 5e-2;
+  SimulatorConfig fine = OneStepConfig();
+  fine.max_dt = 1e-3;
+  const SimulationResult a = Simulate(model, x0, &pd, coarse);
+  const SimulationResult b = Simulate(model, x0, &pd, fine);
+  ASSERT_EQ(a.status, SimulationResult::Status::kCompletedSteps) << a.fall_detail;
+  ASSERT_EQ(b.status, SimulationResult::Status::kCompletedSteps) << b.fall_detail;
+  ASSERT_EQ(a.steps.size(), 1u);
+  const StepRecord& step = a.steps[0];
+  EXPECT_LE(std::abs(step.guard_residual), 1e-9);
+  EXPECT_LE(std::abs(SwingFootHeight(model, step.pre_impact.q, true)), 1e-9);
+  EXPECT_GT(step.step_length, 0.3);
+  EXPECT_TRUE(step.impact_admissible);
+  // The event time does not depend on the integrator's step size.
+  EXPECT_NEAR(a.steps[0].end_time, b.steps[0].end_time, 1e-7);
+  EXPECT_EQ(a.events.front().kind, EventKind::kHeelStrike);
+}
+
+TEST(HybridSimulatorTest, StepRecordHoldsTheImpactMapOfThePreImpactState) {
+  const BipedModel model(RabbitParams());
+  JointPdController pd(testing::SteppingPdConfig());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  const SimulationResult r = Simulate(model, x0, &pd, OneStepConfig());
+  ASSERT_EQ(r.steps.size(), 1u);
+  const StepRecord& step = r.steps[0];
+  const ImpactResult impact = ApplyImpact(model, step.pre_impact);
+  EXPECT_LE((impact.post.q - step.post_impact.q).norm(), 1e-14);
+  EXPECT_LE((impact.post.qd - step.post_impact.qd).norm(), 1e-12);
+  EXPECT_EQ(step.prosthesis_in_stance, x0.prosthesis_in_stance);
+  EXPECT_NE(step.post_impact.prosthesis_in_stance, x0.prosthesis_in_stance);
+  EXPECT_EQ(r.final_state.prosthesis_in_stance, step.post_impact.prosthesis_in_stance);
+  EXPECT_NEAR(r.final_stance_foot_x, step.step_length, 1e-15);
+  EXPECT_GT(step.min_normal_force, 0.0);
+  EXPECT_LE(step.max_abs_torque, testing::SteppingPdConfig().torque_limit);
+}
+
+TEST(HybridSimulatorTest, PhaseIncreasesMonotonicallyAlongAForwardStep) {
+  const BipedModel model(RabbitParams());
+  JointPdController pd(testing::SteppingPdConfig());
+  const SimulationResult r =
+      Simulate(model, testing::TextbookPostImpactState(model), &pd, OneStepConfig());
+  ASSERT_EQ(r.status, SimulationResult::Status::kCompletedSteps) << r.fall_detail;
+  int checked = 0;
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    if (r.samples[i].step_index != 0 || r.samples[i - 1].step_index != 0) continue;
+    ASSERT_GT(Phase(r.samples[i].x.q), Phase(r.samples[i - 1].x.q)) << "at t = " << r.samples[i].t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(HybridSimulatorTest, SamplesLieOnTheRequestedGrid) {
+  const BipedModel model(RabbitParams());
+  JointPdController pd(testing::SteppingPdConfig());
+  SimulatorConfig config = OneStepConfig();
+  config.max_time = 0.2;
+  config.sample_interval = 0.01;
+  const SimulationResult r = Simulate(model, testing::TextbookPostImpactState(model), &pd, config);
+  ASSERT_EQ(r.status, SimulationResult::Status::kTimeLimit);
+  ASSERT_EQ(r.samples.size(), 21u);
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    EXPECT_NEAR(r.samples[i].t, 0.01 * static_cast<double>(i), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(r.final_time, 0.2);
+}
+
+// Runs from x0 under `controller` and returns the result (it must fall).
+SimulationResult RunToFall(const BipedState& x0, Controller* controller,
+                           SimulatorConfig config = OneStepConfig()) {
+  const BipedModel model(RabbitParams());
+  SimulationResult r = Simulate(model, x0, controller, config);
+  EXPECT_TRUE(r.fell()) << ToString(r.status);
+  EXPECT_TRUE(r.final_state.x().allFinite());
+  return r;
+}
+
+TEST(HybridSimulatorTest, FallTorsoBeyondLimit) {
+  BipedState x0;
+  x0.q << 1.3, -1.3, -1.3, -0.2, 0.0;
+  ZeroTorqueController zero;
+  EXPECT_EQ(RunToFall(x0, &zero).fall_reason, FallReason::kTorsoBeyondLimit);
+}
+
+TEST(HybridSimulatorTest, FallHipTooLow) {
+  BipedState x0;
+  x0.q << 0.0, 1.0, 1.5, -1.5, -2.0;  // deep crouch: hip at 0.43 m
+  ZeroTorqueController zero;
+  EXPECT_EQ(RunToFall(x0, &zero).fall_reason, FallReason::kHipTooLow);
+}
+
+TEST(HybridSimulatorTest, FallPhaseNotIncreasing) {
+  BipedState x0;
+  x0.q << 0.0, -0.1, 0.1, -0.3, 0.0;  // hip just ahead of the stance foot, swing foot up
+  x0.qd << 0.3, 0.0, 0.0, 0.0, 0.0;   // rocking backward: θ̇ = −0.3 rad/s
+  JointPdConfig hold;                 // hold this posture
+  hold.reference_offset = x0.q.tail<4>();
+  JointPdController pd(hold);
+  const SimulationResult r = RunToFall(x0, &pd);
+  EXPECT_EQ(r.fall_reason, FallReason::kPhaseNotIncreasing) << r.fall_detail;
+}
+
+TEST(HybridSimulatorTest, FallStepTooLong) {
+  const BipedModel model(RabbitParams());
+  JointPdController pd(testing::SteppingPdConfig());
+  SimulatorConfig config = OneStepConfig();
+  config.fall.nominal_step_time = 0.1;  // limit 0.3 s; this step takes over 0.5 s
+  const SimulationResult r = RunToFall(testing::TextbookPostImpactState(model), &pd, config);
+  EXPECT_EQ(r.fall_reason, FallReason::kStepTooLong);
+  EXPECT_NEAR(r.final_time, 0.3, 0.02);
+}
+
+TEST(HybridSimulatorTest, FallSwingFootScuffWhileGuardMasked) {
+  BipedState x0;
+  x0.q << 0.0, -0.3, 0.2, 0.0, 0.0;  // swing foot 2 cm below ground, guard still masked
+  ZeroTorqueController zero;
+  EXPECT_EQ(RunToFall(x0, &zero).fall_reason, FallReason::kSwingFootScuff);
+}
+
+TEST(HybridSimulatorTest, FallStanceFootUnloads) {
+  // Upright, vaulting over the stance foot so fast (ω² r > g) that the foot would have to
+  // pull on the ground.
+  BipedState x0;
+  x0.q << 0.0, 0.0, 0.0, -0.3, 0.0;
+  x0.qd << -4.0, 0.0, 0.0, 0.0, 0.0;
+  ZeroTorqueController zero;
+  const SimulationResult r = RunToFall(x0, &zero);
+  EXPECT_EQ(r.fall_reason, FallReason::kInadmissibleContact);
+  EXPECT_NE(r.fall_detail.find("unloads"), std::string::npos) << r.fall_detail;
+}
+
+// Walks like the stepping controller, then returns NaN torques from t = 0.1 s on.
+class NanAfterController final : public Controller {
+ public:
+  Torques Compute(double t, const BipedState& x, const ControlContext& context) override {
+    if (t > 0.1) return Torques::Constant(std::numeric_limits<double>::quiet_NaN());
+    return pd_.Compute(t, x, context);
+  }
+
+ private:
+  JointPdController pd_{testing::SteppingPdConfig()};
+};
+
+TEST(HybridSimulatorTest, IntegratorFailureIsReportedNeverNaN) {
+  const BipedModel model(RabbitParams());
+  NanAfterController nan_controller;
+  const SimulationResult r =
+      RunToFall(testing::TextbookPostImpactState(model), &nan_controller);
+  EXPECT_EQ(r.fall_reason, FallReason::kIntegratorFailure);
+  EXPECT_LE(r.final_time, 0.1 + 1e-2);
+}
+
+TEST(HybridSimulatorTest, NanInitialStateThrowsNamingTheCoordinate) {
+  const BipedModel model(RabbitParams());
+  ZeroTorqueController zero;
+  BipedState x0;
+  x0.q[kSwingHip] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    Simulate(model, x0, &zero, OneStepConfig());
+    FAIL() << "no throw";
+  } catch (const ContractViolation& e) {
+    EXPECT_NE(std::string(e.what()).find("q_h3_swing_hip"), std::string::npos) << e.what();
+  }
+  x0.q[kSwingHip] = 0.0;
+  x0.qd[kTorso] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Simulate(model, x0, &zero, OneStepConfig()), ContractViolation);
+}
+
+TEST(HybridSimulatorTest, InvalidConfigThrowsNamingTheField) {
+  const BipedModel model(RabbitParams());
+  ZeroTorqueController zero;
+  SimulatorConfig config = OneStepConfig();
+  config.guard_tolerance = 1e-6;  // the contract is ≤ 1e-9 m
+  try {
+    Simulate(model, BipedState{}, &zero, config);
+    FAIL() << "no throw";
+  } catch (const ContractViolation& e) {
+    EXPECT_NE(std::string(e.what()).find("guard_tolerance"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace triprtd::biped

@@ -1,0 +1,78 @@
+#include "triprtd/common/config.h"
+
+#include <gtest/gtest.h>
+
+namespace triprtd {
+namespace {
+
+ConfigNode Load(const char* text) {
+  Result<ConfigNode> node = ConfigNode::LoadString(text, "test.yaml");
+  EXPECT_TRUE(node.has_value());
+  return *node;
+}
+
+std::string ErrorOf(const ConfigNode& node, auto&& fn) {
+  Result<int> result = ParseConfig([&] {
+    fn(node);
+    return 0;
+  });
+  EXPECT_FALSE(result.has_value());
+  const std::string message = result ? std::string() : result.error().message;
+  return message;
+}
+
+TEST(ConfigTest, ReadsTypedValuesWithDefaults) {
+  const ConfigNode root = Load("a: {x: 1.5, n: 3, flag: true, name: hello, v: [1, 2, 3]}\n");
+  const ConfigNode a = root.Child("a");
+  EXPECT_DOUBLE_EQ(a.GetDouble("x"), 1.5);
+  EXPECT_EQ(a.GetInt("n"), 3);
+  EXPECT_TRUE(a.GetBoolOr("flag", false));
+  EXPECT_EQ(a.GetString("name"), "hello");
+  EXPECT_EQ(a.GetDoubles("v", 3), (std::vector<double>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(a.GetDoubleOr("missing", 7.0), 7.0);
+  EXPECT_EQ(a.path(), "a");
+}
+
+TEST(ConfigTest, MissingKeyNamesFileLineAndPath) {
+  const ConfigNode root = Load("outer:\n  inner:\n    x: 1\n");
+  const std::string message =
+      ErrorOf(root, [](const ConfigNode& n) { n.Child("outer").Child("inner").GetDouble("y"); });
+  EXPECT_NE(message.find("test.yaml:3"), std::string::npos) << message;
+  EXPECT_NE(message.find("outer.inner.y: missing"), std::string::npos) << message;
+}
+
+TEST(ConfigTest, WrongTypeAndRangeAreReported) {
+  const ConfigNode root = Load("x: abc\ny: -2\nz: .nan\nv: [1, two]\n");
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetDouble("x"); }).find("expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetPositive("y"); }).find("must be > 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetDouble("z"); }).find("finite"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetDoubleIn("y", 0, 1); }).find("[0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetDoubles("v"); }).find("entry 1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(root, [](const ConfigNode& n) { n.GetDoubles("v", 3); }).find("expected 3"),
+            std::string::npos);
+}
+
+TEST(ConfigTest, UnknownKeysAreRejectedWithTheAllowedList) {
+  const ConfigNode root = Load("mas: 1\nlength: 2\n");
+  const std::string message =
+      ErrorOf(root, [](const ConfigNode& n) { n.RejectUnknownKeys({"mass", "length"}); });
+  EXPECT_NE(message.find("mas: unknown key"), std::string::npos) << message;
+  EXPECT_NE(message.find("mass, length"), std::string::npos) << message;
+}
+
+TEST(ConfigTest, LoadFileFailuresNameTheFile) {
+  Result<ConfigNode> missing = ConfigNode::LoadFile("/nonexistent/dir/x.yaml");
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_NE(missing.error().message.find("/nonexistent/dir/x.yaml"), std::string::npos);
+  Result<ConfigNode> bad = ConfigNode::LoadString("a: [1, 2\nb: 3", "broken.yaml");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_NE(bad.error().message.find("broken.yaml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace triprtd
