@@ -1,4 +1,5 @@
 add_subdirectory(libs)
+add_subdirectory(tools)
 if(TRIPRTD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

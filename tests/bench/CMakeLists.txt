@@ -1,1 +1,3 @@
-
+triprtd_cc_benchmark(NAME biped_bench SRCS biped_bench.cc DEPS triprtd::biped)
+target_include_directories(biped_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/libs/biped/src)

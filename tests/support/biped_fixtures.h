@@ -4,13 +4,23 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "triprtd/biped/joint_pd_controller.h"
 #include "triprtd/biped/model.h"
 #include "triprtd/common/rng.h"
 
 namespace triprtd::testing {
+
+/// Prints a measured figure (shown by `ctest -V` and in the test log) and records it in the
+/// GoogleTest XML output, so closing notes can quote what the oracle tests measured.
+inline void ReportMeasured(const std::string& name, double value) {
+  std::cout << "[ measured ] " << name << " = " << value << std::endl;
+  ::testing::Test::RecordProperty(name, std::to_string(value));
+}
 
 /// Root of the source tree (ctest sets TRIPRTD_SOURCE_DIR; falls back to the cwd).
 inline std::filesystem::path SourceDir() {

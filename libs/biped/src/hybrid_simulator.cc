@@ -45,6 +45,15 @@ bool AllFinite(const OdeState& x) {
   return true;
 }
 
+// The last evaluation of the vector field. Dormand–Prince's final stage is evaluated at the
+// accepted point (FSAL), so the per-step checks can reuse it instead of re-evaluating.
+struct LastEvaluation {
+  double t = std::numeric_limits<double>::quiet_NaN();
+  OdeState x{};
+  Torques u = Torques::Zero();
+  Vec5 qdd = Vec5::Zero();
+};
+
 // The single-support vector field under a controller; counts evaluations.
 struct SingleSupportField {
   const BipedModel* model;
@@ -52,6 +61,7 @@ struct SingleSupportField {
   const ControlContext* context;
   bool prosthesis_in_stance;
   long* evaluations;
+  LastEvaluation* last = nullptr;
 
   void operator()(const OdeState& x, OdeState& dxdt, double t) const {
     ++*evaluations;
@@ -62,6 +72,7 @@ struct SingleSupportField {
       dxdt[i] = x[kNq + i];
       dxdt[kNq + i] = qdd[i];
     }
+    if (last != nullptr) *last = LastEvaluation{t, x, u, qdd};
   }
 };
 
@@ -91,7 +102,7 @@ class Run {
 
     while (true) {
       const SingleSupportField field{&model_, controller_, &context_, pis_,
-                                     &result_.rhs_evaluations};
+                                     &result_.rhs_evaluations, &last_evaluation_};
       const std::pair<double, double> interval = dense_.do_step(field);
       ++result_.integrator_steps;
       const double t_old = interval.first;
@@ -110,7 +121,20 @@ class Run {
 
       // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
       const BipedState s_new = Unpack(x_new, pis_);
-      const double h_new = SwingFootHeight(model_, s_new.q, pis_);
+      // The contact checks need u and q̈ at the accepted point: reuse the FSAL evaluation
+      // when it is exactly there (odeint keeps its own copy private), else evaluate.
+      Torques u_new;
+      Vec5 qdd_new;
+      if (last_evaluation_.t == t_new && last_evaluation_.x == x_new) {
+        u_new = last_evaluation_.u;
+        qdd_new = last_evaluation_.qdd;
+      } else {
+        u_new = controller_->Compute(t_new, s_new, context_);
+        qdd_new = model_.ForwardDynamics(s_new.q, s_new.qd, u_new, pis_);
+      }
+      const BipedModel::SupportCheck support =
+          model_.EvaluateSupport(s_new.q, s_new.qd, qdd_new, pis_);
+      const double h_new = support.swing_foot.y();
       const bool guard_on = t_new - context_.step_start_time >= config_.guard_min_step_time &&
                             controller_->GuardEnabled(t_new, s_new, context_);
       if (guard_on && h_old_ > 0.0 && h_new <= 0.0) {
@@ -134,7 +158,9 @@ class Run {
         return std::move(result_);
       }
       RecordSamplesUpTo(t_new, /*inclusive=*/true);
-      if (std::optional<SimulationResult> fell = CheckFall(t_new, s_new); fell) return *fell;
+      if (std::optional<SimulationResult> fell = CheckFall(t_new, s_new, u_new, support); fell) {
+        return *fell;
+      }
       last_good_ = s_new;
       last_good_time_ = t_new;
     }
@@ -149,12 +175,16 @@ class Run {
     current_.prosthesis_in_stance = x.prosthesis_in_stance;
     current_.start_time = t;
     current_.start_state = x;
-    current_.min_normal_force = std::numeric_limits<double>::infinity();
     controller_->OnStepStart(t, x, context_);
+    {
+      const Torques u = controller_->Compute(t, x, context_);
+      const Vec5 qdd = model_.ForwardDynamics(x.q, x.qd, u, pis_);
+      current_.min_normal_force = model_.StanceGroundReaction(x.q, x.qd, qdd, pis_).y();
+    }
     h_old_ = SwingFootHeight(model_, x.q, pis_);
     last_good_ = x;
     last_good_time_ = t;
-    dense_.initialize(Pack(x), t, config_.initial_dt);
+    dense_.initialize(Pack(x), t, std::min(config_.initial_dt, config_.max_dt));
   }
 
   double HeightAt(double t) {
@@ -201,9 +231,10 @@ class Run {
     current_.impact_admissible = impact.admissible();
     if (!impact.admissible()) {
       std::string why;
-      if (!impact.normal_impulse_positive) why += "normal impulse " + Fmt(impact.impulse.y()) + " <= 0; ";
-      if (!impact.within_friction_cone) why += "impulse outside friction cone; ";
-      if (!impact.old_stance_lifts_off) why += "old stance foot does not lift off; ";
+      auto add = [&why](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
+      if (!impact.normal_impulse_positive) add("normal impulse " + Fmt(impact.impulse.y()) + " <= 0");
+      if (!impact.within_friction_cone) add("impulse outside the friction cone");
+      if (!impact.old_stance_lifts_off) add("old stance foot does not lift off");
       return Fall(t_hit, FallReason::kInadmissibleContact, "impact: " + why);
     }
     result_.events.push_back({t_hit, EventKind::kHeelStrike,
@@ -224,10 +255,11 @@ class Run {
     return std::nullopt;
   }
 
-  std::optional<SimulationResult> CheckFall(double t, const BipedState& s) {
+  std::optional<SimulationResult> CheckFall(double t, const BipedState& s, const Torques& u,
+                                            const BipedModel::SupportCheck& support) {
     const FallCriteria& f = config_.fall;
     const double time_in_step = t - context_.step_start_time;
-    const double hip_height = model_.Position(Point::kHip, s.q, pis_).y();
+    const double hip_height = support.hip.y();
     if (hip_height < f.min_hip_height) {
       return Fall(t, FallReason::kHipTooLow, "hip height " + Fmt(hip_height) + " m");
     }
@@ -241,11 +273,9 @@ class Run {
     if (time_in_step > f.max_step_time_factor * f.nominal_step_time) {
       return Fall(t, FallReason::kStepTooLong, "step time " + Fmt(time_in_step) + " s");
     }
-    const Torques u = controller_->Compute(t, s, context_);
     current_.max_abs_torque = std::max(current_.max_abs_torque, u.cwiseAbs().maxCoeff());
     if (f.check_stance_contact) {
-      const Vec5 qdd = model_.ForwardDynamics(s.q, s.qd, u, pis_);
-      const Vec2 grf = model_.StanceGroundReaction(s.q, s.qd, qdd, pis_);
+      const Vec2& grf = support.ground_reaction;
       current_.min_normal_force = std::min(current_.min_normal_force, grf.y());
       if (grf.y() <= 0.0) {
         return Fall(t, FallReason::kInadmissibleContact,
@@ -319,6 +349,7 @@ class Run {
   ControlContext context_;
   bool pis_ = true;
   double h_old_ = 0.0;
+  LastEvaluation last_evaluation_;
   BipedState last_good_;  // last accepted state that passed every check
   double last_good_time_ = 0.0;
   double stance_foot_x_ = 0.0;
@@ -356,8 +387,8 @@ void SimulatorConfig::Validate() const {
   TRIPRTD_THROW_UNLESS(max_time > 0, "SimulatorConfig.max_time must be > 0, got " << max_time);
   TRIPRTD_THROW_UNLESS(rel_tol > 0 && abs_tol > 0,
                        "SimulatorConfig.rel_tol/abs_tol must be > 0, got " << rel_tol << ", " << abs_tol);
-  TRIPRTD_THROW_UNLESS(initial_dt > 0 && max_dt >= initial_dt,
-                       "SimulatorConfig: need 0 < initial_dt <= max_dt, got " << initial_dt << ", " << max_dt);
+  TRIPRTD_THROW_UNLESS(initial_dt > 0 && max_dt > 0,
+                       "SimulatorConfig: initial_dt and max_dt must be > 0, got " << initial_dt << ", " << max_dt);
   TRIPRTD_THROW_UNLESS(guard_tolerance > 0 && guard_tolerance <= 1e-9,
                        "SimulatorConfig.guard_tolerance must be in (0, 1e-9] m, got " << guard_tolerance);
   TRIPRTD_THROW_UNLESS(guard_min_step_time >= 0,

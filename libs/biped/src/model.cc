@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "spd_solve_internal.h"
 #include "triprtd/common/check.h"
 
 namespace triprtd::biped {
@@ -14,10 +15,9 @@ namespace {
 struct LinkTrig {
   Vec5 phi, s, c;
   explicit LinkTrig(const Vec5& q) : phi(BipedModel::LinkAngles(q)) {
-    for (int j = 0; j < kNumLinks; ++j) {
-      s[j] = std::sin(phi[j]);
-      c[j] = std::cos(phi[j]);
-    }
+    // glibc's sincos computes both for about the price of one (a quarter of the
+    // simulator's time went to separate sin and cos calls).
+    for (int j = 0; j < kNumLinks; ++j) ::sincos(phi[j], &s[j], &c[j]);
   }
 };
 
@@ -53,7 +53,31 @@ const Mat5& BipedModel::LinkAngleMap() {
   return a;
 }
 
-Vec5 BipedModel::LinkAngles(const Vec5& q) { return LinkAngleMap() * q; }
+Vec5 BipedModel::LinkAngles(const Vec5& q) {
+  // A q written out (A is a 0/1 cumulative-sum map; a dense 5×5 product costs 3× more).
+  Vec5 phi;
+  phi[0] = q[kTorso];
+  phi[1] = phi[0] + q[kStanceHip];
+  phi[2] = phi[1] + q[kStanceKnee];
+  phi[3] = phi[0] + q[kSwingHip];
+  phi[4] = phi[3] + q[kSwingKnee];
+  return phi;
+}
+
+const Mat5& BipedModel::InverseLinkAngleMap() {
+  // A is unimodular; its inverse recovers relative angles as differences of link angles:
+  // q_h1 = φ_T, q_h2 = φ_sf − φ_T, q_h3 = φ_wf − φ_T, q_h4 = φ_wt − φ_wf, q_p1 = φ_st − φ_sf.
+  static const Mat5 a_inv = [] {
+    Mat5 m;
+    m << 1, 0, 0, 0, 0,  //
+        -1, 1, 0, 0, 0,  //
+        -1, 0, 0, 1, 0,  //
+        0, 0, 0, -1, 1,  //
+        0, -1, 1, 0, 0;
+    return m;
+  }();
+  return a_inv;
+}
 
 BipedModel::BipedModel(BipedParams params) : params_(std::move(params)) {
   if (Result<void> valid = params_.Validate(); !valid) {
@@ -188,10 +212,48 @@ Eigen::Matrix<double, 5, 4> BipedModel::InputMatrix() {
 
 Vec5 BipedModel::ForwardDynamics(const Vec5& q, const Vec5& qd, const Torques& u,
                                  bool prosthesis_in_stance) const {
-  const DynamicsTerms d = Dynamics(q, qd, prosthesis_in_stance);
-  Vec5 rhs = -d.coriolis - d.gravity;
-  rhs.tail<4>() += u;  // B u without forming B
-  return d.mass_matrix.llt().solve(rhs);
+  // Solve in link-angle space: with M = Aᵀ H A, C q̇ = Aᵀ c_φ, G = Aᵀ g_φ,
+  //   q̈ = A⁻¹ H⁻¹ (A⁻ᵀ B u − c_φ − g_φ),
+  // which avoids forming M (two 5×5×5 products) on the simulator's hot path.
+  const int flag = prosthesis_in_stance ? 1 : 0;
+  const LinkTrig t(q);
+  const Mat5& mc = mass_coupling_[flag];
+  const Vec5 w = LinkAngles(qd);  // link angular velocities A q̇
+  const Vec5 w2 = w.cwiseAbs2();
+  // H = cos(φ_j − φ_k) ∘ Mc + diag(I) (lower triangle only: the solve reads nothing else)
+  // and c_φ = −(sin(φ_k − φ_j) ∘ Mc) φ̇², visiting each pair once (the sine term is
+  // antisymmetric).
+  Mat5 h;
+  Vec5 coriolis_link = Vec5::Zero();
+  for (int j = 0; j < kNumLinks; ++j) {
+    h(j, j) = mc(j, j) + link_inertias_[flag][j];
+    for (int k = 0; k < j; ++k) {
+      h(j, k) = (t.c[j] * t.c[k] + t.s[j] * t.s[k]) * mc(j, k);
+      const double sin_kj = (t.c[j] * t.s[k] - t.s[j] * t.c[k]) * mc(j, k);  // sin(φ_k − φ_j)
+      coriolis_link[j] -= sin_kj * w2[k];
+      coriolis_link[k] += sin_kj * w2[j];
+    }
+  }
+  const Vec5 gravity_link = params_.gravity * mass_moment_[flag].cwiseProduct(t.s);
+  // A⁻ᵀ B u: the torque each joint applies to the link below it, with the reaction on the
+  // link above (u = stance hip, swing hip, swing knee, stance knee).
+  Vec5 link_torque;
+  link_torque[0] = -u[0] - u[1];  // torso: reaction of both hips
+  link_torque[1] = u[0] - u[3];   // stance femur
+  link_torque[2] = u[3];          // stance tibia
+  link_torque[3] = u[1] - u[2];   // swing femur
+  link_torque[4] = u[2];          // swing tibia
+  const Vec5 rhs = link_torque - coriolis_link - gravity_link;
+  Vec5 a;  // link angular accelerations φ̈
+  internal::SolveSpd<5>(h, rhs, &a);  // NaN out if H is not SPD (NaN input)
+  // q̈ = A⁻¹ φ̈: relative accelerations are differences of link accelerations.
+  Vec5 qdd;
+  qdd[kTorso] = a[0];
+  qdd[kStanceHip] = a[1] - a[0];
+  qdd[kSwingHip] = a[3] - a[0];
+  qdd[kSwingKnee] = a[4] - a[3];
+  qdd[kStanceKnee] = a[2] - a[1];
+  return qdd;
 }
 
 Vec5 BipedModel::InverseDynamics(const Vec5& q, const Vec5& qd, const Vec5& qdd,
@@ -205,6 +267,25 @@ Vec2 BipedModel::StanceGroundReaction(const Vec5& q, const Vec5& qd, const Vec5&
   const Vec2 a_com = Jacobian(Point::kCom, q, prosthesis_in_stance) * qdd +
                      JacobianDotTimesVelocity(Point::kCom, q, qd, prosthesis_in_stance);
   return total_mass_ * (a_com + Vec2(0.0, params_.gravity));
+}
+
+BipedModel::SupportCheck BipedModel::EvaluateSupport(const Vec5& q, const Vec5& qd,
+                                                      const Vec5& qdd,
+                                                      bool prosthesis_in_stance) const {
+  const LinkTrig t(q);
+  const Vec5 w = LinkAngles(qd);
+  const Vec5 wd = LinkAngles(qdd);
+  const Coefficients& com = coefficients(Point::kCom, prosthesis_in_stance);
+  // a_com = Σ_j c_j (e'(φ_j) φ̈_j − e(φ_j) φ̇_j²), e = (sin, −cos), e' = (cos, sin).
+  const Vec5 tangential = com.transpose().cwiseProduct(wd);
+  const Vec5 centripetal = com.transpose().cwiseProduct(w.cwiseAbs2());
+  const Vec2 a_com(tangential.dot(t.c) - centripetal.dot(t.s),
+                   tangential.dot(t.s) + centripetal.dot(t.c));
+  SupportCheck out;
+  out.hip = Combine(coefficients(Point::kHip, prosthesis_in_stance), t.s, -t.c);
+  out.swing_foot = Combine(coefficients(Point::kSwingFoot, prosthesis_in_stance), t.s, -t.c);
+  out.ground_reaction = total_mass_ * (a_com + Vec2(0.0, params_.gravity));
+  return out;
 }
 
 double BipedModel::KineticEnergy(const Vec5& q, const Vec5& qd, bool prosthesis_in_stance) const {

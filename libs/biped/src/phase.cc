@@ -10,9 +10,9 @@ Vec5 PhaseGradient() {
   return g;
 }
 
-double Phase(const Vec5& q) { return PhaseGradient().dot(q); }
+double Phase(const Vec5& q) { return -q[kTorso] - q[kStanceHip] - 0.5 * q[kStanceKnee]; }
 
-double PhaseRate(const Vec5& qd) { return PhaseGradient().dot(qd); }
+double PhaseRate(const Vec5& qd) { return -qd[kTorso] - qd[kStanceHip] - 0.5 * qd[kStanceKnee]; }
 
 double NormalizedPhase(double theta, double theta_start, double theta_end) {
   TRIPRTD_THROW_UNLESS(theta_end != theta_start,

@@ -6,5 +6,8 @@ triprtd_cc_test(NAME biped_test
     model_test.cc
     params_test.cc
     phase_test.cc
+    spd_solve_test.cc
   DEPS triprtd::biped)
-target_include_directories(biped_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+# spd_solve_test exercises a private header of libs/biped.
+target_include_directories(biped_test PRIVATE ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/libs/biped/src)

@@ -34,6 +34,7 @@ TEST(HybridSimulatorTest, PassiveDynamicsConserveEnergy) {
     x = IntegrateSingleSupport(model, x, &zero, 0.25 * (k - 1), 0.25 * k, 1e-12, 1e-12);
     worst = std::max(worst, std::abs(model.TotalEnergy(x) - e0) / std::abs(e0));
   }
+  testing::ReportMeasured("passive_energy_max_relative_drift_2s", worst);
   EXPECT_LE(worst, 1e-6);
   // The motion was not trivial: the chain collapsed and swung.
   EXPECT_GT((x.q - x0.q).norm(), 0.5);
@@ -53,6 +54,9 @@ TEST(HybridSimulatorTest, LocatesHeelStrikeByRootFindingIndependentOfStepSize) {
   ASSERT_EQ(b.status, SimulationResult::Status::kCompletedSteps) << b.fall_detail;
   ASSERT_EQ(a.steps.size(), 1u);
   const StepRecord& step = a.steps[0];
+  testing::ReportMeasured("heel_strike_guard_residual_m", std::abs(step.guard_residual));
+  testing::ReportMeasured("heel_strike_time_difference_coarse_fine_s",
+                          std::abs(a.steps[0].end_time - b.steps[0].end_time));
   EXPECT_LE(std::abs(step.guard_residual), 1e-9);
   EXPECT_LE(std::abs(SwingFootHeight(model, step.pre_impact.q, true)), 1e-9);
   EXPECT_GT(step.step_length, 0.3);

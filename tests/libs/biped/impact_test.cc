@@ -27,6 +27,7 @@ BipedState ForwardImpactState(double rate = -1.3) {
 TEST(ImpactTest, NewStanceFootStopsAndAngularMomentumAboutItIsConserved) {
   const BipedModel model = LightProsthesisModel();
   Rng rng = MakeRng(21);
+  double worst_foot_speed = 0.0, worst_momentum = 0.0;
   for (int i = 0; i < 200; ++i) {
     BipedState pre = ForwardImpactState(-UniformScalar(&rng, 0.5, 2.5));
     pre.qd += testing::RandomVelocity(&rng, 0.5);
@@ -38,6 +39,7 @@ TEST(ImpactTest, NewStanceFootStopsAndAngularMomentumAboutItIsConserved) {
         model.Velocity(Point::kSwingFoot, pre.q, r.qe_dot_plus.head<5>(), pis) +
         r.qe_dot_plus.tail<2>();
     ASSERT_LE(new_stance_velocity.norm(), 1e-12);
+    worst_foot_speed = std::max(worst_foot_speed, new_stance_velocity.norm());
 
     const Vec2 contact = model.Position(Point::kSwingFoot, pre.q, pis);
     Vec7 qe_minus = Vec7::Zero();
@@ -45,6 +47,7 @@ TEST(ImpactTest, NewStanceFootStopsAndAngularMomentumAboutItIsConserved) {
     const double h_minus = AngularMomentumAbout(model, pre.q, qe_minus, pis, contact);
     const double h_plus = AngularMomentumAbout(model, pre.q, r.qe_dot_plus, pis, contact);
     ASSERT_NEAR(h_plus, h_minus, 1e-10 * std::max(1.0, std::abs(h_minus)));
+    worst_momentum = std::max(worst_momentum, std::abs(h_plus - h_minus) / std::abs(h_minus));
 
     // A plastic impact dissipates energy.
     const double ke_minus = model.KineticEnergy(pre.q, pre.qd, pis);
@@ -55,6 +58,8 @@ TEST(ImpactTest, NewStanceFootStopsAndAngularMomentumAboutItIsConserved) {
     ASSERT_NEAR(model.KineticEnergy(r.post.q, r.post.qd, r.post.prosthesis_in_stance), ke_plus,
                 1e-10 * ke_plus);
   }
+  testing::ReportMeasured("impact_new_stance_foot_max_speed_mps", worst_foot_speed);
+  testing::ReportMeasured("impact_angular_momentum_max_relative_change", worst_momentum);
 }
 
 TEST(ImpactTest, ExtendedMassMatrixReducesToPinnedModel) {

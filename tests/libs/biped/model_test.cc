@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
@@ -61,6 +62,7 @@ TEST(ModelTest, KineticEnergyEqualsSumOfLinkEnergiesFromFiniteDifferences) {
     const double ke = model.KineticEnergy(q, qd, pis);
     worst = std::max(worst, std::abs(ke - link_energy) / link_energy);
   }
+  testing::ReportMeasured("kinetic_energy_max_relative_error", worst);
   EXPECT_LE(worst, 1e-7);
 }
 
@@ -193,6 +195,7 @@ TEST(ModelTest, ForwardThenInverseDynamicsReturnsTheTorques) {
     Vec5 expected = model.InputMatrix() * u;
     worst = std::max(worst, (tau - expected).cwiseAbs().maxCoeff());
   }
+  testing::ReportMeasured("forward_inverse_dynamics_max_torque_error_Nm", worst);
   EXPECT_LE(worst, 1e-9);
 }
 
@@ -201,6 +204,8 @@ TEST(ModelTest, TextbookSpotCheckSwingFootPosition) {
   const BipedModel model(RabbitParams());
   const Vec5 q = testing::TextbookImpactConfiguration();
   const Vec2 foot = model.Position(Point::kSwingFoot, q, true);
+  testing::ReportMeasured("textbook_swing_foot_x_m", foot.x());
+  testing::ReportMeasured("textbook_swing_foot_y_m", foot.y());
   EXPECT_NEAR(foot.x(), 0.439, 1e-3);
   EXPECT_NEAR(foot.y(), 0.000, 1e-3);
 }
@@ -246,6 +251,40 @@ TEST(ModelTest, InvalidParametersThrowNamingTheField) {
     FAIL() << "no throw";
   } catch (const ContractViolation& e) {
     EXPECT_NE(std::string(e.what()).find("femur.mass"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace triprtd::biped
+
+namespace triprtd::biped {
+namespace {
+
+TEST(ModelTest, LinkAngleMapsAreInverseAndMatchTheExplicitForms) {
+  EXPECT_EQ(BipedModel::InverseLinkAngleMap() * BipedModel::LinkAngleMap(), Mat5::Identity());
+  Rng rng = MakeRng(10);
+  for (int i = 0; i < 100; ++i) {
+    const Vec5 q = testing::RandomConfiguration(&rng);
+    EXPECT_LE((BipedModel::LinkAngles(q) - BipedModel::LinkAngleMap() * q).norm(), 1e-15);
+  }
+}
+
+TEST(ModelTest, ForwardDynamicsSolvesTheMassMatrixSystem) {
+  // The link-space fast path against the textbook solve M q̈ = B u − C q̇ − G with Eigen.
+  BipedParams p = RabbitParams();
+  p.prosthetic_tibia = {2.0, 0.4, 0.20, 0.12};
+  const BipedModel model(p);
+  Rng rng = MakeRng(13);
+  for (int i = 0; i < 500; ++i) {
+    const Vec5 q = testing::RandomConfiguration(&rng);
+    const Vec5 qd = testing::RandomVelocity(&rng);
+    const Torques u = UniformVector<4>(&rng, Vec4::Constant(-100), Vec4::Constant(100));
+    const bool pis = i % 2 == 0;
+    const DynamicsTerms d = model.Dynamics(q, qd, pis);
+    const Vec5 reference = d.mass_matrix.ldlt().solve(BipedModel::InputMatrix() * u -
+                                                      d.coriolis - d.gravity);
+    ASSERT_LE((model.ForwardDynamics(q, qd, u, pis) - reference).norm(),
+              1e-9 * (1.0 + reference.norm()));
   }
 }
 

@@ -65,8 +65,8 @@ struct FallCriteria {
 struct SimulatorConfig {
   int max_steps = 10;              ///< stop after this many impacts
   double max_time = 20.0;          ///< [s]
-  double rel_tol = 1e-9;           ///< integrator relative tolerance
-  double abs_tol = 1e-9;           ///< integrator absolute tolerance
+  double rel_tol = 1e-8;           ///< integrator relative tolerance
+  double abs_tol = 1e-8;           ///< integrator absolute tolerance
   double initial_dt = 1e-3;        ///< [s]
   double max_dt = 1e-2;            ///< bounds the guard bracket width [s]
   double min_dt = 1e-12;           ///< smaller steps mean the integrator failed [s]

@@ -65,6 +65,8 @@ class BipedModel {
 
   /// Link-angle map A: φ = A q (absolute link angles; legs from the downward vertical).
   static const Mat5& LinkAngleMap();
+  /// A⁻¹ (A is unimodular: relative angles are differences of link angles).
+  static const Mat5& InverseLinkAngleMap();
   static Vec5 LinkAngles(const Vec5& q);
 
   // ---- kinematics (relative to the stance foot) ----
@@ -97,6 +99,16 @@ class BipedModel {
   /// F = m_total (a_com − g).
   Vec2 StanceGroundReaction(const Vec5& q, const Vec5& qd, const Vec5& qdd,
                             bool prosthesis_in_stance) const;
+
+  /// Hip and swing-foot positions and the stance ground reaction from one evaluation of the
+  /// trigonometry: what the simulator checks at every accepted integrator step.
+  struct SupportCheck {
+    Vec2 hip;
+    Vec2 swing_foot;
+    Vec2 ground_reaction;  ///< (tangential, normal) [N]
+  };
+  SupportCheck EvaluateSupport(const Vec5& q, const Vec5& qd, const Vec5& qdd,
+                               bool prosthesis_in_stance) const;
 
   // ---- energy and momentum ----
   double KineticEnergy(const Vec5& q, const Vec5& qd, bool prosthesis_in_stance) const;

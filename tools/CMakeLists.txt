@@ -1,0 +1,2 @@
+# Command-line tools; never linked into libs/.
+add_subdirectory(simulate)

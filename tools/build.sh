@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Configures and builds TRIP-RTD into build/ (Release, Ninja, -j2 for the 2-core machines).
+# Warnings are errors when CI=true. Extra arguments go to the CMake configure step.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+werror=OFF
+if [ "${CI:-}" = "true" ]; then werror=ON; fi
+jobs="${TRIPRTD_JOBS:-2}"
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DTRIPRTD_WERROR="$werror" "$@"
+cmake --build build -j "$jobs"
