@@ -32,6 +32,13 @@ inline std::filesystem::path BipedParamsFile() {
   return SourceDir() / "deploy" / "config" / "biped_params.yaml";
 }
 
+/// RABBIT with a lighter prosthetic shank, so tests exercise every flag-dependent term.
+inline biped::BipedModel LightProsthesisModel() {
+  biped::BipedParams p = biped::RabbitParams();
+  p.prosthetic_tibia = {2.0, 0.4, 0.20, 0.12};
+  return biped::BipedModel(p);
+}
+
 /// A random configuration in a walking-like range [rad].
 inline biped::Vec5 RandomConfiguration(Rng* rng) {
   biped::Vec5 lo, hi;

@@ -9,11 +9,7 @@
 namespace triprtd::biped {
 namespace {
 
-BipedModel LightProsthesisModel() {
-  BipedParams p = RabbitParams();
-  p.prosthetic_tibia = {2.0, 0.4, 0.20, 0.12};
-  return BipedModel(p);
-}
+using testing::LightProsthesisModel;
 
 // Textbook impact pose with the body rotating forward about the stance foot.
 BipedState ForwardImpactState(double rate = -1.3) {

@@ -13,17 +13,11 @@ namespace triprtd::biped {
 namespace {
 
 using testing::DirectionalDerivative;
+using testing::LightProsthesisModel;
 using testing::RandomConfiguration;
 using testing::RandomVelocity;
 
 constexpr int kSamples = 1000;
-
-// Models with different prosthetic shanks so flag-dependent terms are exercised.
-BipedModel LightProsthesisModel() {
-  BipedParams p = RabbitParams();
-  p.prosthetic_tibia = {2.0, 0.4, 0.20, 0.12};
-  return BipedModel(p);
-}
 
 TEST(ModelTest, MassMatrixIsSymmetricPositiveDefinite) {
   const BipedModel model = LightProsthesisModel();
@@ -254,11 +248,6 @@ TEST(ModelTest, InvalidParametersThrowNamingTheField) {
   }
 }
 
-}  // namespace
-}  // namespace triprtd::biped
-
-namespace triprtd::biped {
-namespace {
 
 TEST(ModelTest, LinkAngleMapsAreInverseAndMatchTheExplicitForms) {
   EXPECT_EQ(BipedModel::InverseLinkAngleMap() * BipedModel::LinkAngleMap(), Mat5::Identity());
@@ -271,9 +260,7 @@ TEST(ModelTest, LinkAngleMapsAreInverseAndMatchTheExplicitForms) {
 
 TEST(ModelTest, ForwardDynamicsSolvesTheMassMatrixSystem) {
   // The link-space fast path against the textbook solve M q̈ = B u − C q̇ − G with Eigen.
-  BipedParams p = RabbitParams();
-  p.prosthetic_tibia = {2.0, 0.4, 0.20, 0.12};
-  const BipedModel model(p);
+  const BipedModel model = LightProsthesisModel();
   Rng rng = MakeRng(13);
   for (int i = 0; i < 500; ++i) {
     const Vec5 q = testing::RandomConfiguration(&rng);
