@@ -50,8 +50,8 @@ controller:
 simulation:
   max_steps: 10                 # stop after this many heel strikes, >= 1; --steps overrides
   max_time: 10.0                # simulated time limit [s], > 0; --duration overrides
-  rel_tol: 1.0e-8               # integrator relative tolerance [-], > 0 (the library default)
-  abs_tol: 1.0e-8               # integrator absolute tolerance [rad, rad/s], > 0 (the library default)
+  rel_tol: 1.0e-7               # integrator relative tolerance [-], > 0 (the library default)
+  abs_tol: 1.0e-7               # integrator absolute tolerance [rad, rad/s], > 0 (the library default)
   max_dt: 0.01                  # largest integrator step, bounds the guard bracket [s], > 0
   guard_min_step_time: 0.05     # heel strike ignored this long after each impact [s], >= 0
   sample_interval: 0.005        # trajectory.csv sampling interval [s], > 0

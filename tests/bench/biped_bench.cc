@@ -135,7 +135,7 @@ BENCHMARK(BM_SpdSolve<false>)->Name("BM_SpdSolve_Unrolled")->Repetitions(30)
     ->ComputeStatistics("p99", Percentile99)->ReportAggregatesOnly(true);
 BENCHMARK(BM_ImpactMap)->Repetitions(30)->ComputeStatistics("p99", Percentile99)
     ->ReportAggregatesOnly(true);
-BENCHMARK(BM_SimulateOneStep)->Arg(0)->Arg(9)->Arg(10)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_SimulateOneStep)->Arg(0)->Arg(8)->Arg(9)->Arg(10)->Unit(benchmark::kMicrosecond)
     ->Repetitions(30)
     ->ComputeStatistics("p99", Percentile99)->ReportAggregatesOnly(true);
 

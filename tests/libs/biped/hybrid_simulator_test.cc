@@ -66,6 +66,26 @@ TEST(HybridSimulatorTest, LocatesHeelStrikeByRootFindingIndependentOfStepSize) {
   EXPECT_EQ(a.events.front().kind, EventKind::kHeelStrike);
 }
 
+TEST(HybridSimulatorTest, DefaultTolerancesMatchATightReference) {
+  const BipedModel model(RabbitParams());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  JointPdController pd_default(testing::SteppingPdConfig());
+  JointPdController pd_tight(testing::SteppingPdConfig());
+  SimulatorConfig tight = OneStepConfig();
+  tight.rel_tol = tight.abs_tol = 1e-13;
+  const SimulationResult a = Simulate(model, x0, &pd_default, OneStepConfig());
+  const SimulationResult b = Simulate(model, x0, &pd_tight, tight);
+  ASSERT_EQ(a.steps.size(), 1u);
+  ASSERT_EQ(b.steps.size(), 1u);
+  const double state_error =
+      (a.steps[0].pre_impact.x() - b.steps[0].pre_impact.x()).cwiseAbs().maxCoeff();
+  testing::ReportMeasured("default_tolerance_heel_strike_state_error", state_error);
+  testing::ReportMeasured("default_tolerance_heel_strike_time_error_s",
+                          std::abs(a.steps[0].end_time - b.steps[0].end_time));
+  EXPECT_LE(state_error, 1e-6);
+  EXPECT_LE(std::abs(a.steps[0].end_time - b.steps[0].end_time), 1e-6);
+}
+
 TEST(HybridSimulatorTest, StepRecordHoldsTheImpactMapOfThePreImpactState) {
   const BipedModel model(RabbitParams());
   JointPdController pd(testing::SteppingPdConfig());

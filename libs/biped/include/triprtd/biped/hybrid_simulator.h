@@ -65,8 +65,11 @@ struct FallCriteria {
 struct SimulatorConfig {
   int max_steps = 10;              ///< stop after this many impacts
   double max_time = 20.0;          ///< [s]
-  double rel_tol = 1e-8;           ///< integrator relative tolerance
-  double abs_tol = 1e-8;           ///< integrator absolute tolerance
+  /// Integrator tolerances. At 1e-7 the heel-strike state of a controlled step differs from a
+  /// 1e-13 reference by ~4e-8 (tested), far below the 1e-4 gait checks, at ~70 % of the cost
+  /// of 1e-8; stages that differentiate the step map numerically should tighten them.
+  double rel_tol = 1e-7;           ///< integrator relative tolerance
+  double abs_tol = 1e-7;           ///< integrator absolute tolerance
   double initial_dt = 1e-3;        ///< [s]
   double max_dt = 1e-2;            ///< bounds the guard bracket width [s]
   double min_dt = 1e-12;           ///< smaller steps mean the integrator failed [s]
