@@ -10,6 +10,8 @@ packages=(
   g++ cmake ninja-build pkg-config
   # numerics and configuration
   libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  # nonlinear programming (gait optimisation): Ipopt 3.11.9 with MUMPS
+  coinor-libipopt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (stick figures, animations)

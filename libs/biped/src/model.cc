@@ -10,20 +10,8 @@
 namespace triprtd::biped {
 namespace {
 
-// Link unit vectors e(φ) = (sin φ, −cos φ) (proximal → distal for legs) and their
-// derivatives e'(φ) = (cos φ, sin φ), as the columns of 2×5 matrices.
-struct LinkTrig {
-  Vec5 phi, s, c;
-  explicit LinkTrig(const Vec5& q) : phi(BipedModel::LinkAngles(q)) {
-    // glibc's sincos computes both for about the price of one (a quarter of the
-    // simulator's time went to separate sin and cos calls).
-    for (int j = 0; j < kNumLinks; ++j) ::sincos(phi[j], &s[j], &c[j]);
-  }
-};
-
-Vec2 Combine(const Eigen::Matrix<double, 1, 5>& coeff, const Vec5& x_part, const Vec5& y_part) {
-  return Vec2(coeff.dot(x_part), coeff.dot(y_part));
-}
+using internal::Combine;
+using LinkTrig = internal::LinkTrig<double>;
 
 }  // namespace
 
@@ -53,16 +41,7 @@ const Mat5& BipedModel::LinkAngleMap() {
   return a;
 }
 
-Vec5 BipedModel::LinkAngles(const Vec5& q) {
-  // A q written out (A is a 0/1 cumulative-sum map; a dense 5×5 product costs 3× more).
-  Vec5 phi;
-  phi[0] = q[kTorso];
-  phi[1] = phi[0] + q[kStanceHip];
-  phi[2] = phi[1] + q[kStanceKnee];
-  phi[3] = phi[0] + q[kSwingHip];
-  phi[4] = phi[3] + q[kSwingKnee];
-  return phi;
-}
+Vec5 BipedModel::LinkAngles(const Vec5& q) { return LinkAnglesT<double>(q); }
 
 const Mat5& BipedModel::InverseLinkAngleMap() {
   // A is unimodular; its inverse recovers relative angles as differences of link angles:
@@ -137,8 +116,7 @@ double BipedModel::link_inertia(Link link, bool prosthesis_in_stance) const {
 }
 
 Vec2 BipedModel::Position(Point point, const Vec5& q, bool prosthesis_in_stance) const {
-  const LinkTrig t(q);
-  return Combine(coefficients(point, prosthesis_in_stance), t.s, -t.c);
+  return PositionT<double>(point, q, prosthesis_in_stance);
 }
 
 std::array<Vec2, kNumPoints> BipedModel::AllPositions(const Vec5& q,
@@ -146,7 +124,7 @@ std::array<Vec2, kNumPoints> BipedModel::AllPositions(const Vec5& q,
   const LinkTrig t(q);
   std::array<Vec2, kNumPoints> out;
   for (int p = 0; p < kNumPoints; ++p) {
-    out[p] = Combine(coefficients(static_cast<Point>(p), prosthesis_in_stance), t.s, -t.c);
+    out[p] = Combine<double>(coefficients(static_cast<Point>(p), prosthesis_in_stance), t.s, -t.c);
   }
   return out;
 }
@@ -163,32 +141,12 @@ Mat2x5 BipedModel::Jacobian(Point point, const Vec5& q, bool prosthesis_in_stanc
 
 Vec2 BipedModel::JacobianDotTimesVelocity(Point point, const Vec5& q, const Vec5& qd,
                                           bool prosthesis_in_stance) const {
-  const LinkTrig t(q);
-  const Vec5 w = LinkAngleMap() * qd;
-  const Coefficients kw2 = coefficients(point, prosthesis_in_stance).cwiseProduct(
-      w.cwiseAbs2().transpose());
-  // e''(φ) = −e(φ), so J̇q̇ = Σ_j c_j e''(φ_j) φ̇_j² = −Σ_j c_j φ̇_j² e(φ_j).
-  return -Combine(kw2, t.s, -t.c);
+  return JacobianDotTimesVelocityT<double>(point, q, qd, prosthesis_in_stance);
 }
 
 DynamicsTerms BipedModel::Dynamics(const Vec5& q, const Vec5& qd,
                                    bool prosthesis_in_stance) const {
-  const int flag = prosthesis_in_stance ? 1 : 0;
-  const LinkTrig t(q);
-  const Mat5& a = LinkAngleMap();
-  const Mat5& mc = mass_coupling_[flag];
-  // cos(φ_j − φ_k) = c_j c_k + s_j s_k;  sin(φ_k − φ_j) = s_k c_j − c_k s_j.
-  const Mat5 cos_diff = t.c * t.c.transpose() + t.s * t.s.transpose();
-  const Mat5 sin_diff = t.c * t.s.transpose() - t.s * t.c.transpose();
-  Mat5 inner = cos_diff.cwiseProduct(mc);
-  inner.diagonal() += link_inertias_[flag];
-  const Vec5 w = a * qd;
-  DynamicsTerms out;
-  out.mass_matrix.noalias() = a.transpose() * inner * a;
-  out.coriolis.noalias() = -a.transpose() * (sin_diff.cwiseProduct(mc) * w.cwiseAbs2());
-  out.gravity.noalias() =
-      a.transpose() * (params_.gravity * mass_moment_[flag].cwiseProduct(t.s));
-  return out;
+  return DynamicsT<double>(q, qd, prosthesis_in_stance);
 }
 
 Mat5 BipedModel::MassMatrix(const Vec5& q, bool prosthesis_in_stance) const {
@@ -215,26 +173,7 @@ Vec5 BipedModel::ForwardDynamics(const Vec5& q, const Vec5& qd, const Torques& u
   // Solve in link-angle space: with M = Aᵀ H A, C q̇ = Aᵀ c_φ, G = Aᵀ g_φ,
   //   q̈ = A⁻¹ H⁻¹ (A⁻ᵀ B u − c_φ − g_φ),
   // which avoids forming M (two 5×5×5 products) on the simulator's hot path.
-  const int flag = prosthesis_in_stance ? 1 : 0;
-  const LinkTrig t(q);
-  const Mat5& mc = mass_coupling_[flag];
-  const Vec5 w = LinkAngles(qd);  // link angular velocities A q̇
-  const Vec5 w2 = w.cwiseAbs2();
-  // H = cos(φ_j − φ_k) ∘ Mc + diag(I) (lower triangle only: the solve reads nothing else)
-  // and c_φ = −(sin(φ_k − φ_j) ∘ Mc) φ̇², visiting each pair once (the sine term is
-  // antisymmetric).
-  Mat5 h;
-  Vec5 coriolis_link = Vec5::Zero();
-  for (int j = 0; j < kNumLinks; ++j) {
-    h(j, j) = mc(j, j) + link_inertias_[flag][j];
-    for (int k = 0; k < j; ++k) {
-      h(j, k) = (t.c[j] * t.c[k] + t.s[j] * t.s[k]) * mc(j, k);
-      const double sin_kj = (t.c[j] * t.s[k] - t.s[j] * t.c[k]) * mc(j, k);  // sin(φ_k − φ_j)
-      coriolis_link[j] -= sin_kj * w2[k];
-      coriolis_link[k] += sin_kj * w2[j];
-    }
-  }
-  const Vec5 gravity_link = params_.gravity * mass_moment_[flag].cwiseProduct(t.s);
+  const LinkSpaceTerms<double> link = LinkSpaceDynamicsT<double>(q, qd, prosthesis_in_stance);
   // A⁻ᵀ B u: the torque each joint applies to the link below it, with the reaction on the
   // link above (u = stance hip, swing hip, swing knee, stance knee).
   Vec5 link_torque;
@@ -243,9 +182,9 @@ Vec5 BipedModel::ForwardDynamics(const Vec5& q, const Vec5& qd, const Torques& u
   link_torque[2] = u[3];          // stance tibia
   link_torque[3] = u[1] - u[2];   // swing femur
   link_torque[4] = u[2];          // swing tibia
-  const Vec5 rhs = link_torque - coriolis_link - gravity_link;
+  const Vec5 rhs = link_torque - link.coriolis - link.gravity;
   Vec5 a;  // link angular accelerations φ̈
-  internal::SolveSpd<5>(h, rhs, &a);  // NaN out if H is not SPD (NaN input)
+  internal::SolveSpd<5>(link.inertia, rhs, &a);  // NaN out if H is not SPD (NaN input)
   // q̈ = A⁻¹ φ̈: relative accelerations are differences of link accelerations.
   Vec5 qdd;
   qdd[kTorso] = a[0];
@@ -282,8 +221,8 @@ BipedModel::SupportCheck BipedModel::EvaluateSupport(const Vec5& q, const Vec5& 
   const Vec2 a_com(tangential.dot(t.c) - centripetal.dot(t.s),
                    tangential.dot(t.s) + centripetal.dot(t.c));
   SupportCheck out;
-  out.hip = Combine(coefficients(Point::kHip, prosthesis_in_stance), t.s, -t.c);
-  out.swing_foot = Combine(coefficients(Point::kSwingFoot, prosthesis_in_stance), t.s, -t.c);
+  out.hip = Combine<double>(coefficients(Point::kHip, prosthesis_in_stance), t.s, -t.c);
+  out.swing_foot = Combine<double>(coefficients(Point::kSwingFoot, prosthesis_in_stance), t.s, -t.c);
   out.ground_reaction = total_mass_ * (a_com + Vec2(0.0, params_.gravity));
   return out;
 }

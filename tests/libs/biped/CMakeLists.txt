@@ -3,6 +3,7 @@ triprtd_cc_test(NAME biped_test
     hybrid_simulator_test.cc
     impact_test.cc
     joint_pd_controller_test.cc
+    model_scalar_test.cc
     model_test.cc
     params_test.cc
     phase_test.cc

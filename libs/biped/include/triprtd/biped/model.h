@@ -43,11 +43,14 @@ inline constexpr int kNumPoints = 12;
 Point LinkCom(Link link);
 
 /// Mass matrix, bias and gravity at one state, computed together (they share the trigonometry).
-struct DynamicsTerms {
-  Mat5 mass_matrix;   ///< M(q) [kg·m²]
-  Vec5 coriolis;      ///< C(q, q̇) q̇ [N·m]
-  Vec5 gravity;       ///< G(q) [N·m]
+/// `T` is double, or an automatic-differentiation scalar for exact derivatives.
+template <typename T>
+struct DynamicsTermsT {
+  Eigen::Matrix<T, 5, 5> mass_matrix;  ///< M(q) [kg·m²]
+  Eigen::Matrix<T, 5, 1> coriolis;     ///< C(q, q̇) q̇ [N·m]
+  Eigen::Matrix<T, 5, 1> gravity;      ///< G(q) [N·m]
 };
+using DynamicsTerms = DynamicsTermsT<double>;
 
 /// Immutable model (Pinocchio-style): parameters plus precomputed coefficient tables.
 /// Every query is a const function of (q, q̇, prosthesis flag) that does not allocate.
@@ -110,6 +113,27 @@ class BipedModel {
   SupportCheck EvaluateSupport(const Vec5& q, const Vec5& qd, const Vec5& qdd,
                                bool prosthesis_in_stance) const;
 
+  // ---- scalar-generic forms (model_scalar.h) ----
+  // The same closed forms for any Eigen scalar T (double, Eigen::AutoDiffScalar): the gait
+  // optimiser differentiates through them exactly. The double members above call these.
+  template <typename T>
+  static Eigen::Matrix<T, 5, 1> LinkAnglesT(const Eigen::Matrix<T, 5, 1>& q);
+  template <typename T>
+  Eigen::Matrix<T, 2, 1> PositionT(Point point, const Eigen::Matrix<T, 5, 1>& q,
+                                   bool prosthesis_in_stance) const;
+  /// J(q) q̇ without forming J.
+  template <typename T>
+  Eigen::Matrix<T, 2, 1> VelocityT(Point point, const Eigen::Matrix<T, 5, 1>& q,
+                                   const Eigen::Matrix<T, 5, 1>& qd,
+                                   bool prosthesis_in_stance) const;
+  template <typename T>
+  Eigen::Matrix<T, 2, 1> JacobianDotTimesVelocityT(Point point, const Eigen::Matrix<T, 5, 1>& q,
+                                                   const Eigen::Matrix<T, 5, 1>& qd,
+                                                   bool prosthesis_in_stance) const;
+  template <typename T>
+  DynamicsTermsT<T> DynamicsT(const Eigen::Matrix<T, 5, 1>& q, const Eigen::Matrix<T, 5, 1>& qd,
+                              bool prosthesis_in_stance) const;
+
   // ---- energy and momentum ----
   double KineticEnergy(const Vec5& q, const Vec5& qd, bool prosthesis_in_stance) const;
   /// Potential energy with the ground (stance foot height) as reference [J].
@@ -118,6 +142,18 @@ class BipedModel {
 
  private:
   using Coefficients = Eigen::Matrix<double, 1, kNumLinks>;
+  // The dynamics in link-angle space: M = Aᵀ H A, C q̇ = Aᵀ c_φ, G = Aᵀ g_φ.
+  template <typename T>
+  struct LinkSpaceTerms {
+    Eigen::Matrix<T, 5, 5> inertia;   // H (full, symmetric)
+    Eigen::Matrix<T, 5, 1> coriolis;  // c_φ
+    Eigen::Matrix<T, 5, 1> gravity;   // g_φ
+  };
+  template <typename T>
+  LinkSpaceTerms<T> LinkSpaceDynamicsT(const Eigen::Matrix<T, 5, 1>& q,
+                                       const Eigen::Matrix<T, 5, 1>& qd,
+                                       bool prosthesis_in_stance) const;
+
   const Coefficients& coefficients(Point point, bool prosthesis_in_stance) const {
     return coefficients_[prosthesis_in_stance ? 1 : 0][static_cast<int>(point)];
   }
@@ -134,3 +170,5 @@ class BipedModel {
 };
 
 }  // namespace triprtd::biped
+
+#include "triprtd/biped/model_scalar.h"  // IWYU pragma: export
