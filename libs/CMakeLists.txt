@@ -1,3 +1,4 @@
 # Layered, never including upward: common -> biped -> (gait -> stumble -> reach -> ...).
 add_subdirectory(common)
 add_subdirectory(biped)
+add_subdirectory(gait)

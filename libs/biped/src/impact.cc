@@ -52,22 +52,10 @@ ImpactResult ApplyImpact(const BipedModel& model, const BipedState& pre) {
   ThrowUnlessFinite(pre.q, "ApplyImpact: q", kCoordinateNames.data());
   ThrowUnlessFinite(pre.qd, "ApplyImpact: qd", kCoordinateNames.data());
   const bool pis = pre.prosthesis_in_stance;
-  const Mat7 de = ExtendedMassMatrix(model, pre.q, pis);
-  const Eigen::Matrix<double, 2, 7> e2 = ExtendedSwingFootJacobian(model, pre.q, pis);
-
-  Eigen::Matrix<double, 9, 9> lhs = Eigen::Matrix<double, 9, 9>::Zero();
-  lhs.topLeftCorner<7, 7>() = de;
-  lhs.topRightCorner<7, 2>() = -e2.transpose();
-  lhs.bottomLeftCorner<2, 7>() = e2;
-  Vec7 qe_minus = Vec7::Zero();
-  qe_minus.head<5>() = pre.qd;  // stance foot at rest before impact
-  Eigen::Matrix<double, 9, 1> rhs = Eigen::Matrix<double, 9, 1>::Zero();
-  rhs.head<7>() = de * qe_minus;
-  const Eigen::Matrix<double, 9, 1> sol = lhs.partialPivLu().solve(rhs);
-
+  const ImpactVelocityT<double> map = ImpactVelocityMap<double>(model, pre.q, pre.qd, pis);
   ImpactResult result;
-  result.qe_dot_plus = sol.head<7>();
-  result.impulse = sol.tail<2>();
+  result.qe_dot_plus = map.qe_dot_plus;
+  result.impulse = map.impulse;
   result.old_stance_foot_velocity = result.qe_dot_plus.tail<2>();
   const double mu = model.params().friction_coefficient;
   result.normal_impulse_positive = result.impulse.y() > 0.0;

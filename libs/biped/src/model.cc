@@ -130,13 +130,7 @@ std::array<Vec2, kNumPoints> BipedModel::AllPositions(const Vec5& q,
 }
 
 Mat2x5 BipedModel::Jacobian(Point point, const Vec5& q, bool prosthesis_in_stance) const {
-  const LinkTrig t(q);
-  const Coefficients& k = coefficients(point, prosthesis_in_stance);
-  // ∂/∂φ_j of c_j e(φ_j) = c_j e'(φ_j); chain rule through φ = A q.
-  Mat2x5 d_dphi;
-  d_dphi.row(0) = k.cwiseProduct(t.c.transpose());
-  d_dphi.row(1) = k.cwiseProduct(t.s.transpose());
-  return d_dphi * LinkAngleMap();
+  return JacobianT<double>(point, q, prosthesis_in_stance);
 }
 
 Vec2 BipedModel::JacobianDotTimesVelocity(Point point, const Vec5& q, const Vec5& qd,

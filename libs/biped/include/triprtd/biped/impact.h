@@ -7,6 +7,8 @@
 ///   [E₂    0  ] [F₂  ] = [   0    ],   E₂ = ∂p_swing/∂q_e,
 /// which makes the new stance foot stop and conserves angular momentum about it.
 
+#include <Eigen/LU>
+
 #include "triprtd/biped/model.h"
 
 namespace triprtd::biped {
@@ -25,6 +27,17 @@ Eigen::Matrix<double, 2, 7> ExtendedSwingFootJacobian(const BipedModel& model, c
 BipedState Relabel(const BipedState& state);
 /// The permutation matrix used by Relabel (its own inverse).
 const Mat5& RelabelMatrix();
+
+/// The velocity part of the impact map for any scalar T (AutoDiff for the gait optimiser):
+/// extended post-impact velocity q̇_e⁺ (old labels) and the impulse F₂, from q and q̇⁻.
+template <typename T>
+struct ImpactVelocityT {
+  Eigen::Matrix<T, 7, 1> qe_dot_plus;
+  Eigen::Matrix<T, 2, 1> impulse;
+};
+template <typename T>
+ImpactVelocityT<T> ImpactVelocityMap(const BipedModel& model, const Eigen::Matrix<T, 5, 1>& q,
+                                     const Eigen::Matrix<T, 5, 1>& qd, bool prosthesis_in_stance);
 
 /// Everything the impact produced, before and after relabelling.
 struct ImpactResult {
@@ -48,5 +61,32 @@ ImpactResult ApplyImpact(const BipedModel& model, const BipedState& pre);
 /// stance-foot origin), with generalized velocity q̇_e = (q̇, ṗ) [kg·m²/s].
 double AngularMomentumAbout(const BipedModel& model, const Vec5& q, const Vec7& qe_dot,
                             bool prosthesis_in_stance, const Vec2& point);
+
+template <typename T>
+ImpactVelocityT<T> ImpactVelocityMap(const BipedModel& model, const Eigen::Matrix<T, 5, 1>& q,
+                                     const Eigen::Matrix<T, 5, 1>& qd, bool prosthesis_in_stance) {
+  // D_e = [[M, m J_comᵀ], [m J_com, m I]], E₂ = [J_swing_foot, I].
+  const double m = model.total_mass();
+  const Eigen::Matrix<T, 5, 1> zero = Eigen::Matrix<T, 5, 1>::Zero();
+  const Eigen::Matrix<T, 5, 5> mass = model.DynamicsT<T>(q, zero, prosthesis_in_stance).mass_matrix;
+  const Eigen::Matrix<T, 2, 5> j_com = model.JacobianT<T>(Point::kCom, q, prosthesis_in_stance);
+  const Eigen::Matrix<T, 2, 5> j_foot =
+      model.JacobianT<T>(Point::kSwingFoot, q, prosthesis_in_stance);
+  Eigen::Matrix<T, 9, 9> lhs = Eigen::Matrix<T, 9, 9>::Zero();
+  lhs.template topLeftCorner<5, 5>() = mass;
+  lhs.template block<5, 2>(0, 5) = m * j_com.transpose();
+  lhs.template block<2, 5>(5, 0) = m * j_com;
+  lhs.template block<2, 2>(5, 5) = T(m) * Eigen::Matrix<T, 2, 2>::Identity();
+  lhs.template block<7, 2>(0, 7).template topRows<5>() = -j_foot.transpose();
+  lhs.template block<7, 2>(0, 7).template bottomRows<2>() = -Eigen::Matrix<T, 2, 2>::Identity();
+  lhs.template block<2, 5>(7, 0) = j_foot;
+  lhs.template block<2, 2>(7, 5) = Eigen::Matrix<T, 2, 2>::Identity();
+  // Right side D_e q̇_e⁻ with the stance foot at rest: (M q̇, m J_com q̇, 0).
+  Eigen::Matrix<T, 9, 1> rhs = Eigen::Matrix<T, 9, 1>::Zero();
+  rhs.template head<5>() = mass * qd;
+  rhs.template segment<2>(5) = m * (j_com * qd);
+  const Eigen::Matrix<T, 9, 1> sol = lhs.partialPivLu().solve(rhs);
+  return {sol.template head<7>(), sol.template tail<2>()};
+}
 
 }  // namespace triprtd::biped

@@ -121,6 +121,9 @@ class BipedModel {
   template <typename T>
   Eigen::Matrix<T, 2, 1> PositionT(Point point, const Eigen::Matrix<T, 5, 1>& q,
                                    bool prosthesis_in_stance) const;
+  template <typename T>
+  Eigen::Matrix<T, 2, 5> JacobianT(Point point, const Eigen::Matrix<T, 5, 1>& q,
+                                   bool prosthesis_in_stance) const;
   /// J(q) q̇ without forming J.
   template <typename T>
   Eigen::Matrix<T, 2, 1> VelocityT(Point point, const Eigen::Matrix<T, 5, 1>& q,

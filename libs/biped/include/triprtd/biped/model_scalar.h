@@ -68,6 +68,20 @@ Eigen::Matrix<T, 2, 1> BipedModel::PositionT(Point point, const Eigen::Matrix<T,
 }
 
 template <typename T>
+Eigen::Matrix<T, 2, 5> BipedModel::JacobianT(Point point, const Eigen::Matrix<T, 5, 1>& q,
+                                             bool prosthesis_in_stance) const {
+  const internal::LinkTrig<T> t(q);
+  const Coefficients& k = coefficients(point, prosthesis_in_stance);
+  // ∂/∂φ_j of k_j e(φ_j) = k_j e'(φ_j); chain rule through φ = A q.
+  Eigen::Matrix<T, 2, 5> d_dphi;
+  for (int j = 0; j < kNumLinks; ++j) {
+    d_dphi(0, j) = k[j] * t.c[j];
+    d_dphi(1, j) = k[j] * t.s[j];
+  }
+  return d_dphi * LinkAngleMap().template cast<T>();
+}
+
+template <typename T>
 Eigen::Matrix<T, 2, 1> BipedModel::VelocityT(Point point, const Eigen::Matrix<T, 5, 1>& q,
                                              const Eigen::Matrix<T, 5, 1>& qd,
                                              bool prosthesis_in_stance) const {
