@@ -24,6 +24,8 @@ find_package(Boost 1.74 REQUIRED)          # header-only: odeint, math root find
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED)           # libcrypto: bundle checksums
 find_package(PkgConfig REQUIRED)
 # Ipopt 3.11.9 (MUMPS); only the NLP-solving targets link it.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)

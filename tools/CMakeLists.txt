@@ -1,2 +1,3 @@
 # Command-line tools; never linked into libs/.
 add_subdirectory(simulate)
+add_subdirectory(offline)

@@ -1,3 +1,4 @@
 add_subdirectory(common)
 add_subdirectory(biped)
 add_subdirectory(gait)
+add_subdirectory(bundle)

@@ -117,6 +117,14 @@ Result<void> RunGnuplot(const std::string& program, const std::string& variables
 
 }  // namespace
 
+Result<void> RunGnuplotScript(const std::string& program, const std::string& variables,
+                              const std::filesystem::path& script,
+                              const std::filesystem::path& log) {
+  return RunGnuplot(program, variables, script, log);
+}
+
+std::string GnuplotQuote(const std::string& text) { return Quote(text); }
+
 std::vector<int> SelectFrames(const std::vector<biped::Sample>& samples, double interval) {
   std::vector<int> frames;
   if (samples.empty()) return frames;

@@ -46,4 +46,11 @@ Result<void> WriteFrames(const std::filesystem::path& file, const biped::BipedMo
 PlotReport MakePlots(const biped::BipedModel& model, const biped::SimulationResult& result,
                      const std::filesystem::path& out_dir, const PlotOptions& options);
 
+/// Runs `program -e variables script` without a shell, appending its output to `log`.
+Result<void> RunGnuplotScript(const std::string& program, const std::string& variables,
+                              const std::filesystem::path& script,
+                              const std::filesystem::path& log);
+/// A gnuplot single-quoted string literal for `text`.
+std::string GnuplotQuote(const std::string& text);
+
 }  // namespace triprtd::simulate

@@ -1,0 +1,52 @@
+/// triprtd_offline: the offline pipeline that builds the artifact bundle, one stage per
+/// subcommand. Today: `gaits`. Exit status: 0 done, 1 could not run, 2 bad config,
+/// 3 finished but some step length has no gait (named in the output and the report).
+
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "gait_stage.h"
+#include "offline_config.h"
+#include "triprtd/common/log.h"
+
+#ifndef TRIPRTD_PLOT_DIR
+#define TRIPRTD_PLOT_DIR "tools/plot"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"TRIP-RTD offline pipeline: builds the artifact bundle stage by stage."};
+  std::string config_file = "deploy/config/offline.yaml";
+  triprtd::offline::StageOptions options;
+  options.plot_dir = TRIPRTD_PLOT_DIR;
+  app.add_option("--config", config_file, "Offline pipeline config (YAML)")->capture_default_str();
+  app.add_option("--bundle", options.bundle_dir, "Artifact bundle directory")->capture_default_str();
+  app.add_option("--plot-dir", options.plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
+  app.add_flag("--force", options.force, "Rebuild even if the bundle is up to date");
+  app.add_flag("--no-plots", [&options](std::int64_t) { options.plots = false; }, "Skip the plots");
+  CLI::App* gaits = app.add_subcommand(
+      "gaits", "Periodic gaits (Ipopt, HZD Bézier constraints), checked on the full hybrid model");
+  app.require_subcommand(1);
+  gaits->fallthrough();  // options may follow the subcommand
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == 0) return app.exit(error);
+    std::fprintf(stderr, "triprtd_offline: %s (see --help)\n", error.what());
+    return 2;
+  }
+  try {
+    triprtd::Result<triprtd::offline::OfflineConfig> config =
+        triprtd::offline::LoadOfflineConfig(config_file);
+    if (!config) {
+      std::fprintf(stderr, "triprtd_offline: %s\n", config.error().message.c_str());
+      return 2;
+    }
+    if (gaits->parsed()) return triprtd::offline::RunGaitStage(*config, options);
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", error.what());
+    return 1;
+  }
+}
