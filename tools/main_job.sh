@@ -1,27 +1,36 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs what the project can do so far.
+# The main job: installs what is missing, builds, creates the offline artifacts if absent, and
+# runs what the project can do so far, printing and writing its report.
 #
-# Today that is the biped foundation: the nominal RABBIT model walks 10 steps under the joint
-# PD controller (deploy/config/simulate_demo.yaml); the trajectory, per-step records, summary
-# and stick-figure pictures go to out/simulate/. As the gait, planner and DDS stages land,
-# this script grows into the paper's full experiment (see ../shared/DESIGN.md §7).
+# Today: (1) the gait library — 10 periodic gaits (0.30–0.55 m) optimised with Ipopt and
+# checked on the full hybrid model under the nominal phase-based controller — into the
+# artifact bundle out/bundle/ (skipped when the bundle is up to date with its config);
+# (2) the nominal RABBIT model walking 10 steps under a joint PD controller, into
+# out/simulate/. As the stumble, reachability, planner and DDS stages land, this grows into
+# the paper's full experiment (see ../shared/DESIGN.md §7).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+out="${TRIPRTD_OUT:-out}"
 
-echo "== 1/3 dependencies"
+echo "== 1/4 dependencies"
 bash tools/install_deps.sh
-echo "== 2/3 build"
+echo "== 2/4 build"
 bash tools/build.sh
-echo "== 3/3 simulate the nominal model"
-out="${TRIPRTD_OUT:-out}/simulate"
-./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out"
+echo "== 3/4 offline artifacts: gait library"
+./build/tools/offline/triprtd_offline gaits --config deploy/config/offline.yaml --bundle "$out/bundle"
+echo "== 4/4 simulate the nominal model under joint PD"
+./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
+echo
+echo "== report: $out/bundle/gaits.md"
+cat "$out/bundle/gaits.md"
 cat <<TXT
 
-main job done: simulated the RABBIT biped (prosthesis on alternate stance legs) from the
-textbook impact pose under the joint PD controller, with heel strikes located by root finding
-and the impact map applied at each; outputs are in $out/ (trajectory.csv, steps.csv,
-summary.json, stick_figure.png/.svg/.gif, joint_angles.png).
-Not yet part of the main job (open issues): gaits, stumbles, reachable sets, planner, DDS
-deployment, experiment report.
+main job done:
+- gait library: $out/bundle/gaits.json (manifest $out/bundle/manifest.json, report
+  $out/bundle/gaits.md, per-gait plots in $out/bundle/plots/gait_NN/: profile.png (q_d and u_ff
+  against θ), stick_figure.png/.gif, joint_angles.png);
+- PD walking demo: $out/simulate/ (trajectory.csv, steps.csv, summary.json, stick figures).
+Not yet part of the main job (open issues): stumbles, fits, target sets, reachable sets,
+planner, DDS deployment, experiment report.
 TXT
