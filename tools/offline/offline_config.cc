@@ -3,18 +3,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "simulate_config.h"
 #include "triprtd/common/config.h"
 
 namespace triprtd::offline {
 
-std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
-                                        const std::filesystem::path& config_file) {
-  if (path.is_absolute()) return path;
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) return path;
-  const std::filesystem::path beside = config_file.parent_path() / path;
-  return std::filesystem::exists(beside, ec) ? beside : path;
-}
+using simulate::ResolveConfigPath;
 
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);

@@ -25,8 +25,5 @@ struct OfflineConfig {
 /// Loads and checks the file; errors name the file, line and key.
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file);
 
-/// Resolves a path from a config: as given if it exists, else relative to the config's folder.
-std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
-                                        const std::filesystem::path& config_file);
 
 }  // namespace triprtd::offline

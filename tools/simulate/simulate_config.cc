@@ -40,21 +40,9 @@ Vec4 GetNonNegativeVec4(const ConfigNode& node, std::string_view key) {
   return values;
 }
 
-// Relative paths are tried against the working directory first (the demo config names
-// paths from the repository root), then against the folder holding the config file.
-std::filesystem::path ResolvePath(const std::filesystem::path& path,
-                                  const std::filesystem::path& config_file) {
-  if (path.is_absolute()) return path;
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) return path;
-  const std::filesystem::path beside = config_file.parent_path() / path;
-  if (std::filesystem::exists(beside, ec)) return beside;
-  return path;
-}
-
 void ParseModel(const ConfigNode& node, const std::filesystem::path& file, SimulateConfig* out) {
   node.RejectUnknownKeys({"params_file", "parameter_set", "prosthesis_in_stance"});
-  out->params_file = ResolvePath(node.GetString("params_file"), file);
+  out->params_file = ResolveConfigPath(node.GetString("params_file"), file);
   out->parameter_set = node.GetStringOr("parameter_set", out->parameter_set);
   out->initial_state.prosthesis_in_stance = node.GetBoolOr("prosthesis_in_stance", true);
 }
@@ -112,6 +100,16 @@ void ParseSimulation(const ConfigNode& node, biped::SimulatorConfig* out) {
 }
 
 }  // namespace
+
+std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
+                                        const std::filesystem::path& config_file) {
+  if (path.is_absolute()) return path;
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return path;
+  const std::filesystem::path beside = config_file.parent_path() / path;
+  if (std::filesystem::exists(beside, ec)) return beside;
+  return path;
+}
 
 Result<SimulateConfig> LoadSimulateConfig(const std::filesystem::path& file) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);

@@ -30,14 +30,6 @@ using Ipopt::Number;
 constexpr double kInfinity = 1e19;  // Ipopt's default nlp_upper_bound_inf
 constexpr int kFeedforwardIntervals = 400;
 
-DecisionVector Pack(const GaitGuess& guess) {
-  DecisionVector z;
-  z[0] = guess.theta_minus;
-  for (int c = 2; c <= kBezierDegree; ++c) z.segment<4>(1 + 4 * (c - 2)) = guess.alpha.col(c);
-  z[kNumDecision - 1] = guess.zeta_minus;
-  return z;
-}
-
 void Bounds(Row kind, double torque_limit, double* lo, double* hi) {
   switch (kind) {
     case Row::kEqualZero: *lo = 0.0; *hi = 0.0; return;
@@ -243,7 +235,7 @@ GaitGuess GuessFromGait(const Gait& gait) {
 SolveReport EvaluateGuess(const biped::BipedModel& model, const GaitDesign& design,
                           const GaitGuess& guess, double* cost) {
   design.Validate();
-  const internal::Transcription<double> t = internal::Transcribe<double>(model, design, Pack(guess));
+  const internal::Transcription<double> t = internal::Transcribe<double>(model, design, internal::PackDecision(guess));
   SolveReport report;
   report.status = "evaluated";
   report.max_constraint_violation = MaxViolation(t, design.torque_limit);
@@ -256,7 +248,7 @@ Result<GaitSolution> OptimizeGait(const biped::BipedModel& model, const GaitDesi
   design.Validate();
   const auto wall_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  Ipopt::SmartPtr<GaitNlp> nlp = new GaitNlp(model, design, Pack(guess));
+  Ipopt::SmartPtr<GaitNlp> nlp = new GaitNlp(model, design, internal::PackDecision(guess));
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", design.ipopt_tol);
   app->Options()->SetNumericValue("constr_viol_tol", design.ipopt_constr_viol_tol);

@@ -20,10 +20,20 @@
 #include "triprtd/gait/bezier.h"
 #include "triprtd/gait/gait.h"
 #include "triprtd/gait/gait_design.h"
+#include "triprtd/gait/gait_optimizer.h"
 
 namespace triprtd::gait::internal {
 
 inline constexpr int kNumDecision = 18;
+
+/// The decision vector of a guess: θ⁻, α₂…α₅ (column-major), ζ⁻.
+inline Eigen::Matrix<double, kNumDecision, 1> PackDecision(const GaitGuess& guess) {
+  Eigen::Matrix<double, kNumDecision, 1> z;
+  z[0] = guess.theta_minus;
+  for (int c = 2; c <= kBezierDegree; ++c) z.segment<4>(1 + 4 * (c - 2)) = guess.alpha.col(c);
+  z[kNumDecision - 1] = guess.zeta_minus;
+  return z;
+}
 
 template <typename T>
 using Vec5T = Eigen::Matrix<T, 5, 1>;

@@ -16,20 +16,12 @@ using internal::kNumDecision;
 using Z = Eigen::Matrix<double, kNumDecision, 1>;
 using Ad = Eigen::AutoDiffScalar<Z>;
 
-Z Pack(const GaitGuess& g) {
-  Z z;
-  z[0] = g.theta_minus;
-  for (int c = 2; c <= kBezierDegree; ++c) z.segment<4>(1 + 4 * (c - 2)) = g.alpha.col(c);
-  z[kNumDecision - 1] = g.zeta_minus;
-  return z;
-}
-
 TEST(HzdTranscriptionTest, AutoDiffJacobianMatchesFiniteDifferences) {
   const biped::BipedModel model(biped::RabbitParams());
   GaitDesign design;
   design.step_length = 0.44;
   design.grid_intervals = 12;
-  const Z z = Pack(testing::SeedGuess(model));
+  const Z z = internal::PackDecision(testing::SeedGuess(model));
   Eigen::Matrix<Ad, kNumDecision, 1> z_ad;
   for (int i = 0; i < kNumDecision; ++i) z_ad[i] = Ad(z[i], kNumDecision, i);
   const internal::Transcription<Ad> ad = internal::Transcribe<Ad>(model, design, z_ad);
@@ -61,7 +53,7 @@ TEST(HzdTranscriptionTest, ConstraintsAreImpactInvariant) {
   GaitDesign design;
   design.step_length = 0.44;
   const internal::Transcription<double> t =
-      internal::Transcribe<double>(model, design, Pack(testing::SeedGuess(model)));
+      internal::Transcribe<double>(model, design, internal::PackDecision(testing::SeedGuess(model)));
   Gait gait;
   gait.alpha = t.alpha;
   gait.theta_plus = t.theta_plus;
