@@ -63,16 +63,22 @@ void WriteReport(const std::filesystem::path& file, const std::vector<gait::Gait
   std::ofstream out(file);
   out << "# Gait library\n\n"
       << "| step length [m] | ok | Ipopt status | iterations | solve [s] | max violation | "
-         "spectral radius | P(x*)−x* (HZD orbit) | step time [s] | max |u| [N·m] | min Fn [N] | "
+         "spectral radius | one step from the gait: ‖P(x)−x‖ | step time [s] | max abs(u) [N·m] | min Fn [N] | "
          "±5 % perturbation after 50 steps |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const gait::GaitEntry& e : entries) {
+    if (!e.report.converged) {
+      std::snprintf(line, sizeof line, "| %.4f | NO | no gait (see below) | | | | | | | | | |\n",
+                    e.step_length);
+      out << line;
+      continue;
+    }
     std::snprintf(line, sizeof line,
                   "| %.4f | %s | %s | %d | %.2f | %.1e | %.3f | %.1e | %.3f | %.1f | %.0f | %.1e / %.1e |\n",
                   e.step_length, e.ok ? "yes" : "NO", e.report.status.c_str(), e.report.iterations,
                   e.report.wall_time, e.report.max_constraint_violation,
-                  e.analysis.spectral_radius, e.analysis.gait_to_fixed_point, e.gait.step_time,
+                  e.analysis.spectral_radius, e.analysis.gait_step_residual, e.gait.step_time,
                   e.analysis.max_abs_torque, e.analysis.min_normal_force,
                   e.analysis.perturbed_distance_plus, e.analysis.perturbed_distance_minus);
     out << line;

@@ -102,6 +102,7 @@ Result<GaitAnalysis> AnalyzeGait(const biped::BipedModel& model, const Gait& gai
   Result<Vec10> py = step_map(y, nullptr);
   if (!py) return std::unexpected(py.error());
   double residual = (*py - y).cwiseAbs().maxCoeff();
+  out.gait_step_residual = residual;
   // Newton on P(y) − y = 0 (the PD loop's orbit differs slightly from the HZD orbit because
   // the feedforward is tabulated).
   for (int it = 0; it < settings.newton_iterations && residual > 1e-9; ++it) {

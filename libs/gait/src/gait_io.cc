@@ -65,6 +65,7 @@ json ChecksToJson(const GaitEntry& e) {
           {"ipopt_wall_time_s", e.report.wall_time},
           {"max_constraint_violation", e.report.max_constraint_violation},
           {"fixed_point_residual_scaled", e.analysis.fixed_point_residual},
+          {"gait_step_residual_scaled", e.analysis.gait_step_residual},
           {"gait_to_fixed_point_scaled", e.analysis.gait_to_fixed_point},
           {"spectral_radius", e.analysis.spectral_radius},
           {"multiplier_magnitudes", multipliers},

@@ -27,7 +27,10 @@ GaitEntry SolveAndCheck(const biped::BipedModel& model, GaitDesign design, doubl
     return entry;
   }
   entry.analysis = *checked;
-  if (!(entry.analysis.spectral_radius < 1.0)) {
+  if (entry.analysis.gait_step_residual > analysis.fixed_point_tolerance) {
+    entry.error = "gait " + std::to_string(step_length) + " m: one step from the gait misses it by " +
+                  std::to_string(entry.analysis.gait_step_residual) + " (scaled)";
+  } else if (!(entry.analysis.spectral_radius < 1.0)) {
     entry.error = "gait " + std::to_string(step_length) + " m: unstable, spectral radius " +
                   std::to_string(entry.analysis.spectral_radius);
   } else if (!entry.analysis.perturbations_converged) {

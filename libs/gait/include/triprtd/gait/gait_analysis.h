@@ -34,6 +34,8 @@ struct AnalysisSettings {
 struct GaitAnalysis {
   biped::BipedState fixed_point;     ///< post-impact state x* with P(x*) = x*
   double fixed_point_residual = 0;   ///< scaled ‖P(x*) − x*‖∞
+  /// Scaled ‖P(x_gait) − x_gait‖∞: one full-model step from the gait's own post-impact state.
+  double gait_step_residual = 0;
   double gait_to_fixed_point = 0;    ///< scaled ‖x*_gait − x*‖∞ (the HZD orbit vs the PD loop)
   int newton_iterations = 0;
   biped::Vec10 scale;                ///< nominal range of each state component
