@@ -184,21 +184,6 @@ class GaitNlp final : public Ipopt::TNLP {
   bool has_cache_ = false;
 };
 
-Gait BuildGait(const GaitDesign& design, const internal::Transcription<double>& t) {
-  Gait gait;
-  gait.step_length = design.step_length;
-  gait.alpha = t.alpha;
-  gait.theta_plus = t.theta_plus;
-  gait.theta_minus = t.theta_minus;
-  gait.zeta_minus = t.zeta_minus;
-  gait.zeta_plus = t.zeta_plus;
-  gait.zero_dynamics_multiplier = t.multiplier;
-  gait.cost = t.cost;
-  gait.step_time = t.step_time;
-  gait.feedforward.assign(t.torques.begin(), t.torques.end());
-  return gait;
-}
-
 }  // namespace
 
 void GaitDesign::Validate() const {
@@ -292,7 +277,7 @@ Result<GaitSolution> OptimizeGait(const biped::BipedModel& model, const GaitDesi
         << "violation " << report.max_constraint_violation;
     return Fail(msg.str());
   }
-  solution.gait = BuildGait(design, t);
+  solution.gait = internal::GaitFromTranscription(design, t);
   // A fine feedforward table from the same decision vector (the grid only discretises the
   // constraints; the gait itself is the Bézier curve and ζ).
   GaitDesign fine = design;

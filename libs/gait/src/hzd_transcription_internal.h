@@ -223,4 +223,20 @@ Transcription<T> Transcribe(const biped::BipedModel& model, const GaitDesign& de
   return out;
 }
 
+/// The gait a (double) transcription describes.
+inline Gait GaitFromTranscription(const GaitDesign& design, const Transcription<double>& t) {
+  Gait gait;
+  gait.step_length = design.step_length;
+  gait.alpha = t.alpha;
+  gait.theta_plus = t.theta_plus;
+  gait.theta_minus = t.theta_minus;
+  gait.zeta_minus = t.zeta_minus;
+  gait.zeta_plus = t.zeta_plus;
+  gait.zero_dynamics_multiplier = t.multiplier;
+  gait.cost = t.cost;
+  gait.step_time = t.step_time;
+  gait.feedforward.assign(t.torques.begin(), t.torques.end());
+  return gait;
+}
+
 }  // namespace triprtd::gait::internal

@@ -54,12 +54,7 @@ TEST(HzdTranscriptionTest, ConstraintsAreImpactInvariant) {
   design.step_length = 0.44;
   const internal::Transcription<double> t =
       internal::Transcribe<double>(model, design, internal::PackDecision(testing::SeedGuess(model)));
-  Gait gait;
-  gait.alpha = t.alpha;
-  gait.theta_plus = t.theta_plus;
-  gait.theta_minus = t.theta_minus;
-  gait.zeta_minus = t.zeta_minus;
-  gait.zeta_plus = t.zeta_plus;
+  const Gait gait = internal::GaitFromTranscription(design, t);
   const GaitReference pre = gait.ReferenceAt(gait.theta_minus);
   biped::BipedState x_minus;
   x_minus.q = pre.q;
