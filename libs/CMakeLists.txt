@@ -2,4 +2,5 @@
 add_subdirectory(common)
 add_subdirectory(biped)
 add_subdirectory(gait)
+add_subdirectory(stumble)
 add_subdirectory(bundle)

@@ -1,4 +1,5 @@
 add_subdirectory(common)
 add_subdirectory(biped)
 add_subdirectory(gait)
+add_subdirectory(stumble)
 add_subdirectory(bundle)

@@ -1,0 +1,114 @@
+#include "triprtd/stumble/trajectory_fit.h"
+
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "triprtd/common/check.h"
+
+namespace triprtd::stumble {
+namespace {
+
+using Coeffs = Eigen::Matrix<double, kFitCoefficients, 1>;
+
+void CheckUnit(double value, const char* name) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(value) && value >= 0.0 && value <= 1.0,
+                       name << " must be in [0, 1], got " << value);
+}
+
+// Row of the design matrix: 1, k, τ, τ², τ³, τ⁴.
+Coeffs Basis(double tau, double k) {
+  Coeffs b;
+  b << 1.0, k, tau, tau * tau, tau * tau * tau, tau * tau * tau * tau;
+  return b;
+}
+
+// ∫₀^τ of the τ-polynomial part (a₃ τ + … + a₆ τ⁴ and the constant a₁), and of the k term.
+double IntegralWithoutK(const Coeffs& c, double tau) {
+  const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau;
+  return c[0] * tau + c[2] * t2 / 2.0 + c[3] * t3 / 3.0 + c[4] * t4 / 4.0 + c[5] * t5 / 5.0;
+}
+
+}  // namespace
+
+double JointVelocityFit::Velocity(double tau, double k) const {
+  CheckUnit(tau, "tau");
+  CheckUnit(k, "k");
+  return Basis(tau, k).dot(tau <= kStumbleEnd ? during : after);
+}
+
+std::array<double, 2> JointVelocityFit::PositionAffine(double tau) const {
+  CheckUnit(tau, "tau");
+  if (tau <= kStumbleEnd) return {IntegralWithoutK(during, tau), during[1] * tau};
+  const double p_end = IntegralWithoutK(during, kStumbleEnd);
+  const double q_end = during[1] * kStumbleEnd;
+  return {p_end + IntegralWithoutK(after, tau) - IntegralWithoutK(after, kStumbleEnd),
+          q_end + after[1] * (tau - kStumbleEnd)};
+}
+
+double JointVelocityFit::Position(double tau, double k) const {
+  CheckUnit(k, "k");
+  const std::array<double, 2> pq = PositionAffine(tau);
+  return pq[0] + k * pq[1];
+}
+
+Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples) {
+  std::vector<const VelocitySample*> pieces[2];
+  double k_min = 2.0, k_max = -1.0;
+  for (const VelocitySample& s : samples) {
+    if (!std::isfinite(s.tau) || !std::isfinite(s.k) || !std::isfinite(s.velocity)) {
+      return Fail("FitJointVelocity: non-finite sample (tau " + std::to_string(s.tau) + ", k " +
+                  std::to_string(s.k) + ")");
+    }
+    if (s.tau < 0 || s.tau > 1 || s.k < 0 || s.k > 1) {
+      return Fail("FitJointVelocity: sample outside [0, 1] (tau " + std::to_string(s.tau) +
+                  ", k " + std::to_string(s.k) + ")");
+    }
+    pieces[s.tau <= kStumbleEnd ? 0 : 1].push_back(&s);
+    k_min = std::min(k_min, s.k);
+    k_max = std::max(k_max, s.k);
+  }
+  if (!(k_max > k_min)) return Fail("FitJointVelocity: the samples need at least two values of k");
+  JointVelocityFit fit;
+  for (int p = 0; p < 2; ++p) {
+    if (static_cast<int>(pieces[p].size()) < kFitCoefficients) {
+      return Fail(std::string("FitJointVelocity: fewer than 6 samples ") +
+                  (p == 0 ? "during the stumble (tau <= 0.5)" : "after it (tau > 0.5)"));
+    }
+    Eigen::MatrixXd a(pieces[p].size(), kFitCoefficients);
+    Eigen::VectorXd y(pieces[p].size());
+    for (std::size_t i = 0; i < pieces[p].size(); ++i) {
+      a.row(static_cast<int>(i)) = Basis(pieces[p][i]->tau, pieces[p][i]->k).transpose();
+      y[static_cast<int>(i)] = pieces[p][i]->velocity;
+    }
+    const Coeffs c = a.colPivHouseholderQr().solve(y);
+    (p == 0 ? fit.during : fit.after) = c;
+  }
+  return fit;
+}
+
+void TimeNormalisation::Validate() const {
+  TRIPRTD_THROW_UNLESS(t_onset < t_catch_end && t_catch_end < t_strike,
+                       "TimeNormalisation: need t_onset < t_catch_end < t_strike, got "
+                           << t_onset << ", " << t_catch_end << ", " << t_strike);
+}
+
+double TimeNormalisation::Tau(double t) const {
+  Validate();
+  if (t <= t_catch_end) return kStumbleEnd * (t - t_onset) / (t_catch_end - t_onset);
+  return kStumbleEnd + (1.0 - kStumbleEnd) * (t - t_catch_end) / (t_strike - t_catch_end);
+}
+
+double TimeNormalisation::Time(double tau) const {
+  Validate();
+  if (tau <= kStumbleEnd) return t_onset + tau / kStumbleEnd * (t_catch_end - t_onset);
+  return t_catch_end + (tau - kStumbleEnd) / (1.0 - kStumbleEnd) * (t_strike - t_catch_end);
+}
+
+double TimeNormalisation::TauRate(double tau) const {
+  Validate();
+  return tau <= kStumbleEnd ? kStumbleEnd / (t_catch_end - t_onset)
+                            : (1.0 - kStumbleEnd) / (t_strike - t_catch_end);
+}
+
+}  // namespace triprtd::stumble
