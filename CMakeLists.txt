@@ -26,6 +26,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED)           # libcrypto: bundle checksums
+find_package(CGAL 5.5 REQUIRED)          # target-set hulls; only libs/targetset/src/convex_hull.cc
 find_package(PkgConfig REQUIRED)
 # Ipopt 3.11.9 (MUMPS); only the NLP-solving targets link it.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)

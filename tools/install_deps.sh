@@ -12,6 +12,8 @@ packages=(
   libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   # nonlinear programming (gait optimisation): Ipopt 3.11.9 with MUMPS
   coinor-libipopt-dev
+  # computational geometry (target-set convex hulls), header-only: keep it in small TUs
+  libcgal-dev
   # artifact bundle checksums (SHA-256 from OpenSSL's libcrypto)
   libssl-dev
   # tests and benchmarks
