@@ -106,7 +106,7 @@ class Run {
       const std::pair<double, double> interval = dense_.do_step(field);
       ++result_.integrator_steps;
       const double t_old = interval.first;
-      double t_new = interval.second;
+      const double t_new = interval.second;
       const OdeState& x_new = dense_.current_state();
 
       if (!AllFinite(x_new)) {
@@ -119,7 +119,6 @@ class Run {
                       "step size collapsed to " + Fmt(t_new - t_old) + " s");
       }
 
-      // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
       const BipedState s_new = Unpack(x_new, pis_);
       // The contact checks need u and q̈ at the accepted point: reuse the FSAL evaluation
       // when it is exactly there (odeint keeps its own copy private), else evaluate.
@@ -135,6 +134,7 @@ class Run {
       const BipedModel::SupportCheck support =
           model_.EvaluateSupport(s_new.q, s_new.qd, qdd_new, pis_);
       const double h_new = support.swing_foot.y();
+      // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
       const bool guard_on = t_new - context_.step_start_time >= config_.guard_min_step_time &&
                             controller_->GuardEnabled(t_new, s_new, context_);
       if (guard_on && h_old_ > 0.0 && h_new <= 0.0) {
