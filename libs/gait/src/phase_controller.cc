@@ -1,18 +1,13 @@
 #include "triprtd/gait/phase_controller.h"
 
+#include "triprtd/biped/joint_pd_controller.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 
 namespace triprtd::gait {
 
 void PhaseControllerConfig::Validate() const {
-  ThrowUnlessFinite(kp, "PhaseControllerConfig.kp");
-  ThrowUnlessFinite(kd, "PhaseControllerConfig.kd");
-  TRIPRTD_THROW_UNLESS((kp.array() >= 0).all() && (kd.array() >= 0).all(),
-                       "PhaseControllerConfig: gains must be >= 0, got kp = "
-                           << kp.transpose() << ", kd = " << kd.transpose());
-  TRIPRTD_THROW_UNLESS(torque_limit > 0,
-                       "PhaseControllerConfig.torque_limit must be > 0, got " << torque_limit);
+  biped::ValidatePdGains(kp, kd, torque_limit, "PhaseControllerConfig");
 }
 
 PhaseController::PhaseController(const Gait& gait, PhaseControllerConfig config)

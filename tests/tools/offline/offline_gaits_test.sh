@@ -3,12 +3,7 @@
 # bundle has a manifest with checksums, a second run is skipped as up to date, a tampered
 # gaits.json is rebuilt, and bad configs give one-line errors (exit 2).
 # Usage: offline_gaits_test.sh BINARY
-set -euo pipefail
-bin="$1"
-src="$(cd "$(dirname "$0")/../../.." && pwd)"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../../support/cli_test_prelude.sh"
 cd "$src"
 
 "$bin" --help | grep -q "gaits" || fail "--help does not list the gaits stage"

@@ -1,12 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of triprtd_simulate: --help, a short walk with every output file and
 # picture, and one-line errors (exit 2) for bad configs. Usage: simulate_cli_test.sh BINARY
-set -euo pipefail
-bin="$1"
-src="$(cd "$(dirname "$0")/../../.." && pwd)"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/../../support/cli_test_prelude.sh"
 
 "$bin" --help | grep -q -- "--config" || fail "--help does not list --config"
 

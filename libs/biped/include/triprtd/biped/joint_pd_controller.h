@@ -6,9 +6,15 @@
 ///   u_j = −Kp_j e_j − Kd_j ė_j, saturated at ±torque_limit.
 /// Gains are positive; the paper's eq. (8) writes the same law with G1 = −Kp, G2 = −Kd.
 
+#include <string_view>
+
 #include "triprtd/biped/hybrid_simulator.h"
 
 namespace triprtd::biped {
+
+/// Checks PD gains and a torque limit shared by every joint-space controller: finite,
+/// gains ≥ 0 (u = −Kp e − Kd ė), limit > 0. `owner` names the config in the message.
+void ValidatePdGains(const Vec4& kp, const Vec4& kd, double torque_limit, std::string_view owner);
 
 struct JointPdConfig {
   Vec4 kp = Vec4::Constant(300.0);          ///< [N·m/rad]
