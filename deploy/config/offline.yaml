@@ -32,3 +32,38 @@ gaits:
     perturbation: 0.05         # relative velocity perturbation of the fixed point [-]
     perturbation_steps: 50     # steps walked from each perturbed start
     convergence_tolerance: 1.0e-3   # scaled distance to the fixed point after those steps
+
+stumbles:
+  # Toe catch (DESIGN.md §3, paper Sec. III-B): the prosthesis is in stance; from onset_phase to
+  # release_phase of the θ-range the swing foot is held in place by a torque-limited hold of
+  # the swing hip and knee, then the human swings to one of `configurations` final
+  # configurations k ∈ [0, 1] (step length L·(1 + base_of_support_range·(2k − 1))).
+  onset_phase: 0.6             # s [-]
+  release_phase: 0.8           # s [-]
+  base_of_support_range: 0.05  # half-range of the final step length [-], [0, 0.49]
+  recovery_time_fraction: 0.15 # swing duration after release, × the gait's step time [-]
+  knee_lift: 0.0               # extra mid-swing knee flexion [rad]; measured: 0.3 makes the
+                               # stance foot slip in every trial
+  # Trip severity and leg retraction, linear in step length between the shortest and the
+  # longest gait. Measured: with a 10 N·m hold no knee plan on the search grid recovers a
+  # 0.55 m step (0 of 289), so the catch is milder for the faster, longer steps.
+  hold_torque_limit: {shortest: 10.0, longest: 2.0}   # [N·m], > 0
+  retraction_rate: {shortest: 1.0, longest: 0.0}      # swing-hip backward rate at landing [rad/s]
+  swing_gains: [1500, 60]      # swing hip/knee PD [N·m/rad, N·m·s/rad]
+  torso_gains: [0, 0]          # stance-hip torso righting; 0: the torso is left free (trunk
+                               # flexion), righting it pushes the stance foot past friction
+  knee_gains: [1500, 60]       # prosthetic stance knee on its velocity plan
+  torque_limit: 100.0          # every joint [N·m]
+  configurations: 10           # final configurations per step length, >= 2
+  knee_search:                 # the grid of (v_during, v_after) searched per configuration
+    velocity_min: -4.0         # [rad/s]
+    velocity_max: 4.0          # [rad/s]
+    grid: 17                   # cells per axis
+  steps_after: 10              # nominal steps walked after the stumble step
+  convergence_tolerance: 0.02  # recovered: max(|q − q*| [rad], 0.1·|q̇ − q̇*| [rad/s]) below this
+
+targetsets:
+  grid: 21                     # (k_h, k_p) samples per axis, >= 2
+  steps_after: 10              # nominal steps walked from each fitted heel strike
+  convergence_tolerance: 0.02  # as for the stumbles
+  shrink_margin: 1.0e-6        # failures end at least this far outside X_T

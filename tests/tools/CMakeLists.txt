@@ -7,3 +7,7 @@ add_test(NAME tools.offline_gaits
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/offline/offline_gaits_test.sh $<TARGET_FILE:triprtd_offline>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.offline_gaits PROPERTIES TIMEOUT 600)
+add_test(NAME tools.offline_stumbles
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/offline/offline_stumbles_test.sh $<TARGET_FILE:triprtd_offline>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.offline_stumbles PROPERTIES TIMEOUT 600)

@@ -1,5 +1,5 @@
 /// triprtd_offline: the offline pipeline that builds the artifact bundle, one stage per
-/// subcommand. Today: `gaits`. Exit status: 0 done, 1 could not run, 2 bad config,
+/// subcommand. Stages: `gaits`, `stumbles`, `fits`, `targetsets`. Exit status: 0 done, 1 could not run, 2 bad config,
 /// 3 finished but some step length has no gait (named in the output and the report).
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gait_stage.h"
+#include "stumble_stages.h"
 #include "offline_config.h"
 #include "triprtd/common/log.h"
 
@@ -27,8 +28,13 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", [&options](std::int64_t) { options.plots = false; }, "Skip the plots");
   CLI::App* gaits = app.add_subcommand(
       "gaits", "Periodic gaits (Ipopt, HZD Bézier constraints), checked on the full hybrid model");
+  CLI::App* stumbles = app.add_subcommand(
+      "stumbles", "Toe-catch stumbles and the 100 recoveries (knee plans by search and interpolation)");
+  CLI::App* fits = app.add_subcommand("fits", "Eq. (9) trajectory fits of the recoveries, with held-out quality");
+  CLI::App* targetsets = app.add_subcommand(
+      "targetsets", "Target sets X_T: labelled (k_h, k_p) grid, CGAL hull, failures cut out");
   app.require_subcommand(1);
-  gaits->fallthrough();  // options may follow the subcommand
+  for (CLI::App* sub : {gaits, stumbles, fits, targetsets}) sub->fallthrough();  // options may follow
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -44,6 +50,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (gaits->parsed()) return triprtd::offline::RunGaitStage(*config, options);
+    if (stumbles->parsed()) return triprtd::offline::RunStumbleStage(*config, options);
+    if (fits->parsed()) return triprtd::offline::RunFitStage(*config, options);
+    if (targetsets->parsed()) return triprtd::offline::RunTargetSetStage(*config, options);
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "triprtd_offline: %s\n", error.what());

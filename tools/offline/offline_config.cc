@@ -1,5 +1,6 @@
 #include "offline_config.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -20,7 +21,7 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     std::ostringstream text;
     text << in.rdbuf();
     c.text = text.str();
-    root->RejectUnknownKeys({"model", "gaits"});
+    root->RejectUnknownKeys({"model", "gaits", "stumbles", "targetsets"});
     const ConfigNode model = root->Child("model");
     model.RejectUnknownKeys({"params_file", "parameter_set"});
     c.params_file = ResolveConfigPath(model.GetString("params_file"), file);
@@ -74,8 +75,65 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.analysis.perturbation_steps = checks.GetInt("perturbation_steps");
     if (c.analysis.perturbation_steps < 1) checks.Throw("perturbation_steps", "must be >= 1");
     c.analysis.convergence_tolerance = checks.GetPositive("convergence_tolerance");
+    c.toe_catch.nominal = c.analysis.controller;
+
+    const ConfigNode st = root->Child("stumbles");
+    st.RejectUnknownKeys({"onset_phase", "release_phase", "base_of_support_range",
+                          "recovery_time_fraction", "knee_lift", "hold_torque_limit", "retraction_rate",
+                          "swing_gains", "torso_gains", "knee_gains", "torque_limit",
+                          "configurations", "knee_search", "steps_after",
+                          "convergence_tolerance"});
+    stumble::ToeCatchConfig& t = c.toe_catch;
+    t.onset_phase = st.GetDoubleIn("onset_phase", 0.01, 0.98);
+    t.release_phase = st.GetDoubleIn("release_phase", 0.02, 0.99);
+    t.base_of_support_range = st.GetDoubleIn("base_of_support_range", 0.0, 0.49);
+    t.recovery_time_fraction = st.GetDoubleIn("recovery_time_fraction", 0.01, 2.0);
+    t.knee_lift = st.GetDoubleIn("knee_lift", 0.0, 1.49);
+    const ConfigNode hold = st.Child("hold_torque_limit");
+    hold.RejectUnknownKeys({"shortest", "longest"});
+    c.hold_torque_limit_shortest = hold.GetPositive("shortest");
+    c.hold_torque_limit_longest = hold.GetPositive("longest");
+    const ConfigNode retraction = st.Child("retraction_rate");
+    retraction.RejectUnknownKeys({"shortest", "longest"});
+    c.retraction_rate_shortest = retraction.GetDoubleIn("shortest", 0.0, 20.0);
+    c.retraction_rate_longest = retraction.GetDoubleIn("longest", 0.0, 20.0);
+    const std::vector<double> swing = st.GetDoubles("swing_gains", 2);
+    const std::vector<double> torso = st.GetDoubles("torso_gains", 2);
+    const std::vector<double> knee = st.GetDoubles("knee_gains", 2);
+    t.swing_kp = swing[0]; t.swing_kd = swing[1];
+    t.torso_kp = torso[0]; t.torso_kd = torso[1];
+    t.knee_kp = knee[0]; t.knee_kd = knee[1];
+    t.torque_limit = st.GetPositive("torque_limit");
+    t.Validate();
+    c.knee_search.configurations = st.GetInt("configurations");
+    const ConfigNode search = st.Child("knee_search");
+    search.RejectUnknownKeys({"velocity_min", "velocity_max", "grid"});
+    c.knee_search.velocity_min = search.GetDouble("velocity_min");
+    c.knee_search.velocity_max = search.GetDouble("velocity_max");
+    c.knee_search.grid = search.GetInt("grid");
+    c.knee_search.Validate();
+    c.stumble_run.steps_after = st.GetInt("steps_after");
+    c.stumble_run.convergence_tolerance = st.GetPositive("convergence_tolerance");
+
+    const ConfigNode ts = root->Child("targetsets");
+    ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin"});
+    c.target_sets.grid = ts.GetInt("grid");
+    c.target_sets.steps_after = ts.GetInt("steps_after");
+    c.target_sets.convergence_tolerance = ts.GetPositive("convergence_tolerance");
+    c.target_sets.shrink_margin = ts.GetDoubleIn("shrink_margin", 0.0, 1.0);
+    c.target_sets.nominal = c.analysis.controller;
+    c.target_sets.Validate();
     return c;
   });
+}
+
+stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length) {
+  const double span = config.step_length_max - config.step_length_min;
+  const double w = span > 0 ? std::clamp((step_length - config.step_length_min) / span, 0.0, 1.0) : 0.0;
+  stumble::ToeCatchConfig t = config.toe_catch;
+  t.hold_torque_limit = (1 - w) * config.hold_torque_limit_shortest + w * config.hold_torque_limit_longest;
+  t.retraction_rate = (1 - w) * config.retraction_rate_shortest + w * config.retraction_rate_longest;
+  return t;
 }
 
 }  // namespace triprtd::offline

@@ -7,6 +7,8 @@
 #include "triprtd/common/result.h"
 #include "triprtd/gait/gait_analysis.h"
 #include "triprtd/gait/gait_design.h"
+#include "triprtd/stumble/recovery_library.h"
+#include "triprtd/targetset/target_set.h"
 
 namespace triprtd::offline {
 
@@ -20,7 +22,22 @@ struct OfflineConfig {
   int step_length_count = 10;
   gait::GaitDesign design;            ///< step_length is set per gait
   gait::AnalysisSettings analysis;
+
+  // ---- stumbles ----
+  /// The toe catch and the human's recovery; hold_torque_limit and retraction_rate are set
+  /// per step length from the two ends below (linear in step length).
+  stumble::ToeCatchConfig toe_catch;
+  double hold_torque_limit_shortest = 10, hold_torque_limit_longest = 2;  ///< [N·m]
+  double retraction_rate_shortest = 1, retraction_rate_longest = 0;       ///< [rad/s]
+  stumble::StumbleRunSettings stumble_run;
+  stumble::KneeSearchSettings knee_search;
+
+  // ---- target sets ----
+  targetset::TargetSetSettings target_sets;
 };
+
+/// The toe-catch config of step length L within [L_min, L_max].
+stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length);
 
 /// Loads and checks the file; errors name the file, line and key.
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file);

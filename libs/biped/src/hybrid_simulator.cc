@@ -119,7 +119,27 @@ class Run {
                       "step size collapsed to " + Fmt(t_new - t_old) + " s");
       }
 
+      // A controller mode switch inside this step comes first: restart from it, so the
+      // checks below only ever see one control law per integrator step.
+      const double theta_switch = controller_->NextSwitchPhase();
+      if (std::isfinite(theta_switch) && theta_old_ < theta_switch &&
+          Phase(Unpack(x_new, pis_).q) >= theta_switch) {
+        const double t_switch = LocatePhase(t_old, t_new, theta_switch);
+        RecordSamplesUpTo(t_switch, /*inclusive=*/false);
+        OdeState x_switch;
+        dense_.calc_state(t_switch, x_switch);
+        const BipedState s_switch = Unpack(x_switch, pis_);
+        controller_->OnPhaseSwitch(t_switch, s_switch, context_);
+        result_.events.push_back({t_switch, EventKind::kPhaseSwitch,
+                                  "theta " + Fmt(theta_switch) + " rad"});
+        theta_old_ = Phase(s_switch.q);
+        h_old_ = SwingFootHeight(model_, s_switch.q, pis_);
+        dense_.initialize(x_switch, t_switch, std::min(config_.initial_dt, config_.max_dt));
+        continue;
+      }
+
       const BipedState s_new = Unpack(x_new, pis_);
+      theta_old_ = Phase(s_new.q);
       // The contact checks need u and q̈ at the accepted point: reuse the FSAL evaluation
       // when it is exactly there (odeint keeps its own copy private), else evaluate.
       Torques u_new;
@@ -182,6 +202,7 @@ class Run {
       current_.min_normal_force = model_.StanceGroundReaction(x.q, x.qd, qdd, pis_).y();
     }
     h_old_ = SwingFootHeight(model_, x.q, pis_);
+    theta_old_ = Phase(x.q);
     last_good_ = x;
     last_good_time_ = t;
     dense_.initialize(Pack(x), t, std::min(config_.initial_dt, config_.max_dt));
@@ -202,6 +223,22 @@ class Run {
     // Take the bracket end with the smaller residual (the event lies between them).
     const double a = bracket.first, b = bracket.second;
     return std::abs(HeightAt(a)) <= std::abs(HeightAt(b)) ? a : b;
+  }
+
+  // The time in [t_lo, t_hi] at which θ(t) crosses theta_switch (bracketed by the caller).
+  double LocatePhase(double t_lo, double t_hi, double theta_switch) {
+    auto f = [this, theta_switch](double t) {
+      OdeState x;
+      dense_.calc_state(t, x);
+      return Phase(Unpack(x, pis_).q) - theta_switch;
+    };
+    const double f_lo = f(t_lo), f_hi = f(t_hi);
+    if (f_lo >= 0.0) return t_lo;
+    if (f_hi == 0.0) return t_hi;
+    std::uintmax_t max_iter = 100;
+    const auto bracket = boost::math::tools::toms748_solve(
+        f, t_lo, t_hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(50), max_iter);
+    return bracket.second;  // θ ≥ theta_switch there: the new mode starts past the crossing
   }
 
   std::optional<SimulationResult> HeelStrike(double t_hit) {
@@ -349,6 +386,7 @@ class Run {
   ControlContext context_;
   bool pis_ = true;
   double h_old_ = 0.0;
+  double theta_old_ = 0.0;  // θ at the last accepted state (for switch crossings)
   LastEvaluation last_evaluation_;
   BipedState last_good_;  // last accepted state that passed every check
   double last_good_time_ = 0.0;

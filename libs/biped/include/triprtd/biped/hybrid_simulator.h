@@ -6,6 +6,7 @@
 /// control; the guard (swing-foot height) is bracketed between accepted steps and solved
 /// with TOMS 748 on the continuous extension, never by the step size.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ class Controller {
   /// Called once when a step starts (at t0 and after every impact).
   virtual void OnStepStart(double /*t*/, const BipedState& /*x*/,
                            const ControlContext& /*context*/) {}
+  /// A phase θ at which the controller changes mode within the step (a toe catch begins or
+  /// ends), or NaN for none. The simulator locates the crossing θ(t) = value on the dense
+  /// output, calls OnPhaseSwitch there and restarts the integrator from that state, so a
+  /// discontinuous control law never lies inside one integrator step. Queried after every
+  /// step start and every switch.
+  virtual double NextSwitchPhase() const { return std::numeric_limits<double>::quiet_NaN(); }
+  virtual void OnPhaseSwitch(double /*t*/, const BipedState& /*x*/,
+                             const ControlContext& /*context*/) {}
 };
 
 /// Why a simulation ended in a fall.
@@ -82,7 +91,7 @@ struct SimulatorConfig {
   void Validate() const;
 };
 
-enum class EventKind { kHeelStrike, kFall, kTimeLimit, kStepLimit };
+enum class EventKind { kHeelStrike, kFall, kTimeLimit, kStepLimit, kPhaseSwitch };
 
 struct Event {
   double time = 0;

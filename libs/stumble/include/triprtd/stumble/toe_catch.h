@@ -1,0 +1,152 @@
+#pragma once
+/// The simulated toe catch and the human's recovery (DESIGN.md §3, the paper's Sec. III-B).
+///
+/// One walking step of a gait, prosthesis in stance, runs in four modes:
+///   before   s < onset: the nominal phase-based controller;
+///   catch    onset ≤ s < release (θ-range 60–80 %): the swing foot is held where it was
+///            caught by a torque-limited hold (swing hip and knee track the inverse
+///            kinematics of the caught point); the heel-strike guard is masked;
+///   recovery s ≥ release until heel strike: the swing hip and knee move by quintic
+///            Hermite paths (continuing their velocities at release, arriving at rest) to
+///            final configuration k — the gait's heel-strike swing leg
+///            rotated about the hip so the step is L·(1 + r(2k − 1)) long (k = 0 narrowest,
+///            1 widest base of support) — and hold it until the body falls onto the foot;
+///   after    every later step: the nominal phase-based controller on all joints.
+/// During catch and recovery the stance hip keeps the torso on the gait's torso reference
+/// (torso righting), and the prosthetic stance knee tracks a reference whose velocity is one
+/// scalar during the catch and another after it (a KneeVelocityPlan), or — the paper's
+/// comparison — the gait's nominal phase-based knee reference.
+
+#include <optional>
+#include <string>
+
+#include "triprtd/biped/hybrid_simulator.h"
+#include "triprtd/gait/gait.h"
+#include "triprtd/gait/phase_controller.h"
+
+namespace triprtd::stumble {
+
+struct ToeCatchConfig {
+  double onset_phase = 0.6;    ///< s at which the foot is caught [-]
+  double release_phase = 0.8;  ///< s at which it is released [-]
+  /// Half-range r of the final step length around the gait's: L·(1 + r(2k − 1)) [-].
+  double base_of_support_range = 0.15;
+  /// Duration of the swing to the final configuration after release, as a fraction of the
+  /// gait's step time [-].
+  double recovery_time_fraction = 0.25;
+  /// Extra swing-knee flexion at mid-swing, so the foot clears the ground [rad].
+  double knee_lift = 0.0;
+  /// The swing hip arrives at the final configuration rotating backward at this rate and
+  /// keeps it until contact (leg retraction, as in human walking: it slows the foot relative
+  /// to the ground, which keeps the heel-strike impulse inside the friction cone) [rad/s].
+  double retraction_rate = 1.0;
+  double hold_torque_limit = 100;  ///< swing hip/knee torque bound while caught [N·m]
+  double swing_kp = 1500, swing_kd = 60;  ///< swing hip/knee PD on the IK reference
+  double torso_kp = 1500, torso_kd = 60;  ///< stance hip torso righting
+  double knee_kp = 1500, knee_kd = 60;    ///< prosthetic stance knee on its reference
+  double torque_limit = 100;              ///< every joint [N·m]
+  gait::PhaseControllerConfig nominal;    ///< before the catch and after the stumble step
+  /// Throws ContractViolation naming the bad field.
+  void Validate() const;
+};
+
+/// The prosthetic stance-knee reference velocities of one recovery [rad/s].
+struct KneeVelocityPlan {
+  double during = 0;  ///< from onset to release
+  double after = 0;   ///< from release to heel strike
+};
+
+/// The human's final configuration k: swing hip and knee at heel strike, and the step length
+/// it is designed for (the gait's heel-strike posture with the swing leg rotated about the
+/// hip to cover half the change of step length; the stance leg covers the other half).
+struct FinalConfiguration {
+  double swing_hip = 0, swing_knee = 0;  ///< q_h3, q_h4 [rad]
+  double step_length = 0;                ///< [m]
+};
+/// Throws ContractViolation for k outside [0, 1].
+FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model,
+                                           const gait::Gait& gait, const ToeCatchConfig& config,
+                                           double k);
+
+/// One stumble: how the prosthetic knee behaves through it.
+struct StumbleSpec {
+  double k = 0.5;  ///< the human's final configuration, [0, 1]
+  /// The knee plan; nullopt = the nominal phase-based knee (the paper's baseline).
+  std::optional<KneeVelocityPlan> knee;
+};
+
+class ToeCatchController final : public biped::Controller {
+ public:
+  enum class Mode { kBefore, kCatch, kRecovery, kAfter };
+
+  /// `model` and `gait` must outlive the controller.
+  ToeCatchController(const biped::BipedModel& model, const gait::Gait& gait,
+                     ToeCatchConfig config, StumbleSpec spec);
+
+  biped::Torques Compute(double t, const biped::BipedState& x,
+                         const biped::ControlContext& context) override;
+  bool GuardEnabled(double t, const biped::BipedState& x,
+                    const biped::ControlContext& context) override;
+  void OnStepStart(double t, const biped::BipedState& x,
+                   const biped::ControlContext& context) override;
+  double NextSwitchPhase() const override;
+  void OnPhaseSwitch(double t, const biped::BipedState& x,
+                     const biped::ControlContext& context) override;
+
+  Mode mode() const { return mode_; }
+  /// The state at the catch (valid once the catch has begun).
+  const biped::BipedState& onset_state() const { return onset_state_; }
+  const FinalConfiguration& final_configuration() const { return final_; }
+
+ private:
+  double PhaseAt(double s) const;
+  double KneeReference(double t, double* rate) const;
+
+  const biped::BipedModel& model_;
+  const gait::Gait& gait_;
+  ToeCatchConfig config_;
+  StumbleSpec spec_;
+  gait::PhaseController nominal_;
+  Mode mode_ = Mode::kBefore;
+  double t_onset_ = 0, t_release_ = 0;
+  double knee_at_onset_ = 0;
+  biped::BipedState onset_state_;
+  Eigen::Vector2d caught_foot_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d swing_at_release_ = Eigen::Vector2d::Zero();       // (q_h3, q_h4)
+  Eigen::Vector2d swing_rate_at_release_ = Eigen::Vector2d::Zero();  // their rates
+  FinalConfiguration final_;
+  double recovery_duration_ = 0;
+};
+
+/// Times of the stumble step, from the simulator's events [s].
+struct StumbleTimes {
+  double onset = 0, release = 0, strike = 0;
+};
+
+struct StumbleOutcome {
+  biped::SimulationResult result;  ///< the whole run: stumble step, then the nominal steps
+  bool completed_stumble_step = false;  ///< the stumble step ended in an admissible heel strike
+  StumbleTimes times;
+  biped::BipedState onset_state;      ///< at the catch [rad, rad/s]
+  biped::BipedState pre_impact;       ///< at the stumble step's heel strike
+  bool recovered = false;             ///< no fall, and back on the gait (below)
+  /// Max over the coordinates of |q − q*| [rad] and 0.1·|q̇ − q̇*| [rad/s] at the last
+  /// post-impact state, against the gait's fixed point.
+  double distance_to_gait = 0;
+  std::string failure;                ///< why it did not recover (empty if it did)
+};
+
+struct StumbleRunSettings {
+  int steps_after = 10;               ///< nominal steps walked after the stumble step
+  double convergence_tolerance = 0.02;  ///< distance_to_gait that counts as recovered
+  double sample_interval = 0.0;       ///< > 0: keep samples (for fits and plots) [s]
+  double rel_tol = 1e-8, abs_tol = 1e-8;
+};
+
+/// Walks one step of `gait` from its fixed point, catches the toe, recovers per `spec`, then
+/// walks `steps_after` nominal steps. Throws ContractViolation for k ∉ [0, 1] or bad settings.
+StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait& gait,
+                               const ToeCatchConfig& config, const StumbleSpec& spec,
+                               const StumbleRunSettings& settings);
+
+}  // namespace triprtd::stumble

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# End-to-end check of the `stumbles`, `fits` and `targetsets` stages on a small library (3 gaits,
+# 7 final configurations, a 9×9 knee-plan grid, a 5×5 target-set grid): each stage writes its
+# file and report into the bundle with a checksum, reruns are skipped as up to date, and a
+# truncated or corrupted input file is refused with a message naming it (exit 2).
+# Usage: offline_stumbles_test.sh BINARY
+source "$(dirname "$0")/../../support/cli_test_prelude.sh"
+cd "$src"
+
+"$bin" --help | grep -q "targetsets" || fail "--help does not list the targetsets stage"
+sed -e 's/step_lengths: {min: 0.30, max: 0.55, count: 10}/step_lengths: {min: 0.30, max: 0.55, count: 2}/' \
+    -e 's/^    grid: 17 /    grid: 9 /' \
+    -e 's/^  grid: 21 /  grid: 9 /' deploy/config/offline.yaml >"$work/offline.yaml"
+grep -q "count: 2" "$work/offline.yaml" && grep -q "grid: 9" "$work/offline.yaml" \
+  && grep -q "^  grid: 9" "$work/offline.yaml" || fail "could not derive the small config"
+
+# Stages before their inputs exist: a one-line error naming what is missing.
+set +e; "$bin" fits --config "$work/offline.yaml" --bundle "$work/bundle" >"$work/err0" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] || { cat "$work/err0"; fail "fits without a bundle: expected exit 2, got $rc"; }
+
+run() { "$bin" "$@" --config "$work/offline.yaml" --bundle "$work/bundle" --no-plots; }
+run gaits >"$work/log" 2>&1 || { cat "$work/log"; fail "gaits stage failed"; }
+run stumbles >"$work/log" 2>&1 || { cat "$work/log"; fail "stumbles stage failed (not every recovery succeeded?)"; }
+cat "$work/log"
+grep -q "20 of 20 recoveries succeed" "$work/log" || fail "not every recovery succeeded"
+run fits >"$work/log" 2>&1 || { cat "$work/log"; fail "fits stage failed"; }
+cat "$work/log"
+run targetsets >"$work/log" 2>&1 || { cat "$work/log"; fail "targetsets stage failed"; }
+cat "$work/log"
+grep -q "0 failures inside X_T" "$work/log" || fail "failures left inside X_T"
+for f in stumbles.json stumbles.md fits.json fits.md targetsets.json targetsets.md; do
+  [ -s "$work/bundle/$f" ] || fail "missing $f"
+  case $f in *.json) grep -q "$(sha256sum "$work/bundle/$f" | cut -d' ' -f1)" "$work/bundle/manifest.json" \
+    || fail "manifest checksum does not match $f";; esac
+done
+run targetsets >"$work/log" 2>&1
+grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "second targetsets run was not skipped"; }
+
+# A truncated fits.json: targetsets refuses it and names the file.
+head -c 1000 "$work/bundle/fits.json" >"$work/t" && cp "$work/t" "$work/bundle/fits.json"
+set +e; run targetsets --force >"$work/err" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] || { cat "$work/err"; fail "truncated fits.json: expected exit 2, got $rc"; }
+grep -q "fits.json" "$work/err" || { cat "$work/err"; fail "the error does not name fits.json"; }
+# A corrupted (same length, one byte changed) stumbles.json: fits refuses it.
+python3 - "$work/bundle/stumbles.json" <<'PY'
+import sys
+p = sys.argv[1]; b = bytearray(open(p, 'rb').read()); i = b.index(b'"k"') + 5
+b[i] = ord('7') if b[i] != ord('7') else ord('3'); open(p, 'wb').write(bytes(b))
+PY
+set +e; run fits --force >"$work/err" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] || { cat "$work/err"; fail "corrupted stumbles.json: expected exit 2, got $rc"; }
+grep -q "stumbles.json" "$work/err" || { cat "$work/err"; fail "the error does not name stumbles.json"; }
+echo "offline_stumbles_test: all checks passed"

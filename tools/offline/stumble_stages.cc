@@ -1,0 +1,413 @@
+#include "stumble_stages.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "plot.h"
+#include "trajectory_writer.h"
+#include "triprtd/biped/params.h"
+#include "triprtd/bundle/manifest.h"
+#include "triprtd/gait/gait_io.h"
+#include "triprtd/stumble/stumble_io.h"
+#include "triprtd/targetset/target_set_io.h"
+
+namespace triprtd::offline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// What a stage needs from the bundle: the model, and verified input files.
+struct Inputs {
+  std::unique_ptr<biped::BipedModel> model;
+  bundle::Manifest manifest;
+  std::string hash;  // config text + checksums of the input files
+};
+
+Result<Inputs> OpenInputs(const OfflineConfig& config, const StageOptions& options,
+                          const std::vector<std::pair<std::string, int>>& files,
+                          const std::string& stage) {
+  Inputs in;
+  Result<bundle::Manifest> manifest = bundle::ReadManifest(options.bundle_dir);
+  if (!manifest) {
+    return Fail(manifest.error().message + " (run the earlier stages first)");
+  }
+  in.manifest = *manifest;
+  std::string all = stage + "\n" + config.text;
+  for (const auto& [name, version] : files) {
+    if (Result<void> ok = bundle::VerifyFile(options.bundle_dir, in.manifest, name, version); !ok) {
+      return Fail(ok.error().message);
+    }
+    all += "\n" + name + " " + in.manifest.files.at(name).sha256;
+  }
+  in.hash = bundle::Sha256Hex(all);
+  Result<biped::BipedParams> params = biped::LoadBipedParams(config.params_file, config.parameter_set);
+  if (!params) return std::unexpected(params.error());
+  in.model = std::make_unique<biped::BipedModel>(*params);
+  return in;
+}
+
+bool UpToDate(const StageOptions& options, const Inputs& in, const std::string& name, int version) {
+  if (options.force) return false;
+  if (!bundle::VerifyFile(options.bundle_dir, in.manifest, name, version)) return false;
+  Result<std::string> hash = stumble::ReadInputsHash(options.bundle_dir / name);
+  return hash && *hash == in.hash;
+}
+
+int Record(const StageOptions& options, const std::string& name, int version) {
+  Result<bundle::Manifest> manifest = bundle::ReadManifest(options.bundle_dir);
+  if (!manifest) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", manifest.error().message.c_str());
+    return 1;
+  }
+  if (Result<void> added = bundle::AddFile(options.bundle_dir, name, version, &*manifest);
+      !added || !bundle::WriteManifest(options.bundle_dir, *manifest)) {
+    std::fprintf(stderr, "triprtd_offline: cannot update the bundle manifest\n");
+    return 1;
+  }
+  return 0;
+}
+
+// Runs work(i) for i in [0, n) on up to hardware_concurrency threads (simulations are
+// independent; nothing here touches Ipopt).
+void ParallelFor(int n, const std::function<void(int)>& work) {
+  const int threads = std::max(1, std::min<int>(n, std::thread::hardware_concurrency()));
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) work(i);
+    });
+  }
+  for (std::thread& th : pool) th.join();
+}
+
+Result<std::vector<gait::Gait>> LoadGaits(const StageOptions& options) {
+  return gait::LoadGaitLibrary(options.bundle_dir / gait::kGaitFileName);
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
+                        const stumble::ToeCatchConfig& toe, const stumble::RecoveryTrial& trial,
+                        const OfflineConfig& config, const StageOptions& options) {
+  const std::filesystem::path dir = options.bundle_dir / "plots" / "stumble_example";
+  std::filesystem::create_directories(dir);
+  stumble::StumbleRunSettings run = config.stumble_run;
+  run.steps_after = 3;
+  run.sample_interval = 0.004;
+  for (const auto& [name, knee] :
+       {std::pair<std::string, std::optional<stumble::KneeVelocityPlan>>{"recovery", trial.knee},
+        {"nominal_knee", std::nullopt}}) {
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, gait, toe, {trial.k, knee}, run);
+    const std::filesystem::path sub = dir / name;
+    std::filesystem::create_directories(sub);
+    (void)simulate::WriteTrajectoryCsv(sub / "trajectory.csv", model, o.result);
+    simulate::PlotOptions plot;
+    plot.plot_dir = options.plot_dir;
+    plot.strobe_interval = 0.05;
+    for (const simulate::PlotFailure& f : simulate::MakePlots(model, o.result, sub, plot).failures) {
+      std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
+  Result<Inputs> in = OpenInputs(config, options, {{gait::kGaitFileName, gait::kGaitFileFormatVersion}}, "stumbles");
+  if (!in) {
+    std::fprintf(stderr, "triprtd_offline: stumbles: %s\n", in.error().message.c_str());
+    return 2;
+  }
+  if (UpToDate(options, *in, stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion)) {
+    std::printf("stumbles: %s is up to date (use --force to rebuild)\n",
+                (options.bundle_dir / stumble::kStumbleFileName).c_str());
+    return 0;
+  }
+  Result<std::vector<gait::Gait>> gaits = LoadGaits(options);
+  if (!gaits) {
+    std::fprintf(stderr, "triprtd_offline: stumbles: %s\n", gaits.error().message.c_str());
+    return 2;
+  }
+  const int n = static_cast<int>(gaits->size());
+  const int per = config.knee_search.configurations * config.knee_search.grid * config.knee_search.grid;
+  std::printf("stumbles: %d step lengths x %d final configurations, %d knee plans searched each "
+              "(%d simulations), %u threads\n",
+              n, config.knee_search.configurations, config.knee_search.grid * config.knee_search.grid,
+              n * per, std::max(1u, std::thread::hardware_concurrency()));
+  const auto start = Clock::now();
+  std::vector<stumble::StepLengthRecoveries> library(n);
+  std::mutex print;
+  std::atomic<int> grids_done{0};
+  ParallelFor(n, [&](int i) {
+    const gait::Gait& g = (*gaits)[i];
+    library[i] = stumble::BuildRecoveries(*in->model, g, i, ToeCatchFor(config, g.step_length),
+                                          config.stumble_run, config.knee_search,
+                                          [&](int, int) {
+                                            const int done = ++grids_done;
+                                            if (done % 10 != 0) return;
+                                            std::lock_guard<std::mutex> lock(print);
+                                            std::printf("  %d/%d configuration grids (%.0f s)\n",
+                                                        done, n * config.knee_search.configurations,
+                                                        Since(start));
+                                            std::fflush(stdout);
+                                          });
+  });
+  const double wall = Since(start);
+
+  const std::filesystem::path file = options.bundle_dir / stumble::kStumbleFileName;
+  if (Result<void> saved = stumble::SaveRecoveries(file, in->hash, library); !saved) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
+    return 1;
+  }
+  if (int rc = Record(options, stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion)) return rc;
+
+  // Report.
+  int recovered = 0, nominal_recovered = 0, total = 0, interpolated = 0;
+  std::ostringstream md;
+  md << "# Stumble-recovery library\n\n"
+     << "Toe catch at s = " << config.toe_catch.onset_phase << "–" << config.toe_catch.release_phase
+     << " with the prosthesis in stance; " << config.knee_search.configurations
+     << " final configurations per step length. Knee plans: (v_during, v_after) [rad/s] of the "
+        "prosthetic stance knee, found by grid search and interpolation in k "
+        "(libs/stumble/include/triprtd/stumble/recovery_library.h).\n\n"
+     << "| step length [m] | hold [N·m] | plan at k=0 | plan at k=1 | least robustness [cells] | "
+        "grid plans recovering | recovered | nominal knee recovered |\n|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream failures;
+  for (const stumble::StepLengthRecoveries& r : library) {
+    int rec = 0, nom = 0;
+    for (const stumble::RecoveryTrial& t : r.trials) {
+      rec += t.outcome.recovered;
+      nom += t.nominal.recovered;
+      interpolated += t.interpolated;
+      if (!t.outcome.recovered) {
+        failures << "- " << Fixed(r.step_length, 4) << " m, k = " << Fixed(t.k, 3) << ": "
+                 << t.outcome.failure << "\n";
+      }
+    }
+    recovered += rec;
+    nominal_recovered += nom;
+    total += static_cast<int>(r.trials.size());
+    md << "| " << Fixed(r.step_length, 4) << " | "
+       << Fixed(ToeCatchFor(config, r.step_length).hold_torque_limit, 1) << " | ("
+       << Fixed(r.plan_k0.during, 2) << ", " << Fixed(r.plan_k0.after, 2) << ") | ("
+       << Fixed(r.plan_k1.during, 2) << ", " << Fixed(r.plan_k1.after, 2) << ") | "
+       << r.least_robustness << " | " << r.grid_recovering << "/" << r.grid_plans << " | " << rec
+       << "/" << r.trials.size() << " | " << nom << "/" << r.trials.size() << " |\n";
+  }
+  md << "\n**" << recovered << " of " << total << " recoveries succeed** (" << interpolated
+     << " with the interpolated plan, the rest with their own most robust grid plan). "
+     << "The nominal phase-based knee recovers " << nominal_recovered << " of " << total
+     << " of the same stumbles.\n\nWall time " << Fixed(wall, 1) << " s.\n";
+  if (!failures.str().empty()) md << "\nNot recovered:\n" << failures.str();
+  std::ofstream(options.bundle_dir / "stumbles.md") << md.str();
+
+  if (options.plots && !library.empty()) {
+    const int mid = n / 2;
+    const stumble::StepLengthRecoveries& r = library[mid];
+    const stumble::RecoveryTrial& t = r.trials[r.trials.size() / 2];
+    std::printf("stumbles: drawing the example stumble (%.3f m, k = %.2f)\n", r.step_length, t.k);
+    PlotStumbleExample(*in->model, (*gaits)[mid], ToeCatchFor(config, r.step_length), t, config, options);
+  }
+  std::printf("stumbles: %d of %d recoveries succeed, nominal knee %d of %d; %.1f s; wrote %s, %s\n",
+              recovered, total, nominal_recovered, total, wall, file.c_str(),
+              (options.bundle_dir / "stumbles.md").c_str());
+  std::printf("%s", failures.str().c_str());
+  return recovered == total ? 0 : 3;
+}
+
+int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
+  Result<Inputs> in = OpenInputs(config, options, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}}, "fits");
+  if (!in) {
+    std::fprintf(stderr, "triprtd_offline: fits: %s\n", in.error().message.c_str());
+    return 2;
+  }
+  if (UpToDate(options, *in, stumble::kFitFileName, stumble::kFitFileFormatVersion)) {
+    std::printf("fits: %s is up to date (use --force to rebuild)\n",
+                (options.bundle_dir / stumble::kFitFileName).c_str());
+    return 0;
+  }
+  const auto start = Clock::now();
+  Result<std::vector<stumble::StepLengthRecoveries>> library =
+      stumble::LoadRecoveries(options.bundle_dir / stumble::kStumbleFileName);
+  if (!library) {
+    std::fprintf(stderr, "triprtd_offline: fits: %s\n", library.error().message.c_str());
+    return 2;
+  }
+  std::vector<stumble::StepLengthFit> fits;
+  std::ostringstream md, problems;
+  md << "# Trajectory fits (eq. 9)\n\nVelocity per unit τ, degree 4 in τ and 1 in k on each piece, "
+        "fitted on trials 0, 3, 6, 9 of each step length; held-out trials 1, 2, 4, 5, 7, 8.\n\n"
+     << "| step length [m] | held-out RMS dq/dτ [rad]: q_h1 | q_h2 | q_h3 | q_h4 | q_p1 | "
+        "heel-strike foot error [mm] median / max | duration RMS [ms] |\n|---|---|---|---|---|---|---|---|\n";
+  int index = 0;
+  for (const stumble::StepLengthRecoveries& r : *library) {
+    std::printf("  [%2d/%zu] %.4f m", ++index, library->size(), r.step_length);
+    Result<stumble::StepLengthFit> fit = stumble::FitStepLength(*in->model, r);
+    if (!fit) {
+      std::printf("  no fit: %s\n", fit.error().message.c_str());
+      problems << "- " << fit.error().message << "\n";
+      continue;
+    }
+    std::vector<double> e;
+    for (double v : fit->heel_strike_error) if (std::isfinite(v)) e.push_back(v);
+    std::sort(e.begin(), e.end());
+    const double median = e.empty() ? NAN : e[e.size() / 2], max = e.empty() ? NAN : e.back();
+    std::printf("  held-out RMS max %.3f rad/τ, heel-strike error median %.1f mm max %.1f mm\n",
+                *std::max_element(fit->held_out_rms.begin(), fit->held_out_rms.end()), 1e3 * median,
+                1e3 * max);
+    md << "| " << Fixed(r.step_length, 4);
+    for (double v : fit->held_out_rms) md << " | " << Fixed(v, 4);
+    md << " | " << Fixed(1e3 * median, 1) << " / " << Fixed(1e3 * max, 1) << " | "
+       << Fixed(1e3 * fit->duration_rms, 2) << " |\n";
+    fits.push_back(std::move(*fit));
+  }
+  const double wall = Since(start);
+  md << "\nWall time " << Fixed(wall, 2) << " s.\n";
+  if (!problems.str().empty()) md << "\nNot fitted:\n" << problems.str();
+  const std::filesystem::path file = options.bundle_dir / stumble::kFitFileName;
+  if (Result<void> saved = stumble::SaveFits(file, in->hash, fits); !saved) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
+    return 1;
+  }
+  if (int rc = Record(options, stumble::kFitFileName, stumble::kFitFileFormatVersion)) return rc;
+  std::ofstream(options.bundle_dir / "fits.md") << md.str();
+  std::printf("fits: %zu of %zu step lengths fitted, %.2f s; wrote %s, %s\n", fits.size(),
+              library->size(), wall, file.c_str(), (options.bundle_dir / "fits.md").c_str());
+  return fits.size() == library->size() ? 0 : 3;
+}
+
+int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) {
+  Result<Inputs> in = OpenInputs(config, options,
+                                 {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
+                                  {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
+                                 "targetsets");
+  if (!in) {
+    std::fprintf(stderr, "triprtd_offline: targetsets: %s\n", in.error().message.c_str());
+    return 2;
+  }
+  if (UpToDate(options, *in, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion)) {
+    std::printf("targetsets: %s is up to date (use --force to rebuild)\n",
+                (options.bundle_dir / targetset::kTargetSetFileName).c_str());
+    return 0;
+  }
+  Result<std::vector<gait::Gait>> gaits = LoadGaits(options);
+  Result<std::vector<stumble::StepLengthFit>> fits =
+      stumble::LoadFits(options.bundle_dir / stumble::kFitFileName);
+  if (!gaits || !fits) {
+    std::fprintf(stderr, "triprtd_offline: targetsets: %s\n",
+                 (!gaits ? gaits.error() : fits.error()).message.c_str());
+    return 2;
+  }
+  const int n = static_cast<int>(fits->size());
+  const int g = config.target_sets.grid;
+  std::printf("targetsets: %d step lengths x %dx%d (k_h, k_p) samples, each an impact and %d "
+              "nominal steps\n", n, g, g, config.target_sets.steps_after);
+  const auto start = Clock::now();
+  std::vector<Result<targetset::TargetSet>> sets(n, Fail("not run"));
+  std::mutex print;
+  std::atomic<int> rows{0};
+  ParallelFor(n, [&](int i) {
+    const stumble::StepLengthFit& fit = (*fits)[i];
+    if (fit.gait_index < 0 || fit.gait_index >= static_cast<int>(gaits->size())) {
+      sets[i] = Fail("fits.json: gait_index " + std::to_string(fit.gait_index) + " not in gaits.json");
+      return;
+    }
+    sets[i] = targetset::BuildTargetSet(*in->model, (*gaits)[fit.gait_index], fit, config.target_sets,
+                                        [&](int, int) {
+                                          const int done = ++rows;
+                                          if (done % 21 != 0) return;
+                                          std::lock_guard<std::mutex> lock(print);
+                                          std::printf("  %d/%d grid rows (%.0f s)\n", done, n * g, Since(start));
+                                          std::fflush(stdout);
+                                        });
+  });
+  const double wall = Since(start);
+  std::vector<targetset::TargetSet> ok;
+  std::ostringstream md, problems;
+  md << "# Target sets X_T\n\nCoordinates (p_sw,x − p_com,x [m], v_com,x per unit τ [m]) at the "
+        "fitted heel strike (τ = 1). Hull: CGAL convex hull of the successes; X_T: the hull with "
+        "every failure inside cut out by a half-plane (libs/targetset/polygon_set.h, Shrink).\n\n"
+     << "| step length [m] | successes | failures in hull | cuts | failures in X_T | successes "
+        "lost | hull area | X_T area | X_T vertices | max knee correction [mrad] |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int i = 0; i < n; ++i) {
+    if (!sets[i]) {
+      problems << "- " << sets[i].error().message << "\n";
+      continue;
+    }
+    const targetset::TargetSet& s = *sets[i];
+    double correction = 0;
+    for (const targetset::LabelledSample& x : s.samples) correction = std::max(correction, std::abs(x.knee_correction));
+    md << "| " << Fixed(s.step_length, 4) << " | " << s.successes << "/" << s.samples.size() << " | "
+       << s.shrink.failures_inside_before << " | " << s.shrink.cuts << " | "
+       << s.shrink.failures_inside_after << " | " << s.shrink.successes_lost << " | "
+       << Fixed(s.hull.Area(), 6) << " | " << Fixed(s.target.Area(), 6) << " | "
+       << s.target.vertices.size() << " | " << Fixed(1e3 * correction, 1) << " |\n";
+    std::printf("  %.4f m: %d/%zu successes, %d failures in the hull -> %d in X_T, %zu vertices, area %.3g\n",
+                s.step_length, s.successes, s.samples.size(), s.shrink.failures_inside_before,
+                s.shrink.failures_inside_after, s.target.vertices.size(), s.target.Area());
+    ok.push_back(s);
+  }
+  md << "\nWall time " << Fixed(wall, 1) << " s.\n";
+  if (!problems.str().empty()) md << "\nNo target set:\n" << problems.str();
+  const std::filesystem::path file = options.bundle_dir / targetset::kTargetSetFileName;
+  if (Result<void> saved = targetset::SaveTargetSets(file, in->hash, ok); !saved) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
+    return 1;
+  }
+  if (int rc = Record(options, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion)) return rc;
+  std::ofstream(options.bundle_dir / "targetsets.md") << md.str();
+  if (options.plots) {
+    const std::filesystem::path dir = options.bundle_dir / "plots" / "targetsets";
+    std::filesystem::create_directories(dir);
+    std::string plot_dir = options.plot_dir.string();
+    if (!plot_dir.empty() && plot_dir.back() != '/') plot_dir += '/';
+    for (const targetset::TargetSet& s : ok) {
+      char name[64];
+      std::snprintf(name, sizeof name, "targetset_%02d", s.gait_index);
+      const std::filesystem::path samples = dir / (std::string(name) + "_samples.csv");
+      const std::filesystem::path hull = dir / (std::string(name) + "_hull.csv");
+      {
+        std::ofstream out(samples);
+        out << "x,y,success\n";
+        for (const targetset::LabelledSample& x : s.samples) out << x.point.x() << "," << x.point.y() << "," << x.success << "\n";
+        std::ofstream h(hull);
+        h << "x,y\n";
+        for (const targetset::Point2& v : s.target.vertices) h << v.x() << "," << v.y() << "\n";
+        if (!s.target.vertices.empty()) h << s.target.vertices[0].x() << "," << s.target.vertices[0].y() << "\n";
+      }
+      const std::string title = "X_T, step length " + Fixed(s.step_length, 3) + " m";
+      const std::string vars = "dir=" + simulate::GnuplotQuote(plot_dir) +
+                               "; samples=" + simulate::GnuplotQuote(samples.string()) +
+                               "; hull=" + simulate::GnuplotQuote(hull.string()) +
+                               "; outfile=" + simulate::GnuplotQuote((dir / (std::string(name) + ".png")).string()) +
+                               "; plottitle=" + simulate::GnuplotQuote(title);
+      if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, options.plot_dir / "target_set.gp", dir / "gnuplot.log"); !ran) {
+        std::printf("    warning: %s.png not drawn: %s\n", name, ran.error().message.c_str());
+      }
+    }
+  }
+  int inside = 0;
+  for (const targetset::TargetSet& s : ok) inside += s.shrink.failures_inside_after;
+  std::printf("targetsets: %zu of %d step lengths, %d failures inside X_T; %.1f s; wrote %s, %s\n",
+              ok.size(), n, inside, wall, file.c_str(), (options.bundle_dir / "targetsets.md").c_str());
+  std::printf("%s", problems.str().c_str());
+  return (static_cast<int>(ok.size()) == n && inside == 0) ? 0 : 3;
+}
+
+}  // namespace triprtd::offline
