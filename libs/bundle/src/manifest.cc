@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <openssl/evp.h>
 
+#include "triprtd/common/file_io.h"
+
 namespace triprtd::bundle {
 namespace {
 
@@ -70,18 +72,7 @@ Result<void> WriteManifest(const std::filesystem::path& dir, const Manifest& man
     j["files"][name] = {{"sha256", entry.sha256}, {"bytes", entry.bytes},
                         {"format_version", entry.format_version}};
   }
-  const std::filesystem::path file = dir / kManifestName;
-  const std::filesystem::path tmp = dir / (std::string(kManifestName) + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Fail(tmp.string() + ": cannot write");
-    out << j.dump(2) << "\n";
-    if (!out) return Fail(tmp.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return Fail(file.string() + ": cannot rename into place: " + ec.message());
-  return {};
+  return WriteFileAtomically(dir / kManifestName, j.dump(2) + "\n");
 }
 
 Result<void> AddFile(const std::filesystem::path& dir, const std::string& name,

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "triprtd/common/file_io.h"
+
 namespace triprtd::gait {
 namespace {
 
@@ -96,17 +98,7 @@ Result<void> SaveGaitLibrary(const std::filesystem::path& file, const std::strin
   }
   // Non-finite values (an inf perturbation distance after a fall) are written as null.
   const std::string text = root.dump(1, ' ', false, json::error_handler_t::replace);
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) return Fail(tmp.string() + ": cannot write");
-    out << text << "\n";
-    if (!out) return Fail(tmp.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return Fail(file.string() + ": cannot rename into place: " + ec.message());
-  return {};
+  return WriteFileAtomically(file, text + "\n");
 }
 
 Result<std::vector<Gait>> LoadGaitLibrary(const std::filesystem::path& file) {

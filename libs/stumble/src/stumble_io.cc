@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "triprtd/common/file_io.h"
+
 namespace triprtd::stumble {
 namespace {
 
@@ -53,17 +55,7 @@ Result<json> ReadJson(const std::filesystem::path& file, int version) {
 }
 
 Result<void> WriteJson(const std::filesystem::path& file, const json& j) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) return Fail(file.string() + ": cannot write");
-    out << j.dump(1) << "\n";
-    if (!out) return Fail(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return Fail(file.string() + ": rename failed: " + ec.message());
-  return {};
+  return WriteFileAtomically(file, j.dump(1) + "\n");
 }
 
 json OutcomeJson(const StumbleOutcome& o, bool with_samples) {

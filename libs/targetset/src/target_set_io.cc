@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "triprtd/common/file_io.h"
+
 namespace triprtd::targetset {
 namespace {
 
@@ -64,16 +66,7 @@ Result<void> SaveTargetSets(const std::filesystem::path& file, const std::string
                   {"inputs_hash", inputs_hash},
                   {"coordinates", "x = p_sw,x - p_com,x [m], y = v_com,x per unit tau [m]"},
                   {"step_lengths", lengths}};
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) return Fail(file.string() + ": cannot write");
-    out << j.dump(1) << "\n";
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return Fail(file.string() + ": rename failed: " + ec.message());
-  return {};
+  return WriteFileAtomically(file, j.dump(1) + "\n");
 }
 
 Result<std::vector<TargetSet>> LoadTargetSets(const std::filesystem::path& file) {
