@@ -18,9 +18,11 @@
 namespace triprtd::offline {
 namespace {
 
-// Everything that determines the gaits: the offline config, the parameter file, the seed.
+// Everything that determines the gaits: the model and gaits sections of the offline config,
+// the parameter file, the seed.
 Result<std::string> ConfigHash(const OfflineConfig& config) {
-  std::string all = config.text + "\n--\n" + config.parameter_set + "\n--\n";
+  std::string all = config.section_text.at("model") + "\n--\n" + config.section_text.at("gaits") +
+                    "\n--\n" + config.parameter_set + "\n--\n";
   for (const std::filesystem::path& file : {config.params_file, config.seed_simulation}) {
     std::ifstream in(file);
     if (!in) return Fail(file.string() + ": cannot read");

@@ -22,6 +22,9 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     text << in.rdbuf();
     c.text = text.str();
     root->RejectUnknownKeys({"model", "gaits", "stumbles", "targetsets"});
+    for (const std::string& key : root->Keys()) {
+      c.section_text[key] = YAML::Dump(root->Child(key).yaml());
+    }
     const ConfigNode model = root->Child("model");
     model.RejectUnknownKeys({"params_file", "parameter_set"});
     c.params_file = ResolveConfigPath(model.GetString("params_file"), file);

@@ -2,6 +2,7 @@
 /// Configuration of the offline pipeline (deploy/config/offline.yaml documents every key).
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "triprtd/common/result.h"
@@ -14,7 +15,10 @@ namespace triprtd::offline {
 
 struct OfflineConfig {
   std::filesystem::path file;         ///< the config file itself
-  std::string text;                   ///< its content (hashed into the bundle manifest)
+  std::string text;                   ///< its content
+  /// Each top-level section re-emitted by yaml-cpp (comments and layout dropped): a stage
+  /// hashes only the sections it reads, so editing `stumbles:` does not re-solve the gaits.
+  std::map<std::string, std::string> section_text;
   std::filesystem::path params_file;
   std::string parameter_set = "rabbit";
   std::filesystem::path seed_simulation;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -30,19 +31,24 @@ double Since(Clock::time_point start) {
 struct Inputs {
   std::unique_ptr<biped::BipedModel> model;
   bundle::Manifest manifest;
-  std::string hash;  // config text + checksums of the input files
+  std::string hash;  // program, the config sections read, checksums of the input files
 };
 
 Result<Inputs> OpenInputs(const OfflineConfig& config, const StageOptions& options,
                           const std::vector<std::pair<std::string, int>>& files,
-                          const std::string& stage) {
+                          const std::string& stage, const std::vector<std::string>& sections) {
   Inputs in;
   Result<bundle::Manifest> manifest = bundle::ReadManifest(options.bundle_dir);
   if (!manifest) {
     return Fail(manifest.error().message + " (run the earlier stages first)");
   }
   in.manifest = *manifest;
-  std::string all = stage + "\n" + config.text;
+  // The program itself is an input: a rebuilt triprtd_offline may compute different results,
+  // so its checksum is part of the hash and a code change makes the stage run again.
+  Result<std::string> program = bundle::Sha256OfFile("/proc/self/exe");
+  if (!program) return std::unexpected(program.error());
+  std::string all = stage + "\n" + *program;
+  for (const std::string& section : sections) all += "\n" + config.section_text.at(section);
   for (const auto& [name, version] : files) {
     if (Result<void> ok = bundle::VerifyFile(options.bundle_dir, in.manifest, name, version); !ok) {
       return Fail(ok.error().message);
@@ -61,6 +67,27 @@ bool UpToDate(const StageOptions& options, const Inputs& in, const std::string& 
   if (!bundle::VerifyFile(options.bundle_dir, in.manifest, name, version)) return false;
   Result<std::string> hash = stumble::ReadInputsHash(options.bundle_dir / name);
   return hash && *hash == in.hash;
+}
+
+// The common start of a stage: verified inputs, or the exit code to stop with (2: bad or
+// missing input, named; 0: `output` is up to date with its inputs).
+std::optional<int> BeginStage(const char* stage, const OfflineConfig& config,
+                              const StageOptions& options,
+                              const std::vector<std::string>& sections,
+                              const std::vector<std::pair<std::string, int>>& files,
+                              const std::string& output, int output_version, Inputs* in) {
+  Result<Inputs> opened = OpenInputs(config, options, files, stage, sections);
+  if (!opened) {
+    std::fprintf(stderr, "triprtd_offline: %s: %s\n", stage, opened.error().message.c_str());
+    return 2;
+  }
+  *in = std::move(*opened);
+  if (UpToDate(options, *in, output, output_version)) {
+    std::printf("%s: %s is up to date (use --force to rebuild)\n", stage,
+                (options.bundle_dir / output).c_str());
+    return 0;
+  }
+  return std::nullopt;
 }
 
 int Record(const StageOptions& options, const std::string& name, int version) {
@@ -128,16 +155,14 @@ void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
 }  // namespace
 
 int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
-  Result<Inputs> in = OpenInputs(config, options, {{gait::kGaitFileName, gait::kGaitFileFormatVersion}}, "stumbles");
-  if (!in) {
-    std::fprintf(stderr, "triprtd_offline: stumbles: %s\n", in.error().message.c_str());
-    return 2;
+  Inputs inputs;
+  if (std::optional<int> rc = BeginStage("stumbles", config, options, {"model", "gaits", "stumbles"},
+                                         {{gait::kGaitFileName, gait::kGaitFileFormatVersion}},
+                                         stumble::kStumbleFileName,
+                                         stumble::kStumbleFileFormatVersion, &inputs)) {
+    return *rc;
   }
-  if (UpToDate(options, *in, stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion)) {
-    std::printf("stumbles: %s is up to date (use --force to rebuild)\n",
-                (options.bundle_dir / stumble::kStumbleFileName).c_str());
-    return 0;
-  }
+  const Inputs* in = &inputs;
   Result<std::vector<gait::Gait>> gaits = LoadGaits(options);
   if (!gaits) {
     std::fprintf(stderr, "triprtd_offline: stumbles: %s\n", gaits.error().message.c_str());
@@ -231,16 +256,13 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
 }
 
 int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
-  Result<Inputs> in = OpenInputs(config, options, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}}, "fits");
-  if (!in) {
-    std::fprintf(stderr, "triprtd_offline: fits: %s\n", in.error().message.c_str());
-    return 2;
+  Inputs inputs;
+  if (std::optional<int> rc = BeginStage(
+          "fits", config, options, {"model"}, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}},
+          stumble::kFitFileName, stumble::kFitFileFormatVersion, &inputs)) {
+    return *rc;
   }
-  if (UpToDate(options, *in, stumble::kFitFileName, stumble::kFitFileFormatVersion)) {
-    std::printf("fits: %s is up to date (use --force to rebuild)\n",
-                (options.bundle_dir / stumble::kFitFileName).c_str());
-    return 0;
-  }
+  const Inputs* in = &inputs;
   const auto start = Clock::now();
   Result<std::vector<stumble::StepLengthRecoveries>> library =
       stumble::LoadRecoveries(options.bundle_dir / stumble::kStumbleFileName);
@@ -292,19 +314,15 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
 }
 
 int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) {
-  Result<Inputs> in = OpenInputs(config, options,
-                                 {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
-                                  {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
-                                 "targetsets");
-  if (!in) {
-    std::fprintf(stderr, "triprtd_offline: targetsets: %s\n", in.error().message.c_str());
-    return 2;
+  Inputs inputs;
+  if (std::optional<int> rc = BeginStage("targetsets", config, options, {"model", "gaits", "targetsets"},
+                                         {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
+                                          {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
+                                         targetset::kTargetSetFileName,
+                                         targetset::kTargetSetFileFormatVersion, &inputs)) {
+    return *rc;
   }
-  if (UpToDate(options, *in, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion)) {
-    std::printf("targetsets: %s is up to date (use --force to rebuild)\n",
-                (options.bundle_dir / targetset::kTargetSetFileName).c_str());
-    return 0;
-  }
+  const Inputs* in = &inputs;
   Result<std::vector<gait::Gait>> gaits = LoadGaits(options);
   Result<std::vector<stumble::StepLengthFit>> fits =
       stumble::LoadFits(options.bundle_dir / stumble::kFitFileName);

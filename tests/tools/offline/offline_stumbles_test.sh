@@ -36,6 +36,15 @@ done
 run targetsets >"$work/log" 2>&1
 grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "second targetsets run was not skipped"; }
 
+# Editing a stumbles key reruns the stumbles stage but not the gaits stage (each stage hashes
+# only the config sections it reads).
+sed -i 's/^  convergence_tolerance: 0.02  # recovered/  convergence_tolerance: 0.021 # recovered/' "$work/offline.yaml"
+grep -q "convergence_tolerance: 0.021" "$work/offline.yaml" || fail "could not edit the stumbles section"
+run gaits >"$work/log" 2>&1
+grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "a stumbles edit re-solved the gaits"; }
+run stumbles >"$work/log" 2>&1 || { cat "$work/log"; fail "stumbles rerun failed"; }
+grep -q "is up to date" "$work/log" && { cat "$work/log"; fail "a stumbles edit did not rerun the stage"; }
+
 # A truncated fits.json: targetsets refuses it and names the file.
 head -c 1000 "$work/bundle/fits.json" >"$work/t" && cp "$work/t" "$work/bundle/fits.json"
 set +e; run targetsets --force >"$work/err" 2>&1; rc=$?; set -e
