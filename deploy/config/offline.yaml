@@ -45,8 +45,11 @@ stumbles:
   knee_lift: 0.0               # extra mid-swing knee flexion [rad]; measured: 0.3 makes the
                                # stance foot slip in every trial
   # Trip severity and leg retraction, linear in step length between the shortest and the
-  # longest gait. Measured: with a 10 N·m hold no knee plan on the search grid recovers a
-  # 0.55 m step (0 of 289), so the catch is milder for the faster, longer steps.
+  # longest gait. These holds slow the caught foot but do not pin it: at 0.44 m (5.6 N·m) it
+  # still moves 15 cm of the 19 cm it would move uncaught. Measured at 0.44 m, k = 0.5, over
+  # the 289-plan knee grid: holds of 15 N·m and more (drift ≤ 10 cm; 50 N·m: 4 cm) leave no
+  # recovering plan for any tried recovery timing, retraction, knee lift, torso gains, or μ up
+  # to 5; with a 10 N·m hold no plan recovers a 0.55 m step. See the stumble issue's note.
   hold_torque_limit: {shortest: 10.0, longest: 2.0}   # [N·m], > 0
   retraction_rate: {shortest: 1.0, longest: 0.0}      # swing-hip backward rate at landing [rad/s]
   swing_gains: [1500, 60]      # swing hip/knee PD [N·m/rad, N·m·s/rad]

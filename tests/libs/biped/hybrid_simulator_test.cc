@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -177,6 +178,63 @@ TEST(HybridSimulatorTest, FallStepTooLong) {
   const SimulationResult r = RunToFall(testing::TextbookPostImpactState(model), &pd, config);
   EXPECT_EQ(r.fall_reason, FallReason::kStepTooLong);
   EXPECT_NEAR(r.final_time, 0.3, 0.02);
+}
+
+// The stepping PD controller that switches mode at two phases; after the first switch it adds
+// a constant torque (a discontinuous control law, like the toe catch's).
+class TwoSwitchController final : public Controller {
+ public:
+  TwoSwitchController(double theta_a, double theta_b) : thetas_{theta_a, theta_b} {}
+  Torques Compute(double t, const BipedState& x, const ControlContext& context) override {
+    return pd_.Compute(t, x, context) + (mode_ == 1 ? Torques::Constant(3.0) : Torques::Zero());
+  }
+  double NextSwitchPhase() const override {
+    return mode_ < 2 ? thetas_[mode_] : std::numeric_limits<double>::quiet_NaN();
+  }
+  void OnPhaseSwitch(double t, const BipedState& x, const ControlContext&) override {
+    phase_at_switch.push_back(Phase(x.q));
+    time_at_switch.push_back(t);
+    ++mode_;
+  }
+  std::vector<double> phase_at_switch, time_at_switch;
+
+ private:
+  JointPdController pd_{testing::SteppingPdConfig()};
+  double thetas_[2];
+  int mode_ = 0;
+};
+
+TEST(HybridSimulatorTest, PhaseSwitchesHappenExactlyAtTheirPhase) {
+  const BipedModel model(RabbitParams());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  JointPdController pd(testing::SteppingPdConfig());
+  const SimulationResult plain = Simulate(model, x0, &pd, OneStepConfig());
+  ASSERT_EQ(plain.status, SimulationResult::Status::kCompletedSteps) << plain.fall_detail;
+  const double theta0 = Phase(x0.q), theta1 = Phase(plain.steps[0].pre_impact.q);
+  const double theta_a = theta0 + 0.3 * (theta1 - theta0), theta_b = theta0 + 0.6 * (theta1 - theta0);
+
+  std::vector<double> switch_times[2];
+  int run = 0;
+  for (double max_dt : {5e-2, 1e-3}) {
+    TwoSwitchController controller(theta_a, theta_b);
+    SimulatorConfig config = OneStepConfig();
+    config.max_dt = max_dt;
+    const SimulationResult r = Simulate(model, x0, &controller, config);
+    ASSERT_EQ(r.status, SimulationResult::Status::kCompletedSteps) << r.fall_detail;
+    ASSERT_EQ(controller.phase_at_switch.size(), 2u);
+    EXPECT_NEAR(controller.phase_at_switch[0], theta_a, 1e-9);
+    EXPECT_NEAR(controller.phase_at_switch[1], theta_b, 1e-9);
+    int logged = 0;
+    for (const Event& e : r.events) logged += e.kind == EventKind::kPhaseSwitch;
+    EXPECT_EQ(logged, 2);
+    // Samples stay on their grid and in time order across the restarts.
+    for (size_t i = 1; i < r.samples.size(); ++i) EXPECT_GT(r.samples[i].t, r.samples[i - 1].t);
+    switch_times[run++] = controller.time_at_switch;
+  }
+  testing::ReportMeasured("phase_switch_time_difference_coarse_fine_s",
+                          std::abs(switch_times[0][1] - switch_times[1][1]));
+  EXPECT_NEAR(switch_times[0][0], switch_times[1][0], 1e-7);
+  EXPECT_NEAR(switch_times[0][1], switch_times[1][1], 1e-7);
 }
 
 TEST(HybridSimulatorTest, FallSwingFootScuffWhileGuardMasked) {

@@ -3,9 +3,10 @@
 ///
 /// One walking step of a gait, prosthesis in stance, runs in four modes:
 ///   before   s < onset: the nominal phase-based controller;
-///   catch    onset ≤ s < release (θ-range 60–80 %): the swing foot is held where it was
-///            caught by a torque-limited hold (swing hip and knee track the inverse
-///            kinematics of the caught point); the heel-strike guard is masked;
+///   catch    onset ≤ s < release (θ-range 60–80 %): the swing hip and knee track the
+///            inverse kinematics of the point where the foot was caught, with torques
+///            bounded by hold_torque_limit; the heel-strike guard is masked. A small bound
+///            slows the foot rather than pinning it (measured in the tests);
 ///   recovery s ≥ release until heel strike: the swing hip and knee move by quintic
 ///            Hermite paths (continuing their velocities at release, arriving at rest) to
 ///            final configuration k — the gait's heel-strike swing leg
