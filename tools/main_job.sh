@@ -16,9 +16,9 @@ echo "== 1/4 dependencies"
 bash tools/install_deps.sh
 echo "== 2/4 build"
 bash tools/build.sh
-echo "== 3/4 offline artifacts: gaits, stumbles, fits, target sets"
+echo "== 3/4 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
 start=$(date +%s)
-for stage in gaits stumbles fits targetsets; do
+for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done
 echo "offline stages: $(( $(date +%s) - start )) s wall"
@@ -27,7 +27,7 @@ echo "== 4/4 simulate the nominal model under joint PD"
 
 echo
 echo "== report: $out/bundle/gaits.md"
-for report in gaits stumbles fits targetsets; do cat "$out/bundle/$report.md"; echo; done
+for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.md"; echo; done
 cat <<TXT
 
 main job done:
@@ -39,6 +39,7 @@ main job done:
   $out/bundle/plots/stumble_example/{recovery,nominal_knee}/);
 - eq. (9) fits: $out/bundle/fits.json (+ fits.md); target sets: $out/bundle/targetsets.json
   (+ targetsets.md, Fig. 2a-style plots in $out/bundle/plots/targetsets/).
-Not yet part of the main job (open issues): reachable sets, planner, DDS deployment,
-experiment report.
+- heel-strike joint reachable sets: $out/bundle/reach.json (+ reach.md: sampled containment
+  and tightness).
+Not yet part of the main job (open issues): planner, DDS deployment, experiment report.
 TXT

@@ -1,5 +1,5 @@
 /// triprtd_offline: the offline pipeline that builds the artifact bundle, one stage per
-/// subcommand. Stages: `gaits`, `stumbles`, `fits`, `targetsets`. Exit status: 0 done, 1 could not run, 2 bad config,
+/// subcommand. Stages: `gaits`, `stumbles`, `fits`, `targetsets`, `reach`. Exit status: 0 done, 1 could not run, 2 bad config,
 /// 3 finished but some step length has no gait (named in the output and the report).
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "gait_stage.h"
+#include "reach_stage.h"
 #include "stumble_stages.h"
 #include "offline_config.h"
 #include "triprtd/common/log.h"
@@ -33,8 +34,10 @@ int main(int argc, char** argv) {
   CLI::App* fits = app.add_subcommand("fits", "Eq. (9) trajectory fits of the recoveries, with held-out quality");
   CLI::App* targetsets = app.add_subcommand(
       "targetsets", "Target sets X_T: labelled (k_h, k_p) grid, CGAL hull, failures cut out");
+  CLI::App* reach = app.add_subcommand(
+      "reach", "Heel-strike joint reachable sets (polynomial zonotopes) per step length and subinterval");
   app.require_subcommand(1);
-  for (CLI::App* sub : {gaits, stumbles, fits, targetsets}) sub->fallthrough();  // options may follow
+  for (CLI::App* sub : {gaits, stumbles, fits, targetsets, reach}) sub->fallthrough();  // options may follow
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
     if (stumbles->parsed()) return triprtd::offline::RunStumbleStage(*config, options);
     if (fits->parsed()) return triprtd::offline::RunFitStage(*config, options);
     if (targetsets->parsed()) return triprtd::offline::RunTargetSetStage(*config, options);
+    if (reach->parsed()) return triprtd::offline::RunReachStage(*config, options);
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "triprtd_offline: %s\n", error.what());

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end check of the `stumbles`, `fits` and `targetsets` stages on a small library (3 gaits,
+# End-to-end check of the `stumbles`, `fits`, `targetsets` and `reach` stages on a small library (3 gaits,
 # 7 final configurations, a 9×9 knee-plan grid, a 5×5 target-set grid): each stage writes its
 # file and report into the bundle with a checksum, reruns are skipped as up to date, and a
 # truncated or corrupted input file is refused with a message naming it (exit 2).
@@ -28,7 +28,10 @@ cat "$work/log"
 run targetsets >"$work/log" 2>&1 || { cat "$work/log"; fail "targetsets stage failed"; }
 cat "$work/log"
 grep -q "0 failures inside X_T" "$work/log" || fail "failures left inside X_T"
-for f in stumbles.json stumbles.md fits.json fits.md targetsets.json targetsets.md; do
+run reach >"$work/log" 2>&1 || { cat "$work/log"; fail "reach stage failed"; }
+cat "$work/log"
+grep -q "sampled heel strikes, 0 outside" "$work/log" || fail "a sampled heel strike fell outside X_R"
+for f in stumbles.json stumbles.md fits.json fits.md targetsets.json targetsets.md reach.json reach.md; do
   [ -s "$work/bundle/$f" ] || fail "missing $f"
   case $f in *.json) grep -q "$(sha256sum "$work/bundle/$f" | cut -d' ' -f1)" "$work/bundle/manifest.json" \
     || fail "manifest checksum does not match $f";; esac

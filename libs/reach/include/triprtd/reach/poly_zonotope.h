@@ -1,0 +1,122 @@
+#pragma once
+/// Polynomial zonotopes (Kochdumper & Althoff, "Sparse polynomial zonotopes", 2021) on Eigen:
+///   PZ = { c + Σ_i G(:,i) Π_k α_k^E(k,i) + Σ_j GI(:,j) β_j  |  α, β ∈ [−1, 1] }
+/// with exponent tracking: row k of E belongs to the factor with global id ids[k], so two sets
+/// that share a factor id share its value — sums and products stay exact where the factor is
+/// the same (here: the human and prosthesis trajectory parameters κ_h, κ_p). The columns of GI
+/// are independent factors, each used once (a fresh factor per column).
+///
+/// Every operation returns an enclosure of the exact result; nothing is ever dropped — a
+/// generator that must go is boxed into independent generators (which are fresh factors).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace triprtd::reach {
+
+using FactorId = std::int32_t;
+using ExponentMatrix = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic>;
+
+/// A fresh, process-wide unique factor id (thread-safe), for independent dependent factors.
+FactorId NewFactorId();
+
+struct PolyZonotope {
+  Eigen::VectorXd c;            ///< centre, n
+  Eigen::MatrixXd g;            ///< dependent generators, n × h
+  ExponentMatrix e;             ///< exponents, p × h (p = ids.size())
+  std::vector<FactorId> ids;    ///< factor ids of the rows of e, strictly increasing
+  Eigen::MatrixXd gi;           ///< independent generators, n × q
+
+  int dim() const { return static_cast<int>(c.size()); }
+  int dependent() const { return static_cast<int>(g.cols()); }
+  int independent() const { return static_cast<int>(gi.cols()); }
+
+  /// The point {c}.
+  static PolyZonotope Point(const Eigen::VectorXd& c);
+  /// c + g·α_id (one linear factor).
+  static PolyZonotope Linear(const Eigen::VectorXd& c, const Eigen::VectorXd& g, FactorId id);
+
+  /// Throws ContractViolation if the shapes disagree, ids are not strictly increasing, an
+  /// exponent is negative, or a value is not finite.
+  void Validate() const;
+
+  /// The value at given dependent factor values (`values[k]` for ids[k]) and independent
+  /// factor values `beta` (size q; empty = all zero).
+  Eigen::VectorXd Evaluate(const Eigen::VectorXd& values, const Eigen::VectorXd& beta = {}) const;
+};
+
+/// Merges columns with equal exponents, moves the all-zero-exponent column into c and
+/// removes exactly-zero generators and unused factor rows. Same set.
+PolyZonotope Compact(PolyZonotope z);
+
+/// {a(α) + b(α)}: factors with the same id take the same value (dependency-preserving).
+PolyZonotope ExactPlus(const PolyZonotope& a, const PolyZonotope& b);
+/// {x + y | x ∈ a, y ∈ b} with a and b independent: b's factors are renamed fresh first.
+PolyZonotope MinkowskiSum(const PolyZonotope& a, const PolyZonotope& b);
+/// {M x}.
+PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z);
+/// ⊇ {M x | M ∈ [lo, hi], x ∈ z}: mid·z ⊕ rad·|z| (the magnitude bound of z boxed).
+PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, const PolyZonotope& z);
+
+/// A matrix polynomial zonotope: C + Σ_i G_i α^E_i + Σ_j GI_j β_j with matrix coefficients,
+/// stored column-major as a PolyZonotope of dimension rows·cols.
+struct MatPolyZonotope {
+  int rows = 0, cols = 0;
+  PolyZonotope z;
+};
+/// The exact rotation set {R(φ) : (cos φ, sin φ) ∈ u} for a 2-D set u of (cos, sin): the
+/// entries of R are linear in (cos φ, sin φ), so this is exact.
+MatPolyZonotope RotationOf(const PolyZonotope& u);
+
+/// ⊇ {M(α, β) x(α, β')}: products of dependent terms are exact (exponents add for shared ids);
+/// every product involving an independent generator becomes a new independent generator.
+PolyZonotope Multiply(const MatPolyZonotope& m, const PolyZonotope& x);
+/// ⊇ {s(α)·x(α)} for a 1-D s (scalar times vector), with the same rules.
+PolyZonotope ScalarTimes(const PolyZonotope& s, const PolyZonotope& x);
+
+/// Bounds of a monomial Π α_k^E_k over [−1, 1]: [0, 1] if every exponent is even, else [−1, 1].
+bool AllEven(const ExponentMatrix& e, int column);
+
+/// Keeps at most `max_independent` independent generators (the largest by 2-norm; the rest are
+/// boxed into n new ones, so max_independent ≥ n) and boxes every dependent generator whose
+/// monomial involves a factor outside `keep` when more than `max_dependent` dependent
+/// generators remain (smallest first). Monomials only in `keep` are never touched.
+PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, int max_dependent,
+                    int max_independent);
+
+/// The zonotope c + G β ⊇ z (all factors treated as independent; even monomials by the
+/// [0, 1] rule: centre g/2, generator g/2).
+struct Zonotope {
+  Eigen::VectorXd c;
+  Eigen::MatrixXd g;
+};
+Zonotope ToZonotope(const PolyZonotope& z);
+/// The interval hull [lo, hi] ⊇ z.
+void IntervalHull(const PolyZonotope& z, Eigen::VectorXd* lo, Eigen::VectorXd* hi);
+
+/// Substitutes α_id = value (value ∈ [−1, 1]): the subset where that factor is fixed.
+PolyZonotope SliceAtPoint(const PolyZonotope& z, FactorId id, double value);
+/// Restricts α_id to [lo, hi] ⊆ [−1, 1] and renormalises it onto [−1, 1] under the same id:
+/// α = m + r α' with the binomial expansion of every power (exact).
+PolyZonotope SliceOnInterval(const PolyZonotope& z, FactorId id, double lo, double hi);
+
+/// For a z whose dependent part involves only factor `id` (and no independent generators):
+/// its value and derivative d/dα at α_id = value.
+Eigen::VectorXd EvaluateIn(const PolyZonotope& z, FactorId id, double value,
+                           Eigen::VectorXd* derivative = nullptr);
+
+/// z = poly(α_id) ⊕ buffer: poly holds c and the monomials in `id` alone; every other term
+/// (other factors, mixed terms, independent generators) goes into the zonotope buffer, which
+/// therefore does not depend on α_id (the paper's eq. 14).
+struct SplitResult {
+  PolyZonotope poly;
+  Zonotope buffer;
+};
+SplitResult SplitOnFactor(const PolyZonotope& z, FactorId id);
+
+/// Whether a 2-D point lies in a 2-D zonotope (exact up to `tolerance`, by its polygon).
+bool Contains2d(const Zonotope& z, const Eigen::Vector2d& point, double tolerance = 1e-12);
+
+}  // namespace triprtd::reach

@@ -1,0 +1,493 @@
+#include "triprtd/reach/poly_zonotope.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+
+#include "triprtd/common/check.h"
+
+namespace triprtd::reach {
+namespace {
+
+// Factor ids below this are reserved for named factors (κ_h, κ_p); fresh ones start here.
+constexpr FactorId kFirstFreshId = 1000;
+
+std::vector<FactorId> UnionIds(const std::vector<FactorId>& a, const std::vector<FactorId>& b) {
+  std::vector<FactorId> out;
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+// The exponent matrix of `z` with its rows placed at the positions of `ids` (a superset).
+ExponentMatrix Expand(const PolyZonotope& z, const std::vector<FactorId>& ids) {
+  ExponentMatrix out = ExponentMatrix::Zero(static_cast<int>(ids.size()), z.dependent());
+  size_t k = 0;
+  for (size_t row = 0; row < z.ids.size(); ++row) {
+    while (ids[k] != z.ids[row]) ++k;
+    out.row(static_cast<int>(k)) = z.e.row(static_cast<int>(row));
+  }
+  return out;
+}
+
+Eigen::MatrixXd HStack(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int rows) {
+  Eigen::MatrixXd out(rows, a.cols() + b.cols());
+  if (a.cols()) out.leftCols(a.cols()) = a;
+  if (b.cols()) out.rightCols(b.cols()) = b;
+  return out;
+}
+
+ExponentMatrix HStackE(const ExponentMatrix& a, const ExponentMatrix& b, int rows) {
+  ExponentMatrix out(rows, a.cols() + b.cols());
+  if (a.cols()) out.leftCols(a.cols()) = a;
+  if (b.cols()) out.rightCols(b.cols()) = b;
+  return out;
+}
+
+// The box Σ|terms| as n independent generators (diagonal), only rows with a nonzero radius.
+Eigen::MatrixXd BoxOf(const Eigen::VectorXd& radius) {
+  int count = 0;
+  for (int i = 0; i < radius.size(); ++i) count += radius[i] > 0.0;
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(radius.size(), count);
+  int col = 0;
+  for (int i = 0; i < radius.size(); ++i) {
+    if (radius[i] > 0.0) out(i, col++) = radius[i];
+  }
+  return out;
+}
+
+// ⊇ {f(a, b)} for bilinear f(u, v, out) (see Multiply); f writes into `out`.
+template <typename F>
+PolyZonotope BilinearProduct(const PolyZonotope& a, const PolyZonotope& b, int out_dim, F f) {
+  PolyZonotope out;
+  out.ids = UnionIds(a.ids, b.ids);
+  const ExponentMatrix ea = Expand(a, out.ids), eb = Expand(b, out.ids);
+  const int p = static_cast<int>(out.ids.size());
+  const int ha = a.dependent(), hb = b.dependent();
+  out.c.resize(out_dim);
+  f(a.c, b.c, out.c);
+  out.g.resize(out_dim, ha + hb + ha * hb);
+  out.e.resize(p, ha + hb + ha * hb);
+  int col = 0;
+  for (int i = 0; i < ha; ++i, ++col) {
+    f(a.g.col(i), b.c, out.g.col(col));
+    out.e.col(col) = ea.col(i);
+  }
+  for (int j = 0; j < hb; ++j, ++col) {
+    f(a.c, b.g.col(j), out.g.col(col));
+    out.e.col(col) = eb.col(j);
+  }
+  for (int i = 0; i < ha; ++i) {
+    for (int j = 0; j < hb; ++j, ++col) {
+      f(a.g.col(i), b.g.col(j), out.g.col(col));
+      out.e.col(col) = ea.col(i) + eb.col(j);
+    }
+  }
+  // Every term with an independent factor β: |β·(anything in [−1, 1])| ≤ 1, so each such
+  // product is a new independent generator (a fresh factor).
+  const int qa = a.independent(), qb = b.independent();
+  out.gi.resize(out_dim, qa * (1 + hb + qb) + qb * (1 + ha));
+  col = 0;
+  for (int i = 0; i < qa; ++i) {
+    f(a.gi.col(i), b.c, out.gi.col(col++));
+    for (int j = 0; j < hb; ++j) f(a.gi.col(i), b.g.col(j), out.gi.col(col++));
+    for (int j = 0; j < qb; ++j) f(a.gi.col(i), b.gi.col(j), out.gi.col(col++));
+  }
+  for (int j = 0; j < qb; ++j) {
+    f(a.c, b.gi.col(j), out.gi.col(col++));
+    for (int i = 0; i < ha; ++i) f(a.g.col(i), b.gi.col(j), out.gi.col(col++));
+  }
+  return Compact(std::move(out));
+}
+
+double Binomial(int n, int k) {
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+}  // namespace
+
+FactorId NewFactorId() {
+  static std::atomic<FactorId> next{kFirstFreshId};
+  return next++;
+}
+
+PolyZonotope PolyZonotope::Point(const Eigen::VectorXd& c) {
+  PolyZonotope z;
+  z.c = c;
+  z.g = Eigen::MatrixXd(c.size(), 0);
+  z.e = ExponentMatrix(0, 0);
+  z.gi = Eigen::MatrixXd(c.size(), 0);
+  return z;
+}
+
+PolyZonotope PolyZonotope::Linear(const Eigen::VectorXd& c, const Eigen::VectorXd& g, FactorId id) {
+  TRIPRTD_THROW_UNLESS(c.size() == g.size(), "PolyZonotope::Linear: c and g differ in size");
+  PolyZonotope z = Point(c);
+  z.g = g;
+  z.e = ExponentMatrix::Ones(1, 1);
+  z.ids = {id};
+  return z;
+}
+
+void PolyZonotope::Validate() const {
+  const int n = dim();
+  TRIPRTD_THROW_UNLESS(g.rows() == n && gi.rows() == n,
+                       "PolyZonotope: generator rows " << g.rows() << "/" << gi.rows()
+                                                       << " differ from dimension " << n);
+  TRIPRTD_THROW_UNLESS(e.cols() == g.cols() && e.rows() == static_cast<int>(ids.size()),
+                       "PolyZonotope: exponent matrix is " << e.rows() << "×" << e.cols()
+                                                           << ", expected " << ids.size() << "×"
+                                                           << g.cols());
+  for (size_t k = 1; k < ids.size(); ++k) {
+    TRIPRTD_THROW_UNLESS(ids[k - 1] < ids[k], "PolyZonotope: ids must be strictly increasing");
+  }
+  TRIPRTD_THROW_UNLESS(e.size() == 0 || e.minCoeff() >= 0, "PolyZonotope: negative exponent");
+  TRIPRTD_THROW_UNLESS(c.allFinite() && g.allFinite() && gi.allFinite(),
+                       "PolyZonotope: non-finite centre or generator");
+}
+
+Eigen::VectorXd PolyZonotope::Evaluate(const Eigen::VectorXd& values,
+                                       const Eigen::VectorXd& beta) const {
+  TRIPRTD_THROW_UNLESS(values.size() == static_cast<Eigen::Index>(ids.size()),
+                       "PolyZonotope::Evaluate: " << values.size() << " factor values for "
+                                                  << ids.size() << " factors");
+  TRIPRTD_THROW_UNLESS(beta.size() == 0 || beta.size() == gi.cols(),
+                       "PolyZonotope::Evaluate: " << beta.size() << " independent values for "
+                                                  << gi.cols() << " generators");
+  Eigen::VectorXd out = c;
+  for (int i = 0; i < g.cols(); ++i) {
+    double m = 1.0;
+    for (int k = 0; k < e.rows(); ++k) m *= std::pow(values[k], e(k, i));
+    out += m * g.col(i);
+  }
+  if (beta.size()) out += gi * beta;
+  return out;
+}
+
+PolyZonotope Compact(PolyZonotope z) {
+  const int n = z.dim(), p = static_cast<int>(z.ids.size());
+  // Unique exponent columns by linear search: the sets here hold tens of generators, where
+  // this beats a map (no allocation per column).
+  Eigen::MatrixXd g(n, z.dependent());
+  ExponentMatrix e(p, z.dependent());
+  int h = 0;
+  for (int i = 0; i < z.dependent(); ++i) {
+    if (p == 0 || (z.e.col(i).array() == 0).all()) {
+      z.c += z.g.col(i);
+      continue;
+    }
+    int found = -1;
+    for (int k = 0; k < h && found < 0; ++k) {
+      if ((e.col(k).array() == z.e.col(i).array()).all()) found = k;
+    }
+    if (found >= 0) {
+      g.col(found) += z.g.col(i);
+    } else {
+      g.col(h) = z.g.col(i);
+      e.col(h++) = z.e.col(i);
+    }
+  }
+  // Drop exactly-zero generators (never small ones) and factor rows no longer used.
+  std::vector<int> keep_cols;
+  std::vector<char> used(p, 0);
+  for (int k = 0; k < h; ++k) {
+    if ((g.col(k).array() == 0.0).all()) continue;
+    keep_cols.push_back(k);
+    for (int r = 0; r < p; ++r) used[r] |= e(r, k) != 0;
+  }
+  PolyZonotope out;
+  out.c = z.c;
+  for (int r = 0; r < p; ++r) {
+    if (used[r]) out.ids.push_back(z.ids[r]);
+  }
+  out.g.resize(n, static_cast<int>(keep_cols.size()));
+  out.e.resize(static_cast<int>(out.ids.size()), static_cast<int>(keep_cols.size()));
+  for (size_t k = 0; k < keep_cols.size(); ++k) {
+    out.g.col(static_cast<int>(k)) = g.col(keep_cols[k]);
+    for (int r = 0, row = 0; r < p; ++r) {
+      if (used[r]) out.e(row++, static_cast<int>(k)) = e(r, keep_cols[k]);
+    }
+  }
+  int q = 0;
+  for (int j = 0; j < z.independent(); ++j) q += !(z.gi.col(j).array() == 0.0).all();
+  out.gi.resize(n, q);
+  for (int j = 0, k = 0; j < z.independent(); ++j) {
+    if (!(z.gi.col(j).array() == 0.0).all()) out.gi.col(k++) = z.gi.col(j);
+  }
+  return out;
+}
+
+PolyZonotope ExactPlus(const PolyZonotope& a, const PolyZonotope& b) {
+  TRIPRTD_THROW_UNLESS(a.dim() == b.dim(), "ExactPlus: dimensions " << a.dim() << " and " << b.dim());
+  PolyZonotope out;
+  out.ids = UnionIds(a.ids, b.ids);
+  const int n = a.dim(), p = static_cast<int>(out.ids.size());
+  out.c = a.c + b.c;
+  out.g = HStack(a.g, b.g, n);
+  out.e = HStackE(Expand(a, out.ids), Expand(b, out.ids), p);
+  out.gi = HStack(a.gi, b.gi, n);
+  return Compact(std::move(out));
+}
+
+PolyZonotope MinkowskiSum(const PolyZonotope& a, const PolyZonotope& b) {
+  PolyZonotope fresh = b;
+  for (FactorId& id : fresh.ids) id = NewFactorId();  // increasing, and above every other id
+  return ExactPlus(a, fresh);
+}
+
+PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z) {
+  TRIPRTD_THROW_UNLESS(m.cols() == z.dim(), "LinearMap: matrix has " << m.cols()
+                                                                    << " columns for dimension " << z.dim());
+  PolyZonotope out;
+  out.c = m * z.c;
+  out.g = m * z.g;
+  out.e = z.e;
+  out.ids = z.ids;
+  out.gi = m * z.gi;
+  return Compact(std::move(out));
+}
+
+PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, const PolyZonotope& z) {
+  TRIPRTD_THROW_UNLESS(lo.rows() == hi.rows() && lo.cols() == hi.cols() && lo.cols() == z.dim(),
+                       "IntervalMap: bounds and set do not match");
+  TRIPRTD_THROW_UNLESS((lo.array() <= hi.array()).all(), "IntervalMap: lo > hi somewhere");
+  const Eigen::MatrixXd mid = 0.5 * (lo + hi), rad = 0.5 * (hi - lo);
+  Eigen::VectorXd zlo, zhi;
+  IntervalHull(z, &zlo, &zhi);
+  const Eigen::VectorXd magnitude = zlo.cwiseAbs().cwiseMax(zhi.cwiseAbs());
+  PolyZonotope out = LinearMap(mid, z);
+  const Eigen::MatrixXd box = BoxOf(rad * magnitude);
+  out.gi = HStack(out.gi, box, out.dim());
+  return out;
+}
+
+MatPolyZonotope RotationOf(const PolyZonotope& u) {
+  TRIPRTD_THROW_UNLESS(u.dim() == 2, "RotationOf: expects (cos, sin), got dimension " << u.dim());
+  // Column-major R = [cos −sin; sin cos] = (cos, sin, −sin, cos).
+  Eigen::Matrix<double, 4, 2> map;
+  map << 1, 0, 0, 1, 0, -1, 1, 0;
+  return {2, 2, LinearMap(map, u)};
+}
+
+PolyZonotope Multiply(const MatPolyZonotope& m, const PolyZonotope& x) {
+  TRIPRTD_THROW_UNLESS(m.cols == x.dim() && m.z.dim() == m.rows * m.cols,
+                       "Multiply: " << m.rows << "×" << m.cols << " matrix set and dimension "
+                                    << x.dim());
+  const int rows = m.rows, cols = m.cols;
+  return BilinearProduct(m.z, x, rows, [rows, cols](const auto& a, const auto& v, auto&& out) {
+    out.noalias() = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(
+                        a.data(), rows, cols, Eigen::OuterStride<>(rows)) * v;
+  });
+}
+
+PolyZonotope ScalarTimes(const PolyZonotope& s, const PolyZonotope& x) {
+  TRIPRTD_THROW_UNLESS(s.dim() == 1, "ScalarTimes: the scalar set has dimension " << s.dim());
+  return BilinearProduct(s, x, x.dim(), [](const auto& a, const auto& v, auto&& out) {
+    out = a[0] * v;
+  });
+}
+
+bool AllEven(const ExponentMatrix& e, int column) {
+  for (int k = 0; k < e.rows(); ++k) {
+    if (e(k, column) % 2 != 0) return false;
+  }
+  return true;
+}
+
+PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, int max_dependent,
+                    int max_independent) {
+  const int n = z.dim();
+  TRIPRTD_THROW_UNLESS(max_independent >= n && max_dependent >= 0,
+                       "Reduce: need max_independent >= dimension " << n << " and max_dependent >= 0");
+  PolyZonotope out = z;
+  Eigen::VectorXd radius = Eigen::VectorXd::Zero(n);
+  // Dependent generators with a factor outside `keep`, smallest first, until few enough.
+  if (z.dependent() > max_dependent) {
+    std::vector<char> keep_row(z.ids.size());
+    for (size_t k = 0; k < z.ids.size(); ++k) {
+      keep_row[k] = std::find(keep.begin(), keep.end(), z.ids[k]) != keep.end();
+    }
+    std::vector<int> candidates;
+    for (int i = 0; i < z.dependent(); ++i) {
+      bool only_kept = true;
+      for (size_t k = 0; k < z.ids.size(); ++k) {
+        if (z.e(static_cast<int>(k), i) != 0 && !keep_row[k]) only_kept = false;
+      }
+      if (!only_kept) candidates.push_back(i);
+    }
+    const Eigen::VectorXd norms = z.g.colwise().norm().transpose();
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return norms[a] < norms[b]; });
+    const int excess = std::min<int>(z.dependent() - max_dependent, static_cast<int>(candidates.size()));
+    std::vector<char> boxed(z.dependent(), 0);
+    for (int k = 0; k < excess; ++k) {
+      const int i = candidates[k];
+      boxed[i] = 1;
+      if (AllEven(z.e, i)) {  // g·m with m ∈ [0, 1]: centre g/2, radius |g|/2
+        out.c += 0.5 * z.g.col(i);
+        radius += 0.5 * z.g.col(i).cwiseAbs();
+      } else {
+        radius += z.g.col(i).cwiseAbs();
+      }
+    }
+    int h = 0;
+    for (int i = 0; i < z.dependent(); ++i) h += !boxed[i];
+    out.g.resize(n, h);
+    out.e.resize(z.e.rows(), h);
+    for (int i = 0, col = 0; i < z.dependent(); ++i) {
+      if (boxed[i]) continue;
+      out.g.col(col) = z.g.col(i);
+      out.e.col(col++) = z.e.col(i);
+    }
+  }
+  // Independent generators: keep the largest, box the rest.
+  Eigen::MatrixXd kept_gi = z.gi;
+  if (z.independent() + (radius.array() > 0).count() > max_independent) {
+    std::vector<int> order(z.independent());
+    std::iota(order.begin(), order.end(), 0);
+    const Eigen::VectorXd norms = z.gi.colwise().norm().transpose();
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return norms[a] > norms[b]; });
+    const int keep_count = std::max(0, std::min<int>(max_independent - n, z.independent()));
+    kept_gi.resize(n, keep_count);
+    for (int k = 0; k < z.independent(); ++k) {
+      if (k < keep_count) {
+        kept_gi.col(k) = z.gi.col(order[k]);
+      } else {
+        radius += z.gi.col(order[k]).cwiseAbs();
+      }
+    }
+  }
+  out.gi = HStack(kept_gi, BoxOf(radius), n);
+  return Compact(std::move(out));
+}
+
+Zonotope ToZonotope(const PolyZonotope& z) {
+  Zonotope out;
+  out.c = z.c;
+  out.g.resize(z.dim(), z.dependent() + z.independent());
+  for (int i = 0; i < z.dependent(); ++i) {
+    if (AllEven(z.e, i)) {
+      out.c += 0.5 * z.g.col(i);
+      out.g.col(i) = 0.5 * z.g.col(i);
+    } else {
+      out.g.col(i) = z.g.col(i);
+    }
+  }
+  if (z.independent()) out.g.rightCols(z.independent()) = z.gi;
+  return out;
+}
+
+void IntervalHull(const PolyZonotope& z, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
+  const Zonotope zz = ToZonotope(z);
+  const Eigen::VectorXd r = zz.g.cwiseAbs().rowwise().sum();
+  *lo = zz.c - r;
+  *hi = zz.c + r;
+}
+
+PolyZonotope SliceAtPoint(const PolyZonotope& z, FactorId id, double value) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(value) && value >= -1.0 && value <= 1.0,
+                       "SliceAtPoint: value must be in [-1, 1], got " << value);
+  const auto it = std::find(z.ids.begin(), z.ids.end(), id);
+  if (it == z.ids.end()) return z;
+  const int row = static_cast<int>(it - z.ids.begin());
+  PolyZonotope out = z;
+  for (int i = 0; i < z.dependent(); ++i) {
+    out.g.col(i) *= std::pow(value, z.e(row, i));
+    out.e(row, i) = 0;
+  }
+  return Compact(std::move(out));
+}
+
+PolyZonotope SliceOnInterval(const PolyZonotope& z, FactorId id, double lo, double hi) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(lo) && std::isfinite(hi) && -1.0 <= lo && lo <= hi && hi <= 1.0,
+                       "SliceOnInterval: need -1 <= lo <= hi <= 1, got [" << lo << ", " << hi << "]");
+  const auto it = std::find(z.ids.begin(), z.ids.end(), id);
+  if (it == z.ids.end()) return z;
+  const int row = static_cast<int>(it - z.ids.begin());
+  const double m = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
+  std::vector<Eigen::VectorXd> gens;
+  std::vector<Eigen::VectorXi> exps;
+  for (int i = 0; i < z.dependent(); ++i) {
+    const int power = z.e(row, i);
+    for (int t = 0; t <= power; ++t) {  // (m + r α')^power = Σ C(power, t) m^(power−t) r^t α'^t
+      const double coeff = Binomial(power, t) * std::pow(m, power - t) * std::pow(r, t);
+      Eigen::VectorXi e = z.e.col(i);
+      e[row] = t;
+      gens.push_back(coeff * z.g.col(i));
+      exps.push_back(e);
+    }
+  }
+  PolyZonotope out = z;
+  out.g.resize(z.dim(), static_cast<int>(gens.size()));
+  out.e.resize(z.e.rows(), static_cast<int>(gens.size()));
+  for (size_t k = 0; k < gens.size(); ++k) {
+    out.g.col(static_cast<int>(k)) = gens[k];
+    out.e.col(static_cast<int>(k)) = exps[k];
+  }
+  return Compact(std::move(out));
+}
+
+Eigen::VectorXd EvaluateIn(const PolyZonotope& z, FactorId id, double value,
+                           Eigen::VectorXd* derivative) {
+  TRIPRTD_THROW_UNLESS(z.independent() == 0 && (z.ids.empty() || (z.ids.size() == 1 && z.ids[0] == id)),
+                       "EvaluateIn: the set depends on more than factor " << id);
+  Eigen::VectorXd v = z.c;
+  if (derivative) *derivative = Eigen::VectorXd::Zero(z.dim());
+  for (int i = 0; i < z.dependent(); ++i) {
+    const int p = z.e(0, i);
+    v += std::pow(value, p) * z.g.col(i);
+    if (derivative && p > 0) *derivative += p * std::pow(value, p - 1) * z.g.col(i);
+  }
+  return v;
+}
+
+SplitResult SplitOnFactor(const PolyZonotope& z, FactorId id) {
+  SplitResult out;
+  const auto it = std::find(z.ids.begin(), z.ids.end(), id);
+  const int row = it == z.ids.end() ? -1 : static_cast<int>(it - z.ids.begin());
+  std::vector<int> poly_cols, rest_cols;
+  for (int i = 0; i < z.dependent(); ++i) {
+    bool only_id = row >= 0 && z.e(row, i) > 0;
+    for (int k = 0; k < z.e.rows() && only_id; ++k) only_id = k == row || z.e(k, i) == 0;
+    (only_id ? poly_cols : rest_cols).push_back(i);
+  }
+  out.poly = PolyZonotope::Point(z.c);
+  out.poly.g.resize(z.dim(), static_cast<int>(poly_cols.size()));
+  out.poly.e.resize(poly_cols.empty() ? 0 : 1, static_cast<int>(poly_cols.size()));
+  for (size_t k = 0; k < poly_cols.size(); ++k) {
+    out.poly.g.col(static_cast<int>(k)) = z.g.col(poly_cols[k]);
+    out.poly.e(0, static_cast<int>(k)) = z.e(row, poly_cols[k]);
+  }
+  if (!poly_cols.empty()) out.poly.ids = {id};
+  PolyZonotope rest = PolyZonotope::Point(Eigen::VectorXd::Zero(z.dim()));
+  rest.ids = z.ids;
+  rest.g.resize(z.dim(), static_cast<int>(rest_cols.size()));
+  rest.e.resize(z.e.rows(), static_cast<int>(rest_cols.size()));
+  for (size_t k = 0; k < rest_cols.size(); ++k) {
+    rest.g.col(static_cast<int>(k)) = z.g.col(rest_cols[k]);
+    rest.e.col(static_cast<int>(k)) = z.e.col(rest_cols[k]);
+  }
+  rest.gi = z.gi;
+  out.buffer = ToZonotope(rest);
+  return out;
+}
+
+bool Contains2d(const Zonotope& z, const Eigen::Vector2d& point, double tolerance) {
+  TRIPRTD_THROW_UNLESS(z.c.size() == 2, "Contains2d: the zonotope is not 2-D");
+  const Eigen::Vector2d d = point - z.c;
+  // A 2-D zonotope is the intersection of the slabs normal to its generators (its edges are
+  // parallel to them); the coordinate axes are added for degenerate (flat) zonotopes.
+  std::vector<Eigen::Vector2d> normals = {{1, 0}, {0, 1}};
+  for (int j = 0; j < z.g.cols(); ++j) {
+    const double norm = z.g.col(j).norm();
+    if (norm > 0) normals.emplace_back(-z.g(1, j) / norm, z.g(0, j) / norm);
+  }
+  for (const Eigen::Vector2d& n : normals) {
+    const double support = (n.transpose() * z.g).cwiseAbs().sum();
+    if (std::abs(n.dot(d)) > support + tolerance) return false;
+  }
+  return true;
+}
+
+}  // namespace triprtd::reach
