@@ -91,7 +91,8 @@ Result<std::vector<TargetSet>> LoadTargetSets(const std::filesystem::path& file)
       s.shrink.failures_inside_after = l.at("failures_inside_target").get<int>();
       s.shrink.cuts = l.at("cuts").get<int>();
       s.shrink.successes_lost = l.at("successes_lost").get<int>();
-      for (const json& x : l.at("samples")) {
+      // Samples are for reports and plots; a trimmed file (tests' fixtures) may leave them out.
+      for (const json& x : l.contains("samples") ? l.at("samples") : json::array()) {
         LabelledSample sample;
         sample.k_h = x.at("k_h").get<double>();
         sample.k_p = x.at("k_p").get<double>();

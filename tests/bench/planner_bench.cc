@@ -1,0 +1,99 @@
+// Planner subproblem cost on the library's sets (fixtures fits_rabbit.json and
+// targetsets_rabbit.json): one subproblem = compose X_R + X_C + solve, on the exact path and
+// on Ipopt, and the paper's sequential sweep of the 10 K̄p subproblems of one K̄h in one process
+// (the baseline for the distributed planner). Per-call median and p99 are the counters.
+// Run: build/tests/bench/planner_bench
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "support/biped_fixtures.h"
+#include "triprtd/planner/planner.h"
+#include "triprtd/stumble/stumble_io.h"
+#include "triprtd/targetset/target_set_io.h"
+
+namespace triprtd::planner {
+namespace {
+
+struct Data {
+  biped::BipedModel model{biped::RabbitParams()};
+  std::vector<stumble::StepLengthFit> fits;
+  std::vector<targetset::TargetSet> targets;
+  std::unique_ptr<reach::HeelStrikeReach> reach;
+  Data() {
+    const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
+    fits = *stumble::LoadFits(dir / "fits_rabbit.json");
+    targets = *targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
+    reach = std::make_unique<reach::HeelStrikeReach>(model, fits);
+  }
+};
+const Data& D() {
+  static const Data data;
+  return data;
+}
+
+void Percentiles(benchmark::State& state, std::vector<double>& micros) {
+  std::sort(micros.begin(), micros.end());
+  state.counters["median_us"] = micros[micros.size() / 2];
+  state.counters["p99_us"] = micros[static_cast<size_t>(0.99 * (micros.size() - 1))];
+}
+
+// One subproblem, cycling over every step length, K̄h and K̄p.
+template <bool kIpopt>
+void BM_Subproblem(benchmark::State& state) {
+  const Data& d = D();
+  const ExactSolver exact;
+  const IpoptSolver ipopt;
+  const Solver& solver = kIpopt ? static_cast<const Solver&>(ipopt) : exact;
+  std::vector<double> micros;
+  int i = 0, feasible = 0;
+  for (auto _ : state) {
+    const int s = i % 10, kh = (i / 10) % 10, kp = (i / 100) % 10;
+    const auto start = std::chrono::steady_clock::now();
+    const reach::HeelStrikeSet set = *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                                                       reach::UniformSubinterval(kp, 10));
+    const PlanResult plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver);
+    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    feasible += plan.feasible();
+    benchmark::DoNotOptimize(plan);
+    ++i;
+  }
+  Percentiles(state, micros);
+  state.counters["feasible_fraction"] = static_cast<double>(feasible) / i;
+}
+BENCHMARK(BM_Subproblem<false>)->Name("BM_Subproblem_Exact")->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_Subproblem<true>)->Name("BM_Subproblem_Ipopt")->Unit(benchmark::kMillisecond)->Iterations(300);
+
+// The paper's way: for one K̄h, the 10 K̄p subproblems one after another.
+template <bool kIpopt>
+void BM_SequentialSweep(benchmark::State& state) {
+  const Data& d = D();
+  const ExactSolver exact;
+  const IpoptSolver ipopt;
+  const Solver& solver = kIpopt ? static_cast<const Solver&>(ipopt) : exact;
+  std::vector<double> micros;
+  int i = 0;
+  for (auto _ : state) {
+    const int s = i % 10, kh = (i / 10) % 10;
+    const auto start = std::chrono::steady_clock::now();
+    int feasible = 0;
+    for (int kp = 0; kp < 10; ++kp) {
+      const reach::HeelStrikeSet set = *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                                                         reach::UniformSubinterval(kp, 10));
+      feasible += PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver).feasible();
+    }
+    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    benchmark::DoNotOptimize(feasible);
+    ++i;
+  }
+  Percentiles(state, micros);
+}
+BENCHMARK(BM_SequentialSweep<false>)->Name("BM_SequentialSweep_Exact")->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_SequentialSweep<true>)->Name("BM_SequentialSweep_Ipopt")->Unit(benchmark::kMillisecond)->Iterations(30);
+
+}  // namespace
+}  // namespace triprtd::planner
+
+BENCHMARK_MAIN();

@@ -1,0 +1,230 @@
+// The planner on the library's sets (fixtures: fits_rabbit.json, targetsets_rabbit.json):
+// the Pontryagin difference by sampling, the exact feasible set against a dense grid, Ipopt
+// against the exact set, the kinematic guarantee on sampled k_h, costs and bad input.
+#include "triprtd/planner/planner.h"
+
+#include <gtest/gtest.h>
+
+#include "support/biped_fixtures.h"
+#include "triprtd/common/check.h"
+#include "triprtd/common/rng.h"
+#include "triprtd/stumble/stumble_io.h"
+#include "triprtd/targetset/target_set.h"
+#include "triprtd/targetset/target_set_io.h"
+
+namespace triprtd::planner {
+namespace {
+
+class PlannerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
+    Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(dir / "fits_rabbit.json");
+    Result<std::vector<targetset::TargetSet>> sets = targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
+    ASSERT_TRUE(fits) << fits.error().message;
+    ASSERT_TRUE(sets) << sets.error().message;
+    fits_ = new std::vector<stumble::StepLengthFit>(*fits);
+    targets_ = new std::vector<targetset::TargetSet>(*sets);
+  }
+  static void TearDownTestSuite() {
+    delete fits_;
+    delete targets_;
+  }
+  reach::HeelStrikeSet Set(int s, int ih, int ip) const {
+    return *reach_.Compose(s, (*fits_)[s].onset_state.q, reach::UniformSubinterval(ih, 10),
+                           reach::UniformSubinterval(ip, 10));
+  }
+  static std::vector<stumble::StepLengthFit>* fits_;
+  static std::vector<targetset::TargetSet>* targets_;
+  const biped::BipedModel model_{biped::RabbitParams()};
+  const reach::HeelStrikeReach reach_{model_, *fits_};
+};
+std::vector<stumble::StepLengthFit>* PlannerTest::fits_ = nullptr;
+std::vector<targetset::TargetSet>* PlannerTest::targets_ = nullptr;
+
+TEST_F(PlannerTest, PontryaginDifferencePlusBufferStaysInTheTarget) {
+  Rng rng = MakeRng(5);
+  long checked = 0;
+  double worst = -1.0;
+  for (int s : {0, 4, 9}) {
+    const reach::HeelStrikeSet set = Set(s, 5, 5);
+    const ConstraintPolytope xc = PontryaginDifference((*targets_)[s].target, set.buffer);
+    ASSERT_FALSE(xc.empty());
+    for (int k = 0; k < 2000; ++k) {
+      // A random point of X_C (convex combination of its vertices) plus one of the buffer.
+      Eigen::VectorXd w(xc.vertices.size());
+      for (int i = 0; i < w.size(); ++i) w[i] = UniformScalar(&rng, 0.0, 1.0);
+      w /= w.sum();
+      Eigen::Vector2d x = Eigen::Vector2d::Zero();
+      for (int i = 0; i < w.size(); ++i) x += w[i] * xc.vertices[i];
+      Eigen::VectorXd beta(set.buffer.g.cols());
+      for (int j = 0; j < beta.size(); ++j) beta[j] = UniformScalar(&rng, -1.0, 1.0) > 0 ? 1.0 : -1.0;
+      const Eigen::Vector2d b = set.buffer.c + set.buffer.g * beta;  // buffer vertices
+      worst = std::max(worst, (*targets_)[s].target.SignedDistance(x + b));
+      ++checked;
+    }
+  }
+  testing::ReportMeasured("max signed distance of X_C ⊕ buffer samples to X_T [m]", worst);
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_GT(checked, 0);
+}
+
+TEST_F(PlannerTest, ExactFeasibleSetMatchesADenseGridOnEverySubproblem) {
+  long mismatches = 0, grid_points = 0;
+  for (int s = 0; s < 10; ++s) {
+    for (int ih = 0; ih < 10; ++ih) {
+      for (int ip = 0; ip < 10; ++ip) {
+        const reach::HeelStrikeSet set = Set(s, ih, ip);
+        const ConstraintPolytope xc = PontryaginDifference((*targets_)[s].target, set.buffer);
+        if (xc.empty()) continue;
+        const Constraint c(set, xc);
+        const auto intervals = FeasibleIntervals(c);
+        for (int g = 0; g <= 400; ++g) {
+          const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 400;
+          bool inside = false, near_edge = false;
+          for (const auto& [lo, hi] : intervals) {
+            inside |= k > lo && k < hi;
+            near_edge |= std::abs(k - lo) < 1e-9 || std::abs(k - hi) < 1e-9;
+          }
+          if (!near_edge && inside != (c.Margin(k) > 0.0)) ++mismatches;
+          ++grid_points;
+        }
+      }
+    }
+  }
+  testing::ReportMeasured("grid points checked", grid_points);
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST_F(PlannerTest, FeasiblePlansKeepEverySampledHeelStrikeInsideTheTarget) {
+  Rng rng = MakeRng(9);
+  const ExactSolver exact;
+  int feasible = 0;
+  long outside = 0, samples = 0;
+  for (int s = 0; s < 10; ++s) {
+    for (int ih = 0; ih < 10; ++ih) {
+      for (int ip = 0; ip < 10; ++ip) {
+        const reach::HeelStrikeSet set = Set(s, ih, ip);
+        const PlanResult plan = PlanSubproblem(set, (*targets_)[s].target, Cost::Zero(), exact);
+        if (!plan.feasible()) continue;
+        ++feasible;
+        EXPECT_GT(plan.margin, 0.0);
+        for (int m = 0; m < 20; ++m) {
+          const double k_h = m == 0 ? set.k_h.lo : m == 1 ? set.k_h.hi : UniformScalar(&rng, set.k_h.lo, set.k_h.hi);
+          const Eigen::Vector2d p = targetset::TargetCoordinates(
+              model_, (*fits_)[s].onset_state.q + (*fits_)[s].Offset(1.0, k_h, plan.k_p),
+              (*fits_)[s].VelocityPerTau(1.0, k_h, plan.k_p), true);
+          outside += !(*targets_)[s].target.Contains(p);
+          ++samples;
+        }
+      }
+    }
+  }
+  testing::ReportMeasured("feasible subproblems (of 1000)", feasible);
+  testing::ReportMeasured("sampled heel strikes of feasible plans", samples);
+  EXPECT_GT(feasible, 0);
+  EXPECT_EQ(outside, 0);
+}
+
+TEST_F(PlannerTest, IpoptAgreesWithTheExactSet) {
+  const ExactSolver exact;
+  const IpoptSolver ipopt;
+  int both = 0, ipopt_only = 0, exact_only = 0, deadline = 0;
+  for (int s : {0, 9}) {
+    for (int ih : {0, 4, 9}) {
+      for (int ip = 0; ip < 10; ++ip) {
+        const reach::HeelStrikeSet set = Set(s, ih, ip);
+        const PlanResult e = PlanSubproblem(set, (*targets_)[s].target, Cost::Zero(), exact);
+        const PlanResult i = PlanSubproblem(set, (*targets_)[s].target, Cost::Zero(), ipopt);
+        if (i.status == PlanStatus::kDeadline) {
+          ++deadline;
+          continue;
+        }
+        if (i.feasible()) {
+          // Inside the exact set.
+          bool inside = false;
+          const Constraint c(set, PontryaginDifference((*targets_)[s].target, set.buffer));
+          for (const auto& [lo, hi] : FeasibleIntervals(c)) inside |= i.k_p >= lo && i.k_p <= hi;
+          EXPECT_TRUE(inside) << "s" << s << " ih" << ih << " ip" << ip << " k_p " << i.k_p;
+        }
+        both += e.feasible() && i.feasible();
+        ipopt_only += !e.feasible() && i.feasible();
+        exact_only += e.feasible() && !i.feasible();
+      }
+    }
+  }
+  testing::ReportMeasured("both feasible", both);
+  testing::ReportMeasured("Ipopt deadline expired", deadline);
+  EXPECT_EQ(ipopt_only, 0);
+  EXPECT_EQ(exact_only, 0);  // Ipopt reports infeasible only where the exact set is empty
+  EXPECT_GT(both, 0);
+}
+
+TEST_F(PlannerTest, CostsChooseWhatTheySay) {
+  const ExactSolver exact;
+  for (int s : {2, 7}) {
+    for (int ih = 1; ih < 9; ++ih) {
+      for (int ip = 0; ip < 10; ++ip) {
+        const reach::HeelStrikeSet set = Set(s, ih, ip);
+        const Constraint c(set, PontryaginDifference((*targets_)[s].target, set.buffer));
+        const auto intervals = FeasibleIntervals(c);
+        if (intervals.empty()) continue;
+        // Preferred: no feasible grid point is closer to the preferred k_p than the answer.
+        const double preferred = set.k_p.hi;  // at the edge, so the constraint decides
+        const PlanResult p = exact.Solve(c, Cost::Preferred(preferred));
+        ASSERT_TRUE(p.feasible());
+        for (int g = 0; g <= 200; ++g) {
+          const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 200;
+          if (c.Margin(k) > 0.0) {
+            EXPECT_GE(std::abs(k - preferred), std::abs(p.k_p - preferred) - 1e-8);
+          }
+        }
+        return;  // one subproblem with a feasible set is enough per cost
+      }
+    }
+  }
+}
+
+TEST_F(PlannerTest, KneeWorkIsTheIntegralOfTheSquaredKneeVelocity) {
+  const stumble::JointVelocityFit& knee = (*fits_)[5].joints[biped::kStanceKnee];
+  const Cost work = Cost::KneeWork(knee);
+  EXPECT_GE(work.q2, 0.0);
+  for (double k : {0.0, 0.3, 1.0}) {
+    double integral = 0.0;  // midpoint rule, fine grid
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const double v = knee.Velocity((i + 0.5) / n, k);
+      integral += v * v / n;
+    }
+    EXPECT_NEAR(work(k), integral, 1e-6 * std::max(1.0, integral));
+  }
+}
+
+TEST_F(PlannerTest, BadInputReturnsStatuses) {
+  const ExactSolver exact;
+  const reach::HeelStrikeSet set = Set(3, 5, 5);
+  targetset::ConvexPolygon empty;
+  EXPECT_EQ(PlanSubproblem(set, empty, Cost::Zero(), exact).status, PlanStatus::kBadInput);
+  // A buffer far larger than X_T leaves no X_C.
+  reach::HeelStrikeSet huge = set;
+  huge.buffer.g = Eigen::Matrix2d::Identity() * 10.0;
+  const PlanResult none = PlanSubproblem(huge, (*targets_)[3].target, Cost::Zero(), exact);
+  EXPECT_EQ(none.status, PlanStatus::kEmptyConstraintSet);
+  EXPECT_FALSE(none.detail.empty());
+  IpoptSettings zero;
+  zero.deadline = 0.0;
+  const PlanResult no_time = PlanSubproblem(set, (*targets_)[3].target, Cost::Zero(), IpoptSolver(zero));
+  EXPECT_EQ(no_time.status, PlanStatus::kBadInput);
+  EXPECT_NE(no_time.detail.find("deadline"), std::string::npos);
+  // An infeasible K̄h (every K̄p) is a status, not a crash: the widest K_h at the longest step.
+  int infeasible = 0;
+  for (int ip = 0; ip < 10; ++ip) {
+    infeasible += PlanSubproblem(Set(9, 9, ip), (*targets_)[9].target, Cost::Zero(), exact).status ==
+                  PlanStatus::kInfeasible;
+  }
+  testing::ReportMeasured("infeasible K_p subproblems at step 9, K_h 9", infeasible);
+  EXPECT_THROW(Cost::Preferred(1.5), ContractViolation);
+}
+
+}  // namespace
+}  // namespace triprtd::planner
