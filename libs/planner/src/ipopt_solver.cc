@@ -86,16 +86,9 @@ class PlanNlp final : public Ipopt::TNLP {
       cols[0] = 0;
       return true;
     }
-    // d²c_i/dk² = (d²/dκ² of row i) / r².
-    const reach::Subinterval& k = constraint_.k_p();
-    const double kappa = std::clamp(k.Factor(Clamp(x[0])), -1.0, 1.0);
+    const Eigen::VectorXd second = constraint_.SecondDerivatives(Clamp(x[0]));
     double h = obj_factor * 2 * cost_.q2;
-    for (Index i = 0; i < m; ++i) {
-      const Eigen::VectorXd& p = constraint_.RowPolynomial(i);
-      double second = 0.0;
-      for (int d = static_cast<int>(p.size()) - 1; d >= 2; --d) second = second * kappa + d * (d - 1) * p[d];
-      if (k.radius() > 0) h += lambda[i] * second / (k.radius() * k.radius());
-    }
+    for (Index i = 0; i < m; ++i) h += lambda[i] * second[i];
     values[0] = h;
     return true;
   }

@@ -23,6 +23,12 @@ double HornerDerivative(const Eigen::VectorXd& p, double x) {
   return v;
 }
 
+double HornerSecond(const Eigen::VectorXd& p, double x) {
+  double v = 0.0;
+  for (int m = static_cast<int>(p.size()) - 1; m >= 2; --m) v = v * x + m * (m - 1) * p[m];
+  return v;
+}
+
 // Keeps the polygon's part with n·x ≤ d (Sutherland–Hodgman on a convex polygon).
 std::vector<Eigen::Vector2d> Clip(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& n,
                                   double d) {
@@ -106,6 +112,14 @@ Eigen::VectorXd Constraint::Values(double k_p, Eigen::VectorXd* gradient) const 
     if (gradient) (*gradient)[i] = k_p_.radius() > 0 ? HornerDerivative(rows_[i], kappa) / k_p_.radius() : 0.0;
   }
   return c;
+}
+
+Eigen::VectorXd Constraint::SecondDerivatives(double k_p) const {
+  Values(k_p);  // the range check
+  const double kappa = std::clamp(k_p_.Factor(k_p), -1.0, 1.0), r = k_p_.radius();
+  Eigen::VectorXd out(rows());
+  for (int i = 0; i < rows(); ++i) out[i] = r > 0 ? HornerSecond(rows_[i], kappa) / (r * r) : 0.0;
+  return out;
 }
 
 double Constraint::Margin(double k_p) const {

@@ -170,7 +170,7 @@ HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
 HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
                                  std::vector<stumble::StepLengthFit> fits, ReachTable table,
                                  ComposeSettings settings)
-    : model_(model), fits_(std::move(fits)), subintervals_(table.subintervals), settings_(settings),
+    : model_(model), fits_(std::move(fits)), settings_(settings),
       table_(std::move(table)) {
   TRIPRTD_THROW_UNLESS(table_.sets.size() == fits_.size(),
                        "HeelStrikeReach: the table has " << table_.sets.size()
@@ -195,8 +195,9 @@ Result<HeelStrikeSet> HeelStrikeReach::Compose(int step_length_index, const bipe
     if (!std::isfinite(q0[j])) return Fail(std::string("q0.") + biped::kCoordinateNames[j] + " is not finite");
   }
   auto grid_index = [this](const Subinterval& k) {
-    const int i = static_cast<int>(std::lround(k.lo * subintervals_));
-    const Subinterval u = UniformSubinterval(std::clamp(i, 0, subintervals_ - 1), subintervals_);
+    const int n = table_.subintervals;
+    const int i = static_cast<int>(std::lround(k.lo * n));
+    const Subinterval u = UniformSubinterval(std::clamp(i, 0, n - 1), n);
     return std::abs(u.lo - k.lo) < 1e-12 && std::abs(u.hi - k.hi) < 1e-12 ? i : -1;
   };
   const int ih = grid_index(k_h), ip = grid_index(k_p);

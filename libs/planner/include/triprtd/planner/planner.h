@@ -42,6 +42,8 @@ class Constraint {
   int rows() const { return static_cast<int>(polytope_.b.size()); }
   /// c(k_p) and, if asked, dc/dk_p. k_p must lie in K̄p (ContractViolation otherwise).
   Eigen::VectorXd Values(double k_p, Eigen::VectorXd* gradient = nullptr) const;
+  /// d²c/dk_p² (for Ipopt's Hessian).
+  Eigen::VectorXd SecondDerivatives(double k_p) const;
   /// min_i −c_i(k_p): > 0 means X_R(k_p) ⊆ X_T with that much room.
   double Margin(double k_p) const;
   /// Coefficients of row i in κ_p, lowest degree first.

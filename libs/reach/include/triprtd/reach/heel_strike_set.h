@@ -107,7 +107,6 @@ class HeelStrikeReach {
  private:
   const biped::BipedModel& model_;
   std::vector<stumble::StepLengthFit> fits_;
-  int subintervals_;
   ComposeSettings settings_;
   ReachTable table_;
 };
