@@ -64,6 +64,10 @@ stumbles:
     grid: 17                   # cells per axis
   steps_after: 10              # nominal steps walked after the stumble step
   convergence_tolerance: 0.02  # recovered: max(|q − q*| [rad], 0.1·|q̇ − q̇*| [rad/s]) below this
+  friction_utilisation: 0.9    # a library recovery may use this fraction of μ at the stance
+                               # foot, (0, 1]. Measured: at 1.0 the recoveries touch the friction
+                               # cone at release, and 30 of 264 planned trials of a prototype
+                               # experiment slipped there; at 0.9 all 100 still recover
 
 targetsets:
   grid: 21                     # (k_h, k_p) samples per axis, >= 2

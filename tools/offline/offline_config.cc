@@ -85,7 +85,7 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
                           "recovery_time_fraction", "knee_lift", "hold_torque_limit", "retraction_rate",
                           "swing_gains", "torso_gains", "knee_gains", "torque_limit",
                           "configurations", "knee_search", "steps_after",
-                          "convergence_tolerance"});
+                          "convergence_tolerance", "friction_utilisation"});
     stumble::ToeCatchConfig& t = c.toe_catch;
     t.onset_phase = st.GetDoubleIn("onset_phase", 0.01, 0.98);
     t.release_phase = st.GetDoubleIn("release_phase", 0.02, 0.99);
@@ -117,6 +117,7 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.knee_search.Validate();
     c.stumble_run.steps_after = st.GetInt("steps_after");
     c.stumble_run.convergence_tolerance = st.GetPositive("convergence_tolerance");
+    c.stumble_run.friction_utilisation = st.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
 
     const ConfigNode ts = root->Child("targetsets");
     ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin"});

@@ -37,7 +37,7 @@ void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
   for (const auto& [name, knee] :
        {std::pair<std::string, std::optional<stumble::KneeVelocityPlan>>{"recovery", trial.knee},
         {"nominal_knee", std::nullopt}}) {
-    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, gait, toe, {trial.k, knee}, run);
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, gait, toe, stumble::StumbleSpec::Planned(trial.k, knee), run);
     const std::filesystem::path sub = dir / name;
     std::filesystem::create_directories(sub);
     (void)simulate::WriteTrajectoryCsv(sub / "trajectory.csv", model, o.result);
@@ -259,21 +259,29 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
         "fitted heel strike (τ = 1). Hull: CGAL convex hull of the successes; X_T: the hull with "
         "every failure inside cut out by a half-plane (libs/targetset/polygon_set.h, Shrink).\n\n"
      << "| step length [m] | successes | failures in hull | cuts | failures in X_T | successes "
-        "lost | hull area | X_T area | X_T vertices | max knee correction [mrad] |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "lost | hull area | X_T area | X_T vertices | knee correction of successes, max [mrad] | not "
+        "projectable onto the ground |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int i = 0; i < n; ++i) {
     if (!sets[i]) {
       problems << "- " << sets[i].error().message << "\n";
       continue;
     }
     const targetset::TargetSet& s = *sets[i];
+    // The swing-knee projection onto the ground, over the samples that count (successes); a
+    // sample the projection cannot place is labelled a failure.
     double correction = 0;
-    for (const targetset::LabelledSample& x : s.samples) correction = std::max(correction, std::abs(x.knee_correction));
+    int unprojectable = 0;
+    for (const targetset::LabelledSample& x : s.samples) {
+      if (x.success) correction = std::max(correction, std::abs(x.knee_correction));
+      unprojectable += x.failure.rfind("fitted heel strike cannot", 0) == 0;
+    }
     md << "| " << Fixed(s.step_length, 4) << " | " << s.successes << "/" << s.samples.size() << " | "
        << s.shrink.failures_inside_before << " | " << s.shrink.cuts << " | "
        << s.shrink.failures_inside_after << " | " << s.shrink.successes_lost << " | "
        << Fixed(s.hull.Area(), 6) << " | " << Fixed(s.target.Area(), 6) << " | "
-       << s.target.vertices.size() << " | " << Fixed(1e3 * correction, 1) << " |\n";
+       << s.target.vertices.size() << " | " << Fixed(1e3 * correction, 1) << " | " << unprojectable
+       << " |\n";
     std::printf("  %.4f m: %d/%zu successes, %d failures in the hull -> %d in X_T, %zu vertices, area %.3g\n",
                 s.step_length, s.successes, s.samples.size(), s.shrink.failures_inside_before,
                 s.shrink.failures_inside_after, s.target.vertices.size(), s.target.Area());

@@ -318,7 +318,7 @@ class Run {
         return Fall(t, FallReason::kInadmissibleContact,
                     "stance foot unloads (normal force " + Fmt(grf.y()) + " N)");
       }
-      if (std::abs(grf.x()) > model_.params().friction_coefficient * grf.y()) {
+      if (std::abs(grf.x()) > f.friction_utilisation * model_.params().friction_coefficient * grf.y()) {
         return Fall(t, FallReason::kInadmissibleContact,
                     "stance foot slips (|Ft|/Fn = " + Fmt(std::abs(grf.x()) / grf.y()) + ")");
       }
@@ -433,6 +433,9 @@ void SimulatorConfig::Validate() const {
                        "SimulatorConfig.guard_min_step_time must be >= 0, got " << guard_min_step_time);
   TRIPRTD_THROW_UNLESS(sample_interval >= 0,
                        "SimulatorConfig.sample_interval must be >= 0, got " << sample_interval);
+  TRIPRTD_THROW_UNLESS(fall.friction_utilisation > 0 && fall.friction_utilisation <= 1,
+                       "SimulatorConfig.fall.friction_utilisation must be in (0, 1], got "
+                           << fall.friction_utilisation);
   TRIPRTD_THROW_UNLESS(fall.nominal_step_time > 0 && fall.max_step_time_factor > 0,
                        "SimulatorConfig.fall: nominal_step_time and max_step_time_factor must be > 0");
 }

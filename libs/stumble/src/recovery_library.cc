@@ -101,7 +101,7 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
     g.ok.assign(g.n * g.n, 0);
     for (int a = 0; a < g.n; ++a) {
       for (int b = 0; b < g.n; ++b) {
-        const StumbleSpec spec{k_of(j), KneeVelocityPlan{g.Speed(a), g.Speed(b)}};
+        const StumbleSpec spec = StumbleSpec::Planned(k_of(j), KneeVelocityPlan{g.Speed(a), g.Speed(b)});
         g.ok[a * g.n + b] = SimulateStumble(model, gait, config, spec, grid_run).recovered;
         out.grid_recovering += g.ok[a * g.n + b];
         ++out.grid_plans;
@@ -152,7 +152,7 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
     const double k = trial.k;
     trial.knee = {(1 - k) * out.plan_k0.during + k * out.plan_k1.during,
                   (1 - k) * out.plan_k0.after + k * out.plan_k1.after};
-    trial.outcome = SimulateStumble(model, gait, config, {k, trial.knee}, keep);
+    trial.outcome = SimulateStumble(model, gait, config, StumbleSpec::Planned(k, trial.knee), keep);
     trial.robustness = grids[j].Robustness(trial.knee.during, trial.knee.after);
     if (!trial.outcome.recovered || best == 0) {
       // Fall back to this k's own most robust grid plan.
@@ -163,10 +163,10 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
         trial.knee = {g.Speed(cell / g.n), g.Speed(cell % g.n)};
         trial.interpolated = false;
         trial.robustness = *it;
-        trial.outcome = SimulateStumble(model, gait, config, {k, trial.knee}, keep);
+        trial.outcome = SimulateStumble(model, gait, config, StumbleSpec::Planned(k, trial.knee), keep);
       }
     }
-    trial.nominal = SimulateStumble(model, gait, config, {k, std::nullopt}, grid_run);
+    trial.nominal = SimulateStumble(model, gait, config, StumbleSpec::Nominal(k), grid_run);
     TrimToStumbleStep(&trial.outcome);
     out.trials.push_back(std::move(trial));
   }

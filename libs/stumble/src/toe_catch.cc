@@ -194,6 +194,11 @@ Torques ToeCatchController::Compute(double t, const BipedState& x, const Control
     const double knee_ref = KneeReference(t, &knee_rate);
     u[3] = feedforward[3] - config_.knee_kp * (x.q[kStanceKnee] - knee_ref) -
            config_.knee_kd * (x.qd[kStanceKnee] - knee_rate);
+  } else if (spec_.knee_reference) {
+    double knee_rate = 0.0;
+    const double knee_ref = spec_.knee_reference(t, x, &knee_rate);
+    u[3] = feedforward[3] - config_.knee_kp * (x.q[kStanceKnee] - knee_ref) -
+           config_.knee_kd * (x.qd[kStanceKnee] - knee_rate);
   } else {
     u[3] = nominal_.Compute(t, x, context)[3];
   }
@@ -231,6 +236,7 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   sim.abs_tol = settings.abs_tol;
   sim.sample_interval = settings.sample_interval;
   sim.fall.nominal_step_time = gait.step_time;
+  sim.fall.friction_utilisation = settings.friction_utilisation;
 
   BipedState x0 = gait.FixedPoint();
   x0.prosthesis_in_stance = true;  // the catch happens with the prosthesis in stance

@@ -237,6 +237,32 @@ TEST(HybridSimulatorTest, PhaseSwitchesHappenExactlyAtTheirPhase) {
   EXPECT_NEAR(switch_times[0][1], switch_times[1][1], 1e-7);
 }
 
+TEST(HybridSimulatorTest, FrictionUtilisationAsksForAFrictionMargin) {
+  const BipedModel model(RabbitParams());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  JointPdController pd(testing::SteppingPdConfig());
+  SimulatorConfig full = OneStepConfig();
+  const SimulationResult ok = Simulate(model, x0, &pd, full);
+  ASSERT_EQ(ok.status, SimulationResult::Status::kCompletedSteps) << ok.fall_detail;
+  // The largest |Ft|/Fn the step used, from its samples.
+  double used = 0.0;
+  for (const Sample& s : ok.samples) {
+    if (s.step_index != 0) continue;  // the post-impact sample belongs to the next step
+    const Vec5 qdd = model.ForwardDynamics(s.x.q, s.x.qd, s.u, true);
+    const Vec2 f = model.StanceGroundReaction(s.x.q, s.x.qd, qdd, true);
+    used = std::max(used, std::abs(f.x()) / f.y());
+  }
+  SimulatorConfig strict = full;
+  strict.fall.friction_utilisation = 0.9 * used / model.params().friction_coefficient;
+  const SimulationResult slipped = Simulate(model, x0, &pd, strict);
+  EXPECT_EQ(slipped.fall_reason, FallReason::kInadmissibleContact);
+  EXPECT_NE(slipped.fall_detail.find("slips"), std::string::npos) << slipped.fall_detail;
+  strict.fall.friction_utilisation = 0.0;
+  EXPECT_THROW(strict.Validate(), ContractViolation);
+  strict.fall.friction_utilisation = 1.5;
+  EXPECT_THROW(strict.Validate(), ContractViolation);
+}
+
 TEST(HybridSimulatorTest, FallSwingFootScuffWhileGuardMasked) {
   BipedState x0;
   x0.q << 0.0, -0.3, 0.2, 0.0, 0.0;  // swing foot 2 cm below ground, guard still masked

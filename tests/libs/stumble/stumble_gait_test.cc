@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "support/biped_fixtures.h"
 #include "triprtd/biped/phase.h"
@@ -43,8 +44,8 @@ class StumbleOnGait : public ::testing::Test {
 TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
   StumbleRunSettings run;
   run.sample_interval = 0.001;
-  const KneeVelocityPlan plan{1.94, -1.39};  // the library's plan at this step length, k = 5/9
-  const StumbleOutcome caught = SimulateStumble(model_, gait_, config_, {5.0 / 9.0, plan}, run);
+  const KneeVelocityPlan plan{5.0 / 9.0, 2.0 / 9.0};  // the library's plan at this step length, k = 5/9
+  const StumbleOutcome caught = SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(5.0 / 9.0, plan), run);
   ASSERT_TRUE(caught.completed_stumble_step) << caught.failure;
   const auto theta_at = [&](double s) {
     return gait_.theta_plus + s * (gait_.theta_minus - gait_.theta_plus);
@@ -65,7 +66,7 @@ TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
   // Against the unperturbed step: the foot the nominal controller would have carried forward.
   ToeCatchConfig free_foot = config_;
   free_foot.hold_torque_limit = 1e-9;
-  const StumbleOutcome free_run = SimulateStumble(model_, gait_, free_foot, {5.0 / 9.0, plan}, run);
+  const StumbleOutcome free_run = SimulateStumble(model_, gait_, free_foot, StumbleSpec::Planned(5.0 / 9.0, plan), run);
   double free_travel = 0.0;
   for (const biped::Sample& s : free_run.result.samples) {
     if (s.t < free_run.times.onset || s.t > free_run.times.release) continue;
@@ -80,13 +81,37 @@ TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
 }
 
 TEST_F(StumbleOnGait, LibraryPlanRecoversAndTheNominalKneeDoesNot) {
-  const StumbleRunSettings run;
-  const StumbleOutcome planned = SimulateStumble(model_, gait_, config_, {5.0 / 9.0, KneeVelocityPlan{1.94, -1.39}}, run);
+  StumbleRunSettings run;
+  run.friction_utilisation = 0.9;  // as the library (deploy/config/offline.yaml)
+  const StumbleOutcome planned = SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(5.0 / 9.0, KneeVelocityPlan{5.0 / 9.0, 2.0 / 9.0}), run);
   EXPECT_TRUE(planned.recovered) << planned.failure;
-  const StumbleOutcome nominal = SimulateStumble(model_, gait_, config_, {5.0 / 9.0, std::nullopt}, run);
+  const StumbleOutcome nominal = SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(5.0 / 9.0), run);
   EXPECT_FALSE(nominal.recovered);
-  EXPECT_THROW(SimulateStumble(model_, gait_, config_, {1.2, std::nullopt}, run), ContractViolation);
+  EXPECT_THROW(SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(1.2), run), ContractViolation);
   EXPECT_THROW(FinalSwingConfiguration(model_, gait_, config_, -0.1), ContractViolation);
+}
+
+TEST_F(StumbleOnGait, AKneeReferenceIsTrackedLikeTheEquivalentPlan) {
+  // A constant-velocity plan and the same reference given as a function must give the same run.
+  const double v = 0.4;
+  StumbleRunSettings run;
+  const StumbleOutcome planned =
+      SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(0.5, KneeVelocityPlan{v, v}), run);
+  auto start = std::make_shared<std::pair<double, double>>(-1.0, 0.0);  // onset time, knee angle
+  const StumbleOutcome tracked = SimulateStumble(
+      model_, gait_, config_,
+      StumbleSpec::Tracking(0.5, [start, v](double t, const biped::BipedState& x, double* rate) {
+        if (start->first < 0) *start = {t, x.q[biped::kStanceKnee]};  // first call: the catch
+        *rate = v;
+        return start->second + v * (t - start->first);
+      }),
+      run);
+  ASSERT_TRUE(planned.completed_stumble_step) << planned.failure;
+  EXPECT_EQ(planned.recovered, tracked.recovered);
+  // The two references agree to rounding; the adaptive integrator (tolerance 1e-8) turns that
+  // into differences of its own tolerance's order, not more.
+  EXPECT_LT((planned.pre_impact.x() - tracked.pre_impact.x()).norm(), 1e-6);
+  EXPECT_NEAR(planned.times.strike, tracked.times.strike, 1e-8);
 }
 
 TEST_F(StumbleOnGait, FinalConfigurationsSpanTheBaseOfSupport) {

@@ -69,6 +69,9 @@ struct FallCriteria {
   double nominal_step_time = 1.0;      ///< [s]
   double max_step_time_factor = 3.0;   ///< step time limit = factor × nominal
   bool check_stance_contact = true;    ///< single-support GRF unilateral and in the friction cone
+  /// Fraction of μ the stance foot may use before it counts as slipping, (0, 1]: < 1 asks for
+  /// a friction margin (a recovery that slips at 0.99 μ is not a robust recovery).
+  double friction_utilisation = 1.0;
 };
 
 struct SimulatorConfig {

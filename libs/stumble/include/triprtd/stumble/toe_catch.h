@@ -18,6 +18,7 @@
 /// scalar during the catch and another after it (a KneeVelocityPlan), or — the paper's
 /// comparison — the gait's nominal phase-based knee reference.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -72,8 +73,27 @@ FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model,
 /// One stumble: how the prosthetic knee behaves through it.
 struct StumbleSpec {
   double k = 0.5;  ///< the human's final configuration, [0, 1]
-  /// The knee plan; nullopt = the nominal phase-based knee (the paper's baseline).
+  /// The knee plan; nullopt (and no knee_reference) = the nominal phase-based knee (the
+  /// paper's baseline).
   std::optional<KneeVelocityPlan> knee;
+  /// Instead of a plan: a reference from the catch to heel strike, returning q_p,ref [rad] and
+  /// setting *rate to q̇_p,ref [rad/s] at (t, x) — how a planner's trajectory q̃_p(τ; k_p*) is
+  /// tracked by the same PD (eq. 8). Used when `knee` is nullopt.
+  std::function<double(double t, const biped::BipedState& x, double* rate)> knee_reference;
+
+  static StumbleSpec Planned(double k, std::optional<KneeVelocityPlan> plan) {
+    StumbleSpec s;
+    s.k = k;
+    s.knee = plan;
+    return s;
+  }
+  static StumbleSpec Nominal(double k) { return Planned(k, std::nullopt); }
+  static StumbleSpec Tracking(double k, decltype(knee_reference) reference) {
+    StumbleSpec s;
+    s.k = k;
+    s.knee_reference = std::move(reference);
+    return s;
+  }
 };
 
 class ToeCatchController final : public biped::Controller {
@@ -141,6 +161,9 @@ struct StumbleRunSettings {
   int steps_after = 10;               ///< nominal steps walked after the stumble step
   double convergence_tolerance = 0.02;  ///< distance_to_gait that counts as recovered
   double sample_interval = 0.0;       ///< > 0: keep samples (for fits and plots) [s]
+  /// Fraction of μ the stance foot may use during the stumble step and after (see
+  /// FallCriteria::friction_utilisation).
+  double friction_utilisation = 1.0;
   double rel_tol = 1e-8, abs_tol = 1e-8;
 };
 
