@@ -1,3 +1,4 @@
 # Command-line tools; never linked into libs/.
 add_subdirectory(simulate)
 add_subdirectory(offline)
+add_subdirectory(experiment)

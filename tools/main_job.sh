@@ -2,27 +2,29 @@
 # The main job: installs what is missing, builds, creates the offline artifacts if absent, and
 # runs what the project can do so far, printing and writing its report.
 #
-# Today: (1) the offline bundle: gait library — 10 periodic gaits (0.30–0.55 m) optimised with Ipopt and
-# checked on the full hybrid model under the nominal phase-based controller — into the
-# artifact bundle out/bundle/ (skipped when the bundle is up to date with its config);
-# (2) the nominal RABBIT model walking 10 steps under a joint PD controller, into
-# out/simulate/. As the stumble, reachability, planner and DDS stages land, this grows into
-# the paper's full experiment (see ../shared/DESIGN.md §7).
+# Today: (1) the offline bundle out/bundle/ — gaits (Ipopt), stumbles, fits, target sets,
+# reachable sets — each stage skipped when up to date; (2) the paper's experiment in one
+# process (planner subproblems in sequence, TRIP-RTD against the nominal knee on the full
+# model) into out/report/; (3) the nominal RABBIT model walking under joint PD into
+# out/simulate/. The DDS deployment of the experiment (DESIGN.md §5) is still to come.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
 
-echo "== 1/4 dependencies"
+echo "== 1/5 dependencies"
 bash tools/install_deps.sh
-echo "== 2/4 build"
+echo "== 2/5 build"
 bash tools/build.sh
-echo "== 3/4 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
+echo "== 3/5 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done
 echo "offline stages: $(( $(date +%s) - start )) s wall"
-echo "== 4/4 simulate the nominal model under joint PD"
+echo "== 4/5 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
+./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
+  --bundle "$out/bundle" --out "$out/report" | grep -v "^- "
+echo "== 5/5 simulate the nominal model under joint PD"
 ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
 echo
@@ -41,5 +43,8 @@ main job done:
   (+ targetsets.md, Fig. 2a-style plots in $out/bundle/plots/targetsets/).
 - heel-strike joint reachable sets: $out/bundle/reach.json (+ reach.md: sampled containment
   and tightness).
-Not yet part of the main job (open issues): planner, DDS deployment, experiment report.
+- the experiment: $out/report/report.json and report.md (feasible K_h, TRIP-RTD against the
+  nominal knee, audit, unsound plans, oracle, planning times for the exact path and Ipopt).
+Not yet part of the main job (open issues): the DDS deployment (the experiment runs in one
+process), the report's plots.
 TXT

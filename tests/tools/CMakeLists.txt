@@ -9,5 +9,6 @@ add_test(NAME tools.offline_gaits
 set_tests_properties(tools.offline_gaits PROPERTIES TIMEOUT 600)
 add_test(NAME tools.offline_stumbles
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/offline/offline_stumbles_test.sh $<TARGET_FILE:triprtd_offline>
+          $<TARGET_FILE:triprtd_experiment_cli>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.offline_stumbles PROPERTIES TIMEOUT 600)

@@ -3,7 +3,9 @@
 # 7 final configurations, a 9×9 knee-plan grid, a 5×5 target-set grid): each stage writes its
 # file and report into the bundle with a checksum, reruns are skipped as up to date, and a
 # truncated or corrupted input file is refused with a message naming it (exit 2).
-# Usage: offline_stumbles_test.sh BINARY
+# Then the in-process experiment runs on that bundle and writes its report, and refuses a
+# missing or corrupted bundle with the file named.
+# Usage: offline_stumbles_test.sh OFFLINE_BINARY EXPERIMENT_BINARY
 source "$(dirname "$0")/../../support/cli_test_prelude.sh"
 cd "$src"
 
@@ -39,6 +41,17 @@ done
 run targetsets >"$work/log" 2>&1
 grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "second targetsets run was not skipped"; }
 
+# The experiment, small: 1 sampled and 2 audit k_h per feasible K_h, no oracle, no Ipopt.
+experiment="$2"
+"$experiment" --help | grep -q -- "--in-process" || fail "experiment --help does not list --in-process"
+"$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/bundle" --out "$work/report" \
+  --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
+grep -q "feasible K̄h |" "$work/report/report.md" || { cat "$work/log"; fail "report.md has no feasible count"; }
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['k_h_subintervals'] == 20, j['k_h_subintervals']; assert j['trials'] == j['feasible_k_h']" "$work/report/report.json" \
+  || fail "report.json does not hold the expected counts"
+set +e; "$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/nowhere" --out "$work/r2" >"$work/err" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "manifest.json" "$work/err" || { cat "$work/err"; fail "missing bundle: expected exit 2 naming manifest.json"; }
+
 # Editing a stumbles key reruns the stumbles stage but not the gaits stage (each stage hashes
 # only the config sections it reads).
 sed -i 's/^  convergence_tolerance: 0.02  # recovered/  convergence_tolerance: 0.021 # recovered/' "$work/offline.yaml"
@@ -62,4 +75,6 @@ PY
 set +e; run fits --force >"$work/err" 2>&1; rc=$?; set -e
 [ "$rc" -eq 2 ] || { cat "$work/err"; fail "corrupted stumbles.json: expected exit 2, got $rc"; }
 grep -q "stumbles.json" "$work/err" || { cat "$work/err"; fail "the error does not name stumbles.json"; }
+set +e; "$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/bundle" --out "$work/r3" >"$work/err" 2>&1; rc=$?; set -e
+[ "$rc" -eq 2 ] && grep -q "fits.json" "$work/err" || { cat "$work/err"; fail "truncated fits.json: expected exit 2 naming it"; }
 echo "offline_stumbles_test: all checks passed"

@@ -1,0 +1,86 @@
+#pragma once
+/// The paper's experiment (Sec. IV, DESIGN.md §7), in one process: for every step length and
+/// K̄h subinterval, solve the 10 K̄p subproblems one after another (exact path, and Ipopt for
+/// comparison), pick a feasible k_p*, and simulate stumbles on the full model for sampled k_h
+/// — the simulated human of the stumble library recovering toward k_h, the prosthetic knee
+/// tracking q̃_p(τ; k_p*) through the phase θ (eq. 8) — against the nominal knee. An audit
+/// simulates more k_h (both ends of K̄h included) for every plan, and an oracle searches a k_p
+/// grid for every K̄h to tell how many K̄h some k_p would have saved.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "triprtd/gait/gait.h"
+#include "triprtd/planner/planner.h"
+#include "triprtd/reach/heel_strike_set.h"
+#include "triprtd/stumble/stumble_fits.h"
+#include "triprtd/stumble/toe_catch.h"
+#include "triprtd/targetset/target_set.h"
+
+namespace triprtd::experiment {
+
+struct ExperimentSettings {
+  int subintervals = 10;        ///< K_h and K_p are split into this many
+  int sampled_k_h = 3;          ///< per feasible K̄h (the paper's count)
+  int audit_k_h = 20;           ///< per feasible K̄h, endpoints included, >= 2
+  int oracle_grid = 21;         ///< k_p values of the oracle per K̄h (0 = no oracle)
+  bool ipopt = true;            ///< also solve every subproblem with Ipopt
+  planner::IpoptSettings ipopt_settings;
+  std::uint64_t seed = 1;
+  stumble::StumbleRunSettings trial;  ///< judged at the full μ (friction_utilisation 1)
+  /// Throws ContractViolation naming the bad field.
+  void Validate() const;
+};
+
+/// The inputs of one step length.
+struct StepLengthInputs {
+  const gait::Gait* gait = nullptr;
+  const stumble::StepLengthFit* fit = nullptr;
+  const targetset::TargetSet* target = nullptr;
+  stumble::ToeCatchConfig toe_catch;
+};
+
+struct Trial {
+  double k_h = 0;
+  bool audit = false;            ///< an audit sample (else one of the sampled k_h)
+  bool trip_rtd_recovered = false;
+  bool nominal_recovered = false;  ///< only simulated for the sampled k_h
+  std::string failure;           ///< of the TRIP-RTD run, if it did not recover
+};
+
+struct KhResult {
+  int step = 0, k_h_index = 0;
+  double step_length = 0;
+  reach::Subinterval k_h;
+  bool feasible = false;
+  int k_p_index = -1;            ///< the subproblem whose answer was used
+  double k_p = 0, margin = 0;
+  std::vector<planner::PlanStatus> exact_status, ipopt_status;  ///< per K̄p
+  std::vector<double> exact_us, ipopt_us;                       ///< per K̄p: reach + X_C + solve
+  double exact_total_us = 0, ipopt_total_us = 0;                ///< the 10 in sequence
+  int ipopt_outside_exact = 0;   ///< Ipopt answers outside the exact feasible set
+  int ipopt_missed = 0;          ///< Ipopt infeasible where the exact set is not (no deadline)
+  int ipopt_deadlines = 0;
+  std::vector<Trial> trials;
+  bool unsound = false;          ///< feasible, and some simulated k_h did not recover
+  bool oracle_feasible = false;  ///< some grid k_p recovers every sampled k_h
+};
+
+struct ExperimentResult {
+  std::vector<KhResult> k_h;
+  double wall_time = 0;  ///< [s]
+};
+
+/// Runs everything; `progress(done, total)` after every K̄h.
+ExperimentResult RunExperiment(const biped::BipedModel& model,
+                               const std::vector<StepLengthInputs>& steps,
+                               const ExperimentSettings& settings,
+                               const std::function<void(int, int)>& progress = {});
+
+/// report.json and report.md (the paper's numbers beside ours).
+std::string ReportJson(const ExperimentResult& result, const ExperimentSettings& settings);
+std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSettings& settings);
+
+}  // namespace triprtd::experiment

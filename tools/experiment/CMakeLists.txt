@@ -1,0 +1,5 @@
+# The binary is triprtd_experiment (the target name is taken by the library triprtd::experiment).
+triprtd_cc_binary(NAME triprtd_experiment_cli
+  SRCS main.cc
+  DEPS triprtd_offline_support triprtd::experiment CLI11::CLI11)
+set_target_properties(triprtd_experiment_cli PROPERTIES OUTPUT_NAME triprtd_experiment)
