@@ -44,7 +44,8 @@ main job done:
 - heel-strike joint reachable sets: $out/bundle/reach.json (+ reach.md: sampled containment
   and tightness).
 - the experiment: $out/report/report.json and report.md (feasible K_h, TRIP-RTD against the
-  nominal knee, audit, unsound plans, oracle, planning times for the exact path and Ipopt).
+  nominal knee, audit, unsound plans, oracle, planning times for the exact path and Ipopt), and
+  $out/report/plots/ (fig2b_reachable_sets.png; fig3_trip_rtd/ and fig3_nominal/ stick figures).
 Not yet part of the main job (open issues): the DDS deployment (the experiment runs in one
-process), the report's plots.
+process).
 TXT

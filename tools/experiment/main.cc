@@ -8,7 +8,12 @@
 
 #include <CLI/CLI.hpp>
 
+#ifndef TRIPRTD_PLOT_DIR
+#define TRIPRTD_PLOT_DIR "tools/plot"
+#endif
+
 #include "offline_config.h"
+#include "report_plots.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/bundle/manifest.h"
 #include "triprtd/common/file_io.h"
@@ -32,8 +37,11 @@ int main(int argc, char** argv) {
   app.add_option("--oracle-grid", settings.oracle_grid, "k_p values of the oracle per K_h (0: none)")->capture_default_str();
   app.add_option("--deadline", settings.ipopt_settings.deadline, "Ipopt deadline per subproblem [s]")->capture_default_str();
   app.add_option("--seed", settings.seed, "Seed of the sampled k_h")->capture_default_str();
-  bool no_ipopt = false;
+  bool no_ipopt = false, no_plots = false;
+  std::string plot_dir = TRIPRTD_PLOT_DIR;
   app.add_flag("--no-ipopt", no_ipopt, "Skip the Ipopt comparison");
+  app.add_flag("--no-plots", no_plots, "Skip Fig. 2b and Fig. 3");
+  app.add_option("--plot-dir", plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -114,7 +122,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "triprtd_experiment: %s\n", ok.error().message.c_str());
       return 1;
     }
-    std::printf("%s\nwrote %s, %s\n", report.c_str(), json.c_str(), md.c_str());
+    if (!no_plots) experiment::MakeReportPlots(model, steps, result, settings, out_dir, plot_dir);
+    std::printf("%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
+                no_plots ? "" : (", plots in " + (std::filesystem::path(out_dir) / "plots").string()).c_str());
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "triprtd_experiment: %s\n", error.what());

@@ -40,11 +40,19 @@ std::function<double(double, const biped::BipedState&, double*)> PlannedKnee(
 bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
               double k_h_model, const stumble::StumbleRunSettings& run, std::string* failure) {
   const stumble::StumbleOutcome o = stumble::SimulateStumble(
-      model, *in.gait, in.toe_catch,
-      stumble::StumbleSpec::Tracking(k_h, PlannedKnee(*in.fit, k_h_model, k_p)), run);
+      model, *in.gait, in.toe_catch, TripRtdStumble(*in.fit, k_h, k_h_model, k_p), run);
   if (failure) *failure = o.failure;
   return o.recovered;
 }
+
+}  // namespace
+
+stumble::StumbleSpec TripRtdStumble(const stumble::StepLengthFit& fit, double k_h, double k_h_model,
+                                    double k_p) {
+  return stumble::StumbleSpec::Tracking(k_h, PlannedKnee(fit, k_h_model, k_p));
+}
+
+namespace {
 
 struct Stats {
   double mean = 0, median = 0, p99 = 0, max = 0;

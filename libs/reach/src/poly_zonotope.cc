@@ -473,6 +473,29 @@ SplitResult SplitOnFactor(const PolyZonotope& z, FactorId id) {
   return out;
 }
 
+std::vector<Eigen::Vector2d> Vertices2d(const Zonotope& z) {
+  TRIPRTD_THROW_UNLESS(z.c.size() == 2, "Vertices2d: the zonotope is not 2-D");
+  // Generators turned into the upper half-plane and sorted by angle; walking them from the
+  // lowest point traces the boundary counter-clockwise, then back with the signs flipped.
+  std::vector<Eigen::Vector2d> g;
+  Eigen::Vector2d lowest = z.c;
+  for (int j = 0; j < z.g.cols(); ++j) {
+    Eigen::Vector2d v = z.g.col(j);
+    if (v.norm() == 0.0) continue;
+    if (v.y() < 0 || (v.y() == 0 && v.x() < 0)) v = -v;
+    g.push_back(v);
+    lowest -= v;
+  }
+  std::sort(g.begin(), g.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return std::atan2(a.y(), a.x()) < std::atan2(b.y(), b.x());
+  });
+  std::vector<Eigen::Vector2d> out = {lowest};
+  for (const Eigen::Vector2d& v : g) out.push_back(out.back() + 2.0 * v);
+  for (const Eigen::Vector2d& v : g) out.push_back(out.back() - 2.0 * v);
+  out.pop_back();  // back at the start
+  return out;
+}
+
 bool Contains2d(const Zonotope& z, const Eigen::Vector2d& point, double tolerance) {
   TRIPRTD_THROW_UNLESS(z.c.size() == 2, "Contains2d: the zonotope is not 2-D");
   const Eigen::Vector2d d = point - z.c;

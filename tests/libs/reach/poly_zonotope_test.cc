@@ -205,6 +205,29 @@ TEST(PolyZonotope, SplitAndEvaluationInTheDecisionFactor) {
   EXPECT_THROW(EvaluateIn(z, 2, 0.0), ContractViolation);  // depends on more than factor 2
 }
 
+TEST(PolyZonotope, ZonotopeVerticesBoundTheSamples) {
+  Rng rng = MakeRng(10);
+  const Zonotope z = ToZonotope(RandomPz(&rng, 2, kIds, 5, 3));
+  const std::vector<Eigen::Vector2d> v = Vertices2d(z);
+  // Convex, counter-clockwise polygon containing every sample, each vertex on the boundary.
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d e1 = v[(i + 1) % v.size()] - v[i], e2 = v[(i + 2) % v.size()] - v[(i + 1) % v.size()];
+    EXPECT_GE(e1.x() * e2.y() - e1.y() * e2.x(), -1e-12);
+    EXPECT_TRUE(Contains2d(z, v[i], 1e-9));
+  }
+  for (int k = 0; k < 500; ++k) {
+    Eigen::VectorXd beta(z.g.cols());
+    for (int j = 0; j < beta.size(); ++j) beta[j] = UniformScalar(&rng, -1.0, 1.0);
+    const Eigen::Vector2d x = z.c + z.g * beta;
+    bool inside = true;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i], d = x - v[i];
+      inside &= e.x() * d.y() - e.y() * d.x() >= -1e-10;
+    }
+    EXPECT_TRUE(inside);
+  }
+}
+
 TEST(PolyZonotope, ValidateNamesTheProblem) {
   PolyZonotope z = PolyZonotope::Linear(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), 1);
   z.Validate();

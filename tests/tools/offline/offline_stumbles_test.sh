@@ -45,7 +45,7 @@ grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "second targetset
 experiment="$2"
 "$experiment" --help | grep -q -- "--in-process" || fail "experiment --help does not list --in-process"
 "$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/bundle" --out "$work/report" \
-  --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
+  --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt --no-plots >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
 grep -q "feasible K̄h |" "$work/report/report.md" || { cat "$work/log"; fail "report.md has no feasible count"; }
 python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['k_h_subintervals'] == 20, j['k_h_subintervals']; assert j['trials'] == j['feasible_k_h']" "$work/report/report.json" \
   || fail "report.json does not hold the expected counts"

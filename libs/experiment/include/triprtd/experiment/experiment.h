@@ -73,6 +73,12 @@ struct ExperimentResult {
   double wall_time = 0;  ///< [s]
 };
 
+/// The stumble of one TRIP-RTD trial: the library's human recovering toward k_h, the knee
+/// tracking q̃_p(τ; k_p) through θ, timed by k_h_model (the middle of K̄h). `fit` must outlive
+/// the returned spec.
+stumble::StumbleSpec TripRtdStumble(const stumble::StepLengthFit& fit, double k_h, double k_h_model,
+                                    double k_p);
+
 /// Runs everything; `progress(done, total)` after every K̄h.
 ExperimentResult RunExperiment(const biped::BipedModel& model,
                                const std::vector<StepLengthInputs>& steps,

@@ -116,6 +116,9 @@ struct SplitResult {
 };
 SplitResult SplitOnFactor(const PolyZonotope& z, FactorId id);
 
+/// The vertices of a 2-D zonotope, counter-clockwise (for drawing).
+std::vector<Eigen::Vector2d> Vertices2d(const Zonotope& z);
+
 /// Whether a 2-D point lies in a 2-D zonotope (exact up to `tolerance`, by its polygon).
 bool Contains2d(const Zonotope& z, const Eigen::Vector2d& point, double tolerance = 1e-12);
 

@@ -1,0 +1,99 @@
+#include "report_plots.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "plot.h"
+#include "trajectory_writer.h"
+
+namespace triprtd::experiment {
+namespace {
+
+void WritePolygon(std::ofstream& out, const std::vector<Eigen::Vector2d>& v) {
+  for (const Eigen::Vector2d& p : v) out << p.x() << "," << p.y() << "\n";
+  if (!v.empty()) out << v[0].x() << "," << v[0].y() << "\n";
+}
+
+}  // namespace
+
+void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengthInputs>& steps,
+                     const ExperimentResult& result, const ExperimentSettings& settings,
+                     const std::filesystem::path& dir, const std::filesystem::path& plot_dir) {
+  // The feasible K̄h closest to the middle step length and the middle of K_h.
+  const KhResult* pick = nullptr;
+  double best = 1e9;
+  const double mid_step = 0.5 * (steps.size() - 1), mid_kh = 0.5 * (settings.subintervals - 1);
+  for (const KhResult& r : result.k_h) {
+    const double d = std::abs(r.step - mid_step) + 0.1 * std::abs(r.k_h_index - mid_kh);
+    if (r.feasible && d < best) {
+      best = d;
+      pick = &r;
+    }
+  }
+  if (pick == nullptr) {
+    std::printf("    warning: no feasible K_h, no report plots\n");
+    return;
+  }
+  const StepLengthInputs& in = steps[pick->step];
+  const std::filesystem::path plots = dir / "plots";
+  std::filesystem::create_directories(plots);
+  std::string scripts = plot_dir.string();
+  if (!scripts.empty() && scripts.back() != '/') scripts += '/';
+
+  // Fig. 2b.
+  std::vector<stumble::StepLengthFit> fits;
+  for (const StepLengthInputs& s : steps) fits.push_back(*s.fit);
+  const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
+  const std::filesystem::path target = plots / "fig2b_target.csv", uni = plots / "fig2b_union.csv",
+                              chosen = plots / "fig2b_chosen.csv";
+  {
+    std::ofstream t(target), u(uni), c(chosen);
+    t << "x,y\n";
+    u << "x,y\n";
+    c << "x,y\n";
+    WritePolygon(t, in.target->target.vertices);
+    for (int ip = 0; ip < settings.subintervals; ++ip) {
+      const reach::HeelStrikeSet set =
+          *reach.Compose(pick->step, in.fit->onset_state.q, pick->k_h, reach::UniformSubinterval(ip, settings.subintervals));
+      WritePolygon(u, reach::Vertices2d(reach::ToZonotope(set.xr)));
+      u << "\n";
+      if (ip == pick->k_p_index) {
+        const double kappa = set.k_p.Factor(pick->k_p);
+        WritePolygon(c, reach::Vertices2d(reach::ToZonotope(reach::SliceAtPoint(set.xr, reach::kProsthesisFactor, kappa))));
+      }
+    }
+  }
+  char title[160];
+  std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f", pick->step_length,
+                pick->k_h.lo, pick->k_h.hi, pick->k_p);
+  const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) + "; target=" + simulate::GnuplotQuote(target.string()) +
+                           "; union=" + simulate::GnuplotQuote(uni.string()) + "; chosen=" + simulate::GnuplotQuote(chosen.string()) +
+                           "; outfile=" + simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
+                           "; plottitle=" + simulate::GnuplotQuote(title);
+  if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, plot_dir / "reachable_sets.gp", plots / "gnuplot.log"); !ran) {
+    std::printf("    warning: fig2b_reachable_sets.png not drawn: %s\n", ran.error().message.c_str());
+  }
+
+  // Fig. 3: the middle of K̄h, TRIP-RTD against the nominal knee.
+  stumble::StumbleRunSettings run = settings.trial;
+  run.steps_after = 3;
+  run.sample_interval = 0.004;
+  const double k_h = pick->k_h.mid();
+  for (const auto& [name, spec] :
+       {std::pair{"fig3_trip_rtd", TripRtdStumble(*in.fit, k_h, pick->k_h.mid(), pick->k_p)},
+        std::pair{"fig3_nominal", stumble::StumbleSpec::Nominal(k_h)}}) {
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, *in.gait, in.toe_catch, spec, run);
+    const std::filesystem::path sub = plots / name;
+    std::filesystem::create_directories(sub);
+    (void)simulate::WriteTrajectoryCsv(sub / "trajectory.csv", model, o.result);
+    simulate::PlotOptions options;
+    options.plot_dir = plot_dir;
+    options.strobe_interval = 0.05;
+    for (const simulate::PlotFailure& f : simulate::MakePlots(model, o.result, sub, options).failures) {
+      std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
+    }
+    std::printf("  %s: %s\n", name, o.recovered ? "recovered" : o.failure.c_str());
+  }
+}
+
+}  // namespace triprtd::experiment
