@@ -1,7 +1,9 @@
 #pragma once
 /// The paper's experiment (Sec. IV, DESIGN.md §7), in one process: for every step length and
 /// K̄h subinterval, solve the 10 K̄p subproblems one after another (exact path, and Ipopt for
-/// comparison), pick a feasible k_p*, and simulate stumbles on the full model for sampled k_h
+/// comparison), take the first feasible answer in K̄p order as k_p* (the paper: "any feasible";
+/// measured: picking the largest heel-strike margin instead gave 16 unsound plans, not 5 — the
+/// margin in X_T says nothing about slipping during the step), and simulate stumbles on the full model for sampled k_h
 /// — the simulated human of the stumble library recovering toward k_h, the prosthetic knee
 /// tracking q̃_p(τ; k_p*) through the phase θ (eq. 8) — against the nominal knee. An audit
 /// simulates more k_h (both ends of K̄h included) for every plan, and an oracle searches a k_p
