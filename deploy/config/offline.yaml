@@ -74,3 +74,6 @@ targetsets:
   steps_after: 10              # nominal steps walked from each fitted heel strike
   convergence_tolerance: 0.02  # as for the stumbles
   shrink_margin: 1.0e-6        # failures end at least this far outside X_T
+  check_stumble_step: true     # a sample succeeds only if its stumble step (the library's human
+                               # toward k_h, the knee tracking q̃_p(τ; k_p)) also recovers, at the
+                               # full μ; measured without it: 5 of 85 plans slipped mid-step

@@ -213,7 +213,7 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
 
 int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
-  if (std::optional<int> rc = BeginStage("targetsets", config, options, {"model", "gaits", "targetsets"},
+  if (std::optional<int> rc = BeginStage("targetsets", config, options, {"model", "gaits", "stumbles", "targetsets"},
                                          {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
                                           {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
                                          targetset::kTargetSetFileName,
@@ -243,7 +243,9 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
       sets[i] = Fail("fits.json: gait_index " + std::to_string(fit.gait_index) + " not in gaits.json");
       return;
     }
-    sets[i] = targetset::BuildTargetSet(*in->model, (*gaits)[fit.gait_index], fit, config.target_sets,
+    targetset::TargetSetSettings settings = config.target_sets;
+    settings.toe_catch = ToeCatchFor(config, fit.step_length);
+    sets[i] = targetset::BuildTargetSet(*in->model, (*gaits)[fit.gait_index], fit, settings,
                                         [&](int, int) {
                                           const int done = ++rows;
                                           if (done % 21 != 0) return;

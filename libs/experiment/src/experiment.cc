@@ -12,6 +12,7 @@
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 #include "triprtd/common/rng.h"
+#include "triprtd/stumble/planned_knee.h"
 
 namespace triprtd::experiment {
 namespace {
@@ -20,21 +21,6 @@ using Clock = std::chrono::steady_clock;
 
 double MicrosSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-}
-
-// The planned knee as a θ-parameterised reference (eq. 8): τ at the body's phase on the fitted
-// trajectory (timing from the middle of K̄h: the prosthesis does not know the true k_h).
-std::function<double(double, const biped::BipedState&, double*)> PlannedKnee(
-    const stumble::StepLengthFit& fit, double k_h_model, double k_p) {
-  return [&fit, k_h_model, k_p](double, const biped::BipedState& x, double* rate) {
-    const double tau = fit.TauAtPhase(biped::Phase(x.q), k_h_model, k_p);
-    const biped::Vec5 v = fit.VelocityPerTau(tau, k_h_model, k_p);
-    const double dtheta_dtau = -(v[biped::kTorso] + v[biped::kStanceHip] + 0.5 * v[biped::kStanceKnee]);
-    *rate = tau < 1.0 && std::abs(dtheta_dtau) > 1e-9
-                ? v[biped::kStanceKnee] / dtheta_dtau * biped::PhaseRate(x.qd)
-                : 0.0;
-    return fit.onset_state.q[biped::kStanceKnee] + fit.Offset(tau, k_h_model, k_p)[biped::kStanceKnee];
-  };
 }
 
 bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
@@ -49,7 +35,7 @@ bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double
 
 stumble::StumbleSpec TripRtdStumble(const stumble::StepLengthFit& fit, double k_h, double k_h_model,
                                     double k_p) {
-  return stumble::StumbleSpec::Tracking(k_h, PlannedKnee(fit, k_h_model, k_p));
+  return stumble::PlannedKneeStumble(fit, k_h, k_h_model, k_p);
 }
 
 namespace {

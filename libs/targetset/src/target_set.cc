@@ -7,6 +7,7 @@
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
+#include "triprtd/stumble/planned_knee.h"
 
 namespace triprtd::targetset {
 
@@ -25,6 +26,8 @@ void TargetSetSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(steps_after >= 1, "TargetSetSettings.steps_after must be >= 1");
   TRIPRTD_THROW_UNLESS(convergence_tolerance > 0, "TargetSetSettings.convergence_tolerance must be > 0");
   TRIPRTD_THROW_UNLESS(shrink_margin >= 0, "TargetSetSettings.shrink_margin must be >= 0");
+  TRIPRTD_THROW_UNLESS(subintervals >= 1, "TargetSetSettings.subintervals must be >= 1");
+  if (check_stumble_step) toe_catch.Validate();
   nominal.Validate();
 }
 
@@ -94,6 +97,20 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
     why << "not back on the gait (distance " << distance << ")";
     out.failure = why.str();
     return out;
+  }
+  if (settings.check_stumble_step) {
+    for (int i = 0; i < settings.subintervals; ++i) {
+      const double lo = static_cast<double>(i) / settings.subintervals;
+      const double hi = static_cast<double>(i + 1) / settings.subintervals;
+      if (k_h < lo - 1e-12 || k_h > hi + 1e-12) continue;
+      const stumble::StumbleOutcome step = stumble::SimulateStumble(
+          model, gait, settings.toe_catch, stumble::PlannedKneeStumble(fit, k_h, 0.5 * (lo + hi), k_p),
+          settings.stumble_run);
+      if (!step.recovered) {
+        out.failure = "stumble step with this knee: " + step.failure;
+        return out;
+      }
+    }
   }
   out.success = true;
   return out;

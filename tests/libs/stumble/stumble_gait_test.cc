@@ -15,6 +15,7 @@
 #include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set.h"
+#include "triprtd/targetset/target_set.h"
 
 namespace triprtd::stumble {
 namespace {
@@ -112,6 +113,43 @@ TEST_F(StumbleOnGait, AKneeReferenceIsTrackedLikeTheEquivalentPlan) {
   // into differences of its own tolerance's order, not more.
   EXPECT_LT((planned.pre_impact.x() - tracked.pre_impact.x()).norm(), 1e-6);
   EXPECT_NEAR(planned.times.strike, tracked.times.strike, 1e-8);
+}
+
+// At 0.467 m (tests/fixtures/gait_0467.json) many knee plans slip during the stumble step.
+TEST(TargetSetLabels, CountSlipsDuringTheStumbleStep) {
+  const biped::BipedModel model{biped::RabbitParams()};
+  Result<std::vector<gait::Gait>> gaits =
+      gait::LoadGaitLibrary(testing::SourceDir() / "tests" / "fixtures" / "gait_0467.json");
+  Result<std::vector<StepLengthFit>> fits =
+      LoadFits(testing::SourceDir() / "tests" / "fixtures" / "fits_rabbit.json");
+  ASSERT_TRUE(gaits && fits);
+  const StepLengthFit& fit = (*fits)[6];
+  ASSERT_NEAR(fit.step_length, (*gaits)[0].step_length, 1e-9);
+  targetset::TargetSetSettings heel_strike_only, with_step;
+  with_step.check_stumble_step = true;
+  // offline.yaml at 0.467 m (index 6 of 10): hold and retraction interpolated between the ends.
+  with_step.toe_catch.base_of_support_range = 0.05;
+  with_step.toe_catch.recovery_time_fraction = 0.15;
+  with_step.toe_catch.hold_torque_limit = 10.0 + (2.0 - 10.0) * 6.0 / 9.0;
+  with_step.toe_catch.retraction_rate = 1.0 - 6.0 / 9.0;
+  with_step.toe_catch.torso_kp = with_step.toe_catch.torso_kd = 0.0;
+  int flipped = 0, checked = 0;
+  for (int i = 0; i <= 5; ++i) {
+    for (int j = 0; j <= 5; ++j) {
+      const double k_h = i / 5.0, k_p = j / 5.0;
+      if (!targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, heel_strike_only).success) continue;
+      ++checked;
+      const targetset::LabelledSample b = targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, with_step);
+      if (b.success) continue;
+      ++flipped;
+      EXPECT_NE(b.failure.find("stumble step with this knee"), std::string::npos) << b.failure;
+    }
+  }
+  testing::ReportMeasured("heel-strike successes checked", checked);
+  testing::ReportMeasured("of them failing in the stumble step", flipped);
+  // The check only removes successes, and here it finds slips the heel-strike label cannot see.
+  EXPECT_GT(checked, 0);
+  EXPECT_GT(flipped, 0);
 }
 
 TEST_F(StumbleOnGait, FinalConfigurationsSpanTheBaseOfSupport) {

@@ -16,6 +16,7 @@
 #include "triprtd/gait/gait.h"
 #include "triprtd/gait/phase_controller.h"
 #include "triprtd/stumble/stumble_fits.h"
+#include "triprtd/stumble/toe_catch.h"
 #include "triprtd/targetset/polygon_set.h"
 
 namespace triprtd::targetset {
@@ -31,6 +32,15 @@ struct TargetSetSettings {
   double shrink_margin = 1e-6;          ///< failures end at least this far outside
   gait::PhaseControllerConfig nominal;
   double rel_tol = 1e-8, abs_tol = 1e-8;
+  /// Also require the stumble step itself to recover: the library's human toward k_h with the
+  /// prosthetic knee tracking q̃_p(τ; k_p) (stumble::PlannedKneeStumble), timed by the middle
+  /// of every one of `subintervals` K_h subintervals that holds k_h — as the planner's trials
+  /// will be. A slip during the step is invisible at heel strike, so without this X_T can hold
+  /// points whose plan slips before it lands (measured: 5 unsound plans of 85 in the experiment).
+  bool check_stumble_step = false;
+  int subintervals = 10;
+  stumble::ToeCatchConfig toe_catch;        ///< of this step length
+  stumble::StumbleRunSettings stumble_run;  ///< judged at the full μ
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
