@@ -70,7 +70,10 @@ stumbles:
                                # experiment slipped there; at 0.9 all 100 still recover
 
 targetsets:
-  grid: 21                     # (k_h, k_p) samples per axis, >= 2
+  grid: 29                     # (k_h, k_p) samples per axis, >= 2 (spacing 0.05 with the extension)
+  k_extension: 0.2             # the grid spans [-0.2, 1.2]^2, extrapolating the fits: without it
+                               # the edge K_h's reach lies on X_T's boundary and is never feasible
+                               # (the paper's Sec. V); beyond [0, 1] samples are walk-on trials only
   steps_after: 10              # nominal steps walked from each fitted heel strike
   convergence_tolerance: 0.02  # as for the stumbles
   shrink_margin: 1.0e-6        # failures end at least this far outside X_T

@@ -120,12 +120,14 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.stumble_run.friction_utilisation = st.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
 
     const ConfigNode ts = root->Child("targetsets");
-    ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin", "check_stumble_step"});
+    ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin", "check_stumble_step",
+                         "k_extension"});
     c.target_sets.grid = ts.GetInt("grid");
     c.target_sets.steps_after = ts.GetInt("steps_after");
     c.target_sets.convergence_tolerance = ts.GetPositive("convergence_tolerance");
     c.target_sets.shrink_margin = ts.GetDoubleIn("shrink_margin", 0.0, 1.0);
     c.target_sets.check_stumble_step = ts.GetBoolOr("check_stumble_step", true);
+    c.target_sets.k_extension = ts.Has("k_extension") ? ts.GetDoubleIn("k_extension", 0.0, 0.5) : 0.0;
     c.target_sets.stumble_run.steps_after = c.stumble_run.steps_after;
     c.target_sets.stumble_run.convergence_tolerance = c.stumble_run.convergence_tolerance;
     c.target_sets.nominal = c.analysis.controller;

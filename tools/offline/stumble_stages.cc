@@ -231,8 +231,9 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
   }
   const int n = static_cast<int>(fits->size());
   const int g = config.target_sets.grid;
-  std::printf("targetsets: %d step lengths x %dx%d (k_h, k_p) samples, each an impact and %d "
-              "nominal steps\n", n, g, g, config.target_sets.steps_after);
+  const double e = config.target_sets.k_extension;
+  std::printf("targetsets: %d step lengths x %dx%d (k_h, k_p) samples on [%g, %g]^2, each an impact and %d "
+              "nominal steps\n", n, g, g, -e, 1.0 + e, config.target_sets.steps_after);
   const auto start = Clock::now();
   std::vector<Result<targetset::TargetSet>> sets(n, Fail("not run"));
   std::mutex print;

@@ -16,6 +16,14 @@ void CheckUnit(double value, const char* name) {
                        name << " must be in [0, 1], got " << value);
 }
 
+// The fit is affine in k, so it extrapolates linearly; the target sets label states a little
+// beyond the trials' k ∈ [0, 1] (TargetSetSettings::k_extension). Further than half the range
+// the extrapolation means nothing.
+void CheckK(double k) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(k) && k >= -0.5 && k <= 1.5,
+                       "k must be in [-0.5, 1.5] (the fit's [0, 1] extrapolated), got " << k);
+}
+
 // Row of the design matrix: 1, k, τ, τ², τ³, τ⁴.
 Coeffs Basis(double tau, double k) {
   Coeffs b;
@@ -33,7 +41,7 @@ double IntegralWithoutK(const Coeffs& c, double tau) {
 
 double JointVelocityFit::Velocity(double tau, double k) const {
   CheckUnit(tau, "tau");
-  CheckUnit(k, "k");
+  CheckK(k);
   return Basis(tau, k).dot(tau <= kStumbleEnd ? during : after);
 }
 
@@ -47,7 +55,7 @@ std::array<double, 2> JointVelocityFit::PositionAffine(double tau) const {
 }
 
 double JointVelocityFit::Position(double tau, double k) const {
-  CheckUnit(k, "k");
+  CheckK(k);
   const std::array<double, 2> pq = PositionAffine(tau);
   return pq[0] + k * pq[1];
 }

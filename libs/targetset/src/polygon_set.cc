@@ -86,18 +86,37 @@ Result<ConvexPolygon> Shrink(const ConvexPolygon& hull, const std::vector<Point2
   ShrinkReport r;
   std::vector<Point2> poly = hull.vertices;
   for (const Point2& f : failures) r.failures_inside_before += hull.Contains(f) ? 1 : 0;
-  for (const Point2& f : failures) {
+  // Greedy: each round makes the one cut, over every failure still inside and every candidate
+  // direction through it, that keeps the most area. Cutting failures in sample order along the
+  // centroid direction (the first version) lost up to 90 % of the hull to a few interior
+  // failures; the exact largest failure-free convex subset is a harder problem than needed.
+  constexpr int kDirections = 64;
+  for (;;) {
     const ConvexPolygon current = FromVertices(poly);
     if (current.vertices.size() < 3) break;
-    if (!current.Contains(f)) continue;  // already outside: earlier cuts only removed area
     const Point2 c = AreaCentroid(current.vertices);
-    Point2 n = f - c;
-    if (n.norm() < 1e-15) {
-      return Fail("Shrink: a failed sample lies at the centroid of the target set; no cut keeps "
-                  "a set around the centroid");
+    std::vector<Point2> best;
+    double best_area = -1.0;
+    for (const Point2& f : failures) {
+      if (!current.Contains(f)) continue;  // outside: earlier cuts only removed area
+      std::vector<Point2> normals;
+      if ((f - c).norm() > 1e-15) normals.push_back((f - c).normalized());
+      for (int k = 0; k < kDirections; ++k) {
+        const double a = 2.0 * M_PI * k / kDirections;
+        normals.emplace_back(std::cos(a), std::sin(a));
+      }
+      for (const Point2& n : normals) {
+        std::vector<Point2> cut = Clip(current.vertices, n, n.dot(f) - margin);
+        const ConvexPolygon kept = FromVertices(cut);
+        const double area = kept.vertices.size() < 3 ? 0.0 : kept.Area();
+        if (area > best_area) {
+          best_area = area;
+          best = std::move(cut);
+        }
+      }
     }
-    n.normalize();
-    poly = Clip(current.vertices, n, n.dot(f) - margin);
+    if (best_area < 0.0) break;  // no failure inside
+    poly = std::move(best);
     ++r.cuts;
   }
   ConvexPolygon out = FromVertices(poly);

@@ -27,6 +27,8 @@ void TargetSetSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(convergence_tolerance > 0, "TargetSetSettings.convergence_tolerance must be > 0");
   TRIPRTD_THROW_UNLESS(shrink_margin >= 0, "TargetSetSettings.shrink_margin must be >= 0");
   TRIPRTD_THROW_UNLESS(subintervals >= 1, "TargetSetSettings.subintervals must be >= 1");
+  TRIPRTD_THROW_UNLESS(k_extension >= 0.0 && k_extension <= 0.5,
+                       "TargetSetSettings.k_extension must be in [0, 0.5], got " << k_extension);
   if (check_stumble_step) toe_catch.Validate();
   nominal.Validate();
 }
@@ -34,10 +36,11 @@ void TargetSetSettings::Validate() const {
 LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gait,
                            const stumble::StepLengthFit& fit, double k_h, double k_p,
                            const TargetSetSettings& settings) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(k_h) && k_h >= 0.0 && k_h <= 1.0,
-                       "k_h must be in [0, 1], got " << k_h);
-  TRIPRTD_THROW_UNLESS(std::isfinite(k_p) && k_p >= 0.0 && k_p <= 1.0,
-                       "k_p must be in [0, 1], got " << k_p);
+  const double k_min = -settings.k_extension - 1e-12, k_max = 1.0 + settings.k_extension + 1e-12;
+  TRIPRTD_THROW_UNLESS(std::isfinite(k_h) && k_h >= k_min && k_h <= k_max,
+                       "k_h must be in [" << k_min << ", " << k_max << "], got " << k_h);
+  TRIPRTD_THROW_UNLESS(std::isfinite(k_p) && k_p >= k_min && k_p <= k_max,
+                       "k_p must be in [" << k_min << ", " << k_max << "], got " << k_p);
   LabelledSample out;
   out.k_h = k_h;
   out.k_p = k_p;
@@ -98,7 +101,8 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
     out.failure = why.str();
     return out;
   }
-  if (settings.check_stumble_step) {
+  const auto in_unit = [](double k) { return k >= 0.0 && k <= 1.0; };
+  if (settings.check_stumble_step && in_unit(k_h) && in_unit(k_p)) {
     for (int i = 0; i < settings.subintervals; ++i) {
       const double lo = static_cast<double>(i) / settings.subintervals;
       const double hi = static_cast<double>(i + 1) / settings.subintervals;
@@ -128,8 +132,14 @@ Result<TargetSet> BuildTargetSet(const biped::BipedModel& model, const gait::Gai
   const int n = settings.grid;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      const double k_h = static_cast<double>(i) / (n - 1);
-      const double k_p = static_cast<double>(j) / (n - 1);
+      const double e = settings.k_extension;
+      // Snapped to 1e-12 so that grid points meant to be 0 or 1 are exactly inside [0, 1].
+      const auto at = [&](int m) {
+        const double k = -e + (1.0 + 2.0 * e) * m / (n - 1);
+        return std::round(k * 1e12) / 1e12;
+      };
+      const double k_h = at(i);
+      const double k_p = at(j);
       LabelledSample sample = LabelSample(model, gait, fit, k_h, k_p, settings);
       (sample.success ? successes : failures).push_back(sample.point);
       out.samples.push_back(std::move(sample));

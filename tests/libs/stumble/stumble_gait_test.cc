@@ -216,8 +216,9 @@ TEST_F(SmallLibrary, SearchFindsRecoveringPlansAndTheFitReproducesThem) {
     const biped::Vec5 fd = (fit->Offset(tau + h, 0.4, 0.6) - fit->Offset(tau - h, 0.4, 0.6)) / (2 * h);
     EXPECT_LT((fd * fit->TauRate(tau, 0.4) - fit->StateAt(tau, 0.4, 0.6).qd).norm(), 1e-6);
   }
-  EXPECT_THROW(fit->Offset(0.5, 1.1, 0.5), ContractViolation);
-  EXPECT_THROW(fit->StateAt(0.5, 0.5, -0.2), ContractViolation);
+  EXPECT_THROW(fit->Offset(0.5, 1.6, 0.5), ContractViolation);
+  EXPECT_THROW(fit->StateAt(0.5, 0.5, -0.6), ContractViolation);
+  EXPECT_THROW(fit->StateAt(1.1, 0.5, 0.5), ContractViolation);
 
   // The target-set coordinate v_com,x per unit τ is d(p_com,x)/dτ along the fit.
   const biped::Vec5 q0 = fit->onset_state.q;

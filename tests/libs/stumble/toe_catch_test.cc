@@ -90,10 +90,12 @@ TEST(ToeCatchConfig, RejectsBadFieldsByName) {
   EXPECT_THROW(c.Validate(), ContractViolation);
 }
 
-TEST(JointVelocityFit, KOutsideTheUnitIntervalIsAnError) {
+// The fit extrapolates in k over [-0.5, 1.5] (the target sets sample a little beyond [0, 1]).
+TEST(JointVelocityFit, KBeyondTheExtrapolationRangeIsAnError) {
   JointVelocityFit fit;
-  EXPECT_THROW(fit.Velocity(0.5, 1.5), ContractViolation);
-  EXPECT_THROW(fit.Position(0.5, -0.1), ContractViolation);
+  EXPECT_THROW(fit.Velocity(0.5, 1.51), ContractViolation);
+  EXPECT_THROW(fit.Position(0.5, -0.51), ContractViolation);
+  EXPECT_NO_THROW(fit.Position(0.5, -0.2));
   EXPECT_THROW(fit.Position(1.2, 0.5), ContractViolation);
 }
 

@@ -54,7 +54,7 @@ TEST(TrajectoryFitTest, PositionIsTheIntegralOfVelocityAndAffineInK) {
 
 TEST(TrajectoryFitTest, BadInputIsRejected) {
   const JointVelocityFit f = KnownFit();
-  EXPECT_THROW(f.Velocity(0.5, 1.2), ContractViolation);
+  EXPECT_THROW(f.Velocity(0.5, 1.6), ContractViolation);  // extrapolation stops at [-0.5, 1.5]
   EXPECT_THROW(f.Position(-0.1, 0.5), ContractViolation);
   std::vector<VelocitySample> one_k;
   for (int i = 0; i <= 20; ++i) one_k.push_back({i / 20.0, 0.5, 1.0});

@@ -75,6 +75,21 @@ TEST(PolygonSetTest, ShrinkExcludesEveryFailureAndStaysInsideTheHull) {
   EXPECT_GE(total_cuts, 100);  // the failures really were inside: the cuts were exercised
 }
 
+// A failure at (0.5, 0.95) in a 4 × 1 rectangle: the best cut through it takes the corner
+// triangle with the failure at its hypotenuse's midpoint, legs 1 × 0.1, area 0.05 (a flat cut
+// y ≤ 0.95 takes 0.2). The centroid-direction cut of the first Shrink took about 0.6.
+TEST(PolygonSetTest, ShrinkMakesTheCutThatKeepsTheMostArea) {
+  Result<ConvexPolygon> rect = ConvexHull({{0, 0}, {4, 0}, {4, 1}, {0, 1}});
+  ASSERT_TRUE(rect.has_value());
+  ShrinkReport report;
+  Result<ConvexPolygon> shrunk = Shrink(*rect, {{0.5, 0.95}}, {}, 1e-6, &report);
+  ASSERT_TRUE(shrunk.has_value()) << shrunk.error().message;
+  EXPECT_EQ(report.cuts, 1);
+  EXPECT_FALSE(shrunk->Contains({0.5, 0.95}));
+  EXPECT_GE(shrunk->Area(), 3.94);  // 64 directions: within 0.01 of the best single cut
+  EXPECT_LE(shrunk->Area(), 3.95);
+}
+
 TEST(PolygonSetTest, DegenerateAndNonFiniteInputIsAnError) {
   EXPECT_FALSE(ConvexHull({{0, 0}, {1, 1}, {2, 2}}).has_value());
   EXPECT_FALSE(ConvexHull({{0, 0}, {1, 0}}).has_value());

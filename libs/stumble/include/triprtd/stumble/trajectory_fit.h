@@ -27,7 +27,7 @@ struct JointVelocityFit {
   Eigen::Matrix<double, kFitCoefficients, 1> during = Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
   Eigen::Matrix<double, kFitCoefficients, 1> after = Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
 
-  /// q̇ᴺ(τ; k) [rad per unit τ]. Throws ContractViolation for τ ∉ [0, 1] or k ∉ [0, 1].
+  /// q̇ᴺ(τ; k) [rad per unit τ]. Throws ContractViolation for τ ∉ [0, 1] or k ∉ [−0.5, 1.5] (k beyond [0, 1] extrapolates).
   double Velocity(double tau, double k) const;
   /// q̃(τ; k) − q̃(0; k) [rad], the exact integral of Velocity.
   double Position(double tau, double k) const;

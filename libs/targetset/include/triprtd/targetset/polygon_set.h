@@ -36,11 +36,11 @@ struct ShrinkReport {
   int successes_lost = 0;  ///< successes no longer inside after the cuts
 };
 
-/// Excludes every failed sample from `hull`: for each failure f inside, the polygon is cut by
-/// the half-plane n·x ≤ n·f − margin with n the unit vector from the polygon's centroid to f,
-/// so f ends at least `margin` outside and the side holding the centroid is kept. Cuts only
-/// remove area, so failures already outside stay outside; the result is convex and contains
-/// no failure. `successes` are only counted (for the report).
+/// Excludes every failed sample from `hull` by half-plane cuts n·x ≤ n·f − margin through a
+/// failure f, so f ends at least `margin` outside. Greedy: each cut is the one, over the
+/// failures still inside and 64 directions (plus the one from the centroid) through each, that
+/// keeps the most area. Cuts only remove area, so failures already outside stay outside; the
+/// result is convex and contains no failure. `successes` are only counted (for the report).
 Result<ConvexPolygon> Shrink(const ConvexPolygon& hull, const std::vector<Point2>& failures,
                              const std::vector<Point2>& successes, double margin,
                              ShrinkReport* report);

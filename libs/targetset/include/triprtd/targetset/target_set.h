@@ -27,6 +27,13 @@ Point2 TargetCoordinates(const biped::BipedModel& model, const biped::Vec5& q,
 
 struct TargetSetSettings {
   int grid = 21;                        ///< samples per axis of (k_h, k_p), >= 2
+  /// The grid spans [−k_extension, 1 + k_extension] on both axes, extrapolating the fits
+  /// (affine in k). The paper's X_T, sampled on [0, 1]², has the reach of the edge K̄h on its
+  /// boundary, so any over-approximation leaves it (its Sec. V: "infeasible stumbles occurred
+  /// at the lowest and highest K̄h"). Labelled states beyond the edges are walk-on trials like
+  /// any other (Def. 7 asks only that X_T lie in the basin), so they let X_T reach past the
+  /// edge reach without claiming anything unverified. In [0, 0.5].
+  double k_extension = 0.0;
   int steps_after = 10;                 ///< nominal steps walked after the impact
   double convergence_tolerance = 0.02;  ///< as for the library trials (StumbleOutcome)
   double shrink_margin = 1e-6;          ///< failures end at least this far outside
@@ -37,6 +44,8 @@ struct TargetSetSettings {
   /// of every one of `subintervals` K_h subintervals that holds k_h — as the planner's trials
   /// will be. A slip during the step is invisible at heel strike, so without this X_T can hold
   /// points whose plan slips before it lands (measured: 5 unsound plans of 85 in the experiment).
+  /// Only samples with k_h and k_p in [0, 1] have a stumble step (no human and no planned knee
+  /// exist beyond): extrapolated samples are judged by their walk-on alone.
   bool check_stumble_step = false;
   int subintervals = 10;
   stumble::ToeCatchConfig toe_catch;        ///< of this step length
@@ -63,7 +72,7 @@ struct TargetSet {
   int successes = 0;
 };
 
-/// Labels one sample. Throws ContractViolation for k outside [0, 1].
+/// Labels one sample. Throws ContractViolation for k outside [−k_extension, 1 + k_extension].
 LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gait,
                            const stumble::StepLengthFit& fit, double k_h, double k_p,
                            const TargetSetSettings& settings);
