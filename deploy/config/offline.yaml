@@ -77,6 +77,8 @@ targetsets:
   steps_after: 10              # nominal steps walked from each fitted heel strike
   convergence_tolerance: 0.02  # as for the stumbles
   shrink_margin: 1.0e-6        # failures end at least this far outside X_T
+  knee_tick: 1.0e-3            # [s] the planned knee is tracked by a sampled-data PD at 1 kHz, as
+                               # an embedded tracker (and the DDS knee_tracker) does; 0 = continuous
   check_stumble_step: true     # a sample succeeds only if its stumble step (the library's human
                                # toward k_h, the knee tracking q̃_p(τ; k_p)) also recovers, at the
                                # full μ; measured without it: 5 of 85 plans slipped mid-step

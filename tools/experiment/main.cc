@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "triprtd_experiment: fits.json step %zu names gait %d, not in gaits.json\n", s, g);
         return 2;
       }
-      steps.push_back({&(*gaits)[g], &(*fits)[s], &(*targets)[s], offline::ToeCatchFor(*config, (*fits)[s].step_length)});
+      steps.push_back({&(*gaits)[g], &(*fits)[s], &(*targets)[s], offline::ToeCatchFor(*config, (*fits)[s].step_length),
+                       offline::KneeTrackingFor(*config, (*fits)[s].step_length)});
     }
     std::printf("experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d audit k_h, oracle over %d k_p\n",
                 steps.size(), settings.subintervals, settings.subintervals, settings.ipopt ? " and Ipopt" : "",

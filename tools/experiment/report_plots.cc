@@ -80,7 +80,7 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   run.sample_interval = 0.004;
   const double k_h = pick->k_h.mid();
   for (const auto& [name, spec] :
-       {std::pair{"fig3_trip_rtd", TripRtdStumble(*in.fit, k_h, pick->k_h.mid(), pick->k_p)},
+       {std::pair{"fig3_trip_rtd", TripRtdStumble(in, k_h, pick->k_h.mid(), pick->k_p)},
         std::pair{"fig3_nominal", stumble::StumbleSpec::Nominal(k_h)}}) {
     const stumble::StumbleOutcome o = stumble::SimulateStumble(model, *in.gait, in.toe_catch, spec, run);
     const std::filesystem::path sub = plots / name;

@@ -121,13 +121,14 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
 
     const ConfigNode ts = root->Child("targetsets");
     ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin", "check_stumble_step",
-                         "k_extension"});
+                         "k_extension", "knee_tick"});
     c.target_sets.grid = ts.GetInt("grid");
     c.target_sets.steps_after = ts.GetInt("steps_after");
     c.target_sets.convergence_tolerance = ts.GetPositive("convergence_tolerance");
     c.target_sets.shrink_margin = ts.GetDoubleIn("shrink_margin", 0.0, 1.0);
     c.target_sets.check_stumble_step = ts.GetBoolOr("check_stumble_step", true);
     c.target_sets.k_extension = ts.Has("k_extension") ? ts.GetDoubleIn("k_extension", 0.0, 0.5) : 0.0;
+    c.knee_tick = ts.Has("knee_tick") ? ts.GetDoubleIn("knee_tick", 0.0, 0.1) : 1e-3;
     c.target_sets.stumble_run.steps_after = c.stumble_run.steps_after;
     c.target_sets.stumble_run.convergence_tolerance = c.stumble_run.convergence_tolerance;
     c.target_sets.nominal = c.analysis.controller;
@@ -143,6 +144,10 @@ stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_len
   t.hold_torque_limit = (1 - w) * config.hold_torque_limit_shortest + w * config.hold_torque_limit_longest;
   t.retraction_rate = (1 - w) * config.retraction_rate_shortest + w * config.retraction_rate_longest;
   return t;
+}
+
+tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, double step_length) {
+  return tracking::KneeTrackingSettings::FromToeCatch(ToeCatchFor(config, step_length), config.knee_tick);
 }
 
 }  // namespace triprtd::offline

@@ -10,6 +10,7 @@
 #include "triprtd/gait/gait_design.h"
 #include "triprtd/stumble/recovery_library.h"
 #include "triprtd/targetset/target_set.h"
+#include "triprtd/tracking/knee_tracker.h"
 
 namespace triprtd::offline {
 
@@ -38,10 +39,14 @@ struct OfflineConfig {
 
   // ---- target sets ----
   targetset::TargetSetSettings target_sets;
+  double knee_tick = 1e-3;  ///< [s]; 0 = continuous tracking
 };
 
 /// The toe-catch config of step length L within [L_min, L_max].
 stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length);
+/// How trials (and the target sets' stumble-step check) track the planned knee at this step
+/// length: the toe catch's knee gains and torque limit, sampled at targetsets.knee_tick.
+tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, double step_length);
 
 /// Loads and checks the file; errors name the file, line and key.
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file);

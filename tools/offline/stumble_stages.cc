@@ -246,6 +246,7 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
     }
     targetset::TargetSetSettings settings = config.target_sets;
     settings.toe_catch = ToeCatchFor(config, fit.step_length);
+    settings.knee = KneeTrackingFor(config, fit.step_length);
     sets[i] = targetset::BuildTargetSet(*in->model, (*gaits)[fit.gait_index], fit, settings,
                                         [&](int, int) {
                                           const int done = ++rows;

@@ -119,70 +119,85 @@ class Run {
                       "step size collapsed to " + Fmt(t_new - t_old) + " s");
       }
 
-      // A controller mode switch inside this step comes first: restart from it, so the
-      // checks below only ever see one control law per integrator step.
+      // A controller mode switch or a control tick inside this step: the step is cut there.
+      // The checks below run on [t_old, t_end] (a heel strike or fall before the switch wins),
+      // then the switch is applied and the integrator restarts, so one integrator step only
+      // ever sees one control law and one held input.
+      double t_end = t_new;
+      enum class Switch { kNone, kPhase, kTime } pending = Switch::kNone;
+      if (const double t_tick = controller_->NextSwitchTime();
+          std::isfinite(t_tick) && t_tick > t_old && t_tick <= t_new && t_tick <= config_.max_time) {
+        t_end = t_tick;
+        pending = Switch::kTime;
+      }
       const double theta_switch = controller_->NextSwitchPhase();
       if (std::isfinite(theta_switch) && theta_old_ < theta_switch &&
           Phase(Unpack(x_new, pis_).q) >= theta_switch) {
-        const double t_switch = LocatePhase(t_old, t_new, theta_switch);
-        RecordSamplesUpTo(t_switch, /*inclusive=*/false);
-        OdeState x_switch;
-        dense_.calc_state(t_switch, x_switch);
-        const BipedState s_switch = Unpack(x_switch, pis_);
-        controller_->OnPhaseSwitch(t_switch, s_switch, context_);
-        result_.events.push_back({t_switch, EventKind::kPhaseSwitch,
-                                  "theta " + Fmt(theta_switch) + " rad"});
-        theta_old_ = Phase(s_switch.q);
-        h_old_ = SwingFootHeight(model_, s_switch.q, pis_);
-        dense_.initialize(x_switch, t_switch, std::min(config_.initial_dt, config_.max_dt));
-        continue;
+        const double t_phase = LocatePhase(t_old, t_new, theta_switch);
+        if (t_phase <= t_end) {
+          t_end = t_phase;
+          pending = Switch::kPhase;
+        }
       }
+      OdeState x_cut;
+      if (pending != Switch::kNone) dense_.calc_state(t_end, x_cut);
+      const OdeState& x_end = pending == Switch::kNone ? x_new : x_cut;
 
-      const BipedState s_new = Unpack(x_new, pis_);
+      const BipedState s_new = Unpack(x_end, pis_);
       theta_old_ = Phase(s_new.q);
       // The contact checks need u and q̈ at the accepted point: reuse the FSAL evaluation
       // when it is exactly there (odeint keeps its own copy private), else evaluate.
       Torques u_new;
       Vec5 qdd_new;
-      if (last_evaluation_.t == t_new && last_evaluation_.x == x_new) {
+      if (last_evaluation_.t == t_end && last_evaluation_.x == x_end) {
         u_new = last_evaluation_.u;
         qdd_new = last_evaluation_.qdd;
       } else {
-        u_new = controller_->Compute(t_new, s_new, context_);
+        u_new = controller_->Compute(t_end, s_new, context_);
         qdd_new = model_.ForwardDynamics(s_new.q, s_new.qd, u_new, pis_);
       }
       const BipedModel::SupportCheck support =
           model_.EvaluateSupport(s_new.q, s_new.qd, qdd_new, pis_);
       const double h_new = support.swing_foot.y();
       // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
-      const bool guard_on = t_new - context_.step_start_time >= config_.guard_min_step_time &&
-                            controller_->GuardEnabled(t_new, s_new, context_);
+      const bool guard_on = t_end - context_.step_start_time >= config_.guard_min_step_time &&
+                            controller_->GuardEnabled(t_end, s_new, context_);
       if (guard_on && h_old_ > 0.0 && h_new <= 0.0) {
-        const double t_hit = LocateGuard(t_old, t_new, h_old_, h_new);
+        const double t_hit = LocateGuard(t_old, t_end, h_old_, h_new);
         RecordSamplesUpTo(t_hit, /*inclusive=*/false);
         if (std::optional<SimulationResult> done = HeelStrike(t_hit); done) return *done;
         continue;
       }
       if (!guard_on && h_new < -config_.fall.scuff_depth) {
-        return Fall(t_new, FallReason::kSwingFootScuff,
+        return Fall(t_end, FallReason::kSwingFootScuff,
                     "swing foot " + Fmt(-h_new) + " m below ground while the guard is masked");
       }
       h_old_ = h_new;
 
-      if (t_new >= config_.max_time) {
+      if (t_end >= config_.max_time) {
         RecordSamplesUpTo(config_.max_time, /*inclusive=*/true);
-        OdeState x_end;
-        dense_.calc_state(config_.max_time, x_end);
-        FinishAt(config_.max_time, Unpack(x_end, pis_), SimulationResult::Status::kTimeLimit);
+        OdeState x_last;
+        dense_.calc_state(config_.max_time, x_last);
+        FinishAt(config_.max_time, Unpack(x_last, pis_), SimulationResult::Status::kTimeLimit);
         result_.events.push_back({config_.max_time, EventKind::kTimeLimit, ""});
         return std::move(result_);
       }
-      RecordSamplesUpTo(t_new, /*inclusive=*/true);
-      if (std::optional<SimulationResult> fell = CheckFall(t_new, s_new, u_new, support); fell) {
+      // A sample exactly at a switch is taken after it, under the new law.
+      RecordSamplesUpTo(t_end, /*inclusive=*/pending == Switch::kNone);
+      if (std::optional<SimulationResult> fell = CheckFall(t_end, s_new, u_new, support); fell) {
         return *fell;
       }
       last_good_ = s_new;
-      last_good_time_ = t_new;
+      last_good_time_ = t_end;
+      if (pending == Switch::kNone) continue;
+      if (pending == Switch::kPhase) {
+        controller_->OnPhaseSwitch(t_end, s_new, context_);
+        result_.events.push_back({t_end, EventKind::kPhaseSwitch,
+                                  "theta " + Fmt(theta_switch) + " rad"});
+      } else {
+        controller_->OnTimeSwitch(t_end, s_new, context_);
+      }
+      dense_.initialize(x_end, t_end, std::min(config_.initial_dt, config_.max_dt));
     }
   }
 

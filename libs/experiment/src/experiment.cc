@@ -12,7 +12,6 @@
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 #include "triprtd/common/rng.h"
-#include "triprtd/stumble/planned_knee.h"
 
 namespace triprtd::experiment {
 namespace {
@@ -26,16 +25,15 @@ double MicrosSince(Clock::time_point start) {
 bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
               double k_h_model, const stumble::StumbleRunSettings& run, std::string* failure) {
   const stumble::StumbleOutcome o = stumble::SimulateStumble(
-      model, *in.gait, in.toe_catch, TripRtdStumble(*in.fit, k_h, k_h_model, k_p), run);
+      model, *in.gait, in.toe_catch, TripRtdStumble(in, k_h, k_h_model, k_p), run);
   if (failure) *failure = o.failure;
   return o.recovered;
 }
 
 }  // namespace
 
-stumble::StumbleSpec TripRtdStumble(const stumble::StepLengthFit& fit, double k_h, double k_h_model,
-                                    double k_p) {
-  return stumble::PlannedKneeStumble(fit, k_h, k_h_model, k_p);
+stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p) {
+  return tracking::TrackedKneeStumble(*in.fit, *in.gait, k_h, k_h_model, k_p, in.knee);
 }
 
 namespace {

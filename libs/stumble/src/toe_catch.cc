@@ -94,12 +94,28 @@ void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const Cont
     onset_state_ = x;
     knee_at_onset_ = x.q[biped::kStanceKnee];
     caught_foot_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
+    if (spec_.knee_torque) {
+      held_knee_torque_ = spec_.knee_torque(t, x);
+      knee_ticks_ = 1;
+    }
   } else if (mode_ == Mode::kCatch) {
     mode_ = Mode::kRecovery;
     t_release_ = t;
     swing_at_release_ << x.q[biped::kSwingHip], x.q[biped::kSwingKnee];
     swing_rate_at_release_ << x.qd[biped::kSwingHip], x.qd[biped::kSwingKnee];
   }
+}
+
+double ToeCatchController::NextSwitchTime() const {
+  const bool stumbling = mode_ == Mode::kCatch || mode_ == Mode::kRecovery;
+  return spec_.knee_torque && stumbling
+             ? t_onset_ + spec_.knee_tick * static_cast<double>(knee_ticks_)
+             : std::numeric_limits<double>::quiet_NaN();
+}
+
+void ToeCatchController::OnTimeSwitch(double t, const BipedState& x, const ControlContext&) {
+  held_knee_torque_ = spec_.knee_torque(t, x);
+  ++knee_ticks_;
 }
 
 bool ToeCatchController::GuardEnabled(double, const BipedState&, const ControlContext&) {
@@ -194,6 +210,8 @@ Torques ToeCatchController::Compute(double t, const BipedState& x, const Control
     const double knee_ref = KneeReference(t, &knee_rate);
     u[3] = feedforward[3] - config_.knee_kp * (x.q[kStanceKnee] - knee_ref) -
            config_.knee_kd * (x.qd[kStanceKnee] - knee_rate);
+  } else if (spec_.knee_torque) {
+    u[3] = held_knee_torque_;
   } else if (spec_.knee_reference) {
     double knee_rate = 0.0;
     const double knee_ref = spec_.knee_reference(t, x, &knee_rate);
@@ -227,6 +245,10 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   if (spec.knee) {
     TRIPRTD_THROW_UNLESS(std::isfinite(spec.knee->during) && std::isfinite(spec.knee->after),
                          "SimulateStumble: knee plan velocities must be finite");
+  }
+  if (spec.knee_torque) {
+    TRIPRTD_THROW_UNLESS(std::isfinite(spec.knee_tick) && spec.knee_tick > 0.0,
+                         "SimulateStumble: knee_tick must be > 0, got " << spec.knee_tick);
   }
   ToeCatchController controller(model, gait, config, spec);
   biped::SimulatorConfig sim;

@@ -7,7 +7,7 @@
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
-#include "triprtd/stumble/planned_knee.h"
+#include "triprtd/tracking/knee_tracker.h"
 
 namespace triprtd::targetset {
 
@@ -108,7 +108,7 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
       const double hi = static_cast<double>(i + 1) / settings.subintervals;
       if (k_h < lo - 1e-12 || k_h > hi + 1e-12) continue;
       const stumble::StumbleOutcome step = stumble::SimulateStumble(
-          model, gait, settings.toe_catch, stumble::PlannedKneeStumble(fit, k_h, 0.5 * (lo + hi), k_p),
+          model, gait, settings.toe_catch, tracking::TrackedKneeStumble(fit, gait, k_h, 0.5 * (lo + hi), k_p, settings.knee),
           settings.stumble_run);
       if (!step.recovered) {
         out.failure = "stumble step with this knee: " + step.failure;

@@ -237,6 +237,94 @@ TEST(HybridSimulatorTest, PhaseSwitchesHappenExactlyAtTheirPhase) {
   EXPECT_NEAR(switch_times[0][1], switch_times[1][1], 1e-7);
 }
 
+// Sampled-data PD: the stepping PD evaluated at ticks t0 + k·dt and held in between (what a
+// 1 kHz embedded tracker does).
+class SampledPdController final : public Controller {
+ public:
+  explicit SampledPdController(double dt) : dt_(dt) {}
+  Torques Compute(double, const BipedState&, const ControlContext&) override { return held_; }
+  void OnStepStart(double t, const BipedState& x, const ControlContext& context) override {
+    Sample(t, x, context);
+  }
+  double NextSwitchTime() const override { return next_; }
+  void OnTimeSwitch(double t, const BipedState& x, const ControlContext& context) override {
+    Sample(t, x, context);
+  }
+  std::vector<double> tick_times;
+  std::vector<BipedState> tick_states;
+  std::vector<Torques> tick_torques;
+
+ private:
+  void Sample(double t, const BipedState& x, const ControlContext& context) {
+    held_ = pd_.Compute(t, x, context);
+    tick_times.push_back(t);
+    tick_states.push_back(x);
+    tick_torques.push_back(held_);
+    next_ = t0_ + dt_ * static_cast<double>(tick_times.size());
+  }
+  JointPdController pd_{testing::SteppingPdConfig()};
+  double dt_, t0_ = 0.0, next_ = 0.0;
+  Torques held_ = Torques::Zero();
+};
+
+class ConstantTorque final : public Controller {
+ public:
+  explicit ConstantTorque(const Torques& u) : u_(u) {}
+  Torques Compute(double, const BipedState&, const ControlContext&) override { return u_; }
+
+ private:
+  Torques u_;
+};
+
+TEST(HybridSimulatorTest, ControlTicksSampleTheExactStateAndHoldTheInput) {
+  const BipedModel model(RabbitParams());
+  const BipedState x0 = testing::TextbookPostImpactState(model);
+  SimulatorConfig config = OneStepConfig();
+  config.rel_tol = config.abs_tol = 1e-10;
+  // At 1 ms this PD (kd up to 40 N·m·s/rad on links of ~0.01 kg·m² effective inertia) is
+  // unstable as a sampled-data law — kd·dt/I > 2 — and the robot falls: a real effect of
+  // sampling, not of the simulator. 0.25 ms is inside the stable range.
+  SampledPdController sampled(2.5e-4);
+  const SimulationResult r = Simulate(model, x0, &sampled, config);
+  ASSERT_EQ(r.status, SimulationResult::Status::kCompletedSteps)
+      << ToString(r.fall_reason) << ": " << r.fall_detail << " at " << r.final_time << " after "
+      << sampled.tick_times.size() << " ticks, last " << sampled.tick_times.back();
+  // One tick per 0.25 ms up to heel strike, exactly on the grid, none logged as an event.
+  const double strike = r.steps[0].end_time;
+  ASSERT_EQ(sampled.tick_times.size(), static_cast<size_t>(std::floor(strike / 2.5e-4)) + 1);
+  for (size_t k = 0; k < sampled.tick_times.size(); ++k) {
+    EXPECT_NEAR(sampled.tick_times[k], 2.5e-4 * static_cast<double>(k), 1e-15);
+  }
+  for (const Event& e : r.events) EXPECT_NE(e.kind, EventKind::kPhaseSwitch);
+  // Oracle: from each sampled state, integrate to the next tick independently with the held
+  // torque; the simulator's state there agrees to the integration tolerance (the walk is
+  // unstable, so whole-run comparisons would only measure error growth).
+  double worst = 0.0;
+  for (size_t k = 0; k + 1 < sampled.tick_times.size(); ++k) {
+    ConstantTorque hold(sampled.tick_torques[k]);
+    const BipedState x = IntegrateSingleSupport(model, sampled.tick_states[k], &hold, sampled.tick_times[k],
+                                                sampled.tick_times[k + 1], 1e-12, 1e-12);
+    worst = std::max({worst, (x.q - sampled.tick_states[k + 1].q).cwiseAbs().maxCoeff(),
+                      (x.qd - sampled.tick_states[k + 1].qd).cwiseAbs().maxCoeff()});
+  }
+  testing::ReportMeasured("sampled_state_vs_independent_tick_integration_max_abs", worst);
+  EXPECT_LT(worst, 1e-8);
+  // As dt shrinks the sampled step approaches the continuous one (first order in dt).
+  JointPdController pd(testing::SteppingPdConfig());
+  const SimulationResult continuous = Simulate(model, x0, &pd, config);
+  ASSERT_EQ(continuous.status, SimulationResult::Status::kCompletedSteps);
+  double previous = std::numeric_limits<double>::infinity();
+  for (double dt : {5e-4, 2.5e-4, 1.25e-4}) {
+    SampledPdController c(dt);
+    const SimulationResult s = Simulate(model, x0, &c, config);
+    ASSERT_EQ(s.status, SimulationResult::Status::kCompletedSteps) << s.fall_detail;
+    const double d = std::abs(s.steps[0].end_time - continuous.steps[0].end_time);
+    testing::ReportMeasured("sampled_vs_continuous_strike_time_difference_s_dt_" + std::to_string(dt), d);
+    EXPECT_LT(d, previous);
+    previous = d;
+  }
+}
+
 TEST(HybridSimulatorTest, FrictionUtilisationAsksForAFrictionMargin) {
   const BipedModel model(RabbitParams());
   const BipedState x0 = testing::TextbookPostImpactState(model);

@@ -44,6 +44,14 @@ class Controller {
   virtual double NextSwitchPhase() const { return std::numeric_limits<double>::quiet_NaN(); }
   virtual void OnPhaseSwitch(double /*t*/, const BipedState& /*x*/,
                              const ControlContext& /*context*/) {}
+  /// Sampled-data control: a time at which the controller samples the state (a control tick),
+  /// or NaN for none. The simulator integrates exactly to it, calls OnTimeSwitch with the
+  /// state there and restarts the integrator, so a zero-order-held input never changes inside
+  /// an integrator step. Must be later than the previous tick (earlier ones are ignored).
+  /// Queried after every accepted step, step start and switch. Ticks are not logged as events.
+  virtual double NextSwitchTime() const { return std::numeric_limits<double>::quiet_NaN(); }
+  virtual void OnTimeSwitch(double /*t*/, const BipedState& /*x*/,
+                            const ControlContext& /*context*/) {}
 };
 
 /// Why a simulation ended in a fall.

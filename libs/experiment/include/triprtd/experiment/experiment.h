@@ -20,6 +20,7 @@
 #include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/stumble/toe_catch.h"
 #include "triprtd/targetset/target_set.h"
+#include "triprtd/tracking/knee_tracker.h"
 
 namespace triprtd::experiment {
 
@@ -42,6 +43,7 @@ struct StepLengthInputs {
   const stumble::StepLengthFit* fit = nullptr;
   const targetset::TargetSet* target = nullptr;
   stumble::ToeCatchConfig toe_catch;
+  tracking::KneeTrackingSettings knee;  ///< as the target sets were labelled
 };
 
 struct Trial {
@@ -76,10 +78,9 @@ struct ExperimentResult {
 };
 
 /// The stumble of one TRIP-RTD trial: the library's human recovering toward k_h, the knee
-/// tracking q̃_p(τ; k_p) through θ, timed by k_h_model (the middle of K̄h). `fit` must outlive
-/// the returned spec.
-stumble::StumbleSpec TripRtdStumble(const stumble::StepLengthFit& fit, double k_h, double k_h_model,
-                                    double k_p);
+/// tracking q̃_p(τ; k_p) through θ (tracking::KneeTracker, sampled at in.knee.tick), timed by
+/// k_h_model (the middle of K̄h). `in`'s fit and gait must outlive the returned spec.
+stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p);
 
 /// Runs everything; `progress(done, total)` after every K̄h.
 ExperimentResult RunExperiment(const biped::BipedModel& model,

@@ -80,6 +80,12 @@ struct StumbleSpec {
   /// setting *rate to q̇_p,ref [rad/s] at (t, x) — how a planner's trajectory q̃_p(τ; k_p*) is
   /// tracked by the same PD (eq. 8). Used when `knee` is nullopt.
   std::function<double(double t, const biped::BipedState& x, double* rate)> knee_reference;
+  /// Instead of both: the knee as a sampled-data controller (an embedded tracker, or one
+  /// across DDS) from the catch to heel strike — asked for a torque at the catch and every
+  /// `knee_tick` seconds after with the exact state there; the torque is held in between
+  /// (the simulator cuts its steps at the ticks, biped::Controller::NextSwitchTime).
+  std::function<double(double t, const biped::BipedState& x)> knee_torque;
+  double knee_tick = 1e-3;  ///< [s], > 0 when knee_torque is set
 
   static StumbleSpec Planned(double k, std::optional<KneeVelocityPlan> plan) {
     StumbleSpec s;
@@ -92,6 +98,13 @@ struct StumbleSpec {
     StumbleSpec s;
     s.k = k;
     s.knee_reference = std::move(reference);
+    return s;
+  }
+  static StumbleSpec Sampled(double k, decltype(knee_torque) torque, double tick) {
+    StumbleSpec s;
+    s.k = k;
+    s.knee_torque = std::move(torque);
+    s.knee_tick = tick;
     return s;
   }
 };
@@ -113,6 +126,9 @@ class ToeCatchController final : public biped::Controller {
   double NextSwitchPhase() const override;
   void OnPhaseSwitch(double t, const biped::BipedState& x,
                      const biped::ControlContext& context) override;
+  double NextSwitchTime() const override;
+  void OnTimeSwitch(double t, const biped::BipedState& x,
+                    const biped::ControlContext& context) override;
 
   Mode mode() const { return mode_; }
   /// The state at the catch (valid once the catch has begun).
@@ -137,6 +153,8 @@ class ToeCatchController final : public biped::Controller {
   Eigen::Vector2d swing_rate_at_release_ = Eigen::Vector2d::Zero();  // their rates
   FinalConfiguration final_;
   double recovery_duration_ = 0;
+  double held_knee_torque_ = 0;  // the sampled knee's torque since its last tick [N·m]
+  long knee_ticks_ = 0;          // ticks taken since the catch
 };
 
 /// Times of the stumble step, from the simulator's events [s].

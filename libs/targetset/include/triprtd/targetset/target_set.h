@@ -18,6 +18,7 @@
 #include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/stumble/toe_catch.h"
 #include "triprtd/targetset/polygon_set.h"
+#include "triprtd/tracking/knee_tracker.h"
 
 namespace triprtd::targetset {
 
@@ -40,7 +41,7 @@ struct TargetSetSettings {
   gait::PhaseControllerConfig nominal;
   double rel_tol = 1e-8, abs_tol = 1e-8;
   /// Also require the stumble step itself to recover: the library's human toward k_h with the
-  /// prosthetic knee tracking q̃_p(τ; k_p) (stumble::PlannedKneeStumble), timed by the middle
+  /// prosthetic knee tracking q̃_p(τ; k_p) (tracking::TrackedKneeStumble, with `knee`), timed by the middle
   /// of every one of `subintervals` K_h subintervals that holds k_h — as the planner's trials
   /// will be. A slip during the step is invisible at heel strike, so without this X_T can hold
   /// points whose plan slips before it lands (measured: 5 unsound plans of 85 in the experiment).
@@ -49,6 +50,7 @@ struct TargetSetSettings {
   bool check_stumble_step = false;
   int subintervals = 10;
   stumble::ToeCatchConfig toe_catch;        ///< of this step length
+  tracking::KneeTrackingSettings knee;      ///< how the planned knee is tracked (the trials' way)
   stumble::StumbleRunSettings stumble_run;  ///< judged at the full μ
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
