@@ -63,10 +63,53 @@ void ExperimentSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(oracle_grid == 0 || oracle_grid >= 2, "ExperimentSettings.oracle_grid must be 0 or >= 2");
 }
 
+void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in, const biped::Vec5& q0,
+                   const ExperimentSettings& settings, KhResult* r_out) {
+  KhResult& r = *r_out;
+  const planner::ExactSolver exact;
+  const planner::IpoptSolver ipopt(settings.ipopt_settings);
+  const int n = settings.subintervals;
+  const int s = r.step;
+  // The 10 subproblems one after another, as the paper did.
+  for (int ip = 0; ip < n; ++ip) {
+    const reach::Subinterval kp = reach::UniformSubinterval(ip, n);
+    auto t0 = Clock::now();
+    const reach::HeelStrikeSet set = *reach.Compose(s, q0, r.k_h, kp);
+    const planner::PlanResult e = planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
+    r.exact_us.push_back(MicrosSince(t0));
+    r.exact_status.push_back(e.status);
+    if (e.feasible() && !r.feasible) {
+      r.feasible = true;
+      r.k_p_index = ip;
+      r.k_p = e.k_p;
+      r.margin = e.margin;
+    }
+    if (settings.ipopt) {
+      t0 = Clock::now();
+      const reach::HeelStrikeSet set2 = *reach.Compose(s, q0, r.k_h, kp);
+      const planner::PlanResult i = planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
+      r.ipopt_us.push_back(MicrosSince(t0));
+      r.ipopt_status.push_back(i.status);
+      r.ipopt_deadlines += i.status == planner::PlanStatus::kDeadline;
+      if (i.feasible()) {
+        const planner::Constraint c(set, planner::PontryaginDifference(in.target->target, set.buffer));
+        bool inside = false;
+        for (const auto& [lo, hi] : planner::FeasibleIntervals(c)) inside |= i.k_p >= lo && i.k_p <= hi;
+        r.ipopt_outside_exact += !inside;
+      } else if (e.feasible() && i.status != planner::PlanStatus::kDeadline) {
+        ++r.ipopt_missed;
+      }
+    }
+  }
+  r.exact_total_us = std::accumulate(r.exact_us.begin(), r.exact_us.end(), 0.0);
+  r.ipopt_total_us = std::accumulate(r.ipopt_us.begin(), r.ipopt_us.end(), 0.0);
+}
+
 ExperimentResult RunExperiment(const biped::BipedModel& model,
                                const std::vector<StepLengthInputs>& steps,
                                const ExperimentSettings& settings,
-                               const std::function<void(int, int)>& progress) {
+                               const std::function<void(int, int)>& progress,
+                               const ExperimentBackends& backends) {
   settings.Validate();
   const auto start = Clock::now();
   std::vector<stumble::StepLengthFit> fits;
@@ -75,11 +118,15 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
     fits.push_back(*s.fit);
   }
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
-  const planner::ExactSolver exact;
-  const planner::IpoptSolver ipopt(settings.ipopt_settings);
   Rng rng = MakeRng(settings.seed, 0);
   const int n = settings.subintervals;
   ExperimentResult out;
+  out.where = backends.where;
+  const auto trip_rtd = [&](const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model,
+                            std::string* failure) {
+    if (backends.trial) return backends.trial(in, step, k_h, k_p, k_h_model, failure);
+    return Recovers(model, in, k_h, k_p, k_h_model, settings.trial, failure);
+  };
   int done = 0;
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
     const StepLengthInputs& in = steps[s];
@@ -90,39 +137,11 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       r.step_length = in.fit->step_length;
       r.k_h = reach::UniformSubinterval(ih, n);
       const biped::Vec5& q0 = in.fit->onset_state.q;
-      // The 10 subproblems one after another, as the paper did.
-      for (int ip = 0; ip < n; ++ip) {
-        const reach::Subinterval kp = reach::UniformSubinterval(ip, n);
-        auto t0 = Clock::now();
-        const reach::HeelStrikeSet set = *reach.Compose(s, q0, r.k_h, kp);
-        const planner::PlanResult e = planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
-        r.exact_us.push_back(MicrosSince(t0));
-        r.exact_status.push_back(e.status);
-        if (e.feasible() && !r.feasible) {
-          r.feasible = true;
-          r.k_p_index = ip;
-          r.k_p = e.k_p;
-          r.margin = e.margin;
-        }
-        if (settings.ipopt) {
-          t0 = Clock::now();
-          const reach::HeelStrikeSet set2 = *reach.Compose(s, q0, r.k_h, kp);
-          const planner::PlanResult i = planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
-          r.ipopt_us.push_back(MicrosSince(t0));
-          r.ipopt_status.push_back(i.status);
-          r.ipopt_deadlines += i.status == planner::PlanStatus::kDeadline;
-          if (i.feasible()) {
-            const planner::Constraint c(set, planner::PontryaginDifference(in.target->target, set.buffer));
-            bool inside = false;
-            for (const auto& [lo, hi] : planner::FeasibleIntervals(c)) inside |= i.k_p >= lo && i.k_p <= hi;
-            r.ipopt_outside_exact += !inside;
-          } else if (e.feasible() && i.status != planner::PlanStatus::kDeadline) {
-            ++r.ipopt_missed;
-          }
-        }
+      if (backends.plan) {
+        backends.plan(in, q0, &r);
+      } else {
+        PlanInProcess(reach, in, q0, settings, &r);
       }
-      r.exact_total_us = std::accumulate(r.exact_us.begin(), r.exact_us.end(), 0.0);
-      r.ipopt_total_us = std::accumulate(r.ipopt_us.begin(), r.ipopt_us.end(), 0.0);
 
       // Sampled k_h (the paper's 3) with TRIP-RTD and the nominal knee, and the audit.
       std::vector<double> sampled;
@@ -131,7 +150,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
         for (double k_h : sampled) {
           Trial t;
           t.k_h = k_h;
-          t.trip_rtd_recovered = Recovers(model, in, k_h, r.k_p, r.k_h.mid(), settings.trial, &t.failure);
+          t.trip_rtd_recovered = trip_rtd(in, s, k_h, r.k_p, r.k_h.mid(), &t.failure);
           t.nominal_recovered = stumble::SimulateStumble(model, *in.gait, in.toe_catch,
                                                          stumble::StumbleSpec::Nominal(k_h), settings.trial)
                                     .recovered;
@@ -141,7 +160,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
           Trial t;
           t.audit = true;
           t.k_h = r.k_h.lo + (r.k_h.hi - r.k_h.lo) * m / (settings.audit_k_h - 1);
-          t.trip_rtd_recovered = Recovers(model, in, t.k_h, r.k_p, r.k_h.mid(), settings.trial, &t.failure);
+          t.trip_rtd_recovered = trip_rtd(in, s, t.k_h, r.k_p, r.k_h.mid(), &t.failure);
           r.trials.push_back(t);
         }
         for (const Trial& t : r.trials) r.unsound |= !t.trip_rtd_recovered;
@@ -240,7 +259,7 @@ std::string ReportJson(const ExperimentResult& result, const ExperimentSettings&
                          {"exact_per_k_h", StatsJson(t.exact_kh)}, {"ipopt_per_k_h", StatsJson(t.ipopt_kh)}}},
       {"paper", {{"feasible_k_h", 71}, {"trials", 213}, {"trip_rtd_success_rate", 1.0},
                  {"nominal_success_rate", 0.0}, {"planning_time_bound_ms", 101}}},
-      {"wall_time_s", result.wall_time},
+      {"wall_time_s", result.wall_time}, {"where", result.where},
       {"per_k_h", per}};
   return j.dump(1) + "\n";
 }
@@ -249,7 +268,7 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
   const Totals t = Summarise(result);
   std::ostringstream md;
   char line[512];
-  md << "# TRIP-RTD experiment (in process)\n\n"
+  md << "# TRIP-RTD experiment (" << result.where << ")\n\n"
      << "Protocol: " << result.k_h.size() / std::max(1, settings.subintervals) << " step lengths × "
      << settings.subintervals << " K̄h, " << settings.subintervals << " K̄p subproblems each solved in "
      << "sequence (exact path; Ipopt beside it), " << settings.sampled_k_h << " sampled k_h per feasible "

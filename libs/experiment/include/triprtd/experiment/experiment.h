@@ -75,6 +75,7 @@ struct KhResult {
 struct ExperimentResult {
   std::vector<KhResult> k_h;
   double wall_time = 0;  ///< [s]
+  std::string where = "in process";
 };
 
 /// The stumble of one TRIP-RTD trial: the library's human recovering toward k_h, the knee
@@ -82,11 +83,32 @@ struct ExperimentResult {
 /// k_h_model (the middle of K̄h). `in`'s fit and gait must outlive the returned spec.
 stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p);
 
+/// Where the protocol's two online parts run. Empty members mean in this process: the 10
+/// subproblems one after another (exact, and Ipopt beside it if settings.ipopt), and the
+/// trials' knee tracked by tracking::KneeTracker. The DDS deployment (services/simulator)
+/// plugs in the arbiter with its workers, and the knee_tracker in lockstep.
+struct ExperimentBackends {
+  /// Fills r.feasible, k_p_index, k_p, margin, exact_status, exact_us and exact_total_us for
+  /// r.step / r.k_h (and the Ipopt fields, if it solves with Ipopt too).
+  std::function<void(const StepLengthInputs& in, const biped::Vec5& q0, KhResult* r)> plan;
+  /// One TRIP-RTD trial: recovered or not, and why not.
+  std::function<bool(const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model,
+                     std::string* failure)>
+      trial;
+  std::string where = "in process";  ///< for the report's title
+};
+
 /// Runs everything; `progress(done, total)` after every K̄h.
 ExperimentResult RunExperiment(const biped::BipedModel& model,
                                const std::vector<StepLengthInputs>& steps,
                                const ExperimentSettings& settings,
-                               const std::function<void(int, int)>& progress = {});
+                               const std::function<void(int, int)>& progress = {},
+                               const ExperimentBackends& backends = {});
+
+/// The in-process planning of one K̄h (the default ExperimentBackends::plan), exposed so the
+/// deployment's decisions can be compared with it.
+void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in, const biped::Vec5& q0,
+                   const ExperimentSettings& settings, KhResult* r);
 
 /// report.json and report.md (the paper's numbers beside ours).
 std::string ReportJson(const ExperimentResult& result, const ExperimentSettings& settings);
