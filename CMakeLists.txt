@@ -30,9 +30,14 @@ find_package(CGAL 5.5 REQUIRED)          # target-set hulls; only libs/targetset
 find_package(PkgConfig REQUIRED)
 # Ipopt 3.11.9 (MUMPS); only the NLP-solving targets link it.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# Fast DDS 2.9 and Fast CDR 1.0; only idl/, libs/transport, services and their tests link them.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
+add_subdirectory(idl)   # DDS wire types (generated at build time), before their users
 add_subdirectory(libs)
 add_subdirectory(tools)
+add_subdirectory(services)  # the DDS services (need tools/offline's config support)
 
 if(TRIPRTD_BUILD_TESTS)
   enable_testing()

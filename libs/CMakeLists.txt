@@ -10,3 +10,5 @@ add_subdirectory(planner)
 add_subdirectory(online)
 add_subdirectory(experiment)
 add_subdirectory(bundle)
+# Beside the layers, used only by services and tools: DDS (idl/ types, XML profiles).
+add_subdirectory(transport)

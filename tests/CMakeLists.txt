@@ -1,3 +1,4 @@
+add_subdirectory(idl)
 add_subdirectory(libs)
 add_subdirectory(tools)
 if(TRIPRTD_BUILD_BENCHMARKS)

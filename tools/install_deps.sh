@@ -20,6 +20,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (stick figures, animations)
   gnuplot-nox
+  # DDS (online system): Fast DDS 2.9.1, Fast CDR, the IDL code generator (Java) and the
+  # `fastdds` CLI (shm clean, discovery server); only transport, services and their tests use it
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 )
 
 missing=()

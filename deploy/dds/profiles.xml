@@ -1,0 +1,258 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  TRIP-RTD DDS profiles for Fast DDS 2.9 (see README.md next to this file).
+
+  Network rule (DESIGN.md §5): every participant is created from a named profile here;
+  none is marked is_default_profile, so nothing silently falls back to Fast DDS's built-in
+  default (UDP multicast discovery out of every interface, plus SHM).
+
+  Participant profiles:  loopback_udp (THE DEFAULT), shm.
+  Endpoint QoS profiles: reliable_keep_last, best_effort_sensor, health (each defined for
+                         data_writer and data_reader under the same name).
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- UDPv4 bound to the loopback interface only. -->
+      <transport_descriptor>
+        <transport_id>triprtd_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- An initial peer without a port expands to the SPDP unicast ports of participant
+             ids 0 .. maxInitialPeersRange-1 (port = 7400 + 250 * domain + 10 + 2 * id).
+             Default 4; 32 covers the ~16 participants of one deployment with room for the
+             ids that stay taken while a killed process's port is not yet reused. -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+      <!-- Shared memory: same host only, no sockets. -->
+      <transport_descriptor>
+        <transport_id>triprtd_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- THE DEFAULT. UDPv4 on 127.0.0.1, discovery by unicast to the initial peers: no
+         multicast locator anywhere, so nothing leaves the host and no IGMP joins happen. -->
+    <participant profile_name="loopback_udp">
+      <rtps>
+        <userTransports>
+          <transport_id>triprtd_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <!-- A participant answers a newcomer only with its next periodic announcement
+               (measured on Fast DDS 2.9.1: up to the period late), so the period bounds how
+               long a restarted service waits to be discovered. 1 s instead of 3 s costs a
+               few hundred small loopback datagrams per second; a participant that vanishes
+               without saying goodbye is dropped after the lease, 10 s instead of 20 s. -->
+          <discovery_config>
+            <leaseDuration>
+              <sec>10</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <!-- Giving a unicast metatraffic locator stops Fast DDS from adding its default
+               multicast one (239.255.0.1); the port is left to Fast DDS (domain, id). -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <!-- Without initial peers Fast DDS would announce to the multicast metatraffic list. -->
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator>
+            <udpv4>
+              <address>127.0.0.1</address>
+            </udpv4>
+          </locator>
+        </defaultUnicastLocatorList>
+      </rtps>
+    </participant>
+
+    <!-- Shared memory only: discovery and data through /dev/shm segments (fastrtps_*), which
+         a participant removes when deleted; `fastdds shm clean` removes a killed one's. -->
+    <participant profile_name="shm">
+      <rtps>
+        <userTransports>
+          <transport_id>triprtd_shm</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <!-- As loopback_udp. -->
+          <discovery_config>
+            <leaseDuration>
+              <sec>10</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Requests, results, commands, torques, events: every sample matters, the newest 8 per
+         instance are kept. Data sharing off on every profile: the participant's transport is
+         then the only path (what the profile says is what is measured), and no extra
+         /dev/shm segments appear. Instance limits fit ≤ 32 keyed producers (PlanResult is
+         keyed by worker); Fast DDS's default max_instances is 10. -->
+    <data_writer profile_name="reliable_keep_last">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="reliable_keep_last">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- SensorState: only the newest state is worth anything; a lost sample is replaced by
+         the next tick's rather than retransmitted. -->
+    <data_writer profile_name="best_effort_sensor">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="best_effort_sensor">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- Health: a monitor that starts late still gets every service's latest state
+         (transient local), one sample per (service, instance). -->
+    <data_writer profile_name="health">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="health">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>4</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

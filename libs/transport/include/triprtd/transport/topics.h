@@ -1,0 +1,77 @@
+#pragma once
+/// The topics of the online system (DESIGN.md §5) and the QoS profile each uses by default.
+/// Writer<T>/Reader<T> look them up here, so a topic's name and QoS live in one place.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "triprtd/idl/controlPubSubTypes.h"
+#include "triprtd/idl/healthPubSubTypes.h"
+#include "triprtd/idl/planningPubSubTypes.h"
+#include "triprtd/idl/statePubSubTypes.h"
+
+namespace triprtd::transport {
+
+/// Endpoint QoS profile names in deploy/dds/profiles.xml (each exists as data_writer and
+/// data_reader profile).
+inline constexpr std::string_view kReliableKeepLast = "reliable_keep_last";
+inline constexpr std::string_view kBestEffortSensor = "best_effort_sensor";
+inline constexpr std::string_view kHealthQos = "health";
+
+/// Specialised for every wire type: `PubSubType` (fastddsgen's TopicDataType), `kTopic` and
+/// `kQosProfile`.
+template <typename T>
+struct TopicTraits;
+
+#define TRIPRTD_TOPIC(Type, qos)                              \
+  template <>                                                 \
+  struct TopicTraits<::triprtd::Type> {                       \
+    using PubSubType = ::triprtd::Type##PubSubType;           \
+    static constexpr std::string_view kTopic = #Type;         \
+    static constexpr std::string_view kQosProfile = qos;      \
+  }
+
+// Lockstep co-simulation: the simulator waits for the torque of every tick, so a lost state
+// would stall it — reliable. (best_effort_sensor remains for a free-running robot's stream.)
+TRIPRTD_TOPIC(SensorState, kReliableKeepLast);
+TRIPRTD_TOPIC(StumbleEvent, kReliableKeepLast);
+TRIPRTD_TOPIC(TrialOutcome, kReliableKeepLast);
+TRIPRTD_TOPIC(HumanPrediction, kReliableKeepLast);
+TRIPRTD_TOPIC(PlanRequest, kReliableKeepLast);
+TRIPRTD_TOPIC(PlanResult, kReliableKeepLast);
+TRIPRTD_TOPIC(KneeCommand, kReliableKeepLast);
+TRIPRTD_TOPIC(KneeTorque, kReliableKeepLast);  // lockstep: the simulator waits for every torque
+TRIPRTD_TOPIC(Health, kHealthQos);
+
+#undef TRIPRTD_TOPIC
+
+// ---- IDL bounds ----
+// fastddsgen 2.3.0 maps string<N> to fixed_string<N>, which truncates on assignment, but
+// sequence<T, N> to an unchecked std::vector, and Fast DDS 2.9 sends and accepts a longer one
+// (other vendors reject it). Writer<T> checks sequence bounds itself from this table, which
+// mirrors idl/*.idl; a test compares the two.
+
+struct BoundedSequence {
+  std::string_view type;  ///< fully qualified, "triprtd::PlanResult"
+  std::string_view member;
+  std::size_t bound;      ///< N of sequence<T, N>
+};
+
+inline constexpr BoundedSequence kBoundedSequences[] = {
+    {"triprtd::PlanResult", "feasible", 16},
+};
+
+/// Empty, or which bounded sequences of `sample` are longer than their IDL bound.
+template <typename T>
+std::string BoundsViolation(const T& /*sample*/) {
+  return {};
+}
+inline std::string BoundsViolation(const PlanResult& s) {
+  constexpr std::size_t kBound = kBoundedSequences[0].bound;
+  static_assert(kBoundedSequences[0].member == "feasible");
+  if (s.feasible().size() <= kBound) return {};
+  return "feasible has " + std::to_string(s.feasible().size()) + " > " + std::to_string(kBound) + " elements";
+}
+
+}  // namespace triprtd::transport

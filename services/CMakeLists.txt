@@ -1,0 +1,3 @@
+add_subdirectory(common)
+add_subdirectory(knee_tracker)
+add_subdirectory(simulator)

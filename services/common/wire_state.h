@@ -1,0 +1,49 @@
+#pragma once
+/// SensorState ↔ biped::BipedState at the edge (SI units both sides; the order of q is
+/// DESIGN.md §2's, as idl/common.idl documents).
+
+#include <cmath>
+
+#include "triprtd/biped/phase.h"
+#include "triprtd/biped/state.h"
+#include "triprtd/idl/state.h"
+
+namespace triprtd::services {
+
+inline biped::BipedState ToBipedState(const SensorState& s) {
+  biped::BipedState x;
+  for (int i = 0; i < 5; ++i) {
+    x.q[i] = s.q_rad()[i];
+    x.qd[i] = s.qd_rad_s()[i];
+  }
+  x.prosthesis_in_stance = s.prosthesis_in_stance();
+  return x;
+}
+
+inline SensorState ToSensorState(const biped::BipedState& x, unsigned trial_id, unsigned long long tick, double t,
+                                 unsigned long long request_id) {
+  SensorState s;
+  s.trial_id(trial_id);
+  s.tick(tick);
+  s.t_s(t);
+  std::array<double, 5> q{}, qd{};
+  for (int i = 0; i < 5; ++i) {
+    q[i] = x.q[i];
+    qd[i] = x.qd[i];
+  }
+  s.q_rad(q);
+  s.qd_rad_s(qd);
+  s.theta_rad(biped::Phase(x.q));
+  s.prosthesis_in_stance(x.prosthesis_in_stance);
+  s.request_id(request_id);
+  return s;
+}
+
+inline bool AllFinite(const SensorState& s) {
+  for (int i = 0; i < 5; ++i) {
+    if (!std::isfinite(s.q_rad()[i]) || !std::isfinite(s.qd_rad_s()[i])) return false;
+  }
+  return std::isfinite(s.t_s());
+}
+
+}  // namespace triprtd::services

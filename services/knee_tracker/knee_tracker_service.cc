@@ -1,0 +1,79 @@
+#include "knee_tracker_service.h"
+
+#include <spdlog/spdlog.h>
+
+namespace triprtd::services {
+
+Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bundle& bundle,
+                                                                       const transport::Participant& p,
+                                                                       transport::HealthPublisher* health,
+                                                                       Settings settings) {
+  auto commands = transport::Reader<KneeCommand>::Create(p);
+  if (!commands) return std::unexpected(commands.error());
+  auto states = transport::Reader<SensorState>::Create(p);
+  if (!states) return std::unexpected(states.error());
+  auto torques = transport::Writer<KneeTorque>::Create(p);
+  if (!torques) return std::unexpected(torques.error());
+  return std::unique_ptr<KneeTrackerService>(new KneeTrackerService(
+      bundle, std::move(*commands), std::move(*states), std::move(*torques), health, settings));
+}
+
+KneeTrackerService::KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands,
+                                       transport::Reader<SensorState> states, transport::Writer<KneeTorque> torques,
+                                       transport::HealthPublisher* health, Settings settings)
+    : core_(bundle), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
+      health_(health), settings_(settings) {}
+
+void KneeTrackerService::TakeCommands() {
+  for (const KneeCommand& c : commands_.Take()) {
+    if (Result<void> ok = core_.Accept(c); !ok) {
+      spdlog::warn("knee_tracker: {}", ok.error().message);
+      if (health_) health_->ReportError(ok.error().message);
+    } else {
+      spdlog::debug("knee_tracker: request {} trial {} mode {} k_p* {}", c.request_id(), c.trial_id(),
+                    static_cast<int>(c.mode()), c.kp_star());
+    }
+  }
+}
+
+bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
+  TakeCommands();
+  if (!states_.WaitFor(timeout)) return false;
+  for (const SensorState& s : states_.Take()) {
+    if (s.request_id() != 0 && !core_.Knows(s.request_id())) {
+      const auto until = std::chrono::steady_clock::now() + settings_.command_wait;
+      while (!core_.Knows(s.request_id()) && std::chrono::steady_clock::now() < until) {
+        commands_.WaitFor(std::chrono::milliseconds(5));
+        TakeCommands();
+      }
+      if (!core_.Knows(s.request_id())) {
+        const std::string m = "no KneeCommand for request " + std::to_string(s.request_id()) + " (trial " +
+                              std::to_string(s.trial_id()) + "): nominal knee";
+        spdlog::warn("knee_tracker: {}", m);
+        if (health_) health_->ReportError(m);
+      }
+    }
+    KneeTrackerCore::Source source;
+    const KneeTorque torque = core_.Torque(s, &source);
+    if (source == KneeTrackerCore::Source::kBadState && health_) {
+      health_->ReportError("SensorState tick " + std::to_string(s.tick()) + " has non-finite fields: passive knee");
+    }
+    if (Result<void> ok = torques_.Write(torque); !ok) {
+      spdlog::error("knee_tracker: {}", ok.error().message);
+      if (health_) health_->ReportError(ok.error().message);
+    }
+  }
+  return true;
+}
+
+void KneeTrackerService::Run(transport::StopSignal& stop) {
+  if (health_) health_->SetState(HEALTH_OK, "serving");
+  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(50));
+  const KneeTrackerCore::Stats& s = core_.stats();
+  spdlog::info("knee_tracker: {} commands ({} rejected), {} ticks: {} recovery, {} nominal, {} stale, {} unknown "
+               "request, {} bad states, {} saturated",
+               s.commands, s.rejected, s.ticks, s.recovery_ticks, s.nominal_ticks, s.stale_ticks,
+               s.unknown_request_ticks, s.bad_states, s.saturated);
+}
+
+}  // namespace triprtd::services

@@ -1,0 +1,41 @@
+#pragma once
+/// The knee_tracker service: KneeCommand and SensorState in, KneeTorque out, one torque per
+/// tick (lockstep with the simulator). A tick whose request id has no command yet waits up to
+/// `command_wait` for it (the arbiter's command and the simulator's first tick travel on
+/// different writers, so DDS does not order them).
+
+#include <chrono>
+#include <memory>
+
+#include "knee_tracker_core.h"
+#include "triprtd/transport/endpoint.h"
+
+namespace triprtd::services {
+
+class KneeTrackerService {
+ public:
+  struct Settings {
+    std::chrono::milliseconds command_wait{200};
+  };
+  static Result<std::unique_ptr<KneeTrackerService>> Create(const Bundle& bundle, const transport::Participant& p,
+                                                             transport::HealthPublisher* health, Settings settings);
+  /// Serves until `stop` is requested.
+  void Run(transport::StopSignal& stop);
+  /// Handles what has arrived, waiting up to `timeout` for a SensorState; false if none came.
+  bool Poll(std::chrono::nanoseconds timeout);
+  const KneeTrackerCore& core() const { return core_; }
+
+ private:
+  KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands, transport::Reader<SensorState> states,
+                     transport::Writer<KneeTorque> torques, transport::HealthPublisher* health, Settings settings);
+  void TakeCommands();
+
+  KneeTrackerCore core_;
+  transport::Reader<KneeCommand> commands_;
+  transport::Reader<SensorState> states_;
+  transport::Writer<KneeTorque> torques_;
+  transport::HealthPublisher* health_;
+  Settings settings_;
+};
+
+}  // namespace triprtd::services

@@ -1,0 +1,225 @@
+#include "dds_link.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+#include "triprtd/biped/phase.h"
+#include "wire_state.h"
+
+namespace triprtd::services {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MicrosSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+planner::PlanStatus FromWire(triprtd::PlanStatus s) {
+  switch (s) {
+    case PLAN_FEASIBLE: return planner::PlanStatus::kFeasible;
+    case PLAN_EMPTY_CONSTRAINT_SET: return planner::PlanStatus::kEmptyConstraintSet;
+    case PLAN_INFEASIBLE: return planner::PlanStatus::kInfeasible;
+    case PLAN_DEADLINE: return planner::PlanStatus::kDeadline;
+    default: return planner::PlanStatus::kBadInput;
+  }
+}
+
+// Thrown from inside the integrator (the knee's tick callback) and caught by Trial: a tracker
+// that does not answer ends the trial, it must not hang the experiment.
+struct TrackerSilent : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(const transport::Participant& p,
+                                                                     const biped::BipedModel& model,
+                                                                     Settings settings) {
+  auto events = transport::Writer<StumbleEvent>::Create(p);
+  if (!events) return std::unexpected(events.error());
+  auto states = transport::Writer<SensorState>::Create(p);
+  if (!states) return std::unexpected(states.error());
+  auto outcomes = transport::Writer<TrialOutcome>::Create(p);
+  if (!outcomes) return std::unexpected(outcomes.error());
+  auto commands = transport::Reader<KneeCommand>::Create(p);
+  if (!commands) return std::unexpected(commands.error());
+  auto results = transport::Reader<PlanResult>::Create(p);
+  if (!results) return std::unexpected(results.error());
+  auto torques = transport::Reader<KneeTorque>::Create(p);
+  if (!torques) return std::unexpected(torques.error());
+  return std::unique_ptr<DdsExperimentLink>(new DdsExperimentLink(
+      model, settings, std::move(*events), std::move(*states), std::move(*outcomes), std::move(*commands),
+      std::move(*results), std::move(*torques)));
+}
+
+DdsExperimentLink::DdsExperimentLink(const biped::BipedModel& model, Settings settings,
+                                     transport::Writer<StumbleEvent> events, transport::Writer<SensorState> states,
+                                     transport::Writer<TrialOutcome> outcomes, transport::Reader<KneeCommand> commands,
+                                     transport::Reader<PlanResult> results, transport::Reader<KneeTorque> torques)
+    : model_(model), settings_(settings), events_(std::move(events)), states_(std::move(states)),
+      outcomes_(std::move(outcomes)), commands_(std::move(commands)), results_(std::move(results)),
+      torques_(std::move(torques)) {
+  // Request ids keep increasing across runs (an arbiter that outlives one simulator must not
+  // take a new round for a stale one): seconds since the epoch in the high bits.
+  next_request_id_ = static_cast<std::uint64_t>(std::time(nullptr)) << 20;
+}
+
+Result<void> DdsExperimentLink::WaitForSystem() {
+  const auto t = settings_.discovery_timeout;
+  struct Need {
+    const char* what;
+    bool ok;
+  };
+  const Need needs[] = {
+      {"StumbleEvent readers (arbiter, human_prediction)", events_.WaitForMatched(2, t)},
+      {"SensorState reader (knee_tracker)", states_.WaitForMatched(1, t)},
+      {"KneeCommand writer (arbiter)", commands_.WaitForMatched(1, t)},
+      {"KneeTorque writer (knee_tracker)", torques_.WaitForMatched(1, t)},
+      {"PlanResult writers (planner workers)", results_.WaitForMatched(settings_.workers, t)},
+  };
+  for (const Need& n : needs) {
+    if (!n.ok) {
+      return Fail(std::string("deployment incomplete after ") + std::to_string(t.count()) + " ms: no " + n.what +
+                  " matched (is the stack running on this domain and profile?)");
+    }
+  }
+  return {};
+}
+
+void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r) {
+  Round& round = rounds_[{r->step, r->k_h_index}];
+  round = Round{};
+  round.request_id = next_request_id_++;
+  round.results.resize(settings_.workers);
+  current_ = &round;
+  StumbleEvent e;
+  e.trial_id(next_trial_id_);
+  e.request_id(round.request_id);
+  std::array<double, 5> q{}, qd{};
+  for (int i = 0; i < 5; ++i) {
+    q[i] = q0[i];
+    qd[i] = in.fit->onset_state.qd[i];
+  }
+  e.q0_rad(q);
+  e.qd0_rad_s(qd);
+  e.step_length_index(r->step);
+  e.onset_time_s(0.0);
+  e.truth_kh_lo(r->k_h.lo);
+  e.truth_kh_hi(r->k_h.hi);
+  e.truth_kh(r->k_h.mid());
+  const auto t0 = Clock::now();
+  if (Result<void> ok = events_.Write(e); !ok) spdlog::error("simulator: {}", ok.error().message);
+
+  const auto take_results = [&] {
+    for (const PlanResult& pr : results_.Take()) {
+      if (pr.request_id() != round.request_id) continue;  // an earlier round's, late
+      const int index = static_cast<int>(std::lround(pr.kp_lo() * settings_.workers));
+      if (index >= 0 && index < settings_.workers) round.results[index] = pr;
+    }
+  };
+  const auto deadline = t0 + settings_.plan_timeout;
+  while (!round.command && Clock::now() < deadline) {
+    commands_.WaitFor(std::chrono::milliseconds(2));
+    for (const KneeCommand& c : commands_.Take()) {
+      if (c.request_id() == round.request_id) round.command = c;
+    }
+    take_results();
+  }
+  round.event_to_command_us = MicrosSince(t0);
+  const auto grace = Clock::now() + settings_.results_grace;
+  const auto all_in = [&] {
+    for (const auto& x : round.results) if (!x) return false;
+    return true;
+  };
+  while (!all_in() && Clock::now() < grace) {
+    results_.WaitFor(std::chrono::milliseconds(2));
+    take_results();
+  }
+
+  r->exact_total_us = round.event_to_command_us;
+  for (int i = 0; i < settings_.workers; ++i) {
+    const std::optional<PlanResult>& pr = round.results[i];
+    r->exact_status.push_back(pr ? FromWire(pr->status()) : planner::PlanStatus::kDeadline);
+    r->exact_us.push_back(pr ? pr->reach_us() + pr->constraint_us() + pr->solve_us() : 0.0);
+  }
+  if (!round.command) {
+    spdlog::error("simulator: no KneeCommand for request {} within {} ms", round.request_id,
+                  settings_.plan_timeout.count());
+    return;
+  }
+  if (round.command->mode() == KNEE_RECOVERY) {
+    r->feasible = true;
+    r->k_p = round.command->kp_star();
+    r->k_p_index = round.command->kp_subinterval();
+    r->margin = round.command->margin_m();
+  }
+}
+
+double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x) {
+  const auto t0 = Clock::now();
+  if (Result<void> ok = states_.Write(ToSensorState(x, trial_id, tick, t, current_->request_id)); !ok) {
+    throw TrackerSilent("SensorState not written: " + ok.error().message);
+  }
+  const auto deadline = t0 + settings_.tick_timeout;
+  while (Clock::now() < deadline) {
+    if (!torques_.WaitFor(std::chrono::milliseconds(50))) continue;
+    for (const KneeTorque& k : torques_.Take()) {
+      if (k.trial_id() == trial_id && k.tick() == tick) {
+        tick_us_.push_back(MicrosSince(t0));
+        ++ticks_;
+        return k.torque_nm();
+      }
+    }
+  }
+  throw TrackerSilent("no KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                      " within " + std::to_string(settings_.tick_timeout.count()) + " ms");
+}
+
+// k_h_model is the experiment's (the middle of K̄h); the tracker follows the command's, which
+// equals it with the oracle predictor and is the prediction's middle otherwise.
+bool DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h, double k_p, double /*k_h_model*/,
+                              std::string* failure) {
+  if (!current_ || !current_->command || current_->command->mode() != KNEE_RECOVERY ||
+      current_->command->kp_star() != k_p) {
+    if (failure) *failure = "the trial's plan is not the deployment's current command";
+    return false;
+  }
+  const std::uint32_t trial_id = next_trial_id_++;
+  std::uint64_t tick = 0;
+  const stumble::StumbleSpec spec = stumble::StumbleSpec::Sampled(
+      k_h, [&](double t, const biped::BipedState& x) { return TorqueAt(trial_id, tick++, t, x); }, in.knee.tick);
+  bool recovered = false;
+  std::string why;
+  try {
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, settings_.trial);
+    recovered = o.recovered;
+    why = o.failure;
+  } catch (const TrackerSilent& e) {
+    why = std::string("knee tracker: ") + e.what();
+    spdlog::error("simulator: trial {}: {}", trial_id, why);
+  }
+  TrialOutcome out;
+  out.trial_id(trial_id);
+  out.success(recovered);
+  out.reason(why.substr(0, 255));
+  out.steps(static_cast<int>(settings_.trial.steps_after));
+  if (Result<void> ok = outcomes_.Write(out); !ok) spdlog::warn("simulator: {}", ok.error().message);
+  if (failure) *failure = why;
+  return recovered;
+}
+
+experiment::ExperimentBackends DdsExperimentLink::Backends() {
+  experiment::ExperimentBackends b;
+  b.plan = [this](const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r) {
+    Plan(in, q0, r);
+  };
+  b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p, double k_h_model,
+                   std::string* failure) { return Trial(in, k_h, k_p, k_h_model, failure); };
+  b.where = "DDS deployment, " + std::to_string(settings_.workers) + " planner workers";
+  return b;
+}
+
+}  // namespace triprtd::services

@@ -1,0 +1,82 @@
+#pragma once
+/// The simulator's side of the deployment: the experiment's planning and its TRIP-RTD trials
+/// over DDS (experiment::ExperimentBackends).
+/// - Plan: publish a StumbleEvent (with the trial's ground-truth K̄h for the predictor), wait
+///   for the arbiter's KneeCommand with its request id; simulated time is frozen meanwhile
+///   (deterministic mode). The workers' PlanResults for the round are read too, for the
+///   report's per-subproblem statuses and timings and the comparison with the in-process run.
+/// - Trial: the stumble on the full model with the knee as a sampled-data controller whose
+///   torque comes from the knee_tracker: every tick the exact state goes out as SensorState
+///   and the integrator waits for that tick's KneeTorque (lockstep co-simulation).
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "triprtd/experiment/experiment.h"
+#include "triprtd/transport/endpoint.h"
+#include "triprtd/transport/participant.h"
+
+namespace triprtd::services {
+
+class DdsExperimentLink {
+ public:
+  struct Settings {
+    int workers = 10;
+    std::chrono::milliseconds plan_timeout{5000};     ///< no KneeCommand by then: an explicit failure
+    std::chrono::milliseconds results_grace{200};     ///< after the command, for late PlanResults
+    std::chrono::milliseconds tick_timeout{2000};     ///< no KneeTorque by then: the trial fails
+    std::chrono::milliseconds discovery_timeout{20000};
+    stumble::StumbleRunSettings trial;
+  };
+  /// Per K̄h, what the deployment said, for the comparison with the in-process run.
+  struct Round {
+    std::uint64_t request_id = 0;
+    std::optional<KneeCommand> command;
+    std::vector<std::optional<PlanResult>> results;  ///< by K̄p index
+    double event_to_command_us = 0;
+  };
+
+  static Result<std::unique_ptr<DdsExperimentLink>> Create(const transport::Participant& participant,
+                                                            const biped::BipedModel& model, Settings settings);
+  /// Waits until the arbiter, the predictor, the tracker and every worker are matched.
+  Result<void> WaitForSystem();
+  experiment::ExperimentBackends Backends();
+  /// Keyed by (step, K̄h index).
+  const std::map<std::pair<int, int>, Round>& rounds() const { return rounds_; }
+  std::uint64_t ticks() const { return ticks_; }
+  /// Round trips SensorState → KneeTorque [µs], every tick of every trial.
+  const std::vector<double>& tick_round_trips_us() const { return tick_us_; }
+
+ private:
+  DdsExperimentLink(const biped::BipedModel& model, Settings settings, transport::Writer<StumbleEvent> events,
+                    transport::Writer<SensorState> states, transport::Writer<TrialOutcome> outcomes,
+                    transport::Reader<KneeCommand> commands, transport::Reader<PlanResult> results,
+                    transport::Reader<KneeTorque> torques);
+  void Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r);
+  bool Trial(const experiment::StepLengthInputs& in, double k_h, double k_p, double k_h_model,
+             std::string* failure);
+  double TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x);
+
+  const biped::BipedModel& model_;
+  Settings settings_;
+  transport::Writer<StumbleEvent> events_;
+  transport::Writer<SensorState> states_;
+  transport::Writer<TrialOutcome> outcomes_;
+  transport::Reader<KneeCommand> commands_;
+  transport::Reader<PlanResult> results_;
+  transport::Reader<KneeTorque> torques_;
+  std::uint64_t next_request_id_;
+  std::uint32_t next_trial_id_ = 1;
+  std::map<std::pair<int, int>, Round> rounds_;
+  const Round* current_ = nullptr;
+  std::uint64_t ticks_ = 0;
+  std::vector<double> tick_us_;
+};
+
+}  // namespace triprtd::services

@@ -1,0 +1,44 @@
+#pragma once
+/// What the deployment adds to the experiment's report: latencies measured over DDS, and the
+/// comparison of its decisions with the in-process planner (DESIGN.md §5: in deterministic
+/// mode the deployment must decide exactly what the in-process run decides).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dds_link.h"
+
+namespace triprtd::services {
+
+struct LatencyStats {
+  int count = 0;
+  double median = 0, p99 = 0, max = 0;  ///< [µs]
+};
+LatencyStats StatsOf(std::vector<double> v);
+
+struct DeploymentSummary {
+  std::string where;
+  int rounds = 0, missing_commands = 0, fallbacks = 0, missing_results = 0;
+  LatencyStats event_to_command_us;  ///< StumbleEvent written → KneeCommand read, per round
+  LatencyStats tick_round_trip_us;   ///< SensorState written → KneeTorque read, per tick
+  std::uint64_t ticks = 0;
+  // Comparison with the in-process planner (only with --compare-in-process).
+  int decisions_compared = 0, decisions_equal = 0;
+  int subproblems_compared = 0, feasible_sets_equal = 0;
+  double max_kp_difference = 0, max_interval_difference = 0;
+  std::vector<std::string> mismatches;  ///< the first few, described
+};
+
+DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::ExperimentResult& result);
+/// Plans every K̄h again in this process (experiment::PlanInProcess, exact path) and compares:
+/// per K̄h the feasibility, the chosen subinterval and k_p* (within 1e-9); per subproblem the
+/// status and the exact feasible set (interval ends within 1e-9).
+void CompareWithInProcess(const biped::BipedModel& model, const std::vector<experiment::StepLengthInputs>& steps,
+                          const experiment::ExperimentSettings& settings, const DdsExperimentLink& link,
+                          const experiment::ExperimentResult& result, DeploymentSummary* summary);
+nlohmann::json ToJson(const DeploymentSummary& s);
+std::string ToMarkdown(const DeploymentSummary& s);
+
+}  // namespace triprtd::services

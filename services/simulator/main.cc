@@ -1,0 +1,101 @@
+// triprtd_simulator: the paper's experiment through the DDS deployment (README.md). Drives
+// every planning round (StumbleEvent → … → KneeCommand) and runs each TRIP-RTD trial in
+// lockstep with the knee_tracker; writes the same report as `triprtd_experiment --in-process`.
+#include <filesystem>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "dds_link.h"
+#include "deployment_report.h"
+#include "service_support.h"
+#include "triprtd/common/file_io.h"
+
+int main(int argc, char** argv) {
+  using namespace triprtd;
+  CLI::App app{"TRIP-RTD simulator: runs the paper's experiment through the DDS deployment (deterministic mode: "
+               "simulated time is frozen while the deployment plans)"};
+  services::ServiceOptions options;
+  services::AddServiceOptions(app, &options);
+  experiment::ExperimentSettings settings;
+  settings.ipopt = false;  // the workers solve; the in-process run compares Ipopt
+  services::DdsExperimentLink::Settings link;
+  std::string out_dir = "out/report_dds";
+  bool compare = false;
+  int plan_timeout_ms = 5000, tick_timeout_ms = 2000, discovery_s = 20;
+  app.add_option("--out", out_dir, "Folder for report.json and report.md")->capture_default_str();
+  app.add_option("--workers", link.workers, "Planner workers, one per K_p subinterval")->capture_default_str()->check(CLI::Range(1, 64));
+  app.add_option("--sampled", settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--audit", settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
+  app.add_option("--oracle-grid", settings.oracle_grid, "k_p values of the oracle per K_h (0: none; simulated in this process)")->capture_default_str();
+  app.add_option("--seed", settings.seed, "Seed of the sampled k_h")->capture_default_str();
+  app.add_option("--plan-timeout-ms", plan_timeout_ms, "Wait for a round's KneeCommand [ms]")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--tick-timeout-ms", tick_timeout_ms, "Wait for a tick's KneeTorque [ms]")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--discovery-timeout-s", discovery_s, "Wait for the deployment to be matched [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_flag("--compare-in-process", compare, "Also plan every K_h in this process and compare the decisions");
+  if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "simulator")) return *rc;
+  settings.subintervals = link.workers;
+  link.plan_timeout = std::chrono::milliseconds(plan_timeout_ms);
+  link.tick_timeout = std::chrono::milliseconds(tick_timeout_ms);
+  link.discovery_timeout = std::chrono::seconds(discovery_s);
+
+  Result<services::Bundle> bundle = services::LoadBundle(options);
+  if (!bundle) return services::Refuse("simulator", bundle.error().message);
+  settings.trial = bundle->config.stumble_run;
+  settings.trial.friction_utilisation = 1.0;  // trials are judged at the full μ, as in process
+  link.trial = settings.trial;
+  Result<services::ServiceRuntime> rt = services::StartService(options, "simulator");
+  if (!rt) return services::Refuse("simulator", rt.error().message);
+  const biped::BipedModel& model = bundle->planning->model();
+  auto dds = services::DdsExperimentLink::Create(*rt->participant, model, link);
+  if (!dds) return services::Refuse("simulator", dds.error().message);
+  std::printf("simulator: waiting for the deployment (domain %u, profile %s, %d workers)\n", options.domain,
+              options.profile.c_str(), link.workers);
+  std::fflush(stdout);
+  if (Result<void> ok = (*dds)->WaitForSystem(); !ok) return services::Refuse("simulator", ok.error().message);
+  rt->health->SetState(HEALTH_OK, "running the experiment");
+
+  std::vector<experiment::StepLengthInputs> steps;
+  const auto& fits = bundle->planning->fits();
+  for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
+    steps.push_back({&bundle->GaitOf(s), &fits[s], &bundle->planning->target_sets()[s],
+                     offline::ToeCatchFor(bundle->config, fits[s].step_length),
+                     offline::KneeTrackingFor(bundle->config, fits[s].step_length)});
+  }
+  std::printf("simulator: %zu step lengths x %d K_h through the deployment, %d sampled + %d audit k_h, oracle over %d k_p\n",
+              steps.size(), settings.subintervals, settings.sampled_k_h, settings.audit_k_h, settings.oracle_grid);
+  std::fflush(stdout);
+  bool interrupted = false;
+  const experiment::ExperimentResult result = experiment::RunExperiment(
+      model, steps, settings,
+      [&](int done, int total) {
+        if (rt->stop->stop_requested() && !interrupted) {
+          interrupted = true;
+          spdlog::warn("simulator: stop requested; finishing the current K_h and writing what was done is not "
+                       "supported — the run is abandoned");
+        }
+        if (done % 10 == 0 || done == total) {
+          std::printf("  %d/%d K_h done\n", done, total);
+          std::fflush(stdout);
+        }
+      },
+      (*dds)->Backends());
+  if (interrupted) return 130;
+
+  services::DeploymentSummary summary = services::Summarise(**dds, result);
+  if (compare) services::CompareWithInProcess(model, steps, settings, **dds, result, &summary);
+  std::filesystem::create_directories(out_dir);
+  nlohmann::json json = nlohmann::json::parse(experiment::ReportJson(result, settings));
+  json["deployment"] = services::ToJson(summary);
+  const std::string md = experiment::ReportMarkdown(result, settings) + services::ToMarkdown(summary);
+  for (const auto& [name, text] : {std::pair{"report.json", json.dump(2) + "\n"}, std::pair{"report.md", md}}) {
+    if (Result<void> ok = WriteFileAtomically(std::filesystem::path(out_dir) / name, text); !ok) {
+      return services::Refuse("simulator", ok.error().message);
+    }
+  }
+  std::printf("%s", md.c_str());
+  std::printf("wrote %s/report.json, %s/report.md\n", out_dir.c_str(), out_dir.c_str());
+  return summary.decisions_compared > 0 && summary.decisions_equal != summary.decisions_compared ? 1 : 0;
+}
