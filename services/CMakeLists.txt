@@ -1,3 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(knee_tracker)
 add_subdirectory(simulator)
+add_subdirectory(planner_worker)
+add_subdirectory(arbiter)
+add_subdirectory(human_prediction)

@@ -1,6 +1,8 @@
 add_subdirectory(idl)
 add_subdirectory(libs)
 add_subdirectory(tools)
+add_subdirectory(services)
+add_subdirectory(system)
 if(TRIPRTD_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

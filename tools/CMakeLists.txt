@@ -2,3 +2,4 @@
 add_subdirectory(simulate)
 add_subdirectory(offline)
 add_subdirectory(experiment)
+add_subdirectory(launch)

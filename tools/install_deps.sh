@@ -23,6 +23,8 @@ packages=(
   # DDS (online system): Fast DDS 2.9.1, Fast CDR, the IDL code generator (Java) and the
   # `fastdds` CLI (shm clean, discovery server); only transport, services and their tests use it
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # launcher tests: the status JSON (jq), network namespaces and sockets (iproute2: ip, ss)
+  jq iproute2
 )
 
 missing=()

@@ -3,3 +3,4 @@ target_include_directories(triprtd_simulator_service PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(triprtd_simulator_service PUBLIC triprtd_service_support triprtd::experiment nlohmann_json::nlohmann_json)
 triprtd_apply_warnings(triprtd_simulator_service)
 triprtd_cc_binary(NAME triprtd_simulator SRCS main.cc DEPS triprtd_simulator_service)
+triprtd_cc_binary(NAME triprtd_latency_bench SRCS latency_bench.cc DEPS triprtd_simulator_service)

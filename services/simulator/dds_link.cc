@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -209,6 +210,66 @@ bool DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h
   if (Result<void> ok = outcomes_.Write(out); !ok) spdlog::warn("simulator: {}", ok.error().message);
   if (failure) *failure = why;
   return recovered;
+}
+
+DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experiment::StepLengthInputs& in, int step,
+                                                                    const reach::Subinterval& k_h_interval, double k_h,
+                                                                    std::chrono::milliseconds added_latency) {
+  RealTimeOutcome out;
+  const std::uint32_t trial_id = next_trial_id_++;
+  const std::uint64_t request_id = next_request_id_++;
+  Round round;  // the tracker follows request_id once the plan applies; 0 = nominal knee
+  round.request_id = 0;
+  current_ = &round;
+  std::uint64_t tick = 0;
+  double t_onset = 0;
+  Clock::time_point wall_onset, applies_at = Clock::time_point::max();
+  const auto torque = [&](double t, const biped::BipedState& x) {
+    if (tick == 0) {  // the catch: plan now, from the state the simulation is in
+      t_onset = t;
+      wall_onset = Clock::now();
+      StumbleEvent e;
+      e.trial_id(trial_id);
+      e.request_id(request_id);
+      std::array<double, 5> q{}, qd{};
+      for (int i = 0; i < 5; ++i) q[i] = x.q[i], qd[i] = x.qd[i];
+      e.q0_rad(q);
+      e.qd0_rad_s(qd);
+      e.step_length_index(step);
+      e.onset_time_s(t);
+      e.truth_kh_lo(k_h_interval.lo);
+      e.truth_kh_hi(k_h_interval.hi);
+      e.truth_kh(k_h);
+      (void)events_.Write(e);
+    } else {
+      std::this_thread::sleep_until(wall_onset + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(t - t_onset)));
+    }
+    if (!out.command_received) {
+      for (const KneeCommand& c : commands_.Take()) {
+        if (c.request_id() != request_id) continue;
+        out.command_received = true;
+        out.recovery_command = c.mode() == KNEE_RECOVERY;
+        applies_at = Clock::now() + added_latency;
+      }
+    }
+    if (round.request_id == 0 && out.command_received && Clock::now() >= applies_at) {
+      round.request_id = request_id;
+      out.plan_applied_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_onset).count();
+    }
+    return TorqueAt(trial_id, tick++, t, x);
+  };
+  try {
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(
+        model_, *in.gait, in.toe_catch, stumble::StumbleSpec::Sampled(k_h, torque, in.knee.tick), settings_.trial);
+    out.recovered = o.recovered;
+    out.failure = o.failure;
+  } catch (const TrackerSilent& e) {
+    out.failure = std::string("knee tracker: ") + e.what();
+  }
+  current_ = nullptr;
+  for (const PlanResult& pr : results_.Take()) (void)pr;  // this round's, not needed
+  return out;
 }
 
 experiment::ExperimentBackends DdsExperimentLink::Backends() {

@@ -42,6 +42,20 @@ class DdsExperimentLink {
     double event_to_command_us = 0;
   };
 
+  /// One real-time trial (DESIGN.md §5 real-time mode): simulated time runs with the wall
+  /// clock from the catch; the StumbleEvent goes out at the catch with the simulated onset
+  /// state, the knee is nominal until the KneeCommand has arrived and `added_latency` more has
+  /// passed, then it follows the plan.
+  struct RealTimeOutcome {
+    bool recovered = false;
+    std::string failure;
+    bool command_received = false;
+    bool recovery_command = false;    ///< KNEE_RECOVERY (else a fallback, or none)
+    double plan_applied_after_ms = -1;  ///< from the catch to the knee following the plan
+  };
+  RealTimeOutcome RealTimeTrial(const experiment::StepLengthInputs& in, int step, const reach::Subinterval& k_h_interval,
+                                double k_h, std::chrono::milliseconds added_latency);
+
   static Result<std::unique_ptr<DdsExperimentLink>> Create(const transport::Participant& participant,
                                                             const biped::BipedModel& model, Settings settings);
   /// Waits until the arbiter, the predictor, the tracker and every worker are matched.

@@ -1,6 +1,7 @@
 // triprtd_simulator: the paper's experiment through the DDS deployment (README.md). Drives
 // every planning round (StumbleEvent → … → KneeCommand) and runs each TRIP-RTD trial in
 // lockstep with the knee_tracker; writes the same report as `triprtd_experiment --in-process`.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,7 @@
 #include "deployment_report.h"
 #include "service_support.h"
 #include "triprtd/common/file_io.h"
+#include "triprtd/common/rng.h"
 
 int main(int argc, char** argv) {
   using namespace triprtd;
@@ -34,7 +36,16 @@ int main(int argc, char** argv) {
   app.add_option("--plan-timeout-ms", plan_timeout_ms, "Wait for a round's KneeCommand [ms]")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--tick-timeout-ms", tick_timeout_ms, "Wait for a tick's KneeTorque [ms]")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--discovery-timeout-s", discovery_s, "Wait for the deployment to be matched [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--only-step-lengths", settings.only_steps, "Only these step-length indices (a short run)")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--compare-in-process", compare, "Also plan every K_h in this process and compare the decisions");
+  std::vector<int> latencies;
+  bool real_time_only = false;
+  app.add_option("--real-time-latencies", latencies,
+                 "Real-time mode: after the deterministic run, one stumble per K_h with simulated time running with "
+                 "the wall clock and the plan applied this many ms after it arrives (e.g. 0 10 50 100)")
+      ->check(CLI::Range(0, 10000));
+  app.add_flag("--real-time-only", real_time_only, "Skip the deterministic run (needs --real-time-latencies)");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "simulator")) return *rc;
   settings.subintervals = link.workers;
   link.plan_timeout = std::chrono::milliseconds(plan_timeout_ms);
@@ -67,6 +78,65 @@ int main(int argc, char** argv) {
   std::printf("simulator: %zu step lengths x %d K_h through the deployment, %d sampled + %d audit k_h, oracle over %d k_p\n",
               steps.size(), settings.subintervals, settings.sampled_k_h, settings.audit_k_h, settings.oracle_grid);
   std::fflush(stdout);
+  std::string real_time_md;
+  nlohmann::json real_time_json = nlohmann::json::array();
+  if (!latencies.empty()) {
+    Rng rng = MakeRng(settings.seed, 7);
+    struct Stumble {
+      int s, ih;
+      double k_h;
+    };
+    std::vector<Stumble> k_hs;  // the same stumbles at every latency
+    for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
+      if (!settings.only_steps.empty() &&
+          std::find(settings.only_steps.begin(), settings.only_steps.end(), s) == settings.only_steps.end()) {
+        continue;
+      }
+      for (int ih = 0; ih < settings.subintervals; ++ih) {
+        const reach::Subinterval kh = reach::UniformSubinterval(ih, settings.subintervals);
+        k_hs.push_back({s, ih, UniformScalar(&rng, kh.lo, kh.hi)});
+      }
+    }
+    int nominal_ok = 0;
+    for (const Stumble& x : k_hs) {
+      nominal_ok += stumble::SimulateStumble(model, *steps[x.s].gait, steps[x.s].toe_catch,
+                                             stumble::StumbleSpec::Nominal(x.k_h), settings.trial).recovered;
+    }
+    real_time_md = "\n## Real-time mode\n\nOne stumble per K̄h (" + std::to_string(k_hs.size()) +
+                   "), k_h drawn in it; simulated time runs with the wall clock from the catch, the knee is nominal "
+                   "until the plan arrives and the added latency has passed. Nominal knee throughout: " +
+                   std::to_string(nominal_ok) + " / " + std::to_string(k_hs.size()) + " recover.\n\n"
+                   "| added latency [ms] | recovered | with a recovery plan | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|\n";
+    for (int latency : latencies) {
+      int ok = 0, planned = 0;
+      std::vector<double> applied;
+      for (const Stumble& x : k_hs) {
+        const auto o = (*dds)->RealTimeTrial(steps[x.s], x.s, reach::UniformSubinterval(x.ih, settings.subintervals),
+                                             x.k_h, std::chrono::milliseconds(latency));
+        ok += o.recovered;
+        planned += o.recovery_command;
+        if (o.plan_applied_after_ms >= 0) applied.push_back(o.plan_applied_after_ms);
+      }
+      std::sort(applied.begin(), applied.end());
+      const double median = applied.empty() ? 0 : applied[applied.size() / 2];
+      const double max = applied.empty() ? 0 : applied.back();
+      char line[256];
+      std::snprintf(line, sizeof line, "| %d | %d / %zu | %d | %.1f | %.1f |\n", latency, ok, k_hs.size(), planned, median, max);
+      real_time_md += line;
+      real_time_json.push_back({{"added_latency_ms", latency}, {"trials", k_hs.size()}, {"recovered", ok},
+                                {"recovery_plans", planned}, {"plan_applied_median_ms", median}, {"plan_applied_max_ms", max},
+                                {"nominal_knee_recovered", nominal_ok}});
+      std::printf("simulator: real time, +%d ms: %d / %zu recovered\n", latency, ok, k_hs.size());
+      std::fflush(stdout);
+    }
+  }
+  if (real_time_only) {
+    std::filesystem::create_directories(out_dir);
+    (void)WriteFileAtomically(std::filesystem::path(out_dir) / "realtime.md", real_time_md);
+    (void)WriteFileAtomically(std::filesystem::path(out_dir) / "realtime.json", real_time_json.dump(2) + "\n");
+    std::printf("%s", real_time_md.c_str());
+    return 0;
+  }
   bool interrupted = false;
   const experiment::ExperimentResult result = experiment::RunExperiment(
       model, steps, settings,
@@ -89,7 +159,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir);
   nlohmann::json json = nlohmann::json::parse(experiment::ReportJson(result, settings));
   json["deployment"] = services::ToJson(summary);
-  const std::string md = experiment::ReportMarkdown(result, settings) + services::ToMarkdown(summary);
+  if (!latencies.empty()) json["deployment"]["real_time"] = real_time_json;
+  const std::string md = experiment::ReportMarkdown(result, settings) + services::ToMarkdown(summary) + real_time_md;
   for (const auto& [name, text] : {std::pair{"report.json", json.dump(2) + "\n"}, std::pair{"report.md", md}}) {
     if (Result<void> ok = WriteFileAtomically(std::filesystem::path(out_dir) / name, text); !ok) {
       return services::Refuse("simulator", ok.error().message);

@@ -130,6 +130,10 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   int done = 0;
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
     const StepLengthInputs& in = steps[s];
+    if (!settings.only_steps.empty() &&
+        std::find(settings.only_steps.begin(), settings.only_steps.end(), s) == settings.only_steps.end()) {
+      continue;
+    }
     for (int ih = 0; ih < n; ++ih) {
       KhResult r;
       r.step = s;
@@ -175,7 +179,10 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
         r.oracle_feasible = all;
       }
       out.k_h.push_back(std::move(r));
-      if (progress) progress(++done, static_cast<int>(steps.size()) * n);
+      if (progress) {
+        const int total = settings.only_steps.empty() ? static_cast<int>(steps.size()) : static_cast<int>(settings.only_steps.size());
+        progress(++done, total * n);
+      }
     }
   }
   out.wall_time = std::chrono::duration<double>(Clock::now() - start).count();

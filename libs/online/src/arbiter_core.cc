@@ -61,6 +61,22 @@ std::uint64_t ArbiterCore::Begin(std::uint32_t trial_id, double now_s) {
   return current_id_;
 }
 
+void ArbiterCore::Begin(std::uint64_t request_id, std::uint32_t trial_id, double now_s) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Begin: now_s is not finite (" << now_s << ")");
+  TRIPRTD_THROW_UNLESS(request_id != 0, "ArbiterCore::Begin: request id 0 means none");
+  TRIPRTD_THROW_UNLESS(request_id != current_id_,
+                       "ArbiterCore::Begin: request id " << request_id << " is the current request's");
+  if (open()) ++stats_.abandoned;
+  current_id_ = request_id;
+  // Automatic ids stay unused: past every id seen (0, "exhausted", after the largest).
+  if (next_id_ != 0 && request_id >= next_id_) next_id_ = request_id + 1;
+  trial_id_ = trial_id;
+  begin_s_ = now_s;
+  decided_ = false;
+  results_.assign(kp_.size(), std::nullopt);
+  workers_.clear();
+}
+
 AcceptResult ArbiterCore::Reject(OfferOutcome outcome, std::string reason, int kp_index) {
   switch (outcome) {
     case OfferOutcome::kStale: ++stats_.stale; break;

@@ -266,6 +266,30 @@ TEST(OnlineArbiterCoreTest, ConstructionAndClocksAreChecked) {
   EXPECT_THROW(arbiter.Decide(kNan), ContractViolation);
 }
 
+TEST(OnlineArbiterCoreTest, BeginWithTheCallersIdMakesOtherIdsStale) {
+  ArbiterCore arbiter(kN, kDeadline);
+  arbiter.Begin(std::uint64_t{41}, 3, 0.0);  // e.g. the StumbleEvent's request id
+  EXPECT_EQ(arbiter.current_request_id(), 41u);
+  EXPECT_TRUE(arbiter.open());
+  EXPECT_EQ(arbiter.Offer(Result(40, 1, true), 0.01).outcome, OfferOutcome::kStale);
+  EXPECT_TRUE(arbiter.Offer(Result(41, 1, true), 0.01).accepted());
+  const Decision d = arbiter.Decide(0.02);
+  ASSERT_TRUE(d.recovery()) << d.reason;
+  EXPECT_EQ(d.request_id, 41u);
+  EXPECT_EQ(d.trial_id, 3u);
+  // A smaller id than before is allowed (a restarted simulator); the last round's results
+  // are then stale, and the automatic ids continue past the largest id used.
+  arbiter.Begin(std::uint64_t{7}, 4, 1.0);
+  EXPECT_EQ(arbiter.Offer(Result(41, 2, true), 1.01).outcome, OfferOutcome::kStale);
+  EXPECT_EQ(arbiter.Begin(5, 2.0), 42u);
+  EXPECT_EQ(arbiter.stats().abandoned, 1u);
+  // 0 and the current id are refused; so is a non-finite clock.
+  EXPECT_THROW(arbiter.Begin(std::uint64_t{0}, 1, 3.0), ContractViolation);
+  EXPECT_THROW(arbiter.Begin(std::uint64_t{42}, 1, 3.0), ContractViolation);
+  EXPECT_THROW(arbiter.Begin(std::uint64_t{43}, 1, kNan), ContractViolation);
+  EXPECT_EQ(arbiter.current_request_id(), 42u);
+}
+
 // ---- random scenarios ----
 
 struct Expected {

@@ -144,6 +144,36 @@ TEST_F(KneeTrackerTest, EnvelopeAdmitsTheLibraryAndRefusesTighterLimitsNamingThe
   EXPECT_THROW(KneeTracker(gait_, {}, bad), ContractViolation);
 }
 
+// The default envelope must admit every trajectory the planner can command (every step
+// length, k_h_model and k_p in [0, 1]); a tighter one would turn feasible plans into
+// fallbacks (measured with q_max = 0.2 rad: 5 of 92 plans refused at 0.201-0.204 rad).
+TEST(KneeEnvelopeTest, DefaultEnvelopeAdmitsEveryPlannableTrajectory) {
+  const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
+  Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(dir / "fits_rabbit.json");
+  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(dir / "gait_0439.json");
+  ASSERT_TRUE(fits && gaits);
+  const KneeTracker tracker((*gaits)[0], {}, {});  // Admit does not use the gait
+  double q_max = -1e9, q_min = 1e9, rate_max = 0.0;
+  for (const stumble::StepLengthFit& fit : *fits) {
+    for (int h = 0; h <= 10; ++h) {
+      for (int p = 0; p <= 10; ++p) {
+        const KneeTrajectory trajectory(fit, h / 10.0, p / 10.0);
+        const Result<void> ok = tracker.Admit(trajectory);
+        EXPECT_TRUE(ok) << fit.step_length << " m: " << ok.error().message;
+        for (int j = 0; j <= 100; ++j) {
+          const KneeReference r = trajectory.AtTau(j / 100.0);
+          q_max = std::max(q_max, r.q);
+          q_min = std::min(q_min, r.q);
+          rate_max = std::max(rate_max, std::abs(r.rate));
+        }
+      }
+    }
+  }
+  testing::ReportMeasured("plannable_knee_angle_min_rad", q_min);
+  testing::ReportMeasured("plannable_knee_angle_max_rad", q_max);
+  testing::ReportMeasured("plannable_knee_rate_max_rad_s", rate_max);
+}
+
 // A 1 kHz sampled tracker behaves like the continuous law: the stumble step ends within a
 // fraction of a millisecond and a few mrad of it, and the ticks are one per millisecond.
 TEST_F(KneeTrackerTest, SampledTrackingMatchesContinuousTracking) {

@@ -33,6 +33,9 @@ struct ExperimentSettings {
   planner::IpoptSettings ipopt_settings;
   std::uint64_t seed = 1;
   stumble::StumbleRunSettings trial;  ///< judged at the full μ (friction_utilisation 1)
+  /// Only these step-length indices (empty: all) — short runs, e.g. the deployment's system
+  /// test; the others are left out of the result.
+  std::vector<int> only_steps;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };

@@ -91,6 +91,14 @@ class ArbiterCore {
   /// was not decided is abandoned: its results become stale. Throws for a non-finite `now_s`.
   std::uint64_t Begin(std::uint32_t trial_id, double now_s);
 
+  /// Opens a new request under an id the caller chose (the arbiter service uses the
+  /// StumbleEvent's, so every message of a round carries it); otherwise as Begin above.
+  /// Ids need not be contiguous or increasing, but `request_id` must not be 0 nor the id of
+  /// the open or last request (their results would count for the new one); later automatic
+  /// ids continue past the largest id used. Throws ContractViolation for those and for a
+  /// non-finite `now_s`.
+  void Begin(std::uint64_t request_id, std::uint32_t trial_id, double now_s);
+
   /// Screens one result (see OfferOutcome); accepted ones are kept for Decide.
   AcceptResult Offer(const PlanResultData& result, double now_s);
 

@@ -1,0 +1,29 @@
+# The whole online system on one host over loopback UDP (deploy/dds/profiles.xml:
+# loopback_udp, the default): 10 planner workers, the arbiter, the human prediction, the knee
+# tracker, and the simulator as the driver that runs the experiment and ends the run.
+#   triprtd_launch deploy/system/loopback.yaml --status-file out/launch_status.json
+# Format: README.md next to this file. Paths are relative to the directory the launcher runs in
+# (the source root).
+domain: 17
+profiles: deploy/dds/profiles.xml
+profile: loopback_udp
+bundle: out/bundle
+config: deploy/config/offline.yaml
+services:
+  - name: planner_worker
+    binary: triprtd_planner_worker
+    count: 10
+    args: [--worker-id, "{i}", --subintervals, "{n}"]
+  - name: arbiter
+    binary: triprtd_arbiter
+    args: [--workers, "10", --deadline-ms, "1000"]  # deterministic mode: every result is awaited
+    bundle_flags: false   # plans from the workers' results only
+  - name: human_prediction
+    binary: triprtd_human_prediction
+    bundle_flags: false
+  - name: knee_tracker
+    binary: triprtd_knee_tracker
+driver:
+  name: simulator
+  binary: triprtd_simulator
+  args: [--workers, "10", --out, out/report_dds]

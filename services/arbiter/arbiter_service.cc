@@ -1,0 +1,357 @@
+#include "arbiter_service.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+namespace triprtd::services {
+namespace {
+
+constexpr std::size_t kSeenKept = 1024;
+constexpr int kMaxWorkers = 32;  // the QoS profiles' max_instances for keyed PlanResult
+
+std::string Millis(double seconds) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << 1e3 * seconds << " ms";
+  return s.str();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(const transport::Participant& participant,
+                                                               transport::HealthPublisher* health, Settings s) {
+  if (s.workers < 1 || s.workers > kMaxWorkers) {
+    return Fail("--workers: " + std::to_string(s.workers) + " is not in [1, " + std::to_string(kMaxWorkers) + "]");
+  }
+  if (!std::isfinite(s.request.deadline_s) || !(s.request.deadline_s > 0.0)) {
+    return Fail("--deadline-ms: must be finite and > 0, got " + std::to_string(1e3 * s.request.deadline_s));
+  }
+  if (!std::isfinite(s.request.preferred_kp) || s.request.preferred_kp < 0.0 || s.request.preferred_kp > 1.0) {
+    return Fail("--preferred-kp: must be in [0, 1], got " + std::to_string(s.request.preferred_kp));
+  }
+  if (!std::isfinite(s.pending_timeout_s) || !(s.pending_timeout_s > 0.0)) {
+    return Fail("pending timeout must be finite and > 0 s, got " + std::to_string(s.pending_timeout_s));
+  }
+  if (s.max_pending < 1) return Fail("max_pending must be >= 1");
+  auto events = transport::Reader<StumbleEvent>::Create(participant, s.events);
+  if (!events) return std::unexpected(events.error());
+  auto predictions = transport::Reader<HumanPrediction>::Create(participant, s.predictions);
+  if (!predictions) return std::unexpected(predictions.error());
+  auto results = transport::Reader<PlanResult>::Create(participant, s.results);
+  if (!results) return std::unexpected(results.error());
+  auto requests = transport::Writer<PlanRequest>::Create(participant, s.requests);
+  if (!requests) return std::unexpected(requests.error());
+  auto commands = transport::Writer<KneeCommand>::Create(participant, s.commands);
+  if (!commands) return std::unexpected(commands.error());
+  return std::unique_ptr<ArbiterService>(new ArbiterService(std::move(*events), std::move(*predictions),
+                                                            std::move(*results), std::move(*requests),
+                                                            std::move(*commands), health, std::move(s)));
+}
+
+ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events, transport::Reader<HumanPrediction> predictions,
+                               transport::Reader<PlanResult> results, transport::Writer<PlanRequest> requests,
+                               transport::Writer<KneeCommand> commands, transport::HealthPublisher* health,
+                               Settings settings)
+    : core_(settings.workers, settings.request.deadline_s),
+      events_(std::move(events)),
+      predictions_(std::move(predictions)),
+      results_(std::move(results)),
+      requests_(std::move(requests)),
+      commands_(std::move(commands)),
+      health_(health),
+      settings_(std::move(settings)) {}
+
+// ---- bookkeeping ----
+
+bool ArbiterService::Seen(std::uint64_t id) const {
+  return std::find(seen_.begin(), seen_.end(), id) != seen_.end();
+}
+
+void ArbiterService::MarkSeen(std::uint64_t id) {
+  seen_.push_back(id);
+  if (seen_.size() > kSeenKept) seen_.pop_front();
+}
+
+ArbiterService::Pending& ArbiterService::PendingFor(std::uint64_t id, double now_s) {
+  if (auto it = pending_.find(id); it != pending_.end()) return it->second;
+  if (pending_.size() >= settings_.max_pending) {
+    auto oldest = std::min_element(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) {
+      return a.second.first_seen_s < b.second.first_seen_s;
+    });
+    Drop(oldest, "before " + std::to_string(settings_.max_pending) + " later rounds were waiting");
+  }
+  Pending& p = pending_[id];
+  p.first_seen_s = now_s;
+  return p;
+}
+
+void ArbiterService::BadInput(const std::string& message) {
+  ++stats_.bad_input;
+  if (warn_limit_.Allow()) {
+    const std::uint64_t more = warn_limit_.TakeSuppressed();
+    if (more > 0) {
+      spdlog::warn("arbiter: {} ({} more suppressed)", message, more);
+    } else {
+      spdlog::warn("arbiter: {}", message);
+    }
+  }
+  if (health_ != nullptr) health_->ReportError(message);
+}
+
+void ArbiterService::WriteCommand(const KneeCommand& command) {
+  if (command.mode() == KNEE_RECOVERY) {
+    ++stats_.recoveries;
+  } else {
+    ++stats_.fallbacks;
+  }
+  if (Result<void> ok = commands_.Write(command); !ok) {
+    ++stats_.write_failures;
+    spdlog::error("arbiter: request {}: {}", command.request_id(), ok.error().message);
+    if (health_ != nullptr) health_->ReportError(ok.error().message);
+  }
+}
+
+void ArbiterService::FallBack(std::uint64_t id, std::uint32_t trial, std::int32_t step, double kh_model,
+                              const std::string& reason) {
+  spdlog::info("arbiter: request {} trial {}: FALLBACK ({})", id, trial, reason);
+  WriteCommand(arbiter::FallbackCommand(id, trial, step, kh_model, reason));
+  if (id != 0) MarkSeen(id);
+}
+
+void ArbiterService::Drop(std::map<std::uint64_t, Pending>::iterator it, const std::string& why) {
+  ++stats_.expired;
+  const std::uint64_t id = it->first;
+  const Pending p = it->second;
+  pending_.erase(it);
+  if (p.event) {
+    // The simulator waits for this round's command: answer it.
+    FallBack(id, p.event->trial_id(), p.event->step_length_index(), 0.0, "no HumanPrediction " + why);
+  } else {
+    spdlog::warn("arbiter: HumanPrediction for request {} without a StumbleEvent {}", id, why);
+    if (health_ != nullptr) health_->ReportError("HumanPrediction for request " + std::to_string(id) + " unjoined");
+    MarkSeen(id);
+  }
+}
+
+// ---- inputs ----
+
+void ArbiterService::OnEvent(const StumbleEvent& e, double now_s) {
+  const std::uint64_t id = e.request_id();
+  if (id != 0 && (Seen(id) || (pending_.contains(id) && pending_[id].event))) {
+    ++stats_.ignored;
+    spdlog::debug("arbiter: StumbleEvent for request {} again: ignored", id);
+    return;
+  }
+  if (const std::string bad = arbiter::Malformation(e); !bad.empty()) {
+    BadInput("StumbleEvent request " + std::to_string(id) + " (trial " + std::to_string(e.trial_id()) +
+             ") is malformed: " + bad);
+    double kh_model = 0.0;
+    if (auto it = pending_.find(id); it != pending_.end()) {
+      if (it->second.prediction) kh_model = 0.5 * (it->second.prediction->kh_lo() + it->second.prediction->kh_hi());
+      pending_.erase(it);
+    }
+    FallBack(id, e.trial_id(), e.step_length_index(), kh_model, "bad StumbleEvent: " + bad);
+    return;
+  }
+  spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", id, e.trial_id(), e.step_length_index());
+  PendingFor(id, now_s).event = e;
+}
+
+void ArbiterService::OnPrediction(const HumanPrediction& p, double now_s) {
+  const std::uint64_t id = p.request_id();
+  if (id != 0 && (Seen(id) || (pending_.contains(id) && pending_[id].prediction))) {
+    ++stats_.ignored;
+    spdlog::debug("arbiter: HumanPrediction for request {} again: ignored", id);
+    return;
+  }
+  const auto it = pending_.find(id);
+  const StumbleEvent* event = it != pending_.end() && it->second.event ? &*it->second.event : nullptr;
+  std::string bad = arbiter::Malformation(p);
+  if (bad.empty() && event != nullptr && event->trial_id() != p.trial_id()) {
+    bad = "trial_id: " + std::to_string(p.trial_id()) + ", the StumbleEvent's is " + std::to_string(event->trial_id());
+  }
+  if (!bad.empty()) {
+    BadInput("HumanPrediction request " + std::to_string(id) + " (trial " + std::to_string(p.trial_id()) +
+             ") is malformed: " + bad);
+    const std::uint32_t trial = event != nullptr ? event->trial_id() : p.trial_id();
+    const std::int32_t step = event != nullptr ? event->step_length_index() : -1;
+    if (it != pending_.end()) pending_.erase(it);
+    FallBack(id, trial, step, 0.0, "bad HumanPrediction: " + bad);
+    return;
+  }
+  spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", id, p.kh_lo(), p.kh_hi(),
+                p.predictor().to_string());
+  PendingFor(id, now_s).prediction = p;
+}
+
+void ArbiterService::TakeInputs(double now_s) {
+  for (const StumbleEvent& e : events_.Take()) OnEvent(e, now_s);
+  for (const HumanPrediction& p : predictions_.Take()) OnPrediction(p, now_s);
+}
+
+void ArbiterService::TakeResults() {
+  for (const PlanResult& w : results_.Take()) {
+    const online::PlanResultData r = arbiter::FromWire(w);
+    const online::AcceptResult a = core_.Offer(r, SteadySeconds());
+    if (a.accepted()) {
+      spdlog::debug("arbiter: request {} worker {} K_p {}: {}", r.request_id, r.worker_id, a.kp_index,
+                    planner::ToString(r.status));
+      if (round_ && r.status == planner::PlanStatus::kBadInput && round_->bad_result.empty()) {
+        round_->bad_result = "worker " + std::to_string(r.worker_id) + ": " + r.detail;
+      }
+    } else if (a.outcome == online::OfferOutcome::kMalformed) {
+      BadInput("PlanResult request " + std::to_string(r.request_id) + " worker " + std::to_string(w.worker_id()) +
+               " is malformed: " + a.reason);
+    } else {
+      // ArbiterCore calls a result for a decided round stale; for the summary, one for the
+      // round just decided is a late one.
+      if (a.outcome == online::OfferOutcome::kStale && r.request_id == core_.current_request_id()) {
+        ++stats_.after_decision;
+      }
+      spdlog::debug("arbiter: PlanResult request {} worker {}: {} ({})", r.request_id, w.worker_id(),
+                    online::ToString(a.outcome), a.reason);
+    }
+  }
+}
+
+void ArbiterService::Expire(double now_s) {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    auto next = std::next(it);
+    if (now_s - it->second.first_seen_s > settings_.pending_timeout_s) {
+      std::ostringstream why;
+      why << "within " << settings_.pending_timeout_s << " s";
+      Drop(it, why.str());
+    }
+    it = next;
+  }
+}
+
+// ---- rounds ----
+
+void ArbiterService::StartNextRound() {
+  auto next = pending_.end();
+  for (auto it = pending_.begin(); it != pending_.end(); ++it) {
+    if (it->second.event && it->second.prediction &&
+        (next == pending_.end() || it->second.first_seen_s < next->second.first_seen_s)) {
+      next = it;
+    }
+  }
+  if (next == pending_.end()) return;
+  Round round{*next->second.event, *next->second.prediction, 0.0, {}};
+  pending_.erase(next);
+  const std::uint64_t id = round.event.request_id();
+  MarkSeen(id);
+  const PlanRequest request = arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
+  Result<void> ok = requests_.Write(request);
+  // The deadline runs from the write. Begin after it is safe: answers wait in the reader
+  // until this thread takes them, after Begin.
+  round.written_s = SteadySeconds();
+  core_.Begin(id, round.event.trial_id(), round.written_s);
+  ++stats_.rounds;
+  round_ = std::move(round);
+  if (!ok) {
+    ++stats_.write_failures;
+    spdlog::error("arbiter: request {}: {}", id, ok.error().message);
+    if (health_ != nullptr) health_->ReportError(ok.error().message);
+    const online::Decision d = core_.Decide(SteadySeconds());
+    WriteCommand(arbiter::CommandFor(d, round_->event, round_->prediction, "PlanRequest not sent: " + ok.error().message));
+    round_.reset();
+    return;
+  }
+  spdlog::debug("arbiter: request {} trial {}: PlanRequest to {} workers, K_h [{}, {}]", id, round_->event.trial_id(),
+                settings_.workers, round_->prediction.kh_lo(), round_->prediction.kh_hi());
+}
+
+void ArbiterService::FinishRound(double now_s) {
+  const online::Decision d = core_.Decide(now_s);
+  const Round& r = *round_;
+  std::string reason;
+  if (!d.recovery()) {
+    reason = d.reason;
+    if (!r.bad_result.empty()) reason += "; bad input, " + r.bad_result;
+  }
+  WriteCommand(arbiter::CommandFor(d, r.event, r.prediction, reason));
+  const double elapsed_s = now_s - r.written_s;
+  if (d.recovery()) {
+    spdlog::info("arbiter: request {} trial {}: RECOVERY k_p* {:.6g} (K_p {}, margin {:.4g} m, cost {:.4g}), "
+                 "{}/{} results, {} feasible, {}",
+                 d.request_id, d.trial_id, d.kp_star, d.kp_index, d.margin, d.cost, d.received, settings_.workers,
+                 d.feasible, Millis(elapsed_s));
+  } else {
+    spdlog::info("arbiter: request {} trial {}: FALLBACK ({}), {}/{} results, {}", d.request_id, d.trial_id, reason,
+                 d.received, settings_.workers, Millis(elapsed_s));
+  }
+  if (health_ != nullptr) {
+    if (d.missing > 0) {
+      degraded_ = true;
+      health_->SetState(HEALTH_DEGRADED, "request " + std::to_string(d.request_id) + ": " +
+                                             std::to_string(d.received) + "/" + std::to_string(settings_.workers) +
+                                             " results by the deadline");
+    } else if (degraded_) {
+      degraded_ = false;
+      health_->SetState(HEALTH_OK, "all " + std::to_string(settings_.workers) + " workers answered");
+    }
+  }
+  round_.reset();
+}
+
+void ArbiterService::FinishOpenRound() {
+  if (round_) FinishRound(SteadySeconds());
+}
+
+void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
+  if (round_) {
+    const double left_s = core_.deadline_at_s() - SteadySeconds();
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(left_s));
+    results_.WaitFor(std::clamp(left, std::chrono::nanoseconds(0), timeout));
+  } else {
+    // Wait for what the oldest unjoined round lacks; the StumbleEvent usually comes first.
+    const bool needs_prediction = std::any_of(pending_.begin(), pending_.end(), [](const auto& p) {
+      return p.second.event && !p.second.prediction;
+    });
+    if (needs_prediction) {
+      predictions_.WaitFor(timeout);
+    } else {
+      events_.WaitFor(timeout);
+    }
+  }
+  TakeInputs(SteadySeconds());
+  TakeResults();
+  const double now_s = SteadySeconds();
+  if (round_ && (core_.Complete() || now_s >= core_.deadline_at_s())) FinishRound(now_s);
+  Expire(now_s);
+  if (!round_) StartNextRound();
+}
+
+void ArbiterService::SetReady() {
+  std::ostringstream m;
+  m << "serving " << settings_.workers << " workers, deadline " << Millis(settings_.request.deadline_s) << ", solver "
+    << (settings_.request.solver == SOLVER_IPOPT ? "ipopt" : "exact") << ", cost "
+    << (settings_.request.cost == COST_PREFERRED ? "preferred" : settings_.request.cost == COST_KNEE_WORK ? "knee_work"
+                                                                                                      : "zero");
+  if (health_ != nullptr) health_->SetState(HEALTH_OK, m.str());
+  spdlog::info("arbiter: {}", m.str());
+}
+
+std::string ArbiterService::Summary() const {
+  const online::ArbiterStats& c = core_.stats();
+  std::ostringstream s;
+  s << stats_.rounds << " rounds: " << stats_.recoveries << " recoveries, " << stats_.fallbacks << " fallbacks; "
+    << stats_.bad_input << " bad inputs, " << stats_.expired << " unjoined, " << stats_.ignored << " repeated; results: "
+    << c.accepted << " accepted, " << c.late << " late, " << c.stale << " stale (" << stats_.after_decision
+    << " of them for a round already decided), " << c.duplicate << " duplicate, "
+    << c.malformed << " malformed; " << stats_.write_failures << " write failures";
+  return s.str();
+}
+
+void ArbiterService::Run(transport::StopSignal& stop) {
+  SetReady();
+  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(20));
+  FinishOpenRound();
+  spdlog::info("arbiter: stopping: {}", Summary());
+}
+
+}  // namespace triprtd::services

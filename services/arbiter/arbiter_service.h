@@ -1,0 +1,129 @@
+#pragma once
+/// The arbiter service (DESIGN.md §5): joins each StumbleEvent with its HumanPrediction (by
+/// request id, in either order), sends one PlanRequest to the N planner workers, collects
+/// their PlanResults until all N are in or the deadline has passed since the request was
+/// written, decides with online::ArbiterCore and writes the KneeCommand: KNEE_RECOVERY with
+/// k_p*, or KNEE_FALLBACK with the reason. Every round that starts ends in a command, also
+/// when an input is malformed, a prediction never comes, or the service stops mid-round.
+///
+/// One round at a time, in order of arrival (the experiment runs rounds sequentially); inputs
+/// for other rounds wait in a small bounded map. The round's id is the StumbleEvent's, so
+/// every message of a round carries it; results for any other id are stale.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "service_support.h"
+#include "triprtd/online/arbiter_core.h"
+#include "triprtd/transport/endpoint.h"
+#include "wire.h"
+
+namespace triprtd::services {
+
+class ArbiterService {
+ public:
+  struct Settings {
+    int workers = 10;             ///< N: worker i owns K̄p = [i/N, (i+1)/N]; 1..32
+    arbiter::RequestSettings request;  ///< cost, preferred k_p, deadline (also the solver budget), solver
+    double pending_timeout_s = 3.0;    ///< an unjoined event/prediction is dropped after this [s]
+    std::size_t max_pending = 64;      ///< unjoined rounds kept at most (the oldest goes first)
+    transport::EndpointOptions events, predictions, results, requests, commands;  ///< defaults: topics.h
+  };
+  struct Stats {
+    std::uint64_t rounds = 0;       ///< PlanRequests written
+    std::uint64_t recoveries = 0;   ///< KNEE_RECOVERY commands
+    std::uint64_t fallbacks = 0;    ///< KNEE_FALLBACK commands (all causes)
+    std::uint64_t bad_input = 0;    ///< malformed StumbleEvents / HumanPredictions
+    std::uint64_t expired = 0;      ///< unjoined inputs dropped (timeout or map full)
+    std::uint64_t ignored = 0;      ///< repeated inputs for a round already started or pending
+    std::uint64_t after_decision = 0;  ///< results for the last round that came after its decision
+    std::uint64_t write_failures = 0;
+  };
+
+  /// `health` (may be null) must outlive the service. Fails for settings out of range or an
+  /// endpoint that cannot be created.
+  static Result<std::unique_ptr<ArbiterService>> Create(const transport::Participant& participant,
+                                                         transport::HealthPublisher* health, Settings settings);
+
+  /// Sets Health OK, then serves until `stop` is requested; decides a round still open (so
+  /// its command is written) and logs a summary, the results' statistics included.
+  void Run(transport::StopSignal& stop);
+  /// One step: waits up to `timeout` (less while a round's deadline is nearer) for the input
+  /// the service needs next, takes everything that arrived, and advances the round.
+  void Poll(std::chrono::nanoseconds timeout);
+  void SetReady();
+  /// Decides the open round now, if there is one (used at shutdown).
+  void FinishOpenRound();
+
+  bool round_open() const { return round_.has_value(); }
+  std::size_t pending() const { return pending_.size(); }
+  const online::ArbiterCore& core() const { return core_; }
+  const Stats& stats() const { return stats_; }
+  const Settings& settings() const { return settings_; }
+  const transport::Writer<PlanRequest>& requests() const { return requests_; }
+  const transport::Reader<PlanResult>& results() const { return results_; }
+  const transport::Reader<StumbleEvent>& events() const { return events_; }
+  const transport::Reader<HumanPrediction>& predictions() const { return predictions_; }
+  const transport::Writer<KneeCommand>& commands() const { return commands_; }
+  /// One line: the round and result counts (the shutdown summary).
+  std::string Summary() const;
+
+ private:
+  struct Pending {
+    std::optional<StumbleEvent> event;
+    std::optional<HumanPrediction> prediction;
+    double first_seen_s = 0;
+  };
+  struct Round {
+    StumbleEvent event;
+    HumanPrediction prediction;
+    double written_s = 0;
+    std::string bad_result;  ///< the first accepted PLAN_BAD_INPUT detail, for the reason
+  };
+
+  ArbiterService(transport::Reader<StumbleEvent> events, transport::Reader<HumanPrediction> predictions,
+                 transport::Reader<PlanResult> results, transport::Writer<PlanRequest> requests,
+                 transport::Writer<KneeCommand> commands, transport::HealthPublisher* health, Settings settings);
+
+  void TakeInputs(double now_s);
+  void TakeResults();
+  void OnEvent(const StumbleEvent& event, double now_s);
+  void OnPrediction(const HumanPrediction& prediction, double now_s);
+  void Expire(double now_s);
+  void StartNextRound();
+  void FinishRound(double now_s);
+  // Writes a fallback for a round that never started and marks it done.
+  void FallBack(std::uint64_t request_id, std::uint32_t trial_id, std::int32_t step, double kh_model,
+                const std::string& reason);
+  void WriteCommand(const KneeCommand& command);
+  void BadInput(const std::string& message);
+  bool Seen(std::uint64_t request_id) const;  // started or answered already
+  void MarkSeen(std::uint64_t request_id);
+  Pending& PendingFor(std::uint64_t request_id, double now_s);
+  // Removes the unjoined round `it`, answering its event with the fallback "no
+  // HumanPrediction " + `why`.
+  void Drop(std::map<std::uint64_t, Pending>::iterator it, const std::string& why);
+
+  online::ArbiterCore core_;
+  transport::Reader<StumbleEvent> events_;
+  transport::Reader<HumanPrediction> predictions_;
+  transport::Reader<PlanResult> results_;
+  transport::Writer<PlanRequest> requests_;
+  transport::Writer<KneeCommand> commands_;
+  transport::HealthPublisher* health_;
+  Settings settings_;
+  Stats stats_;
+  std::optional<Round> round_;
+  std::map<std::uint64_t, Pending> pending_;
+  std::deque<std::uint64_t> seen_;  ///< the last kSeenKept round ids started or answered
+  bool degraded_ = false;
+  LogLimiter warn_limit_;
+};
+
+}  // namespace triprtd::services

@@ -1,0 +1,6 @@
+# Human prediction: the service class (tests link it) and the binary.
+add_library(triprtd_human_prediction_service STATIC human_prediction_service.cc wire.cc)
+target_include_directories(triprtd_human_prediction_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(triprtd_human_prediction_service PUBLIC triprtd_service_support)
+triprtd_apply_warnings(triprtd_human_prediction_service)
+triprtd_cc_binary(NAME triprtd_human_prediction SRCS main.cc DEPS triprtd_human_prediction_service)

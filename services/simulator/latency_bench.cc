@@ -1,0 +1,197 @@
+// triprtd_latency_bench: stumble event → knee command, end to end over DDS through a running
+// deployment (prediction, N planner workers, arbiter), beside the bare DDS round trip between
+// two processes and the sequential in-process planner on the same rounds. Prints medians and
+// p99 and the ratios, and writes latency.json / latency.md (README.md).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "deployment_report.h"
+#include "service_support.h"
+#include "triprtd/common/file_io.h"
+#include "triprtd/transport/endpoint.h"
+
+namespace {
+
+using namespace triprtd;
+using Clock = std::chrono::steady_clock;
+
+double Us(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+
+const transport::EndpointOptions kPing{"LatencyPing", std::string(transport::kReliableKeepLast)};
+const transport::EndpointOptions kPong{"LatencyPong", std::string(transport::kReliableKeepLast)};
+
+// The echo side of the bare round trip: a second process that sends every ping straight back.
+int RunEcho(const services::ServiceOptions& options) {
+  auto rt = services::StartService(options, "latency_echo");
+  if (!rt) return services::Refuse("latency_bench", rt.error().message);
+  auto in = transport::Reader<KneeTorque>::Create(*rt->participant, kPing);
+  auto out = transport::Writer<KneeTorque>::Create(*rt->participant, kPong);
+  if (!in || !out) return services::Refuse("latency_bench", "echo endpoints not created");
+  while (!rt->stop->stop_requested()) {
+    if (!in->WaitFor(std::chrono::milliseconds(50))) continue;
+    for (const KneeTorque& k : in->Take()) (void)out->Write(k);
+  }
+  return 0;
+}
+
+services::LatencyStats Stats(std::vector<double> v) { return services::StatsOf(std::move(v)); }
+
+nlohmann::json Json(const services::LatencyStats& s) {
+  return {{"count", s.count}, {"median_us", s.median}, {"p99_us", s.p99}, {"max_us", s.max}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"TRIP-RTD latency benchmark: stumble event -> knee command over the running DDS deployment"};
+  services::ServiceOptions options;
+  services::AddServiceOptions(app, &options);
+  int requests = 1000, warmup = 50, workers = 10, pings = 2000;
+  std::string out_dir = "out/report_dds";
+  bool echo = false;
+  app.add_option("--requests", requests, "Planning rounds measured")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--warmup", warmup, "Rounds before measuring")->capture_default_str()->check(CLI::Range(0, 100000));
+  app.add_option("--pings", pings, "Bare DDS round trips measured")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--workers", workers, "Planner workers in the deployment")->capture_default_str()->check(CLI::Range(1, 64));
+  app.add_option("--out", out_dir, "Folder for latency.json and latency.md")->capture_default_str();
+  app.add_flag("--echo", echo, "Internal: run as the echo process of the bare round trip");
+  if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "latency_bench")) return *rc;
+  if (echo) return RunEcho(options);
+
+  Result<services::Bundle> bundle = services::LoadBundle(options);
+  if (!bundle) return services::Refuse("latency_bench", bundle.error().message);
+  auto rt = services::StartService(options, "latency_bench");
+  if (!rt) return services::Refuse("latency_bench", rt.error().message);
+  auto events = transport::Writer<StumbleEvent>::Create(*rt->participant);
+  auto commands = transport::Reader<KneeCommand>::Create(*rt->participant);
+  if (!events || !commands) return services::Refuse("latency_bench", "endpoints not created");
+  if (!events->WaitForMatched(2, std::chrono::seconds(20)) || !commands->WaitForMatched(1, std::chrono::seconds(20))) {
+    return services::Refuse("latency_bench", "no arbiter and human_prediction matched within 20 s (is the deployment running?)");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the workers' PlanRequest readers
+
+  const auto& fits = bundle->planning->fits();
+  const int steps = static_cast<int>(fits.size());
+  std::uint64_t id = (static_cast<std::uint64_t>(std::time(nullptr)) << 20) + (1u << 19);
+  std::vector<double> e2e;
+  int fallbacks = 0, lost = 0;
+  std::printf("latency_bench: %d rounds (+%d warm-up) through the deployment\n", requests, warmup);
+  for (int i = 0; i < warmup + requests; ++i) {
+    const int s = i % steps, ih = (i / steps) % workers;
+    const reach::Subinterval kh = reach::UniformSubinterval(ih, workers);
+    StumbleEvent e;
+    e.trial_id(static_cast<std::uint32_t>(i));
+    e.request_id(++id);
+    std::array<double, 5> q{}, qd{};
+    for (int j = 0; j < 5; ++j) q[j] = fits[s].onset_state.q[j], qd[j] = fits[s].onset_state.qd[j];
+    e.q0_rad(q);
+    e.qd0_rad_s(qd);
+    e.step_length_index(s);
+    e.truth_kh_lo(kh.lo);
+    e.truth_kh_hi(kh.hi);
+    e.truth_kh(kh.mid());
+    const auto t0 = Clock::now();
+    (void)events->Write(e);
+    bool got = false;
+    while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
+      commands->WaitFor(std::chrono::milliseconds(100));
+      for (const KneeCommand& c : commands->Take()) {
+        if (c.request_id() != id) continue;
+        got = true;
+        if (i >= warmup) {
+          e2e.push_back(Us(t0, Clock::now()));
+          fallbacks += c.mode() != KNEE_RECOVERY;
+        }
+      }
+    }
+    lost += !got && i >= warmup;
+    if ((i + 1) % 200 == 0) std::printf("  %d/%d\n", i + 1, warmup + requests), std::fflush(stdout);
+  }
+
+  // The bare round trip between two processes, on the same profile and domain.
+  std::vector<double> bare;
+  const pid_t child = fork();
+  if (child == 0) {
+    std::vector<std::string> args{argv[0], "--echo", "--profile", options.profile, "--domain", std::to_string(options.domain),
+                                  "--bundle", options.bundle, "--config", options.config};
+    if (!options.profiles.empty()) args.insert(args.end(), {"--profiles", options.profiles});
+    std::vector<char*> c;
+    for (std::string& a : args) c.push_back(a.data());
+    c.push_back(nullptr);
+    execv("/proc/self/exe", c.data());
+    _exit(127);
+  }
+  {
+    auto ping = transport::Writer<KneeTorque>::Create(*rt->participant, kPing);
+    auto pong = transport::Reader<KneeTorque>::Create(*rt->participant, kPong);
+    if (ping && pong && ping->WaitForMatched(1, std::chrono::seconds(20)) && pong->WaitForMatched(1, std::chrono::seconds(20))) {
+      for (int i = 0; i < pings + 50; ++i) {
+        KneeTorque k;
+        k.tick(static_cast<std::uint64_t>(i));
+        const auto t0 = Clock::now();
+        (void)ping->Write(k);
+        bool got = false;
+        while (!got && Clock::now() - t0 < std::chrono::seconds(1)) {
+          pong->WaitFor(std::chrono::milliseconds(100));
+          for (const KneeTorque& r : pong->Take()) got |= r.tick() == static_cast<std::uint64_t>(i);
+        }
+        if (got && i >= 50) bare.push_back(Us(t0, Clock::now()));
+      }
+    }
+  }
+  kill(child, SIGTERM);
+  waitpid(child, nullptr, 0);
+
+  // The sequential in-process baseline: the same rounds' 10 subproblems one after another.
+  std::vector<double> sequential;
+  std::vector<experiment::StepLengthInputs> inputs;
+  for (int s = 0; s < steps; ++s) {
+    inputs.push_back({&bundle->GaitOf(s), &fits[s], &bundle->planning->target_sets()[s], {}, {}});
+  }
+  experiment::ExperimentSettings exact;
+  exact.ipopt = false;
+  exact.subintervals = workers;
+  for (int i = 0; i < requests; ++i) {
+    experiment::KhResult r;
+    r.step = i % steps;
+    r.k_h_index = (i / steps) % workers;
+    r.k_h = reach::UniformSubinterval(r.k_h_index, workers);
+    const auto t0 = Clock::now();
+    experiment::PlanInProcess(bundle->planning->reach(), inputs[r.step], fits[r.step].onset_state.q, exact, &r);
+    sequential.push_back(Us(t0, Clock::now()));
+  }
+
+  const services::LatencyStats a = Stats(e2e), b = Stats(bare), c = Stats(sequential);
+  nlohmann::json j = {{"end_to_end", Json(a)}, {"bare_round_trip", Json(b)}, {"sequential_in_process", Json(c)},
+                      {"fallbacks", fallbacks}, {"lost", lost}, {"workers", workers},
+                      {"profile", options.profile},
+                      {"ratio_end_to_end_over_bare_median", b.median > 0 ? a.median / b.median : 0.0},
+                      {"ratio_end_to_end_over_sequential_median", c.median > 0 ? a.median / c.median : 0.0},
+                      {"targets", {{"median_us", 2000}, {"p99_us", 5000}}}};
+  char md[2048];
+  std::snprintf(md, sizeof md,
+                "# Latency: stumble event → knee command over DDS\n\n"
+                "Profile %s, %d planner workers, this 2-core machine; %d rounds (%d lost, %d explicit fallbacks).\n\n"
+                "| | count | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|---|\n"
+                "| StumbleEvent → KneeCommand (prediction, %d workers, arbiter) | %d | %.0f | %.0f | %.0f |\n"
+                "| bare DDS round trip between two processes | %d | %.0f | %.0f | %.0f |\n"
+                "| sequential in-process planner, %d subproblems | %d | %.0f | %.0f | %.0f |\n\n"
+                "Targets: median ≤ 2000 µs, p99 ≤ 5000 µs. Ratios of medians: end to end / bare round trip = %.1f, "
+                "end to end / sequential in process = %.2f.\n",
+                options.profile.c_str(), workers, requests, lost, fallbacks, workers, a.count, a.median, a.p99, a.max,
+                b.count, b.median, b.p99, b.max, workers, c.count, c.median, c.p99, c.max,
+                b.median > 0 ? a.median / b.median : 0.0, c.median > 0 ? a.median / c.median : 0.0);
+  std::filesystem::create_directories(out_dir);
+  (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.json", j.dump(2) + "\n");
+  (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.md", md);
+  std::printf("%s", md);
+  return lost == 0 ? 0 : 1;
+}

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# The service binaries' command lines: --help exits 0; a bad flag, a bad value, a missing
+# bundle or an unknown DDS profile is refused with one line on stderr naming the problem and
+# exit code 2; SIGTERM/SIGINT leave the loop and exit 0 after the shutdown summary.
+# Usage: services_cli_test.sh <triprtd_planner_worker> <triprtd_arbiter> <triprtd_human_prediction>
+set -euo pipefail
+worker="$1"
+arbiter="$2"
+prediction="$3"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+# A domain of its own (1..232), away from the in-process tests' pid-derived ones by chance only.
+domain=$(( 1 + ($$ * 7 + 101) % 232 ))
+
+expect_help() {  # <binary>
+  "$1" --help >"$work/help" 2>&1 || fail "$1 --help exited $?"
+  grep -q "Usage:" "$work/help" || fail "$1 --help printed no usage"
+}
+
+expect_refusal() {  # <binary> <text the line must contain> <args...>
+  local bin="$1" want="$2"
+  shift 2
+  local rc=0
+  "$bin" "$@" >"$work/out" 2>"$work/err" || rc=$?
+  [[ $rc -eq 2 ]] || fail "$(basename "$bin") $* exited $rc, expected 2: $(cat "$work/err")"
+  [[ $(wc -l <"$work/err") -eq 1 ]] || fail "$(basename "$bin") $*: expected one line on stderr, got: $(cat "$work/err")"
+  grep -q "^$(basename "$bin"): " "$work/err" || fail "$(basename "$bin") $*: line does not start with the binary's name"
+  grep -qF -- "$want" "$work/err" || fail "$(basename "$bin") $*: '$want' not in: $(cat "$work/err")"
+}
+
+expect_clean_stop() {  # <binary> <signal> <args...>
+  local bin="$1" sig="$2"
+  shift 2
+  "$bin" --domain "$domain" "$@" >"$work/log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 100); do
+    grep -q "serving" "$work/log" && break
+    sleep 0.1
+  done
+  grep -q "serving" "$work/log" || { kill -9 "$pid"; fail "$(basename "$bin") did not get ready: $(cat "$work/log")"; }
+  kill -"$sig" "$pid"
+  local rc=0
+  wait "$pid" || rc=$?
+  [[ $rc -eq 0 ]] || fail "$(basename "$bin") exited $rc after SIG$sig: $(cat "$work/log")"
+  grep -q "stopping" "$work/log" || fail "$(basename "$bin") wrote no shutdown summary: $(cat "$work/log")"
+}
+
+# planner_worker
+expect_help "$worker"
+expect_refusal "$worker" "--no-such-flag" --worker-id 0 --no-such-flag
+expect_refusal "$worker" "--worker-id is required"
+expect_refusal "$worker" "--worker-id 10 is not in [0, 10)" --worker-id 10
+expect_refusal "$worker" "--subintervals" --worker-id 0 --subintervals 0
+expect_refusal "$worker" "$work/missing/manifest.json" --worker-id 0 --bundle "$work/missing"
+expect_refusal "$worker" "$work/none.yaml" --worker-id 0 --config "$work/none.yaml"
+expect_refusal "$worker" "--domain" --worker-id 0 --domain 999
+
+# arbiter
+expect_help "$arbiter"
+expect_refusal "$arbiter" "--no-such-flag" --no-such-flag
+expect_refusal "$arbiter" "--solver" --solver magic
+expect_refusal "$arbiter" "--cost" --cost everything
+expect_refusal "$arbiter" "--workers" --workers 0
+expect_refusal "$arbiter" "--deadline-ms" --deadline-ms -5
+expect_refusal "$arbiter" "--preferred-kp" --preferred-kp 1.5
+expect_refusal "$arbiter" "--bundle" --bundle out/bundle   # it loads no bundle
+expect_refusal "$arbiter" "'nosuch'" --profile nosuch --domain "$domain"
+expect_refusal "$arbiter" "$work/none.xml" --profiles "$work/none.xml"
+expect_clean_stop "$arbiter" TERM --workers 3
+
+# human_prediction
+expect_help "$prediction"
+expect_refusal "$prediction" "--no-such-flag" --no-such-flag
+expect_refusal "$prediction" "--predictor" --predictor psychic
+expect_refusal "$prediction" "width" --predictor noisy --width 0.9 --miss-rate 0.1
+expect_refusal "$prediction" "width" --predictor noisy --width 0
+expect_refusal "$prediction" "--log-level" --log-level loud
+expect_refusal "$prediction" "'nosuch'" --profile nosuch --domain "$domain"
+expect_clean_stop "$prediction" INT --predictor noisy --width 0.2 --miss-rate 0.1 --seed 3
+
+echo "services_cli_test: OK"

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The whole deployment as separate processes, started by the launcher from the system file:
+# 10 planner workers, the arbiter, the human prediction and the knee tracker, with the
+# simulator as the driver running a short experiment (2 step lengths × 10 K̄h, 1 sampled and
+# 2 audit k_h each) in lockstep with the tracker, and comparing every decision with the
+# in-process planner. Asserts the outcomes, then that no process and no /dev/shm segment of
+# the run is left.
+#   loopback  deploy/system/loopback.yaml on a test-unique domain
+#   netns     deploy/system/multi_host_netns.yaml: workers in one network namespace, the rest in
+#             another, joined by veth (exit 77 = SKIP where namespaces cannot be created)
+# Usage: system_test.sh LAUNCH_BINARY BUNDLE_DIR CASE
+source "$(dirname "$0")/../support/cli_test_prelude.sh"
+bundle_dir="$2"
+case_name="$3"
+cd "$src"
+PATH="$PATH:/usr/sbin:/sbin"
+domain=$((100 + $$ % 100))
+[ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
+
+case "$case_name" in
+loopback) system=deploy/system/loopback.yaml ;;
+netns)
+  netns="$src/deploy/netns/netns.sh"
+  if ! reason=$("$netns" check 2>&1); then echo "SKIP: $reason"; exit 77; fi
+  export TRIPRTD_NETNS_A="triprtd_sa_$$" TRIPRTD_NETNS_B="triprtd_sb_$$" TRIPRTD_NETNS_DIR="$work/netns"
+  trap '"$netns" down; rm -rf "$work"' EXIT
+  "$netns" up "$TRIPRTD_NETNS_DIR" >/dev/null
+  system=deploy/system/multi_host_netns.yaml ;;
+*) fail "unknown case $case_name" ;;
+esac
+
+# The system file with the driver's run shortened and its report in the scratch folder.
+sed -e "s|args: \[--workers, \"10\", --out, [^]]*\]|args: [--workers, \"10\", --out, $work/report, --sampled, \"1\", --audit, \"2\", --oracle-grid, \"0\", --compare-in-process, --discovery-timeout-s, \"30\"]|" \
+    "$system" >"$work/system.yaml"
+grep -q -- "--compare-in-process" "$work/system.yaml" || fail "could not shorten the driver's run in $system"
+mkdir -p "$work/logs"
+ls /dev/shm | sort >"$work/shm_before"
+
+set +e
+"$bin" "$work/system.yaml" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
+  --status-file "$work/status.json" --log-dir "$work/logs" >"$work/launch.txt" 2>&1
+rc=$?
+set -e
+cat "$work/launch.txt"
+[ "$rc" -eq 0 ] || { tail -n 20 "$work"/logs/*.log; fail "launcher exit $rc"; }
+
+# Every process ran where the file says, and none is left.
+procs=$(jq '[.processes[]] | length' "$work/status.json")
+[ "$procs" -ge 14 ] || fail "status lists $procs processes, expected 10 workers + 3 services + the driver"
+workers=$(jq '[.processes[] | select(.service == "planner_worker")] | length' "$work/status.json")
+[ "$workers" -eq 10 ] || fail "$workers planner workers, expected 10"
+for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
+  if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
+done
+ls /dev/shm | sort >"$work/shm_after"
+leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+[ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
+
+# The outcomes.
+r="$work/report/report.json"
+[ -s "$r" ] || fail "no report written"
+jq -e '.feasible_k_h > 0' "$r" >/dev/null || fail "no feasible K_h"
+jq -e '.unsound_plans == 0' "$r" >/dev/null || fail "unsound plans: $(jq .unsound_plans "$r")"
+jq -e '.trip_rtd_successes == .trials' "$r" >/dev/null || fail "a TRIP-RTD trial did not recover"
+jq -e '.audit_successes == .audit_trials' "$r" >/dev/null || fail "an audit trial did not recover"
+jq -e '.deployment.missing_commands == 0' "$r" >/dev/null || fail "rounds without a KneeCommand"
+c='.deployment.comparison_with_in_process'
+jq -e "$c.decisions_compared == 20 and $c.decisions_equal == 20" "$r" >/dev/null \
+  || fail "decisions differ from the in-process planner: $(jq -c "$c" "$r")"
+jq -e "$c.max_kp_difference <= 1e-9" "$r" >/dev/null || fail "k_p* differs by more than 1e-9"
+if [ "$case_name" = netns ]; then
+  # The workers ran in A, everything else in B.
+  jq -e --arg a "$TRIPRTD_NETNS_A" '[.processes[] | select(.service == "planner_worker") | .netns == $a] | all' \
+    "$work/status.json" >/dev/null || fail "a worker ran outside $TRIPRTD_NETNS_A"
+  jq -e --arg b "$TRIPRTD_NETNS_B" '[.processes[] | select(.service != "planner_worker") | .netns == $b] | all' \
+    "$work/status.json" >/dev/null || fail "a service ran outside $TRIPRTD_NETNS_B"
+fi
+echo "[ measured ] $(jq -c '{feasible_k_h, trials, audit_trials, unsound_plans, event_to_command: .deployment.event_to_command, tick_round_trip: .deployment.tick_round_trip, comparison: .deployment.comparison_with_in_process | {decisions_equal, decisions_compared, feasible_sets_equal, subproblems_compared}}' "$r")"
+echo "PASS: system $case_name"

@@ -1,0 +1,212 @@
+#!/usr/bin/env bash
+# triprtd_launch with stand-in processes (bash one-liners; netns_ping for /dev/shm).
+# Usage: launch_test.sh <triprtd_launch> <netns_ping> <case>; one ctest entry per case.
+source "$(dirname "$0")/../../support/cli_test_prelude.sh"
+ping_bin="$2"
+case_name="$3"
+domain=$((1 + $$ % 232))  # parallel cases do not discover each other's participants
+touch "$work/offline.yaml"
+
+# A system file with the common keys and the given services/driver YAML appended.
+system() {
+  local file="$work/$1.yaml"
+  { echo "domain: $domain"
+    echo "profiles: $src/deploy/dds/profiles.xml"
+    echo "bundle: $work"
+    echo "config: $work/offline.yaml"
+    cat; } > "$file"
+  echo "$file"
+}
+SLEEPER='{name: sleeper, binary: bash, count: 2, args: [-c, "exec sleep 300"]}'
+TRAPPER="{name: trapper, binary: bash, args: [-c, \"trap 'echo TERM >> $work/trapper.txt; exit 0' TERM; while true; do sleep 0.05; done\"]}"
+STUBBORN='{name: stubborn, binary: bash, args: [-c, "trap \"\" TERM; while true; do sleep 0.05; done"]}'
+CRASHER='{name: crasher, binary: bash, args: [-c, "sleep 0.3; exit 3"]}'
+
+alive() { [[ -e /proc/$1 ]] && ! grep -q '^State:.*Z' "/proc/$1/status" 2>/dev/null; }
+pids() { jq -r '.processes[] | select(.pid > 0) | .pid' "$1"; }
+# Every process the launcher started is gone (by pid, from its status file), within $2 s.
+all_gone() {
+  local deadline=$((SECONDS + ${2:-2})) pid
+  for pid in $(pids "$1"); do
+    while alive "$pid"; do (( SECONDS < deadline )) || fail "pid $pid still running"; sleep 0.05; done
+  done
+}
+# Waits until the status file says phase $2 (launcher running in the background).
+wait_phase() {
+  local deadline=$((SECONDS + 10))
+  until [[ -s $1 ]] && [[ $(jq -r .phase "$1" 2>/dev/null) == "$2" ]]; do
+    (( SECONDS < deadline )) || fail "status never reached phase $2"
+    sleep 0.05
+  done
+}
+# Runs the launcher; sets rc, leaves stdout/stderr in $work/out.txt, $work/err.txt.
+launch() { rc=0; "$bin" "$@" > "$work/out.txt" 2> "$work/err.txt" || rc=$?; }
+expect_refused() {  # <file> <text the one-line error must contain>
+  launch "$1"
+  [[ $rc == 2 ]] || fail "$(basename "$1"): exit $rc, expected 2: $(cat "$work/err.txt")"
+  [[ $(wc -l < "$work/err.txt") == 1 ]] || fail "not one line: $(cat "$work/err.txt")"
+  grep -qF -- "$1:" "$work/err.txt" || fail "error does not name the file: $(cat "$work/err.txt")"
+  grep -qF -- "$2" "$work/err.txt" || fail "error does not say '$2': $(cat "$work/err.txt")"
+  echo "refused: $(cat "$work/err.txt")"
+}
+
+case "$case_name" in
+validate)
+  "$bin" --help | grep -q -- --on-failure || fail "--help"
+  expect_refused "$(system top <<< "servics: []")" "servics: unknown key"
+  expect_refused "$(system key <<< "services: [{name: a, binary: bash, cout: 3}]")" "services[0].cout: unknown key"
+  expect_refused "$(system bin <<< "services: [{name: a, binary: triprtd_no_such_service}]")" \
+    "services[0].binary: 'triprtd_no_such_service' not found"
+  expect_refused "$(system nobin <<< "services: [{name: a}]")" "services[0].binary: missing"
+  expect_refused "$(system count <<< "services: [$SLEEPER, {name: b, binary: bash, count: 0}]")" \
+    "services[1].count: must be >= 1, got 0"
+  expect_refused "$(system dup <<< "services: [$SLEEPER, $SLEEPER]")" "services[1].name: duplicate service name 'sleeper'"
+  expect_refused "$(system dupdrv <<< "services: [$SLEEPER]
+driver: {name: sleeper, binary: bash}")" "driver.name: duplicate"
+  expect_refused "$(system braces <<< "services: [{name: a, binary: bash, args: [--id, {i}]}]")" "services[0].args: entry 1"
+  expect_refused "$(system netns <<< "services: [{name: a, binary: bash, netns: triprtd_none_$$}]")" \
+    "services[0].netns: network namespace 'triprtd_none_$$' does not exist"
+  expect_refused "$(system profile <<< "services: [{name: a, binary: bash, profile: no_such_profile}]")" \
+    "services[0].profile: participant profile 'no_such_profile' is not defined"
+  expect_refused "$(system env <<< "services: [{name: a, binary: bash, netns: \"\${TRIPRTD_UNSET_$$}\"}]")" \
+    "services[0].netns: environment variable TRIPRTD_UNSET_$$ is not set"
+  expect_refused "$(system empty <<< "services: []")" "services: expected a non-empty list"
+  expect_refused "$(system yaml <<< "services: [a, b")" "not valid YAML"
+  # --domain out of range, and a valid file under --dry-run (starts nothing).
+  good=$(system good <<< "services: [$SLEEPER, $TRAPPER]")
+  launch "$good" --domain 233; [[ $rc == 2 ]] || fail "--domain 233 accepted"
+  launch "$good" --dry-run --domain 5
+  [[ $rc == 0 ]] || fail "dry run: $(cat "$work/err.txt")"
+  [[ $(wc -l < "$work/out.txt") == 3 ]] || fail "dry run lists $(wc -l < "$work/out.txt") processes"
+  grep -q -- "--domain 5 --bundle $work --config $work/offline.yaml --instance sleeper_1" "$work/out.txt" ||
+    fail "common flags: $(cat "$work/out.txt")"
+  ;;
+driver)
+  # The driver's exit code is the launcher's; every service gets SIGTERM and is gone after.
+  file=$(system driver <<EOF
+services: [$SLEEPER, $TRAPPER]
+driver: {name: drv, binary: bash, args: [-c, "sleep 0.3; exit 7"]}
+EOF
+)
+  launch "$file" --status-file "$work/status.json"
+  [[ $rc == 7 ]] || fail "exit $rc, expected the driver's 7: $(cat "$work/err.txt")"
+  cat "$work/out.txt"
+  for instance in sleeper_0 sleeper_1 trapper_0 drv_0; do
+    grep -q "^  $instance " "$work/out.txt" || fail "table lacks $instance"
+    [[ $(jq "[.processes[] | select(.instance == \"$instance\" and .pid > 0 and .host != \"\")] | length" \
+      "$work/status.json") == 1 ]] || fail "status lacks $instance"
+  done
+  [[ $(jq -r '.phase, .exit_code' "$work/status.json" | tr '\n' ' ') == "stopped 7 " ]] || fail "final status"
+  grep -q TERM "$work/trapper.txt" || fail "trapper got no SIGTERM"
+  all_gone "$work/status.json"
+  # A driver that succeeds, with everything stopping cleanly: 0.
+  file=$(system driver0 <<< "services: [$TRAPPER]
+driver: {name: drv, binary: bash, args: [-c, 'exit 0']}")
+  launch "$file" --status-file "$work/status0.json"
+  [[ $rc == 0 ]] || fail "exit $rc after a clean run: $(cat "$work/err.txt")"
+  all_gone "$work/status0.json"
+  ;;
+crash)
+  # A service exiting early is reported by name, pid and code; the rest are stopped.
+  file=$(system crash <<< "services: [$SLEEPER, $CRASHER, $TRAPPER]")
+  start=$SECONDS
+  launch "$file" --status-file "$work/status.json"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1"
+  pid=$(jq '.processes[] | select(.instance == "crasher_0") | .pid' "$work/status.json")
+  grep -qF "service crasher_0 (pid $pid) exited unexpectedly: exit 3" "$work/err.txt" ||
+    fail "no report: $(cat "$work/err.txt")"
+  (( SECONDS - start < 5 )) || fail "took $((SECONDS - start)) s"
+  all_gone "$work/status.json"
+  ;;
+keep)
+  # --on-failure keep: the crash is reported, the others run on until SIGTERM.
+  file=$(system keep <<< "services: [$SLEEPER, $CRASHER]")
+  "$bin" "$file" --on-failure keep --status-file "$work/status.json" 2> "$work/err.txt" & launcher=$!
+  deadline=$((SECONDS + 10))
+  until grep -q "crasher_0 .*exit 3" "$work/err.txt"; do
+    (( SECONDS < deadline )) || fail "crash not reported"; sleep 0.05
+  done
+  sleep 0.3
+  for pid in $(jq '.processes[] | select(.service == "sleeper") | .pid' "$work/status.json"); do
+    alive "$pid" || fail "sleeper $pid was stopped despite --on-failure keep"
+  done
+  kill -TERM "$launcher"
+  rc=0; wait "$launcher" || rc=$?
+  [[ $rc == 1 ]] || fail "exit $rc after a failure, expected 1"
+  all_gone "$work/status.json"
+  ;;
+sigkill)
+  # A service ignoring SIGTERM is SIGKILLed after --stop-timeout-ms and reported.
+  file=$(system sigkill <<< "services: [$SLEEPER, $STUBBORN]
+driver: {name: drv, binary: bash, args: [-c, 'sleep 0.2']}")
+  start=$SECONDS
+  launch "$file" --stop-timeout-ms 300 --status-file "$work/status.json"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1 (a SIGKILL was needed)"
+  pid=$(jq '.processes[] | select(.instance == "stubborn_0") | .pid' "$work/status.json")
+  grep -qF "stubborn_0 (pid $pid) did not stop within 300 ms: SIGKILL" "$work/err.txt" ||
+    fail "no report: $(cat "$work/err.txt")"
+  [[ $(jq '.processes[] | select(.instance == "stubborn_0") | .killed' "$work/status.json") == true ]] || fail "killed"
+  [[ $(jq '[.processes[] | select(.killed)] | length' "$work/status.json") == 1 ]] || fail "others were killed"
+  (( SECONDS - start < 5 )) || fail "took $((SECONDS - start)) s"
+  all_gone "$work/status.json"
+  ;;
+signal)
+  # SIGINT (as from ^C) stops everything cleanly: exit 0.
+  file=$(system signal <<< "services: [$SLEEPER, $TRAPPER]")
+  "$bin" "$file" --status-file "$work/status.json" > /dev/null & launcher=$!
+  wait_phase "$work/status.json" running
+  kill -INT "$launcher"
+  rc=0; wait "$launcher" || rc=$?
+  [[ $rc == 0 ]] || fail "exit $rc after SIGINT"
+  grep -q TERM "$work/trapper.txt" || fail "trapper got no SIGTERM"
+  all_gone "$work/status.json"
+  ;;
+orphans)
+  # A SIGKILLed launcher leaves nothing behind (PR_SET_PDEATHSIG), even a SIGTERM-ignorer.
+  file=$(system orphans <<< "services: [$SLEEPER, $STUBBORN, $TRAPPER]")
+  "$bin" "$file" --status-file "$work/status.json" > /dev/null & launcher=$!
+  wait_phase "$work/status.json" running
+  kill -KILL "$launcher"
+  wait "$launcher" || true
+  all_gone "$work/status.json" 3
+  ;;
+shm)
+  # A SIGKILLed participant's /dev/shm files are removed; those of a live participant the
+  # launcher did not start (the reader, sharing the domain) stay.
+  "$ping_bin" --role reader --profile shm --domain "$domain" --hold-ms -1 > "$work/reader.txt" 2>&1 & reader=$!
+  trap 'kill $reader 2>/dev/null; rm -rf "$work"' EXIT
+  file=$(system shm <<EOF
+profile: shm
+services:
+  - {name: writer, binary: $ping_bin, args: [--role, writer, --ignore-sigterm, --hold-ms, "-1"]}
+driver: {name: drv, binary: bash, args: [-c, "for i in \$(seq 200); do grep -q received $work/reader.txt && exit 0; sleep 0.05; done; exit 1"]}
+EOF
+)
+  launch "$file" --stop-timeout-ms 500 --status-file "$work/status.json"
+  cat "$work/err.txt"
+  grep -q received "$work/reader.txt" || fail "no sample over SHM: $(cat "$work/reader.txt")"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1 (SIGKILL needed)"
+  mapfile -t removed < <(jq -r '.processes[] | select(.instance == "writer_0") | .shm_removed[]' "$work/status.json")
+  (( ${#removed[@]} >= 2 )) || fail "removed ${#removed[@]} files of the killed writer"
+  printf 'removed %s\n' "${removed[@]}"
+  for name in "${removed[@]}"; do [[ ! -e /dev/shm/$name ]] || fail "/dev/shm/$name still there"; done
+  printf '%s\n' "${removed[@]}" | grep -qE '^fastrtps_[0-9a-f]{16}$' || fail "the writer's own segment was not removed"
+  alive "$reader" || fail "the reader died"
+  mapfile -t kept < <(ls -l "/proc/$reader/fd" | sed -n 's|.* -> /dev/shm/||p')
+  (( ${#kept[@]} >= 1 )) || fail "the reader holds no /dev/shm lock"
+  for name in "${kept[@]}"; do
+    [[ -e /dev/shm/$name && -e /dev/shm/${name%_?l} ]] || fail "the live reader's /dev/shm/$name was removed"
+  done
+  kill -TERM "$reader"; wait "$reader" || fail "reader exit $?"
+  trap 'rm -rf "$work"' EXIT
+  # What the reader's clean exit left (peer ports the killed writer had open): ours, remove.
+  for name in "${kept[@]}"; do
+    if flock -n "/dev/shm/$name" true 2>/dev/null; then
+      seg=${name%_?l}; rm -f "/dev/shm/$name" "/dev/shm/$seg" "/dev/shm/sem.${seg}_mutex"
+    fi
+  done
+  all_gone "$work/status.json"
+  ;;
+*) fail "unknown case $case_name" ;;
+esac
+echo "PASS: $case_name"

@@ -1,0 +1,279 @@
+#include "system_config.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "triprtd/common/config.h"
+
+namespace triprtd::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint32_t kMaxDomainId = 232;  // RTPS ports 7400 + 250·domain + … fit 16 bits
+constexpr const char* kNetnsDir = "/run/netns";  // where `ip netns add` puts its names
+
+// ConfigNode has no accessor for sequence entries. YAML::Node has reference semantics, so
+// the entry is aliased under the key "services[i]" of the (already key-checked) root: Child()
+// then gives a ConfigNode whose errors read "file:line: services[i].key: …".
+ConfigNode Entry(const ConfigNode& root, const ConfigNode& list, std::size_t i) {
+  const std::string key = "services[" + std::to_string(i) + "]";
+  YAML::Node alias = root.yaml();
+  alias[key] = list.yaml()[i];
+  return root.Child(key);
+}
+
+// "${VAR}" and "${VAR:-default}" from the environment, so one file serves runs whose
+// namespace names or output folders differ (tests suffix them with their pid).
+std::string ExpandEnv(const ConfigNode& node, std::string_view key, const std::string& text) {
+  std::string out;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t open = text.find("${", at);
+    if (open == std::string::npos) {
+      out += text.substr(at);
+      break;
+    }
+    const std::size_t close = text.find('}', open);
+    if (close == std::string::npos) node.Throw(key, "unterminated ${ in '" + text + "'");
+    out += text.substr(at, open - at);
+    std::string name = text.substr(open + 2, close - open - 2);
+    std::optional<std::string> fallback;
+    if (const std::size_t dash = name.find(":-"); dash != std::string::npos) {
+      fallback = name.substr(dash + 2);
+      name.resize(dash);
+    }
+    const char* value = std::getenv(name.c_str());
+    if (value != nullptr && *value != '\0') {
+      out += value;
+    } else if (fallback) {
+      out += *fallback;
+    } else {
+      node.Throw(key, "environment variable " + name + " is not set (write ${" + name + ":-default})");
+    }
+    at = close + 1;
+  }
+  return out;
+}
+
+std::string String(const ConfigNode& node, std::string_view key, std::string fallback) {
+  return ExpandEnv(node, key, node.GetStringOr(key, std::move(fallback)));
+}
+
+std::vector<std::string> Strings(const ConfigNode& node, std::string_view key) {
+  std::vector<std::string> out;
+  if (!node.Has(key)) return out;
+  const YAML::Node list = node.yaml()[std::string(key)];
+  if (list.IsNull()) return out;
+  if (!list.IsSequence()) node.Throw(key, "expected a list of strings");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].IsScalar()) {
+      node.Throw(key, "entry " + std::to_string(i) + ": expected a string (quote \"{i}\": unquoted braces are a YAML mapping)");
+    }
+    out.push_back(ExpandEnv(node, key, list[i].Scalar()));
+  }
+  return out;
+}
+
+std::string ExistingFile(const ConfigNode& node, std::string_view key, const std::string& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  if (!fs::is_regular_file(absolute, ec)) {
+    node.Throw(key, "file not found: " + absolute.string() + (node.Has(key) ? "" : " (the default; set it here)"));
+  }
+  return absolute.lexically_normal().string();
+}
+
+bool IsExecutable(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && access(path.c_str(), X_OK) == 0;
+}
+
+// `name` in `dirs`, then in $PATH.
+std::optional<fs::path> FindExecutable(const std::string& name, std::vector<fs::path> dirs) {
+  if (const char* path = std::getenv("PATH"); path != nullptr) {
+    std::istringstream parts(path);
+    for (std::string dir; std::getline(parts, dir, ':');) dirs.emplace_back(dir.empty() ? "." : dir);
+  }
+  for (const fs::path& dir : dirs) {
+    if (IsExecutable(dir / name)) return fs::absolute(dir / name).lexically_normal();
+  }
+  return std::nullopt;
+}
+
+fs::path ResolveBinary(const ConfigNode& node, const std::string& binary, const LoadOptions& options) {
+  if (binary.empty()) node.Throw("binary", "must not be empty");
+  if (binary.find('/') != std::string::npos) {
+    const fs::path absolute = fs::absolute(binary).lexically_normal();
+    if (!IsExecutable(absolute)) node.Throw("binary", "not an executable file: " + absolute.string());
+    return absolute;
+  }
+  if (std::optional<fs::path> found = FindExecutable(binary, options.bin_dirs)) return *found;
+  std::string searched;
+  for (const fs::path& dir : options.bin_dirs) searched += dir.string() + ":";
+  node.Throw("binary", "'" + binary + "' not found in " + (searched.empty() ? "" : searched) +
+                           "$PATH (built? see --bin-dir)");
+}
+
+// A profile the services would not find is cheaper to catch here than in N processes.
+void CheckProfileDefined(const ConfigNode& node, std::string_view key, const std::string& profile,
+                         const std::vector<std::string>& files) {
+  const std::string needle = "profile_name=\"" + profile + "\"";
+  for (const std::string& file : files) {
+    std::ifstream in(file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (text.str().find(needle) != std::string::npos) return;
+  }
+  std::string list;
+  for (const std::string& file : files) list += (list.empty() ? "" : ", ") + file;
+  node.Throw(key, "participant profile '" + profile + "' is not defined in " + list);
+}
+
+ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, const LoadOptions& options,
+                         bool driver) {
+  if (driver) {
+    node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile", "bundle_flags"});
+  } else {
+    node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile", "bundle_flags"});
+  }
+  ServiceSpec s;
+  s.name = node.GetString("name");
+  if (s.name.empty() || s.name.find_first_of(" /\t") != std::string::npos) {
+    node.Throw("name", "must be a non-empty word (it names the instances and log files)");
+  }
+  s.binary = ResolveBinary(node, ExpandEnv(node, "binary", node.GetString("binary")), options);
+  if (!driver) {
+    s.count = node.GetIntOr("count", 1);
+    if (s.count < 1) node.Throw("count", "must be >= 1, got " + std::to_string(s.count));
+  }
+  s.args = Strings(node, "args");
+  s.bundle_flags = node.GetBoolOr("bundle_flags", true);
+  s.netns = String(node, "netns", "");
+  if (!s.netns.empty()) {
+    // sbin is not on every PATH (ctest's, sudo's); iproute2 lives there.
+    const std::optional<fs::path> ip = FindExecutable("ip", {"/usr/sbin", "/sbin"});
+    if (!ip) node.Throw("netns", "needs the 'ip' command (iproute2), not found in /usr/sbin, /sbin or $PATH");
+    s.ip_command = *ip;
+    std::error_code ec;
+    if (!fs::exists(fs::path(kNetnsDir) / s.netns, ec)) {
+      node.Throw("netns", "network namespace '" + s.netns + "' does not exist (" + kNetnsDir +
+                              "; create it with deploy/netns/netns.sh up)");
+    }
+  }
+  for (const std::string& file : Strings(node, "extra_profiles")) {
+    s.extra_profiles.push_back(ExistingFile(node, "extra_profiles", file));
+  }
+  s.profile = String(node, "profile", "");
+  if (s.profile.empty()) s.profile = system.profile;
+  std::vector<std::string> files{system.profiles};
+  files.insert(files.end(), s.extra_profiles.begin(), s.extra_profiles.end());
+  CheckProfileDefined(node, node.Has("profile") ? "profile" : "name", s.profile, files);
+  return s;
+}
+
+std::string Substitute(std::string text, int index, int count) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"{i}", std::to_string(index)},
+                                 std::pair<std::string, std::string>{"{n}", std::to_string(count)}}) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+      text.replace(at, from.size(), to);
+    }
+  }
+  return text;
+}
+
+ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool driver) {
+  ProcessSpec p;
+  p.service = s.name;
+  p.instance = s.name + "_" + std::to_string(index);
+  p.index = index;
+  p.netns = s.netns;
+  p.driver = driver;
+  // `ip netns exec` execs the command in place (no fork), so the pid is the service's own.
+  if (!s.netns.empty()) p.argv = {s.ip_command.string(), "netns", "exec", s.netns};
+  p.argv.push_back(s.binary.string());
+  for (const std::string& arg : s.args) p.argv.push_back(Substitute(arg, index, s.count));
+  p.argv.insert(p.argv.end(), {"--profiles", c.profiles, "--profile", s.profile, "--domain", std::to_string(c.domain)});
+  if (s.bundle_flags) p.argv.insert(p.argv.end(), {"--bundle", c.bundle, "--config", c.config});
+  p.argv.insert(p.argv.end(), {"--instance", p.instance});
+  for (const std::string& file : s.extra_profiles) {
+    p.argv.push_back("--extra-profiles");
+    p.argv.push_back(file);
+  }
+  return p;
+}
+
+}  // namespace
+
+Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& options) {
+  Result<ConfigNode> root = ConfigNode::LoadFile(file);
+  if (!root) return std::unexpected(root.error());
+  return ParseConfig([&]() -> SystemConfig {
+    SystemConfig c;
+    c.file = file;
+    if (!root->yaml().IsMap()) throw ConfigError(file.string() + ": expected a mapping with a services list");
+    root->RejectUnknownKeys({"domain", "profiles", "profile", "bundle", "config", "services", "driver"});
+    if (options.domain) {
+      c.domain = *options.domain;
+    } else {
+      const int domain = root->GetInt("domain");
+      if (domain < 0 || domain > static_cast<int>(kMaxDomainId)) {
+        root->Throw("domain", "must be in [0, " + std::to_string(kMaxDomainId) + "], got " + std::to_string(domain));
+      }
+      c.domain = static_cast<std::uint32_t>(domain);
+    }
+    c.profiles = ExistingFile(*root, "profiles", String(*root, "profiles", options.default_profiles.string()));
+    c.profile = String(*root, "profile", "loopback_udp");
+    c.bundle = fs::absolute(options.bundle ? *options.bundle : String(*root, "bundle", "out/bundle"))
+                   .lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_directory(c.bundle, ec)) {
+      root->Throw("bundle", "not a directory: " + c.bundle + " (build it with triprtd_offline, or --bundle)");
+    }
+    c.config = ExistingFile(*root, "config",
+                            options.config ? *options.config : String(*root, "config", "deploy/config/offline.yaml"));
+
+    const ConfigNode list = root->Child("services");
+    if (!list.yaml().IsSequence() || list.yaml().size() == 0) list.Throw("", "expected a non-empty list");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.yaml().size(); ++i) {
+      const ConfigNode entry = Entry(*root, list, i);
+      if (!entry.yaml().IsMap()) entry.Throw("", "expected a mapping with name and binary");
+      ServiceSpec s = ParseService(entry, c, options, false);
+      if (!names.insert(s.name).second) entry.Throw("name", "duplicate service name '" + s.name + "'");
+      c.services.push_back(std::move(s));
+    }
+    if (std::optional<ConfigNode> driver = root->OptionalChild("driver")) {
+      if (!driver->yaml().IsMap()) driver->Throw("", "expected a mapping with name and binary");
+      ServiceSpec s = ParseService(*driver, c, options, true);
+      if (names.contains(s.name)) driver->Throw("name", "duplicate name '" + s.name + "' (also a service)");
+      c.driver = std::move(s);
+    }
+    return c;
+  });
+}
+
+std::vector<ProcessSpec> ExpandProcesses(const SystemConfig& config) {
+  std::vector<ProcessSpec> out;
+  for (const ServiceSpec& s : config.services) {
+    for (int i = 0; i < s.count; ++i) out.push_back(Expand(config, s, i, false));
+  }
+  if (config.driver) out.push_back(Expand(config, *config.driver, 0, true));
+  return out;
+}
+
+std::vector<fs::path> DefaultBinDirs(const fs::path& build_dir) {
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(build_dir / "services", ec)) {
+    if (entry.is_directory(ec) && entry.path().filename() != "CMakeFiles") dirs.push_back(entry.path());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  return dirs;
+}
+
+}  // namespace triprtd::launch

@@ -1,0 +1,71 @@
+#pragma once
+/// The launcher's system file (deploy/system/README.md): which services run, how many of each,
+/// where (network namespace), with which DDS profiles. Loading validates everything that can
+/// be checked before a process starts (keys, binaries, counts, names, files, namespaces), so a
+/// typo costs one line of error, not ten half-started workers.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "triprtd/common/result.h"
+
+namespace triprtd::launch {
+
+/// One `services:` entry (or the `driver:`), as written, with the binary resolved.
+struct ServiceSpec {
+  std::string name;
+  std::filesystem::path binary;          ///< absolute, executable
+  int count = 1;                         ///< processes of this binary; {i} = 0..count-1
+  std::vector<std::string> args;         ///< before {i}/{n} substitution
+  std::string netns;                     ///< empty: the launcher's own namespace
+  std::filesystem::path ip_command;      ///< iproute2's `ip`, when netns is set
+  std::vector<std::string> extra_profiles;  ///< absolute paths, passed as --extra-profiles
+  std::string profile;                   ///< participant profile (the file's `profile` if not set)
+  bool bundle_flags = true;              ///< append --bundle/--config (services that load the bundle)
+};
+
+struct SystemConfig {
+  std::filesystem::path file;
+  std::uint32_t domain = 0;
+  std::string profiles;  ///< absolute path of the profiles XML
+  std::string profile;
+  std::string bundle;    ///< absolute
+  std::string config;    ///< absolute
+  std::vector<ServiceSpec> services;      ///< in start order
+  std::optional<ServiceSpec> driver;
+};
+
+struct LoadOptions {
+  std::optional<std::uint32_t> domain;         ///< --domain (0..232, checked by the CLI): replaces the file's
+  std::optional<std::string> bundle, config;    ///< --bundle, --config: replace the file's
+  std::vector<std::filesystem::path> bin_dirs;  ///< searched before PATH
+  std::filesystem::path default_profiles;      ///< when the file names none
+};
+
+/// Reads and validates `file`. Relative paths (files, binaries with a '/') are taken from the
+/// current directory and made absolute. Errors are one line "file:line: key: message".
+Result<SystemConfig> LoadSystemConfig(const std::filesystem::path& file, const LoadOptions& options);
+
+/// One process to start: a service instance or the driver.
+struct ProcessSpec {
+  std::string service;
+  std::string instance;  ///< "<service>_<i>"
+  int index = 0;
+  std::string netns;
+  bool driver = false;
+  std::vector<std::string> argv;  ///< the full command line, `ip netns exec NS` included
+};
+
+/// Every process in start order (services, then the driver), with {i}/{n} substituted and
+/// the common flags appended: --profiles --profile --domain [--bundle --config] --instance
+/// [--extra-profiles F]...
+std::vector<ProcessSpec> ExpandProcesses(const SystemConfig& config);
+
+/// Directories searched for service binaries when --bin-dir is not given: every folder of
+/// the build tree's services/ (where the CMake targets put them).
+std::vector<std::filesystem::path> DefaultBinDirs(const std::filesystem::path& build_dir);
+
+}  // namespace triprtd::launch
