@@ -2,34 +2,49 @@
 # The main job: installs what is missing, builds, creates the offline artifacts if absent, and
 # runs what the project can do so far, printing and writing its report.
 #
-# Today: (1) the offline bundle out/bundle/ — gaits (Ipopt), stumbles, fits, target sets,
-# reachable sets — each stage skipped when up to date; (2) the paper's experiment in one
-# process (planner subproblems in sequence, TRIP-RTD against the nominal knee on the full
-# model) into out/report/; (3) the nominal RABBIT model walking under joint PD into
-# out/simulate/. The DDS deployment of the experiment (DESIGN.md §5) is still to come.
+# (1) The offline bundle out/bundle/ — gaits (Ipopt), stumbles, fits, target sets, reachable
+# sets — each stage skipped when up to date. (2) The paper's experiment in one process (the
+# subproblems in sequence, exact and Ipopt; plots) into out/report/. (3) The same experiment
+# through the multi-process DDS deployment (deploy/system/loopback.yaml: 10 planner workers,
+# arbiter, human prediction, knee tracker, the simulator as driver in lockstep with the
+# tracker; every decision compared with the in-process planner; the real-time mode at 0, 10,
+# 50 and 100 ms added latency) into out/report_dds/. (4) The latency benchmark over the
+# deployment (deploy/system/latency_bench.yaml). (5) The nominal RABBIT model walking under
+# joint PD into out/simulate/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
 
-echo "== 1/5 dependencies"
+echo "== 1/7 dependencies"
 bash tools/install_deps.sh
-echo "== 2/5 build"
+echo "== 2/7 build"
 bash tools/build.sh
-echo "== 3/5 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
+echo "== 3/7 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done
 echo "offline stages: $(( $(date +%s) - start )) s wall"
-echo "== 4/5 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
+echo "== 4/7 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
 ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
   --bundle "$out/bundle" --out "$out/report" | grep -v "^- "
-echo "== 5/5 simulate the nominal model under joint PD"
+echo "== 5/7 the paper's experiment through the DDS deployment (14 processes on loopback)"
+export TRIPRTD_OUT="$out"
+mkdir -p "$out/logs"
+./build/tools/launch/triprtd_launch deploy/system/loopback.yaml --bundle "$out/bundle" \
+  --status-file "$out/launch_status.json" --log-dir "$out/logs"
+echo "== 6/7 latency benchmark over the deployment (stumble event -> knee command)"
+./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
+  --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
+echo "== 7/7 simulate the nominal model under joint PD"
 ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
 echo
 echo "== report: $out/bundle/gaits.md"
 for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.md"; echo; done
+echo "== report: the experiment through the DDS deployment ($out/report_dds/report.md)"
+sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
+cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
 cat <<TXT
 
 main job done:
@@ -46,6 +61,8 @@ main job done:
 - the experiment: $out/report/report.json and report.md (feasible K_h, TRIP-RTD against the
   nominal knee, audit, unsound plans, oracle, planning times for the exact path and Ipopt), and
   $out/report/plots/ (fig2b_reachable_sets.png; fig3_trip_rtd/ and fig3_nominal/ stick figures).
-Not yet part of the main job (open issues): the DDS deployment (the experiment runs in one
-process).
+- the experiment through the DDS deployment: $out/report_dds/report.json and report.md (the
+  same report, plus the deployment: latencies, the comparison with the in-process planner, the
+  real-time mode), latency.md/json (the benchmark), $out/launch_status.json (where each
+  process ran) and $out/logs/ (one log per process).
 TXT

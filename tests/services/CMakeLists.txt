@@ -4,7 +4,11 @@ set(services_test_includes ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ser
 
 triprtd_cc_test(NAME services_planner_worker_test
   SRCS planner_worker/planner_worker_service_test.cc
-  DEPS triprtd_planner_worker_service)
+  DEPS triprtd_planner_worker_service triprtd::bundle nlohmann_json::nlohmann_json)
+# Its binary test runs the real executable.
+add_dependencies(services_planner_worker_test triprtd_planner_worker)
+target_compile_definitions(services_planner_worker_test PRIVATE
+  TRIPRTD_PLANNER_WORKER_BINARY="$<TARGET_FILE:triprtd_planner_worker>")
 triprtd_cc_test(NAME services_arbiter_test
   SRCS arbiter/arbiter_service_test.cc
   DEPS triprtd_arbiter_service triprtd_planner_worker_service)
@@ -19,5 +23,11 @@ endforeach()
 add_test(NAME services.cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/services_cli_test.sh
           $<TARGET_FILE:triprtd_planner_worker> $<TARGET_FILE:triprtd_arbiter> $<TARGET_FILE:triprtd_human_prediction>
+          $<TARGET_FILE:triprtd_knee_tracker> $<TARGET_FILE:triprtd_simulator> $<TARGET_FILE:triprtd_latency_bench>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(services.cli PROPERTIES TIMEOUT 60)
+
+triprtd_cc_test(NAME services_knee_tracker_test
+  SRCS knee_tracker/knee_tracker_core_test.cc
+  DEPS triprtd_knee_tracker_service)
+target_include_directories(services_knee_tracker_test PRIVATE ${services_test_includes})

@@ -3,10 +3,14 @@
 # bundle or an unknown DDS profile is refused with one line on stderr naming the problem and
 # exit code 2; SIGTERM/SIGINT leave the loop and exit 0 after the shutdown summary.
 # Usage: services_cli_test.sh <triprtd_planner_worker> <triprtd_arbiter> <triprtd_human_prediction>
+#        <triprtd_knee_tracker> <triprtd_simulator> <triprtd_latency_bench>
 set -euo pipefail
 worker="$1"
 arbiter="$2"
 prediction="$3"
+tracker="$4"
+simulator="$5"
+bench="$6"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -78,5 +82,16 @@ expect_refusal "$prediction" "width" --predictor noisy --width 0
 expect_refusal "$prediction" "--log-level" --log-level loud
 expect_refusal "$prediction" "'nosuch'" --profile nosuch --domain "$domain"
 expect_clean_stop "$prediction" INT --predictor noisy --width 0.2 --miss-rate 0.1 --seed 3
+
+# knee_tracker, simulator, latency_bench (they load the bundle before any DDS)
+for b in "$tracker" "$simulator" "$bench"; do
+  expect_help "$b"
+  expect_refusal "$b" "--no-such-flag" --no-such-flag
+  expect_refusal "$b" "$work/missing/manifest.json" --bundle "$work/missing"
+  expect_refusal "$b" "--domain" --domain 999
+done
+expect_refusal "$tracker" "--command-wait-ms" --command-wait-ms -1
+expect_refusal "$simulator" "--workers" --workers 0
+expect_refusal "$simulator" "--audit" --audit 1
 
 echo "services_cli_test: OK"

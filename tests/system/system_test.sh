@@ -29,10 +29,20 @@ netns)
 *) fail "unknown case $case_name" ;;
 esac
 
-# The system file with the driver's run shortened and its report in the scratch folder.
-sed -e "s|args: \[--workers, \"10\", --out, [^]]*\]|args: [--workers, \"10\", --out, $work/report, --sampled, \"1\", --audit, \"2\", --oracle-grid, \"0\", --compare-in-process, --discovery-timeout-s, \"30\"]|" \
-    "$system" >"$work/system.yaml"
-grep -q -- "--compare-in-process" "$work/system.yaml" || fail "could not shorten the driver's run in $system"
+# The system file with the driver's run shortened and its report in the scratch folder: the
+# file's services as they are, its driver block replaced.
+args='[--workers, "10", --out, '"$work/report"', --sampled, "1", --audit, "2", --oracle-grid, "0", --compare-in-process, --discovery-timeout-s, "30"]'
+sed '/^driver:/,$d' "$system" >"$work/system.yaml"
+{
+  echo "driver:"
+  echo "  name: simulator"
+  echo "  binary: triprtd_simulator"
+  echo "  args: $args"
+  if [ "$case_name" = netns ]; then
+    echo '  netns: ${TRIPRTD_NETNS_B:-triprtd_b}'
+    echo '  extra_profiles: ["${TRIPRTD_NETNS_DIR:-out/netns}/multi_host_b.xml"]'
+  fi
+} >>"$work/system.yaml"
 mkdir -p "$work/logs"
 ls /dev/shm | sort >"$work/shm_before"
 

@@ -130,10 +130,21 @@ class ArbiterServiceTest : public ::testing::Test {
       worker_polls_.push_back(std::make_unique<PollThread>([worker] { worker->Poll(std::chrono::milliseconds(10)); }));
     }
   }
-  // Waits until the arbiter's PlanRequest writer and PlanResult reader see `writers` writers.
+  // Waits until the arbiter and the `writers` workers or responders have matched each other,
+  // on both sides: a reliable sample sent before the reader has matched its writer is only
+  // repaired at the next heartbeat, seconds later.
   void WaitForWorkers(int writers) {
     ASSERT_TRUE(arbiter_->requests().WaitForMatched(writers + 1, dds::kTimeout));  // + the driver's reader
     ASSERT_TRUE(arbiter_->results().WaitForMatched(writers, dds::kTimeout));
+    for (const auto& w : workers_) {
+      ASSERT_TRUE(w->requests().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(w->results().WaitForMatched(1, dds::kTimeout));
+    }
+    for (const auto& r : responders_) {
+      ASSERT_TRUE(r->requests().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(r->results().WaitForMatched(1, dds::kTimeout));
+    }
+    ASSERT_TRUE(plan_requests_->WaitForMatched(1, dds::kTimeout));
   }
   void TearDown() override {
     poll_.reset();
@@ -229,6 +240,7 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
   EXPECT_EQ(last->deadline_s(), kDeadline);
   EXPECT_EQ(last->cost(), COST_ZERO);
   EXPECT_EQ(last->solver(), SOLVER_EXACT);
+  poll_.reset();  // the arbiter's thread counts after it writes
   EXPECT_EQ(arbiter_->stats().rounds, 100u);
   EXPECT_EQ(arbiter_->stats().recoveries, static_cast<std::uint64_t>(recoveries));
   EXPECT_EQ(arbiter_->core().stats().accepted, 1000u);
@@ -242,7 +254,8 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
 }
 
 TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
-  constexpr double kDeadline = 0.1;
+  // Long enough for one responder to solve nine subproblems in time on a loaded machine.
+  constexpr double kDeadline = 0.4;
   StartArbiter(kDeadline);
   // Nobody answers: "no results" once the deadline has passed.
   {
@@ -283,7 +296,7 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
   }
   responders_.push_back(std::make_unique<Responder>(workers_side_, infeasible));
   // The feasible ones answer too late, and someone answers every request as the previous one.
-  responders_.push_back(std::make_unique<Responder>(workers_side_, feasible, std::chrono::milliseconds(300)));
+  responders_.push_back(std::make_unique<Responder>(workers_side_, feasible, std::chrono::milliseconds(1200)));
   responders_.push_back(std::make_unique<Responder>(workers_side_, AllSubintervals(), std::chrono::milliseconds(0), -1));
   WaitForWorkers(3);
   {
@@ -298,11 +311,12 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
     EXPECT_EQ(c->reason().to_string(), "deadline: " + std::to_string(infeasible.size()) + "/10 results");
   }
   // The late answers arrive after the decision; the "previous round" answers were stale.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  // Poll from this thread from now on, so its statistics can be read between polls.
+  poll_.reset();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(4);
   while (arbiter_->stats().after_decision < feasible.size() && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    arbiter_->Poll(std::chrono::milliseconds(10));
   }
-  poll_.reset();  // stop the arbiter's thread before reading its statistics
   EXPECT_EQ(arbiter_->stats().after_decision, feasible.size());
   EXPECT_GE(arbiter_->core().stats().stale, 10u + feasible.size());
   EXPECT_EQ(arbiter_->core().stats().accepted, infeasible.size());
@@ -313,7 +327,7 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
 }
 
 TEST_F(ArbiterServiceTest, AFeasibleResultInTimeIsUsedWhenOthersAreMissing) {
-  constexpr double kDeadline = 0.1;
+  constexpr double kDeadline = 0.3;
   StartArbiter(kDeadline);
   const StumbleEvent e = FixtureEvent(30, 3, 4, 5);
   const HumanPrediction p = FixturePrediction(30, 3, 5);

@@ -36,6 +36,7 @@ class HumanPredictionServiceTest : public ::testing::Test {
     ASSERT_TRUE(events_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(predictions_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(service_->events().WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(service_->predictions().WaitForMatched(1, dds::kTimeout));
     poll_ = std::make_unique<PollThread>([this] { service_->Poll(std::chrono::milliseconds(10)); });
   }
   void TearDown() override { poll_.reset(); }
@@ -68,6 +69,7 @@ TEST_F(HumanPredictionServiceTest, OracleEchoesTheTruth) {
     EXPECT_EQ(p->kh_hi(), e.truth_kh_hi());
     EXPECT_EQ(p->predictor().to_string(), "oracle");
   }
+  poll_.reset();  // the service's thread counts after it writes
   EXPECT_EQ(service_->stats().predictions, 10u);
   EXPECT_EQ(health_->last().errors(), 0u);
 }

@@ -3,15 +3,30 @@
 // come back PLAN_BAD_INPUT naming the field, counted on Health, and the worker keeps serving.
 #include "planner_worker_service.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
 #include "planner_worker/wire.h"
 #include "services_test_support.h"
+#include "triprtd/bundle/manifest.h"
+#include "triprtd/gait/gait_io.h"
+#include "triprtd/stumble/stumble_io.h"
+#include "triprtd/targetset/target_set_io.h"
 #include "triprtd/transport/health_publisher.h"
 
 namespace triprtd::services {
@@ -47,6 +62,7 @@ class PlannerWorkerServiceTest : public ::testing::Test {
     ASSERT_TRUE(requests_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(results_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(service_->requests().WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(service_->results().WaitForMatched(1, dds::kTimeout));
     poll_ = std::make_unique<PollThread>([this] { service_->Poll(std::chrono::milliseconds(10)); });
   }
   void TearDown() override { poll_.reset(); }
@@ -100,6 +116,7 @@ TEST_F(PlannerWorkerServiceTest, AnswersEveryFixtureRequestWithWorkerCoresDecisi
       ++compared;
     }
   }
+  poll_.reset();  // the service's thread counts after it writes
   EXPECT_EQ(compared, 100);
   EXPECT_GT(feasible, 0) << "the fixtures give worker " << kWorker << " no feasible subproblem";
   EXPECT_EQ(service_->stats().requests, 100u);
@@ -139,7 +156,6 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
     EXPECT_TRUE(got->detail().to_string().starts_with(c.field)) << c.field << ": " << got->detail().to_string();
     EXPECT_EQ(got->worker_id(), static_cast<std::uint32_t>(kWorker));
   }
-  EXPECT_EQ(service_->stats().bad_input, cases.size());
   // Each one counted on Health, with the field in the message; the state stays OK.
   EXPECT_EQ(health_->last().errors(), cases.size());
   EXPECT_NE(health_->last().message().to_string().find("solver"), std::string::npos) << health_->last().message().to_string();
@@ -148,6 +164,9 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
   const std::optional<PlanResult> good = RoundTrip(FixtureRequest(++id, 3, 2, 5));
   ASSERT_TRUE(good);
   EXPECT_NE(good->status(), PLAN_BAD_INPUT) << good->detail().to_string();
+  poll_.reset();
+  EXPECT_EQ(service_->stats().bad_input, cases.size());
+  EXPECT_EQ(service_->stats().requests, cases.size() + 1);
 }
 
 TEST(PlannerWorkerServiceCreateTest, RefusesAWorkerIdOutsideTheSubintervals) {
@@ -173,6 +192,109 @@ TEST(PlannerWorkerServiceWireTest, LongFeasibleSetsAndDetailsFitTheIdlBounds) {
   EXPECT_EQ(w.detail().to_string(), std::string(255, 'x'));
   EXPECT_EQ(w.solver(), SOLVER_IPOPT);
   EXPECT_TRUE(transport::BoundsViolation(w).empty());
+}
+
+// A bundle from the fixtures: fits_rabbit.json, targetsets_rabbit.json and, for gaits.json,
+// the one gait of gait_0439.json standing in for all ten step lengths (LoadBundle only needs
+// every fit's gait index to exist; the worker does not use the gaits).
+std::filesystem::path FixtureBundle() {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("triprtd_worker_bundle_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path fixtures = testing::FixtureDir();
+  fs::copy_file(fixtures / "fits_rabbit.json", dir / stumble::kFitFileName);
+  fs::copy_file(fixtures / "targetsets_rabbit.json", dir / targetset::kTargetSetFileName);
+  nlohmann::json gaits = nlohmann::json::parse(std::ifstream(fixtures / "gait_0439.json"));
+  const nlohmann::json one = gaits.at("gaits").at(0);
+  gaits["gaits"] = nlohmann::json::array();
+  for (int i = 0; i < 10; ++i) gaits["gaits"].push_back(one);
+  std::ofstream(dir / gait::kGaitFileName) << gaits.dump();
+  bundle::Manifest m;
+  m.config_hash = bundle::Sha256Hex("planner worker service test");
+  EXPECT_TRUE(bundle::AddFile(dir, stumble::kFitFileName, stumble::kFitFileFormatVersion, &m));
+  EXPECT_TRUE(bundle::AddFile(dir, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion, &m));
+  EXPECT_TRUE(bundle::AddFile(dir, gait::kGaitFileName, gait::kGaitFileFormatVersion, &m));
+  EXPECT_TRUE(bundle::WriteManifest(dir, m));
+  return dir;
+}
+
+// The binary end to end: loads a bundle through services::LoadBundle, answers a request over
+// DDS, and leaves its loop on SIGTERM with exit 0 and the summary line.
+TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
+  const std::filesystem::path bundle_dir = FixtureBundle();
+  const std::string config = (testing::SourceDir() / "deploy" / "config" / "offline.yaml").string();
+  ServiceOptions options;
+  options.bundle = bundle_dir.string();
+  options.config = config;
+  Result<Bundle> loaded = LoadBundle(options);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(loaded->planning->step_lengths(), 10);
+
+  const std::filesystem::path log = bundle_dir / "worker.log";
+  const std::string domain = std::to_string(dds::TestDomainId());
+  const std::string profiles = dds::ProfilesFile().string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // Only async-signal-safe calls between fork and exec.
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0 || dup2(fd, STDERR_FILENO) < 0) _exit(127);
+    execl(TRIPRTD_PLANNER_WORKER_BINARY, TRIPRTD_PLANNER_WORKER_BINARY, "--worker-id", "2", "--subintervals", "10",
+          "--bundle", bundle_dir.c_str(), "--config", config.c_str(), "--domain", domain.c_str(), "--profiles",
+          profiles.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Whatever fails below, the child does not outlive the test.
+  bool reaped = false;
+  struct Reaper {
+    pid_t pid;
+    bool* reaped;
+    ~Reaper() {
+      if (*reaped) return;
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  } reaper{pid, &reaped};
+  constexpr auto kStartTimeout = std::chrono::seconds(20);
+  const auto until = std::chrono::steady_clock::now() + kStartTimeout;
+  while (dds::Slurp(log).find("serving") == std::string::npos && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_NE(dds::Slurp(log).find("serving K_p [0.200000, 0.300000] as worker 2"), std::string::npos) << dds::Slurp(log);
+  {
+    const transport::ParticipantFactory factory = dds::LoadProfiles();
+    const transport::Participant driver = dds::MakeParticipant(factory);
+    auto requests = transport::Writer<PlanRequest>::Create(driver);
+    auto results = transport::Reader<PlanResult>::Create(driver);
+    ASSERT_TRUE(requests && results);
+    ASSERT_TRUE(requests->WaitForMatched(1, dds::kTimeout)) << dds::Slurp(log);
+    ASSERT_TRUE(results->WaitForMatched(1, dds::kTimeout)) << dds::Slurp(log);
+    // The worker's side of the match may lag ours (a sample it drops would be repaired only at
+    // the next heartbeat): ask again each second until answered.
+    const PlanRequest request = FixtureRequest(77, 1, 4, 5);
+    std::optional<PlanResult> got;
+    for (int attempt = 0; attempt < 10 && !got; ++attempt) {
+      ASSERT_TRUE(requests->Write(request));
+      got = TakeMatching<PlanResult>(*results, [](const PlanResult& r) { return r.request_id() == 77; },
+                                     std::chrono::seconds(1));
+    }
+    ASSERT_TRUE(got) << dds::Slurp(log);
+    EXPECT_EQ(got->worker_id(), 2u);
+    EXPECT_EQ(got->kp_lo(), 0.2);
+    const online::WorkerCore reference(*loaded->planning, 2, reach::UniformSubinterval(2, 10));
+    EXPECT_EQ(got->status(), planner_worker::ToWire(reference.Handle(planner_worker::FromWire(request)).status));
+  }
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  reaped = true;
+  const std::string text = dds::Slurp(log);
+  EXPECT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_NE(text.find("stopping: "), std::string::npos) << text;
+  EXPECT_NE(text.find(" 0 bad input, 0 write failures"), std::string::npos) << text;
+  std::filesystem::remove_all(bundle_dir);
 }
 
 }  // namespace

@@ -1,0 +1,127 @@
+// The knee tracker's decisions (services/knee_tracker/knee_tracker_core.h) on the fixtures:
+// a RECOVERY command's torque is the in-process tracker's to the bit; malformed commands are
+// rejected with the field named and their ticks get the nominal knee; unknown requests and
+// stale ticks get the nominal knee; a non-finite state gets a passive knee.
+#include "knee_tracker_core.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "libs/online/online_fixtures.h"
+#include "triprtd/gait/gait_io.h"
+#include "wire_state.h"
+
+namespace triprtd::services {
+namespace {
+
+constexpr int kStep = 5;  // 0.439 m, the step length of the fixture gait
+
+// The fixtures hold one gait (0.439 m); every fit's gait index points at it, which is right
+// for step length 5 and only used by it here.
+Bundle FixtureBundle() {
+  Bundle b;
+  Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
+  EXPECT_TRUE(config) << config.error().message;
+  b.config = *config;
+  b.planning = std::make_unique<online::PlanningContext>(online::PlanningContext::FromParts(
+      biped::RabbitParams(), testing::FixtureFits(), testing::FixtureTargetSets()));
+  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(testing::FixtureDir() / "gait_0439.json");
+  EXPECT_TRUE(gaits);
+  for (int i = 0; i < 10; ++i) b.gaits.push_back((*gaits)[0]);
+  return b;
+}
+
+KneeCommand Recovery(std::uint64_t id, double kp, double kh) {
+  KneeCommand c;
+  c.request_id(id);
+  c.trial_id(1);
+  c.mode(KNEE_RECOVERY);
+  c.kp_star(kp);
+  c.kh_model(kh);
+  c.step_length_index(kStep);
+  c.valid_from_tick(0);
+  c.valid_until_tick(std::numeric_limits<unsigned long long>::max());
+  return c;
+}
+
+class KneeTrackerCoreTest : public ::testing::Test {
+ protected:
+  Bundle bundle_ = FixtureBundle();
+  KneeTrackerCore core_{bundle_};
+  const stumble::StepLengthFit& fit() const { return bundle_.planning->fits()[kStep]; }
+  SensorState State(double tau, std::uint64_t request, std::uint64_t tick = 3) const {
+    return ToSensorState(fit().StateAt(tau, 0.45, 0.5), 1, tick, 0.01, request);
+  }
+};
+
+TEST_F(KneeTrackerCoreTest, RecoveryTorqueIsTheInProcessTrackersToTheBit) {
+  ASSERT_TRUE(core_.Accept(Recovery(7, 0.5, 0.45)));
+  const tracking::KneeTrackingSettings k = offline::KneeTrackingFor(bundle_.config, fit().step_length);
+  const tracking::KneeTracker tracker(bundle_.GaitOf(kStep), k.gains, k.envelope);
+  const tracking::KneeTrajectory trajectory(fit(), 0.45, 0.5);
+  for (double tau : {0.05, 0.3, 0.6, 0.95}) {
+    KneeTrackerCore::Source source;
+    const SensorState s = State(tau, 7);
+    const KneeTorque wire = core_.Torque(s, &source);
+    EXPECT_EQ(source, KneeTrackerCore::Source::kRecovery);
+    EXPECT_EQ(wire.torque_nm(), tracker.Torque(trajectory, ToBipedState(s)).torque);  // bit for bit
+    EXPECT_EQ(wire.tick(), 3u);
+  }
+}
+
+TEST_F(KneeTrackerCoreTest, MalformedCommandsAreRejectedNamingTheFieldAndGetTheNominalKnee) {
+  struct Case {
+    KneeCommand command;
+    const char* field;
+  };
+  std::vector<Case> cases;
+  cases.push_back({Recovery(10, std::nan(""), 0.5), "kp_star"});
+  cases.push_back({Recovery(11, 1.5, 0.5), "kp_star"});
+  cases.push_back({Recovery(12, 0.5, -0.1), "kh_model"});
+  KneeCommand step = Recovery(13, 0.5, 0.5);
+  step.step_length_index(99);
+  cases.push_back({step, "step_length_index"});
+  KneeCommand window = Recovery(14, 0.5, 0.5);
+  window.valid_from_tick(10);
+  window.valid_until_tick(5);
+  cases.push_back({window, "valid_from_tick"});
+  KneeCommand mode = Recovery(15, 0.5, 0.5);
+  mode.mode(static_cast<KneeMode>(7));
+  cases.push_back({mode, "mode"});
+  for (const Case& c : cases) {
+    const Result<void> r = core_.Accept(c.command);
+    ASSERT_FALSE(r) << c.field;
+    EXPECT_NE(r.error().message.find(c.field), std::string::npos) << r.error().message;
+    KneeTrackerCore::Source source;
+    const KneeTorque t = core_.Torque(State(0.3, c.command.request_id()), &source);
+    EXPECT_EQ(source, KneeTrackerCore::Source::kNominalRejected) << c.field;
+    EXPECT_TRUE(std::isfinite(t.torque_nm()));
+  }
+  EXPECT_EQ(core_.stats().rejected, cases.size());
+}
+
+TEST_F(KneeTrackerCoreTest, UnknownRequestsStaleTicksAndBadStates) {
+  KneeTrackerCore::Source source;
+  core_.Torque(State(0.3, 99), &source);
+  EXPECT_EQ(source, KneeTrackerCore::Source::kNominalNoCommand);
+  KneeCommand c = Recovery(20, 0.5, 0.5);
+  c.valid_from_tick(0);
+  c.valid_until_tick(10);
+  ASSERT_TRUE(core_.Accept(c));
+  core_.Torque(State(0.3, 20, 10), &source);
+  EXPECT_EQ(source, KneeTrackerCore::Source::kRecovery);
+  core_.Torque(State(0.3, 20, 11), &source);
+  EXPECT_EQ(source, KneeTrackerCore::Source::kNominalStale);
+  SensorState bad = State(0.3, 20, 5);
+  std::array<double, 5> q = bad.q_rad();
+  q[2] = std::numeric_limits<double>::infinity();
+  bad.q_rad(q);
+  const KneeTorque passive = core_.Torque(bad, &source);
+  EXPECT_EQ(source, KneeTrackerCore::Source::kBadState);
+  EXPECT_EQ(passive.torque_nm(), 0.0);
+  EXPECT_EQ(core_.stats().bad_states, 1u);
+}
+
+}  // namespace
+}  // namespace triprtd::services
