@@ -132,7 +132,7 @@ void ArbiterService::Drop(std::map<std::uint64_t, Pending>::iterator it, const s
   } else {
     spdlog::warn("arbiter: HumanPrediction for request {} without a StumbleEvent {}", id, why);
     if (health_ != nullptr) health_->ReportError("HumanPrediction for request " + std::to_string(id) + " unjoined");
-    MarkSeen(id);
+    // Not marked seen: should its event still come, it waits (and falls back) on its own.
   }
 }
 
@@ -321,7 +321,9 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
   TakeInputs(SteadySeconds());
   TakeResults();
   const double now_s = SteadySeconds();
-  if (round_ && (core_.Complete() || now_s >= core_.deadline_at_s())) FinishRound(now_s);
+  // Settled: the decision cannot change any more (with the zero cost, as soon as the first
+  // feasible K̄p in order is in); results after it are counted as stale.
+  if (round_ && (core_.Settled() || now_s >= core_.deadline_at_s())) FinishRound(now_s);
   Expire(now_s);
   if (!round_) StartNextRound();
 }

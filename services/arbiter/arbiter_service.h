@@ -1,7 +1,8 @@
 #pragma once
 /// The arbiter service (DESIGN.md §5): joins each StumbleEvent with its HumanPrediction (by
 /// request id, in either order), sends one PlanRequest to the N planner workers, collects
-/// their PlanResults until all N are in or the deadline has passed since the request was
+/// their PlanResults until the decision is settled (ArbiterCore::Settled: all N in, or the
+/// zero cost's first feasible K̄p in order) or the deadline has passed since the request was
 /// written, decides with online::ArbiterCore and writes the KneeCommand: KNEE_RECOVERY with
 /// k_p*, or KNEE_FALLBACK with the reason. Every round that starts ends in a command, also
 /// when an input is malformed, a prediction never comes, or the service stops mid-round.

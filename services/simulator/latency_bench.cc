@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -56,7 +57,10 @@ int main(int argc, char** argv) {
   services::AddServiceOptions(app, &options);
   int requests = 1000, warmup = 50, workers = 10, pings = 2000;
   std::string out_dir = "out/report_dds";
-  bool echo = false;
+  bool echo = false, breakdown = false;
+  app.add_flag("--breakdown", breakdown,
+               "Also watch each round's HumanPrediction, PlanRequest and PlanResults, and print where the time goes "
+               "(its polling adds load: the end-to-end figures are then not the benchmark's)");
   app.add_option("--requests", requests, "Planning rounds measured")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--warmup", warmup, "Rounds before measuring")->capture_default_str()->check(CLI::Range(0, 100000));
   app.add_option("--pings", pings, "Bare DDS round trips measured")->capture_default_str()->check(CLI::Range(1, 1000000));
@@ -81,8 +85,22 @@ int main(int argc, char** argv) {
   const auto& fits = bundle->planning->fits();
   const int steps = static_cast<int>(fits.size());
   std::uint64_t id = (static_cast<std::uint64_t>(std::time(nullptr)) << 20) + (1u << 19);
-  std::vector<double> e2e;
+  std::vector<double> e2e, to_request, to_first_result, to_last_result;
   int fallbacks = 0, lost = 0;
+  // Where the time goes (--breakdown): the bench also watches the round's messages.
+  std::optional<transport::Reader<HumanPrediction>> predictions_seen;
+  std::optional<transport::Reader<PlanRequest>> requests_seen;
+  std::optional<transport::Reader<PlanResult>> results_seen;
+  std::vector<double> to_prediction;
+  if (breakdown) {
+    auto p = transport::Reader<HumanPrediction>::Create(*rt->participant);
+    auto q = transport::Reader<PlanRequest>::Create(*rt->participant);
+    auto r = transport::Reader<PlanResult>::Create(*rt->participant);
+    if (!p || !q || !r) return services::Refuse("latency_bench", "endpoints not created");
+    predictions_seen.emplace(std::move(*p));
+    requests_seen.emplace(std::move(*q));
+    results_seen.emplace(std::move(*r));
+  }
   std::printf("latency_bench: %d rounds (+%d warm-up) through the deployment\n", requests, warmup);
   for (int i = 0; i < warmup + requests; ++i) {
     const int s = i % steps, ih = (i / steps) % workers;
@@ -101,14 +119,35 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     (void)events->Write(e);
     bool got = false;
+    double t_request = -1, t_first = -1, t_last = -1, t_prediction = -1;
+    int results_in = 0;
     while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
-      commands->WaitFor(std::chrono::milliseconds(100));
+      if (!breakdown) {
+        commands->WaitFor(std::chrono::milliseconds(100));
+      } else {
+        commands->WaitFor(std::chrono::microseconds(200));
+      }
+      for (const HumanPrediction& p : predictions_seen ? predictions_seen->Take() : std::vector<HumanPrediction>{}) {
+        if (p.request_id() == id && t_prediction < 0) t_prediction = Us(t0, Clock::now());
+      }
+      for (const PlanRequest& r : requests_seen ? requests_seen->Take() : std::vector<PlanRequest>{}) {
+        if (r.request_id() == id && t_request < 0) t_request = Us(t0, Clock::now());
+      }
+      for (const PlanResult& r : results_seen ? results_seen->Take() : std::vector<PlanResult>{}) {
+        if (r.request_id() != id) continue;
+        t_last = Us(t0, Clock::now());
+        if (results_in++ == 0) t_first = t_last;
+      }
       for (const KneeCommand& c : commands->Take()) {
         if (c.request_id() != id) continue;
         got = true;
         if (i >= warmup) {
           e2e.push_back(Us(t0, Clock::now()));
           fallbacks += c.mode() != KNEE_RECOVERY;
+          if (t_request >= 0) to_request.push_back(t_request);
+          if (t_prediction >= 0) to_prediction.push_back(t_prediction);
+          if (t_first >= 0) to_first_result.push_back(t_first);
+          if (t_last >= 0) to_last_result.push_back(t_last);
         }
       }
     }
@@ -170,6 +209,12 @@ int main(int argc, char** argv) {
   }
 
   const services::LatencyStats a = Stats(e2e), b = Stats(bare), c = Stats(sequential);
+  const services::LatencyStats sr = Stats(to_request), sf = Stats(to_first_result), sl = Stats(to_last_result);
+  const services::LatencyStats sp = Stats(to_prediction);
+  if (breakdown) std::printf("breakdown: event->HumanPrediction %.0f/%.0f\n", sp.median, sp.p99);
+  if (breakdown) std::printf("breakdown (bench's view, medians/p99 µs): event->PlanRequest %.0f/%.0f, ->first PlanResult %.0f/%.0f, "
+              "->last PlanResult seen before the command %.0f/%.0f\n",
+              sr.median, sr.p99, sf.median, sf.p99, sl.median, sl.p99);
   nlohmann::json j = {{"end_to_end", Json(a)}, {"bare_round_trip", Json(b)}, {"sequential_in_process", Json(c)},
                       {"fallbacks", fallbacks}, {"lost", lost}, {"workers", workers},
                       {"profile", options.profile},

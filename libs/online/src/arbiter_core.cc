@@ -164,6 +164,18 @@ bool ArbiterCore::Complete() const {
   return current_id_ != 0 && std::all_of(results_.begin(), results_.end(), [](const auto& r) { return r.has_value(); });
 }
 
+bool ArbiterCore::Settled() const {
+  if (!open()) return false;
+  if (Complete()) return true;
+  for (size_t j = 0; j < results_.size(); ++j) {
+    if (!results_[j]) return false;  // a missing index below any winner could take it
+    if (!results_[j]->feasible()) continue;
+    // The first feasible index in order: it wins for good only at cost 0.
+    return results_[j]->cost == 0.0;
+  }
+  return false;
+}
+
 Decision ArbiterCore::Decide(double now_s) {
   TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Decide: now_s is not finite (" << now_s << ")");
   if (!open()) {

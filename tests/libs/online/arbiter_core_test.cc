@@ -442,3 +442,54 @@ TEST(OnlineArbiterCoreTest, RandomScenariosDecideFromTheValidResultsAlone) {
 
 }  // namespace
 }  // namespace triprtd::online
+
+namespace triprtd::online {
+namespace {
+
+// Settled: deciding at the first moment it holds gives the decision made with every result in,
+// over 2000 random arrival orders with zero-cost feasible results (the paper's cost) and with
+// positive costs (where only Complete settles).
+TEST(OnlineArbiterCoreTest, SettledDecisionsEqualTheDecisionWithEveryResult) {
+  Rng rng = MakeRng(77);
+  int early = 0;
+  for (int scenario = 0; scenario < 2000; ++scenario) {
+    const bool zero_cost = scenario % 2 == 0;
+    std::vector<PlanResultData> results;
+    for (int i = 0; i < kN; ++i) {
+      const bool feasible = UniformScalar(&rng, 0.0, 1.0) < 0.3;
+      results.push_back(Result(0, i, feasible, zero_cost ? 0.0 : UniformScalar(&rng, 0.0, 1.0)));
+    }
+    std::vector<int> order(kN);
+    for (int i = 0; i < kN; ++i) order[i] = i;
+    for (int i = kN - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(UniformScalar(&rng, 0.0, i + 1.0)) % (i + 1)]);
+    ArbiterCore all(kN, kDeadline), settled(kN, kDeadline);
+    const std::uint64_t a = all.Begin(1, 0.0), b = settled.Begin(1, 0.0);
+    std::optional<Decision> first;
+    int arrived = 0;
+    for (int i : order) {
+      PlanResultData r = results[i];
+      r.request_id = a;
+      all.Offer(r, 0.01);
+      r.request_id = b;
+      if (!first) {
+        settled.Offer(r, 0.01);
+        ++arrived;
+        if (settled.Settled()) first = settled.Decide(0.01);
+      }
+    }
+    ASSERT_TRUE(first.has_value()) << "every result in settles";
+    if (!zero_cost) {
+      EXPECT_EQ(arrived, kN);  // with positive costs only Complete settles
+    }
+    early += arrived < kN;
+    const Decision full = all.Decide(0.02);
+    ASSERT_EQ(first->mode, full.mode) << scenario;
+    ASSERT_EQ(first->kp_index, full.kp_index) << scenario;
+    ASSERT_EQ(first->kp_star, full.kp_star) << scenario;
+  }
+  testing::ReportMeasured("settled_before_every_result_of_2000", early);
+  EXPECT_GT(early, 500);
+}
+
+}  // namespace
+}  // namespace triprtd::online

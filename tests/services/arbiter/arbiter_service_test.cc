@@ -243,8 +243,10 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
   poll_.reset();  // the arbiter's thread counts after it writes
   EXPECT_EQ(arbiter_->stats().rounds, 100u);
   EXPECT_EQ(arbiter_->stats().recoveries, static_cast<std::uint64_t>(recoveries));
-  EXPECT_EQ(arbiter_->core().stats().accepted, 1000u);
-  EXPECT_EQ(arbiter_->core().stats().late + arbiter_->core().stats().stale + arbiter_->core().stats().malformed, 0u);
+  // A round ends once ArbiterCore is Settled (all ten in, or the zero cost's first feasible
+  // K̄p in order with every lower one in); answers after that are stale, none late or bad.
+  EXPECT_EQ(arbiter_->core().stats().accepted + arbiter_->core().stats().stale, 1000u);
+  EXPECT_EQ(arbiter_->core().stats().late + arbiter_->core().stats().malformed, 0u);
   EXPECT_EQ(health_->last().errors(), 0u);
   EXPECT_GT(recoveries, 0);
   EXPECT_LT(recoveries, 100);

@@ -293,8 +293,8 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
   EXPECT_TRUE(WIFEXITED(status)) << text;
   EXPECT_EQ(WEXITSTATUS(status), 0) << text;
   EXPECT_NE(text.find("stopping: "), std::string::npos) << text;
-  EXPECT_NE(text.find(" 0 bad input, 0 write failures"), std::string::npos) << text;
-  std::filesystem::remove_all(bundle_dir);
+  EXPECT_NE(text.find("0 bad input), 0 write failures"), std::string::npos) << text;
+  if (!::testing::Test::HasFailure()) std::filesystem::remove_all(bundle_dir);
 }
 
 }  // namespace

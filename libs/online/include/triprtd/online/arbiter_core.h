@@ -104,6 +104,13 @@ class ArbiterCore {
 
   /// All N subintervals have an accepted result for the open request.
   bool Complete() const;
+  /// The decision can no longer change, so Decide may be called now: Complete(), or the
+  /// results so far choose K̄p j at cost 0 with every lower index in. Costs are never negative
+  /// (all three of planner::Cost), so a missing result can at best tie at 0, and the tie goes
+  /// to the lowest index, j. With the paper's zero cost the arbiter decides as soon as the
+  /// first feasible K̄p in order is known, rather than waiting for the slowest worker; the
+  /// decision is the one it would make with every result in.
+  bool Settled() const;
   /// A request has begun and is not decided yet.
   bool open() const { return current_id_ != 0 && !decided_; }
   std::uint64_t current_request_id() const { return current_id_; }
