@@ -1,5 +1,7 @@
 #include "wire.h"
 
+#include "wire_status.h"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -13,17 +15,6 @@ std::string Number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
-}
-
-planner::PlanStatus StatusFromWire(PlanStatus status) {
-  switch (status) {
-    case PLAN_FEASIBLE: return planner::PlanStatus::kFeasible;
-    case PLAN_EMPTY_CONSTRAINT_SET: return planner::PlanStatus::kEmptyConstraintSet;
-    case PLAN_INFEASIBLE: return planner::PlanStatus::kInfeasible;
-    case PLAN_DEADLINE: return planner::PlanStatus::kDeadline;
-    case PLAN_BAD_INPUT: return planner::PlanStatus::kBadInput;
-  }
-  return static_cast<planner::PlanStatus>(static_cast<int>(status));
 }
 
 }  // namespace
@@ -76,7 +67,7 @@ online::PlanResultData FromWire(const PlanResult& w) {
                     : -1;
   r.kp_lo = w.kp_lo();
   r.kp_hi = w.kp_hi();
-  r.status = StatusFromWire(w.status());
+  r.status = PlanStatusFromWire(w.status());
   r.kp_star = w.kp_star();
   r.cost = w.cost();
   r.margin = w.margin_m();

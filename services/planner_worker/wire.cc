@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "service_support.h"
+#include "wire_status.h"
 
 namespace triprtd::services::planner_worker {
 
@@ -30,35 +31,13 @@ online::PlanRequestData FromWire(const PlanRequest& r) {
   return d;
 }
 
-PlanStatus ToWire(planner::PlanStatus status) {
-  switch (status) {
-    case planner::PlanStatus::kFeasible: return PLAN_FEASIBLE;
-    case planner::PlanStatus::kEmptyConstraintSet: return PLAN_EMPTY_CONSTRAINT_SET;
-    case planner::PlanStatus::kInfeasible: return PLAN_INFEASIBLE;
-    case planner::PlanStatus::kDeadline: return PLAN_DEADLINE;
-    case planner::PlanStatus::kBadInput: return PLAN_BAD_INPUT;
-  }
-  return PLAN_BAD_INPUT;
-}
-
-planner::PlanStatus FromWire(PlanStatus status) {
-  switch (status) {
-    case PLAN_FEASIBLE: return planner::PlanStatus::kFeasible;
-    case PLAN_EMPTY_CONSTRAINT_SET: return planner::PlanStatus::kEmptyConstraintSet;
-    case PLAN_INFEASIBLE: return planner::PlanStatus::kInfeasible;
-    case PLAN_DEADLINE: return planner::PlanStatus::kDeadline;
-    case PLAN_BAD_INPUT: return planner::PlanStatus::kBadInput;
-  }
-  return static_cast<planner::PlanStatus>(static_cast<int>(status));
-}
-
 PlanResult ToWire(const online::PlanResultData& r, online::PlanRequestData::SolverKind solver) {
   PlanResult w;
   w.request_id(r.request_id);
   w.worker_id(static_cast<std::uint32_t>(r.worker_id));
   w.kp_lo(r.kp_lo);
   w.kp_hi(r.kp_hi);
-  w.status(ToWire(r.status));
+  w.status(PlanStatusToWire(r.status));
   w.solver(solver == online::PlanRequestData::kIpopt ? SOLVER_IPOPT : SOLVER_EXACT);
   w.kp_star(r.kp_star);
   w.cost(r.cost);

@@ -24,9 +24,6 @@ online::PlanRequestData FromWire(const PlanRequest& request);
 /// `detail` is cut to kMaxDetailBytes on a UTF-8 boundary.
 PlanResult ToWire(const online::PlanResultData& result, online::PlanRequestData::SolverKind solver);
 
-/// The wire enumerator of a planner status (same order as libs/planner's PlanStatus).
-PlanStatus ToWire(planner::PlanStatus status);
-/// And back; an unknown wire value passes through as its raw value (ArbiterCore rejects it).
-planner::PlanStatus FromWire(PlanStatus status);
+// The status mapping is services/common/wire_status.h (PlanStatusToWire / PlanStatusFromWire).
 
 }  // namespace triprtd::services::planner_worker

@@ -8,6 +8,7 @@
 
 #include "triprtd/biped/phase.h"
 #include "wire_state.h"
+#include "wire_status.h"
 
 namespace triprtd::services {
 namespace {
@@ -16,16 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 double MicrosSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
-
-planner::PlanStatus FromWire(triprtd::PlanStatus s) {
-  switch (s) {
-    case PLAN_FEASIBLE: return planner::PlanStatus::kFeasible;
-    case PLAN_EMPTY_CONSTRAINT_SET: return planner::PlanStatus::kEmptyConstraintSet;
-    case PLAN_INFEASIBLE: return planner::PlanStatus::kInfeasible;
-    case PLAN_DEADLINE: return planner::PlanStatus::kDeadline;
-    default: return planner::PlanStatus::kBadInput;
-  }
 }
 
 // Thrown from inside the integrator (the knee's tick callback) and caught by Trial: a tracker
@@ -143,7 +134,7 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   r->exact_total_us = round.event_to_command_us;
   for (int i = 0; i < settings_.workers; ++i) {
     const std::optional<PlanResult>& pr = round.results[i];
-    r->exact_status.push_back(pr ? FromWire(pr->status()) : planner::PlanStatus::kDeadline);
+    r->exact_status.push_back(pr ? PlanStatusFromWire(pr->status()) : planner::PlanStatus::kDeadline);
     r->exact_us.push_back(pr ? pr->reach_us() + pr->constraint_us() + pr->solve_us() : 0.0);
   }
   if (!round.command) {

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "support/biped_fixtures.h"
+#include "support/stumble_fixtures.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 #include "triprtd/gait/gait_io.h"
@@ -30,12 +31,7 @@ class StumbleOnGait : public ::testing::Test {
     ASSERT_TRUE(gaits) << gaits.error().message;
     ASSERT_EQ(gaits->size(), 1u);
     gait_ = (*gaits)[0];
-    // offline.yaml at 0.439 m: hold and retraction interpolated between the ends.
-    config_.base_of_support_range = 0.05;
-    config_.recovery_time_fraction = 0.15;
-    config_.hold_torque_limit = 10.0 + (2.0 - 10.0) * 5.0 / 9.0;
-    config_.retraction_rate = 1.0 - 5.0 / 9.0;
-    config_.torso_kp = config_.torso_kd = 0.0;
+    config_ = testing::ToeCatchAt0439();
   }
   const biped::BipedModel model_{biped::RabbitParams()};
   gait::Gait gait_;

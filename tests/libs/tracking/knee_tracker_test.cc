@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "support/biped_fixtures.h"
+#include "support/stumble_fixtures.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 #include "triprtd/gait/gait_io.h"
@@ -26,12 +27,7 @@ class KneeTrackerTest : public ::testing::Test {
       if (std::abs(f.step_length - gait_.step_length) < 1e-9) fit_ = f;
     }
     ASSERT_NEAR(fit_.step_length, gait_.step_length, 1e-9) << "no fit for the fixture gait";
-    // offline.yaml at 0.439 m (as tests/libs/stumble/stumble_gait_test.cc).
-    config_.base_of_support_range = 0.05;
-    config_.recovery_time_fraction = 0.15;
-    config_.hold_torque_limit = 10.0 + (2.0 - 10.0) * 5.0 / 9.0;
-    config_.retraction_rate = 1.0 - 5.0 / 9.0;
-    config_.torso_kp = config_.torso_kd = 0.0;
+    config_ = testing::ToeCatchAt0439();
   }
   const biped::BipedModel model_{biped::RabbitParams()};
   gait::Gait gait_;

@@ -1,6 +1,7 @@
 // PlannerWorkerService in process over DDS (loopback UDP, a test-unique domain): it answers
 // every request of the fixtures with WorkerCore's decision, bit for bit; malformed requests
 // come back PLAN_BAD_INPUT naming the field, counted on Health, and the worker keeps serving.
+#include "wire_status.h"
 #include "planner_worker_service.h"
 
 #include <fcntl.h>
@@ -100,7 +101,7 @@ TEST_F(PlannerWorkerServiceTest, AnswersEveryFixtureRequestWithWorkerCoresDecisi
       EXPECT_EQ(got->worker_id(), static_cast<std::uint32_t>(kWorker)) << where;
       EXPECT_EQ(got->kp_lo(), want.kp_lo) << where;
       EXPECT_EQ(got->kp_hi(), want.kp_hi) << where;
-      EXPECT_EQ(got->status(), planner_worker::ToWire(want.status)) << where;
+      EXPECT_EQ(got->status(), PlanStatusToWire(want.status)) << where;
       EXPECT_EQ(got->solver(), SOLVER_EXACT) << where;
       EXPECT_TRUE(SameBits(got->kp_star(), want.kp_star)) << where;
       EXPECT_TRUE(SameBits(got->margin_m(), want.margin)) << where;
@@ -283,7 +284,7 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
     EXPECT_EQ(got->worker_id(), 2u);
     EXPECT_EQ(got->kp_lo(), 0.2);
     const online::WorkerCore reference(*loaded->planning, 2, reach::UniformSubinterval(2, 10));
-    EXPECT_EQ(got->status(), planner_worker::ToWire(reference.Handle(planner_worker::FromWire(request)).status));
+    EXPECT_EQ(got->status(), PlanStatusToWire(reference.Handle(planner_worker::FromWire(request)).status));
   }
   ASSERT_EQ(kill(pid, SIGTERM), 0);
   int status = 0;
