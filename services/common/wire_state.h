@@ -39,6 +39,28 @@ inline SensorState ToSensorState(const biped::BipedState& x, unsigned trial_id, 
   return s;
 }
 
+/// The StumbleEvent that starts a planning round at state x (q0, q̇0), with the simulation's
+/// ground truth (the trial's K̄h = [kh_lo, kh_hi] and its k_h) for the predictors.
+inline StumbleEvent ToStumbleEvent(const biped::BipedState& x, unsigned trial_id, unsigned long long request_id,
+                                   int step_length_index, double onset_time, double kh_lo, double kh_hi, double k_h) {
+  StumbleEvent e;
+  e.trial_id(trial_id);
+  e.request_id(request_id);
+  std::array<double, 5> q{}, qd{};
+  for (int i = 0; i < 5; ++i) {
+    q[i] = x.q[i];
+    qd[i] = x.qd[i];
+  }
+  e.q0_rad(q);
+  e.qd0_rad_s(qd);
+  e.step_length_index(step_length_index);
+  e.onset_time_s(onset_time);
+  e.truth_kh_lo(kh_lo);
+  e.truth_kh_hi(kh_hi);
+  e.truth_kh(k_h);
+  return e;
+}
+
 inline bool AllFinite(const SensorState& s) {
   for (int i = 0; i < 5; ++i) {
     if (!std::isfinite(s.q_rad()[i]) || !std::isfinite(s.qd_rad_s()[i])) return false;

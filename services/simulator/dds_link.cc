@@ -87,21 +87,10 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   round.request_id = next_request_id_++;
   round.results.resize(settings_.workers);
   current_ = &round;
-  StumbleEvent e;
-  e.trial_id(next_trial_id_);
-  e.request_id(round.request_id);
-  std::array<double, 5> q{}, qd{};
-  for (int i = 0; i < 5; ++i) {
-    q[i] = q0[i];
-    qd[i] = in.fit->onset_state.qd[i];
-  }
-  e.q0_rad(q);
-  e.qd0_rad_s(qd);
-  e.step_length_index(r->step);
-  e.onset_time_s(0.0);
-  e.truth_kh_lo(r->k_h.lo);
-  e.truth_kh_hi(r->k_h.hi);
-  e.truth_kh(r->k_h.mid());
+  biped::BipedState onset = in.fit->onset_state;
+  onset.q = q0;
+  const StumbleEvent e = ToStumbleEvent(onset, next_trial_id_, round.request_id, r->step, 0.0, r->k_h.lo, r->k_h.hi,
+                                        r->k_h.mid());
   const auto t0 = Clock::now();
   if (Result<void> ok = events_.Write(e); !ok) spdlog::error("simulator: {}", ok.error().message);
 
@@ -219,18 +208,8 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
     if (tick == 0) {  // the catch: plan now, from the state the simulation is in
       t_onset = t;
       wall_onset = Clock::now();
-      StumbleEvent e;
-      e.trial_id(trial_id);
-      e.request_id(request_id);
-      std::array<double, 5> q{}, qd{};
-      for (int i = 0; i < 5; ++i) q[i] = x.q[i], qd[i] = x.qd[i];
-      e.q0_rad(q);
-      e.qd0_rad_s(qd);
-      e.step_length_index(step);
-      e.onset_time_s(t);
-      e.truth_kh_lo(k_h_interval.lo);
-      e.truth_kh_hi(k_h_interval.hi);
-      e.truth_kh(k_h);
+      const StumbleEvent e =
+          ToStumbleEvent(x, trial_id, request_id, step, t, k_h_interval.lo, k_h_interval.hi, k_h);
       (void)events_.Write(e);
     } else {
       std::this_thread::sleep_until(wall_onset + std::chrono::duration_cast<Clock::duration>(
@@ -259,7 +238,7 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
     out.failure = std::string("knee tracker: ") + e.what();
   }
   current_ = nullptr;
-  for (const PlanResult& pr : results_.Take()) (void)pr;  // this round's, not needed
+  results_.Take();  // this round's PlanResults: not reported in real-time mode
   return out;
 }
 

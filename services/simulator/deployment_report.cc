@@ -8,17 +8,6 @@
 
 namespace triprtd::services {
 
-LatencyStats StatsOf(std::vector<double> v) {
-  LatencyStats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.count = static_cast<int>(v.size());
-  s.median = v[v.size() / 2];
-  s.p99 = v[static_cast<size_t>(0.99 * static_cast<double>(v.size() - 1))];
-  s.max = v.back();
-  return s;
-}
-
 DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::ExperimentResult& result) {
   DeploymentSummary s;
   s.where = result.where;

@@ -12,11 +12,9 @@
 
 namespace triprtd::services {
 
-struct LatencyStats {
-  int count = 0;
-  double median = 0, p99 = 0, max = 0;  ///< [µs]
-};
-LatencyStats StatsOf(std::vector<double> v);
+/// [µs]: the experiment's timing statistics.
+using LatencyStats = experiment::Stats;
+using experiment::StatsOf;
 
 struct DeploymentSummary {
   std::string where;

@@ -16,6 +16,7 @@
 
 #include "deployment_report.h"
 #include "service_support.h"
+#include "wire_state.h"
 #include "triprtd/common/file_io.h"
 #include "triprtd/transport/endpoint.h"
 
@@ -105,17 +106,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < warmup + requests; ++i) {
     const int s = i % steps, ih = (i / steps) % workers;
     const reach::Subinterval kh = reach::UniformSubinterval(ih, workers);
-    StumbleEvent e;
-    e.trial_id(static_cast<std::uint32_t>(i));
-    e.request_id(++id);
-    std::array<double, 5> q{}, qd{};
-    for (int j = 0; j < 5; ++j) q[j] = fits[s].onset_state.q[j], qd[j] = fits[s].onset_state.qd[j];
-    e.q0_rad(q);
-    e.qd0_rad_s(qd);
-    e.step_length_index(s);
-    e.truth_kh_lo(kh.lo);
-    e.truth_kh_hi(kh.hi);
-    e.truth_kh(kh.mid());
+    const StumbleEvent e = services::ToStumbleEvent(fits[s].onset_state, static_cast<std::uint32_t>(i), ++id, s, 0.0,
+                                                    kh.lo, kh.hi, kh.mid());
     const auto t0 = Clock::now();
     (void)events->Write(e);
     bool got = false;

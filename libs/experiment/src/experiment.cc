@@ -38,10 +38,8 @@ stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, doub
 
 namespace {
 
-struct Stats {
-  double mean = 0, median = 0, p99 = 0, max = 0;
-  int count = 0;
-};
+}  // namespace
+
 Stats StatsOf(std::vector<double> v) {
   Stats s;
   if (v.empty()) return s;
@@ -53,8 +51,6 @@ Stats StatsOf(std::vector<double> v) {
   s.max = v.back();
   return s;
 }
-
-}  // namespace
 
 void ExperimentSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(subintervals >= 1, "ExperimentSettings.subintervals must be >= 1");

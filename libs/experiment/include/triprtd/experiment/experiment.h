@@ -113,6 +113,13 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
 void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in, const biped::Vec5& q0,
                    const ExperimentSettings& settings, KhResult* r);
 
+/// Timing statistics for the reports (nearest-rank median and p99) [the values' unit].
+struct Stats {
+  double mean = 0, median = 0, p99 = 0, max = 0;
+  int count = 0;
+};
+Stats StatsOf(std::vector<double> values);
+
 /// report.json and report.md (the paper's numbers beside ours).
 std::string ReportJson(const ExperimentResult& result, const ExperimentSettings& settings);
 std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSettings& settings);
