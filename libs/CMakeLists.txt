@@ -12,3 +12,4 @@ add_subdirectory(experiment)
 add_subdirectory(bundle)
 # Beside the layers, used only by services and tools: DDS (idl/ types, XML profiles).
 add_subdirectory(transport)
+add_subdirectory(mcap)

@@ -16,6 +16,8 @@ packages=(
   libcgal-dev
   # artifact bundle checksums (SHA-256 from OpenSSL's libcrypto)
   libssl-dev
+  # MCAP recordings (libs/mcap): zstd chunk compression, zlib's CRC-32
+  libzstd-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (stick figures, animations)
@@ -36,13 +38,26 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install_deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install_deps: installing ${#missing[@]} missing package(s): ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install_deps: installing ${#missing[@]} missing package(s): ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The MCAP conformance checker (tools/mcap_check: the reference @mcap/core reader, pinned by
+# its package-lock.json). Optional: without node/npm its ctest test is skipped. Only installed
+# when node_modules is absent, so a second run needs no network.
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mcap_check="${repo_root}/tools/mcap_check"
+if [ -d "${mcap_check}/node_modules" ]; then
+  echo "install_deps: tools/mcap_check/node_modules present"
+elif command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then
+  echo "install_deps: npm ci --prefix tools/mcap_check"
+  npm ci --prefix "${mcap_check}" --no-audit --no-fund
+else
+  echo "install_deps: node/npm not found; skipping tools/mcap_check (its test will be skipped)"
+fi
 echo "install_deps: done"

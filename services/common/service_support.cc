@@ -41,6 +41,7 @@ Result<ServiceRuntime> StartService(const ServiceOptions& options, const std::st
   if (!factory) return std::unexpected(factory.error());
   Result<transport::Participant> participant = factory->Create(options.profile, options.domain);
   if (!participant) return std::unexpected(participant.error());
+  rt.factory = *factory;
   rt.participant = std::move(*participant);
   transport::HealthOptions health;
   health.service = service;

@@ -42,6 +42,7 @@ void AddServiceOptions(CLI::App& app, ServiceOptions* options, bool bundle_optio
 
 /// A running service's DDS side. Destroy in reverse order of creation (members are).
 struct ServiceRuntime {
+  std::optional<transport::ParticipantFactory> factory;  ///< the loaded profiles, for more participants
   std::unique_ptr<transport::StopSignal> stop;
   std::optional<transport::Participant> participant;
   std::unique_ptr<transport::HealthPublisher> health;

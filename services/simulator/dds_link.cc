@@ -254,3 +254,17 @@ experiment::ExperimentBackends DdsExperimentLink::Backends() {
 }
 
 }  // namespace triprtd::services
+
+namespace triprtd::services {
+
+std::map<std::string, std::uint64_t> DdsExperimentLink::written() const {
+  return {{events_.topic(), events_.written()}, {states_.topic(), states_.written()},
+          {outcomes_.topic(), outcomes_.written()}};
+}
+
+std::map<std::string, std::uint64_t> DdsExperimentLink::taken() const {
+  return {{commands_.topic(), commands_.taken()}, {results_.topic(), results_.taken()},
+          {torques_.topic(), torques_.taken()}};
+}
+
+}  // namespace triprtd::services

@@ -64,6 +64,10 @@ class DdsExperimentLink {
   /// Keyed by (step, K̄h index).
   const std::map<std::pair<int, int>, Round>& rounds() const { return rounds_; }
   std::uint64_t ticks() const { return ticks_; }
+  /// Samples this process wrote and took, per topic: the "sent" side of the recorder's
+  /// nothing-lost check.
+  std::map<std::string, std::uint64_t> written() const;
+  std::map<std::string, std::uint64_t> taken() const;
   /// Round trips SensorState → KneeTorque [µs], every tick of every trial.
   const std::vector<double>& tick_round_trips_us() const { return tick_us_; }
 

@@ -25,6 +25,8 @@ DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::Exp
   s.event_to_command_us = StatsOf(latency);
   s.tick_round_trip_us = StatsOf(link.tick_round_trips_us());
   s.ticks = link.ticks();
+  s.written = link.written();
+  s.taken = link.taken();
   return s;
 }
 
@@ -99,6 +101,7 @@ nlohmann::json ToJson(const DeploymentSummary& s) {
           {"event_to_command", stats(s.event_to_command_us)},
           {"tick_round_trip", stats(s.tick_round_trip_us)},
           {"ticks", s.ticks},
+          {"messages", {{"written_by_simulator", s.written}, {"taken_by_simulator", s.taken}}},
           {"comparison_with_in_process",
            {{"decisions_compared", s.decisions_compared},
             {"decisions_equal", s.decisions_equal},

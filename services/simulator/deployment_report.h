@@ -3,6 +3,8 @@
 /// comparison of its decisions with the in-process planner (DESIGN.md §5: in deterministic
 /// mode the deployment must decide exactly what the in-process run decides).
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,7 @@ struct DeploymentSummary {
   LatencyStats event_to_command_us;  ///< StumbleEvent written → KneeCommand read, per round
   LatencyStats tick_round_trip_us;   ///< SensorState written → KneeTorque read, per tick
   std::uint64_t ticks = 0;
+  std::map<std::string, std::uint64_t> written, taken;  ///< by this process, per topic
   // Comparison with the in-process planner (only with --compare-in-process).
   int decisions_compared = 0, decisions_equal = 0;
   int subproblems_compared = 0, feasible_sets_equal = 0;

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   app.add_option("--discovery-timeout-s", discovery_s, "Wait for the deployment to be matched [s]")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--only-step-lengths", settings.only_steps, "Only these step-length indices (a short run)")
       ->check(CLI::Range(0, 99));
+  app.add_option("--only-k-h", settings.only_k_h, "Only these K_h indices of each step length (a shorter run)")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--compare-in-process", compare, "Also plan every K_h in this process and compare the decisions");
   std::vector<int> latencies;
   bool real_time_only = false;

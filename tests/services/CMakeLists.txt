@@ -31,3 +31,8 @@ triprtd_cc_test(NAME services_knee_tracker_test
   SRCS knee_tracker/knee_tracker_core_test.cc
   DEPS triprtd_knee_tracker_service)
 target_include_directories(services_knee_tracker_test PRIVATE ${services_test_includes})
+
+triprtd_cc_test(NAME services_recording_test
+  SRCS recorder/recording_test.cc
+  DEPS triprtd_recording)
+target_include_directories(services_recording_test PRIVATE ${services_test_includes})

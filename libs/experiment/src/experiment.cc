@@ -131,6 +131,10 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       continue;
     }
     for (int ih = 0; ih < n; ++ih) {
+      if (!settings.only_k_h.empty() &&
+          std::find(settings.only_k_h.begin(), settings.only_k_h.end(), ih) == settings.only_k_h.end()) {
+        continue;
+      }
       KhResult r;
       r.step = s;
       r.k_h_index = ih;
@@ -177,7 +181,8 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       out.k_h.push_back(std::move(r));
       if (progress) {
         const int total = settings.only_steps.empty() ? static_cast<int>(steps.size()) : static_cast<int>(settings.only_steps.size());
-        progress(++done, total * n);
+        const int per_step = settings.only_k_h.empty() ? n : static_cast<int>(settings.only_k_h.size());
+        progress(++done, total * per_step);
       }
     }
   }

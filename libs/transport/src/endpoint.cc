@@ -1,5 +1,6 @@
 #include "triprtd/transport/endpoint.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 
@@ -9,49 +10,13 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "endpoint_internal.h"
 #include "participant_internal.h"
 
 namespace triprtd::transport::internal {
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-namespace {
-
-// Matched-count bookkeeping shared by writers and readers: the Fast DDS listener thread sets
-// the count, waiting threads block on the condition variable (no polling).
-class MatchedCount {
- public:
-  void Set(int count) {
-    {
-      std::lock_guard lock(mutex_);
-      count_ = count;
-    }
-    changed_.notify_all();
-  }
-  int Get() const {
-    std::lock_guard lock(mutex_);
-    return count_;
-  }
-  bool WaitFor(int n, std::chrono::nanoseconds timeout) const {
-    std::unique_lock lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return count_ >= n; });
-  }
-
- private:
-  mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
-  int count_ = 0;
-};
-
-eprosima::fastrtps::Duration_t ToDuration(std::chrono::nanoseconds d) {
-  if (d.count() <= 0) return eprosima::fastrtps::Duration_t(0, 0);
-  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(d);
-  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(seconds.count()),
-                                        static_cast<uint32_t>((d - seconds).count()));
-}
-
-}  // namespace
 
 // ---- WriterCore ----
 
@@ -62,6 +27,7 @@ struct WriterCore::State final : dds::DataWriterListener {
   dds::Publisher* publisher = nullptr;
   dds::DataWriter* writer = nullptr;
   MatchedCount matched;
+  std::atomic<std::uint64_t> written{0};
 
   void on_publication_matched(dds::DataWriter* /*writer*/, const dds::PublicationMatchedStatus& info) override {
     matched.Set(info.current_count);
@@ -108,8 +74,11 @@ Result<void> WriterCore::Write(const void* sample) {
   if (!state_->writer->write(const_cast<void*>(sample))) {
     return Fail("DDS topic '" + state_->topic_name + "': write failed");
   }
+  ++state_->written;
   return {};
 }
+
+std::uint64_t WriterCore::written() const { return state_->written.load(); }
 
 int WriterCore::matched() const { return state_->matched.Get(); }
 bool WriterCore::WaitForMatched(int n, std::chrono::nanoseconds timeout) const {
@@ -127,6 +96,7 @@ struct ReaderCore::State final : dds::DataReaderListener {
   dds::Subscriber* subscriber = nullptr;
   dds::DataReader* reader = nullptr;
   MatchedCount matched;
+  std::atomic<std::uint64_t> taken{0};
 
   void on_subscription_matched(dds::DataReader* /*reader*/, const dds::SubscriptionMatchedStatus& info) override {
     matched.Set(info.current_count);
@@ -171,10 +141,16 @@ Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(const Participant& partic
 bool ReaderCore::TakeNext(void* sample) {
   dds::SampleInfo info;
   while (state_->reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
-    if (info.valid_data) return true;  // else a disposal or unregistration: no data to hand out
+    if (info.valid_data) {
+      ++state_->taken;
+      return true;
+    }
+    // else a disposal or unregistration: no data to hand out
   }
   return false;
 }
+
+std::uint64_t ReaderCore::taken() const { return state_->taken.load(); }
 
 bool ReaderCore::WaitForData(std::chrono::nanoseconds timeout) {
   return state_->reader->wait_for_unread_message(ToDuration(timeout));

@@ -130,6 +130,7 @@ Result<dds::Subscriber*> ParticipantCore::subscriber() {
 
 Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
                                                   std::unique_ptr<dds::TopicDataType> type) {
+  const std::type_index data_type(typeid(*type));
   dds::TypeSupport support(type.release());
   std::lock_guard lock(entities_mutex_);
   auto it = topics_.find(name);
@@ -137,6 +138,12 @@ Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
     if (it->second.topic->get_type_name() != support.get_type_name()) {
       return Fail("DDS topic '" + name + "' already has type " + it->second.topic->get_type_name() +
                   ", not " + support.get_type_name());
+    }
+    if (it->second.data_type != data_type) {
+      // Same type name, other serialisation (a raw endpoint beside a typed one): the topic's
+      // registered TopicDataType would hand this endpoint samples of the wrong C++ type.
+      return Fail("DDS topic '" + name + "': raw and typed endpoints of " + support.get_type_name() +
+                  " cannot share a participant; use a second participant");
     }
     ++it->second.users;
     return it->second.topic;
@@ -148,7 +155,7 @@ Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
   if (topic == nullptr) {
     return Fail("DDS topic '" + name + "' (type " + support.get_type_name() + "): could not create it");
   }
-  topics_[name] = TopicEntry{topic, 1};
+  topics_[name] = TopicEntry{topic, 1, data_type};
   return topic;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <typeindex>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -66,6 +67,7 @@ class ParticipantCore final : public eprosima::fastdds::dds::DomainParticipantLi
   struct TopicEntry {
     eprosima::fastdds::dds::Topic* topic = nullptr;
     int users = 0;
+    std::type_index data_type{typeid(void)};  // which TopicDataType class serves it (raw or typed)
   };
   std::map<std::string, TopicEntry> topics_;
 

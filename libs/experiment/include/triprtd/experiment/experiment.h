@@ -36,6 +36,10 @@ struct ExperimentSettings {
   /// Only these step-length indices (empty: all) — short runs, e.g. the deployment's system
   /// test; the others are left out of the result.
   std::vector<int> only_steps;
+  /// Only these K̄h indices of each step length (empty: all) — e.g. one planning round and its
+  /// trials for a recorded fixture. The sampled k_h of the rounds run are drawn as if the
+  /// others were left out, so they differ from a full run's.
+  std::vector<int> only_k_h;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -41,6 +42,8 @@ class WriterCore {
   WriterCore& operator=(const WriterCore&) = delete;
 
   Result<void> Write(const void* sample);
+  /// Samples written successfully so far.
+  std::uint64_t written() const;
   int matched() const;
   bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const;
   const std::string& topic() const;
@@ -65,6 +68,8 @@ class ReaderCore {
 
   /// Takes the next sample with valid data into `sample` (skipping disposals); false if none.
   bool TakeNext(void* sample);
+  /// Samples with data taken so far.
+  std::uint64_t taken() const;
   bool WaitForData(std::chrono::nanoseconds timeout);
   int matched() const;
   bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const;
@@ -106,6 +111,8 @@ class Writer {
     }
     return core_->Write(&sample);
   }
+  /// Samples published so far (for counting sent against received or recorded).
+  std::uint64_t written() const { return core_->written(); }
   /// Matched DataReaders right now.
   int matched() const { return core_->matched(); }
   /// Waits until at least `n` DataReaders are matched; false on timeout.
@@ -141,6 +148,8 @@ class Reader {
   }
   /// Blocks until an unread sample is available; false on timeout.
   bool WaitFor(std::chrono::nanoseconds timeout) { return core_->WaitForData(timeout); }
+  /// Samples taken so far.
+  std::uint64_t taken() const { return core_->taken(); }
   /// Matched DataWriters right now.
   int matched() const { return core_->matched(); }
   /// Waits until at least `n` DataWriters are matched; false on timeout.

@@ -1,0 +1,161 @@
+// triprtd_recorder: records DDS topics into MCAP (README.md). Raw payloads, verbatim.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <exception>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "recorder_service.h"
+#include "service_support.h"
+#include "triprtd/bundle/manifest.h"
+
+namespace {
+
+using namespace triprtd;
+
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+// The "triprtd" Metadata record: what produced the recording.
+std::map<std::string, std::string> RecordingMetadata(const services::ServiceOptions& options,
+                                                     const std::vector<std::string>& patterns) {
+  std::map<std::string, std::string> m;
+  m["software_version"] = std::string(TRIPRTD_VERSION) + " (git " + TRIPRTD_GIT_COMMIT + ")";
+  auto config_hash = bundle::Sha256OfFile(options.config);
+  m["config_file"] = options.config;
+  m["config_hash"] = config_hash ? *config_hash : "none (" + config_hash.error().message + ")";
+  const std::filesystem::path manifest = std::filesystem::path(options.bundle) / bundle::kManifestName;
+  auto bundle_id = bundle::Sha256OfFile(manifest);
+  m["bundle_dir"] = options.bundle;
+  m["bundle_id"] = bundle_id ? *bundle_id : "none (" + bundle_id.error().message + ")";
+  if (auto read = bundle::ReadManifest(options.bundle)) m["bundle_config_hash"] = read->config_hash;
+  m["dds_domain"] = std::to_string(options.domain);
+  m["dds_profile"] = options.profile;
+  std::string topics;
+  for (const std::string& p : patterns) topics += (topics.empty() ? "" : " ") + p;
+  m["topics"] = topics;
+  m["started_utc"] = UtcNow();
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  m["host"] = host;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string name = "recorder";
+  CLI::App app{"TRIP-RTD recorder: records DDS topics (serialized payloads, verbatim) into MCAP files"};
+  services::ServiceOptions options;
+  services::AddServiceOptions(app, &options, /*bundle_options=*/true);
+  std::string out;
+  std::vector<std::string> patterns{".*"};
+  std::uint64_t split_bytes = 0;
+  double split_seconds = 0;
+  double duration_s = 0;
+  std::uint64_t chunk_bytes = 1u << 20;
+  int zstd_level = 3;
+  bool no_compression = false;
+  std::string stats_file;
+  bool overwrite = false;
+  app.add_option("--out", out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
+  app.add_option("--topics", patterns, "topic names or regexes (full match), any number")->capture_default_str();
+  app.add_option("--split-bytes", split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
+      ->capture_default_str();
+  app.add_option("--split-seconds", split_seconds, "start a new file past this much recorded time [s]; 0: never")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", duration_s, "stop after this long [s]; 0: at SIGINT/SIGTERM")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--chunk-bytes", chunk_bytes, "uncompressed bytes per MCAP chunk")->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30));
+  app.add_option("--zstd-level", zstd_level, "zstd compression level of the chunks")->capture_default_str()
+      ->check(CLI::Range(1, 19));
+  app.add_flag("--no-compression", no_compression, "write uncompressed chunks");
+  app.add_flag("--overwrite", overwrite, "replace an existing recording of that name (else refuse to start)");
+  app.add_option("--stats-file", stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
+  if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
+
+  const std::filesystem::path first_file =
+      split_bytes > 0 || split_seconds > 0 ? services::SplitFileName(out, 0) : std::filesystem::path(out);
+  if (!overwrite && std::filesystem::exists(first_file)) {
+    return services::Refuse(name, "--out: " + first_file.string() + " exists (--overwrite replaces it)");
+  }
+  auto topics = services::SelectTopics(patterns);
+  if (!topics) return services::Refuse(name, topics.error().message);
+  services::RecordingOptions recording_options;
+  recording_options.out = out;
+  recording_options.split_bytes = split_bytes;
+  recording_options.split_seconds = split_seconds;
+  recording_options.mcap.chunk_size = chunk_bytes;
+  recording_options.mcap.compress = !no_compression;
+  recording_options.mcap.zstd_level = zstd_level;
+  recording_options.metadata = RecordingMetadata(options, patterns);
+  try {
+    Result<services::ServiceRuntime> rt = services::StartService(options, name);
+    if (!rt) return services::Refuse(name, rt.error().message);
+    auto recording = services::Recording::Open(recording_options);
+    if (!recording) return services::Refuse(name, recording.error().message);
+    // The raw readers on a participant of their own: the Health publisher's typed Health
+    // endpoint and a raw Health reader cannot share one (one TopicDataType per type name).
+    auto raw = rt->factory->Create(options.profile, options.domain);
+    if (!raw) return services::Refuse(name, raw.error().message);
+    auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording), rt->health.get());
+    if (!service) return services::Refuse(name, service.error().message);
+    std::string names;
+    for (const auto* t : *topics) names.append(" ").append(t->topic);
+    spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", options.domain, options.profile, names, out);
+    rt->health->SetState(HEALTH_OK, "recording");
+    const auto wall_start = std::chrono::steady_clock::now();
+    const double cpu_start = CpuSeconds();
+    Result<void> ran = (*service)->Run(*rt->stop, std::chrono::duration<double>(duration_s));
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const double cpu_s = CpuSeconds() - cpu_start;
+    const services::Recording& rec = (*service)->recording();
+    std::uint64_t total = 0;
+    nlohmann::json counts = nlohmann::json::object();
+    for (const auto& [topic, n] : rec.counts()) {
+      counts[topic] = n;
+      total += n;
+    }
+    nlohmann::json files = nlohmann::json::array();
+    for (const auto& f : rec.files()) files.push_back(f.string());
+    spdlog::info("recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), {:.2f} s CPU in "
+                 "{:.1f} s", total, (*service)->received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
+    if (!stats_file.empty()) {
+      nlohmann::json stats{{"counts", counts},           {"recorded", total},   {"received", (*service)->received()},
+                           {"payload_bytes", rec.bytes()}, {"files", files},      {"cpu_s", cpu_s},
+                           {"wall_s", wall_s},             {"ok", ran.has_value()},
+                           {"log_span_s", rec.log_span_s()}};
+      std::ofstream(stats_file) << stats.dump(2) << "\n";
+    }
+    if (!ran) {
+      spdlog::critical("recorder: {}", ran.error().message);
+      return 1;
+    }
+  } catch (const std::exception& error) {
+    spdlog::critical("recorder: {}", error.what());
+    return 1;
+  }
+  return 0;
+}

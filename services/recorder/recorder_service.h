@@ -1,0 +1,52 @@
+#pragma once
+/// The recorder's DDS side: a raw (payload-verbatim) DataReader on every selected topic, keep
+/// all and reliable where the topic is, taking samples in Fast DDS's listener thread as they
+/// arrive (stamped with the reception time, MCAP's log_time) and handing them to a writer
+/// thread that appends them to the Recording. Nothing is dropped on the way: the queue is
+/// unbounded and a full reader history makes the DDS writers retransmit instead.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "recording.h"
+#include "triprtd/common/result.h"
+#include "triprtd/transport/health_publisher.h"
+#include "triprtd/transport/participant.h"
+#include "triprtd/transport/raw_endpoint.h"
+#include "triprtd/transport/stop_signal.h"
+
+namespace triprtd::services {
+
+/// The known topics (transport::KnownTopics) whose names fully match any of `patterns`
+/// (ECMAScript regex; a plain name matches itself). Fails naming a pattern that is not a valid
+/// regex or that matches no topic.
+Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<std::string>& patterns);
+
+class RecorderService {
+ public:
+  static Result<std::unique_ptr<RecorderService>> Create(const transport::Participant& participant,
+                                                          std::vector<const transport::TopicInfo*> topics,
+                                                          Recording recording, transport::HealthPublisher* health);
+  ~RecorderService();
+
+  /// Records until `stop` is requested, or `duration` has passed (if > 0), then takes what
+  /// is left, closes the recording and returns the per-topic counts.
+  Result<void> Run(transport::StopSignal& stop, std::chrono::duration<double> duration);
+
+  const Recording& recording() const;
+  std::uint64_t received() const;
+
+  struct State;
+
+ private:
+  explicit RecorderService(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace triprtd::services

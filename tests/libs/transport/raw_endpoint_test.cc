@@ -1,0 +1,170 @@
+#include "triprtd/transport/raw_endpoint.h"
+
+#include <chrono>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <gtest/gtest.h>
+
+#include "sample_values.h"
+#include "support/dds_fixtures.h"
+#include "triprtd/transport/endpoint.h"
+
+namespace triprtd::transport {
+namespace {
+
+using testing::dds::kTimeout;
+using testing::dds::LoadProfiles;
+using testing::dds::MakeParticipant;
+using testing::dds::MakeSample;
+
+// The oracle: the bytes fastddsgen's own type serializes a sample to.
+template <typename T>
+std::vector<std::uint8_t> TypedBytes(const T& sample) {
+  typename TopicTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(const_cast<T*>(&sample), &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+template <typename T>
+class RawEndpointTypedTest : public ::testing::Test {};
+
+using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest,
+                                   PlanResult, KneeCommand, KneeTorque, Health>;
+TYPED_TEST_SUITE(RawEndpointTypedTest, WireTypes);
+
+// Typed writer → raw reader: the bytes are the serialization, verbatim.
+TYPED_TEST(RawEndpointTypedTest, RawReaderReceivesTheSerializedBytes) {
+  using T = TypeParam;
+  const ParticipantFactory factory = LoadProfiles();
+  Participant typed = MakeParticipant(factory);
+  Participant raw = MakeParticipant(factory);
+  auto writer = Writer<T>::Create(typed);
+  ASSERT_TRUE(writer) << writer.error().message;
+  auto reader = RawReader::Create(raw, TopicTraits<T>::kTopic);
+  ASSERT_TRUE(reader) << reader.error().message;
+  ASSERT_TRUE(writer->WaitForMatched(1, kTimeout));
+  ASSERT_TRUE(reader->WaitForMatched(1, kTimeout));
+  const T sent = MakeSample<T>();
+  ASSERT_TRUE(writer->Write(sent));
+  ASSERT_TRUE(reader->WaitFor(kTimeout));
+  const std::optional<RawSample> got = reader->TakeNext();
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->payload, TypedBytes(sent));
+  // The source timestamp is the writer's clock: within a minute of now.
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  EXPECT_LT(std::abs(now_ns - got->source_timestamp_ns), std::int64_t{60'000'000'000});
+}
+
+// Raw writer → typed reader: the sample decodes to what was serialized.
+TYPED_TEST(RawEndpointTypedTest, TypedReaderDecodesRawPayload) {
+  using T = TypeParam;
+  const ParticipantFactory factory = LoadProfiles();
+  Participant raw = MakeParticipant(factory);
+  Participant typed = MakeParticipant(factory);
+  auto writer = RawWriter::Create(raw, TopicTraits<T>::kTopic);
+  ASSERT_TRUE(writer) << writer.error().message;
+  auto reader = Reader<T>::Create(typed);
+  ASSERT_TRUE(reader) << reader.error().message;
+  ASSERT_TRUE(writer->WaitForMatched(1, kTimeout));
+  ASSERT_TRUE(reader->WaitForMatched(1, kTimeout));
+  const T sent = MakeSample<T>();
+  ASSERT_TRUE(writer->Write(TypedBytes(sent)));
+  ASSERT_TRUE(reader->WaitFor(kTimeout));
+  const std::vector<T> got = reader->Take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_TRUE(got.front() == sent);
+}
+
+// Keyed topic: the raw writer's instances are the typed writer's (key from the bytes).
+TEST(RawEndpointTest, KeyedInstancesMatchTheTypedKeys) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant raw = MakeParticipant(factory);
+  Participant typed = MakeParticipant(factory);
+  auto writer = RawWriter::Create(raw, "PlanResult");
+  ASSERT_TRUE(writer) << writer.error().message;
+  auto reader = Reader<PlanResult>::Create(typed);
+  ASSERT_TRUE(reader);
+  ASSERT_TRUE(writer->WaitForMatched(1, kTimeout));
+  PlanResult a = MakeSample<PlanResult>();
+  PlanResult b = a;
+  a.worker_id(3);
+  b.worker_id(7);
+  ASSERT_TRUE(writer->Write(TypedBytes(a)));
+  ASSERT_TRUE(writer->Write(TypedBytes(b)));
+  ASSERT_TRUE(writer->WaitForAcknowledgments(kTimeout));
+  std::vector<PlanResult> got;
+  while (got.size() < 2 && reader->WaitFor(kTimeout)) {
+    for (auto& r : reader->Take()) got.push_back(r);
+  }
+  ASSERT_EQ(got.size(), 2u);
+  // Two instances: typed take hands them out per instance; both worker ids arrive.
+  EXPECT_NE(got[0].worker_id(), got[1].worker_id());
+  // The reader knows both instances only if the raw writer keyed them as the typed type does.
+  const auto ha = reader->get()->lookup_instance(&a);
+  const auto hb = reader->get()->lookup_instance(&b);
+  EXPECT_TRUE(ha.isDefined());
+  EXPECT_TRUE(hb.isDefined());
+  EXPECT_NE(ha, hb);
+  PlanResultPubSubType type;
+  eprosima::fastrtps::rtps::InstanceHandle_t expected;
+  ASSERT_TRUE(type.getKey(&a, &expected, false));
+  EXPECT_EQ(ha, expected);
+}
+
+TEST(RawEndpointTest, UnknownTopicIsRefusedNamingTheKnownOnes) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant p = MakeParticipant(factory);
+  auto reader = RawReader::Create(p, "NoSuchTopic");
+  ASSERT_FALSE(reader);
+  EXPECT_NE(reader.error().message.find("'NoSuchTopic'"), std::string::npos);
+  EXPECT_NE(reader.error().message.find("SensorState"), std::string::npos);
+  auto writer = RawWriter::Create(p, "KneeCommand", "no_such_profile");
+  ASSERT_FALSE(writer);
+  EXPECT_NE(writer.error().message.find("no_such_profile"), std::string::npos);
+}
+
+TEST(RawEndpointTest, RefusesPayloadsThatCannotBeSamples) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant p = MakeParticipant(factory);
+  auto writer = RawWriter::Create(p, "KneeTorque");
+  ASSERT_TRUE(writer);
+  EXPECT_FALSE(writer->Write(std::vector<std::uint8_t>{0, 1}));
+  EXPECT_FALSE(writer->Write(std::vector<std::uint8_t>(1 << 20, 0)));
+}
+
+TEST(RawEndpointTest, KnownTopicsCoverEveryWireTypeOnce) {
+  EXPECT_EQ(KnownTopics().size(), 9u);
+  for (const TopicInfo& t : KnownTopics()) {
+    EXPECT_EQ(FindTopic(t.topic), &t);
+    EXPECT_EQ(t.type_name, "triprtd::" + std::string(t.topic));
+  }
+  EXPECT_EQ(FindTopic("nope"), nullptr);
+}
+
+}  // namespace
+}  // namespace triprtd::transport
+
+namespace triprtd::transport {
+namespace {
+
+// One TopicDataType per type name per participant: a raw endpoint beside a typed one on the
+// same participant is refused, not handed samples of the wrong C++ type.
+TEST(RawEndpointTest, RawAndTypedEndpointsCannotShareAParticipant) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant p = MakeParticipant(factory);
+  auto typed = Writer<Health>::Create(p);
+  ASSERT_TRUE(typed);
+  auto raw = RawReader::Create(p, "Health");
+  ASSERT_FALSE(raw);
+  EXPECT_NE(raw.error().message.find("cannot share a participant"), std::string::npos) << raw.error().message;
+}
+
+}  // namespace
+}  // namespace triprtd::transport

@@ -1,0 +1,63 @@
+#include "recorded_messages.h"
+
+#include <algorithm>
+#include <map>
+#include <regex>
+
+namespace triprtd::replay {
+
+Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem::path>& files,
+                                              const Selection& selection) {
+  std::vector<std::regex> patterns;
+  for (const std::string& p : selection.topic_patterns) {
+    try {
+      patterns.emplace_back(p, std::regex::ECMAScript);
+    } catch (const std::regex_error& error) {
+      return Fail("--topics '" + p + "': not a regular expression (" + error.what() + ")");
+    }
+  }
+  const auto selected = [&](const std::string& topic) {
+    if (patterns.empty()) return true;
+    return std::any_of(patterns.begin(), patterns.end(), [&](const std::regex& re) { return std::regex_match(topic, re); });
+  };
+  if (files.empty()) return Fail("no recording given");
+  RecordedMessages out;
+  std::map<std::string, int> topic_index;
+  bool any_message = false;
+  for (const auto& file : files) {
+    auto reader = mcap::Reader::Open(file);
+    if (!reader) return std::unexpected(reader.error());
+    Result<void> read = reader->ForEachMessage([&](const mcap::Channel& channel, const mcap::Schema* schema,
+                                                   const mcap::Message& message) {
+      if (!any_message || message.log_time_ns < out.first_log_time_ns) out.first_log_time_ns = message.log_time_ns;
+      any_message = true;
+      if (!selected(channel.topic)) return true;
+      auto [it, added] = topic_index.try_emplace(channel.topic, static_cast<int>(out.topics.size()));
+      if (added) out.topics.push_back({channel.topic, schema != nullptr ? schema->name : ""});
+      out.messages.push_back({it->second, message.log_time_ns, message.publish_time_ns, message.data});
+      return true;
+    });
+    if (!read) return std::unexpected(read.error());
+    auto info = reader->ReadInfo();
+    if (!info) return std::unexpected(info.error());
+    for (const mcap::Channel& c : info->channels) {
+      if (selected(c.topic) && c.message_encoding != "cdr") {
+        return Fail(file.string() + ": channel '" + c.topic + "' has message encoding '" + c.message_encoding +
+                    "', replay publishes only 'cdr'");
+      }
+    }
+  }
+  const auto start_ns = out.first_log_time_ns + static_cast<std::uint64_t>(std::max(0.0, selection.start_s) * 1e9);
+  std::erase_if(out.messages, [&](const RecordedMessage& m) { return m.log_time_ns < start_ns; });
+  std::stable_sort(out.messages.begin(), out.messages.end(),
+                   [](const RecordedMessage& a, const RecordedMessage& b) { return a.log_time_ns < b.log_time_ns; });
+  if (out.messages.empty()) return Fail("the recording has no messages for the selected topics after --start");
+  return out;
+}
+
+double DueSeconds(const RecordedMessages& recording, const RecordedMessage& m, double rate) {
+  const std::uint64_t first = recording.messages.front().log_time_ns;
+  return static_cast<double>(m.log_time_ns - first) * 1e-9 / rate;
+}
+
+}  // namespace triprtd::replay
