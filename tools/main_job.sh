@@ -8,35 +8,40 @@
 # through the multi-process DDS deployment (deploy/system/loopback.yaml: 10 planner workers,
 # arbiter, human prediction, knee tracker, the simulator as driver in lockstep with the
 # tracker; every decision compared with the in-process planner; the real-time mode at 0, 10,
-# 50 and 100 ms added latency) into out/report_dds/. (4) The latency benchmark over the
-# deployment (deploy/system/latency_bench.yaml). (5) The nominal RABBIT model walking under
-# joint PD into out/simulate/.
+# 50 and 100 ms added latency) into out/report_dds/, every topic recorded by the recorder into
+# out/recordings/experiment.mcap. (4) Record and replay: sent against recorded, the reference
+# MCAP reader, the recording replayed and recorded again, the recorder's throughput and CPU
+# overhead (tools/replay/record_replay_report.sh) into out/report_record/. (5) The latency
+# benchmark over the deployment (deploy/system/latency_bench.yaml). (6) The nominal RABBIT model
+# walking under joint PD into out/simulate/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
 
-echo "== 1/7 dependencies"
+echo "== 1/8 dependencies"
 bash tools/install_deps.sh
-echo "== 2/7 build"
+echo "== 2/8 build"
 bash tools/build.sh
-echo "== 3/7 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
+echo "== 3/8 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done
 echo "offline stages: $(( $(date +%s) - start )) s wall"
-echo "== 4/7 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
+echo "== 4/8 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
 ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
   --bundle "$out/bundle" --out "$out/report" | grep -v "^- "
-echo "== 5/7 the paper's experiment through the DDS deployment (14 processes on loopback)"
+echo "== 5/8 the paper's experiment through the DDS deployment (15 processes on loopback, recorded)"
 export TRIPRTD_OUT="$out"
 mkdir -p "$out/logs"
 ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml --bundle "$out/bundle" \
   --status-file "$out/launch_status.json" --log-dir "$out/logs"
-echo "== 6/7 latency benchmark over the deployment (stumble event -> knee command)"
+echo "== 6/8 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead"
+bash tools/replay/record_replay_report.sh "$out"
+echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command)"
 ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
   --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
-echo "== 7/7 simulate the nominal model under joint PD"
+echo "== 8/8 simulate the nominal model under joint PD"
 ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
 echo
@@ -45,6 +50,7 @@ for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.
 echo "== report: the experiment through the DDS deployment ($out/report_dds/report.md)"
 sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
 cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
+cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"
 cat <<TXT
 
 main job done:
@@ -65,4 +71,8 @@ main job done:
   same report, plus the deployment: latencies, the comparison with the in-process planner, the
   real-time mode), latency.md/json (the benchmark), $out/launch_status.json (where each
   process ran) and $out/logs/ (one log per process).
+- the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove and the
+  mcap CLI; \`build/tools/replay/triprtd_replay info\` lists it), its replay recorded again
+  ($out/recordings/replayed.mcap) and $out/report_record/record.md/json (sent against recorded,
+  round trip, throughput, CPU overhead).
 TXT

@@ -315,9 +315,9 @@
           <kind>KEEP_ALL</kind>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>32768</max_samples>
+          <max_samples>262144</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>512</max_samples_per_instance>
+          <max_samples_per_instance>4096</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -335,6 +335,14 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <!-- A full history blocks write() until readers acknowledge: heartbeat often, so
+           acknowledgements come back within milliseconds rather than the default 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>10000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_writer profile_name="replay_transient_local">
       <topic>
@@ -342,9 +350,9 @@
           <kind>KEEP_ALL</kind>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>32768</max_samples>
+          <max_samples>262144</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>512</max_samples_per_instance>
+          <max_samples_per_instance>4096</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -362,6 +370,14 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <!-- A full history blocks write() until readers acknowledge: heartbeat often, so
+           acknowledgements come back within milliseconds rather than the default 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>10000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
   </profiles>
 </dds>

@@ -1,6 +1,7 @@
 # The whole online system on one host over loopback UDP (deploy/dds/profiles.xml:
 # loopback_udp, the default): 10 planner workers, the arbiter, the human prediction, the knee
-# tracker, and the simulator as the driver that runs the experiment and ends the run.
+# tracker, the recorder (every topic into ${TRIPRTD_OUT:-out}/recordings/experiment.mcap), and
+# the simulator as the driver that runs the experiment and ends the run.
 #   triprtd_launch deploy/system/loopback.yaml --status-file out/launch_status.json
 # Format: README.md next to this file. Paths are relative to the directory the launcher runs in
 # (the source root).
@@ -23,6 +24,10 @@ services:
     bundle_flags: false
   - name: knee_tracker
     binary: triprtd_knee_tracker
+  - name: recorder
+    binary: triprtd_recorder
+    args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment.mcap", --overwrite,
+           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_recorder.json"]
 driver:
   name: simulator
   binary: triprtd_simulator

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   bool no_compression = false;
   std::string stats_file;
   bool overwrite = false;
+  int batch_ms = 5;
   app.add_option("--out", out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
   app.add_option("--topics", patterns, "topic names or regexes (full match), any number")->capture_default_str();
   app.add_option("--split-bytes", split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
   app.add_option("--zstd-level", zstd_level, "zstd compression level of the chunks")->capture_default_str()
       ->check(CLI::Range(1, 19));
   app.add_flag("--no-compression", no_compression, "write uncompressed chunks");
+  app.add_option("--batch-ms", batch_ms, "take what the readers hold every this many ms")->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   app.add_flag("--overwrite", overwrite, "replace an existing recording of that name (else refuse to start)");
   app.add_option("--stats-file", stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
@@ -128,15 +131,19 @@ int main(int argc, char** argv) {
     rt->health->SetState(HEALTH_OK, "recording");
     const auto wall_start = std::chrono::steady_clock::now();
     const double cpu_start = CpuSeconds();
-    Result<void> ran = (*service)->Run(*rt->stop, std::chrono::duration<double>(duration_s));
+    Result<void> ran = (*service)->Run(*rt->stop, std::chrono::duration<double>(duration_s),
+                                     std::chrono::milliseconds(batch_ms));
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     const double cpu_s = CpuSeconds() - cpu_start;
     const services::Recording& rec = (*service)->recording();
     std::uint64_t total = 0;
     nlohmann::json counts = nlohmann::json::object();
-    for (const auto& [topic, n] : rec.counts()) {
-      counts[topic] = n;
-      total += n;
+    nlohmann::json per_topic = nlohmann::json::object();
+    for (const auto& [topic, t] : rec.totals()) {
+      counts[topic] = t.messages;
+      per_topic[topic] = {{"messages", t.messages}, {"bytes", t.bytes}, {"first_ns", t.first_log_time_ns},
+                          {"last_ns", t.last_log_time_ns}};
+      total += t.messages;
     }
     nlohmann::json files = nlohmann::json::array();
     for (const auto& f : rec.files()) files.push_back(f.string());
@@ -146,7 +153,7 @@ int main(int argc, char** argv) {
       nlohmann::json stats{{"counts", counts},           {"recorded", total},   {"received", (*service)->received()},
                            {"payload_bytes", rec.bytes()}, {"files", files},      {"cpu_s", cpu_s},
                            {"wall_s", wall_s},             {"ok", ran.has_value()},
-                           {"log_span_s", rec.log_span_s()}};
+                           {"log_span_s", rec.log_span_s()}, {"topics", per_topic}};
       std::ofstream(stats_file) << stats.dump(2) << "\n";
     }
     if (!ran) {

@@ -1,10 +1,7 @@
 #include "recorder_service.h"
 
-#include <condition_variable>
-#include <deque>
-#include <mutex>
+#include <algorithm>
 #include <optional>
-#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -56,32 +53,29 @@ struct RecorderService::State {
   std::vector<transport::RawReader> readers;
   std::optional<Recording> recording;
   transport::HealthPublisher* health = nullptr;
+  std::uint64_t received = 0;
 
-  std::mutex mutex;
-  std::condition_variable arrived;
-  std::deque<Received> queue;
-  std::atomic<std::uint64_t> received{0};
-  // Serialises takes (listener threads of different readers, and the final take in Run), so
-  // a topic's samples are queued in the order they were received.
-  std::mutex take_mutex;
-  bool closing = false;  // under take_mutex: listeners no longer take, Run takes the rest
+  std::vector<std::uint64_t> last_log_time;  // per reader
 
-  // Called by Fast DDS's reception thread of reader `i` (and by Run at the end, `final`):
-  // take everything it has now.
-  void Drain(std::size_t i, bool final = false) {
-    std::lock_guard take_lock(take_mutex);
-    if (closing && !final) return;
-    std::vector<Received> batch;
-    while (std::optional<transport::RawSample> s = readers[i].TakeNext()) {
-      batch.push_back({i, std::move(*s), UnixNanoseconds()});
+  // Everything the readers hold now. log_time is the DDS reception time, made non-decreasing
+  // per topic in the order the reader delivers (a sample recovered by a retransmission was
+  // received later than its successors but is delivered before them), and the batch is
+  // merged across topics by it. Within a topic the file order is then the delivery order;
+  // across the instances of a keyed topic DDS defines none (a reader hands samples out
+  // instance by instance).
+  void TakeAll(std::vector<Received>* batch) {
+    last_log_time.resize(readers.size(), 0);
+    for (std::size_t i = 0; i < readers.size(); ++i) {
+      while (std::optional<transport::RawSample> sample = readers[i].TakeNext()) {
+        const std::int64_t received_ns = sample->reception_timestamp_ns;
+        const std::uint64_t t = received_ns > 0 ? static_cast<std::uint64_t>(received_ns) : UnixNanoseconds();
+        last_log_time[i] = std::max(last_log_time[i], t);
+        batch->push_back({i, std::move(*sample), last_log_time[i]});
+      }
     }
-    if (batch.empty()) return;
-    {
-      std::lock_guard lock(mutex);
-      for (Received& r : batch) queue.push_back(std::move(r));
-    }
-    received += batch.size();
-    arrived.notify_one();
+    std::stable_sort(batch->begin(), batch->end(),
+                     [](const Received& a, const Received& b) { return a.log_time_ns < b.log_time_ns; });
+    received += batch->size();
   }
 };
 
@@ -101,25 +95,24 @@ Result<std::unique_ptr<RecorderService>> RecorderService::Create(const transport
   state->recording.emplace(std::move(recording));
   state->health = health;
   state->readers.reserve(state->topics.size());
-  State* raw = state.get();
   for (std::size_t i = 0; i < state->topics.size(); ++i) {
     const transport::TopicInfo& t = *state->topics[i];
-    state->recorded.push_back({std::string(t.topic), std::string(t.type_name), std::string(t.qos_profile)});
-    // Reserved above, so readers[i] does not move while callbacks may already run.
-    auto reader = transport::RawReader::Create(participant, t.topic, [raw, i] { raw->Drain(i); });
+    state->recorded.push_back({std::string(t.topic), std::string(t.type_name), std::string(t.qos_profile), t.keyed});
+    auto reader = transport::RawReader::Create(participant, t.topic);
     if (!reader) return std::unexpected(reader.error());
     state->readers.push_back(std::move(*reader));
   }
   return std::unique_ptr<RecorderService>(new RecorderService(std::move(state)));
 }
 
-Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::duration<double> duration) {
+Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::duration<double> duration,
+                                  std::chrono::milliseconds batch_period) {
   State& s = *state_;
   const auto start = std::chrono::steady_clock::now();
   auto last_report = start;
   std::uint64_t written = 0;
   Result<void> status;
-  auto write_all = [&](std::deque<Received>& batch) -> Result<void> {
+  auto write_all = [&](std::vector<Received>& batch) -> Result<void> {
     for (Received& r : batch) {
       const RecordedTopic& topic = s.recorded[r.topic];
       if (Result<void> ok = s.recording->Write(topic, r.sample.payload, r.log_time_ns,
@@ -132,14 +125,13 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
     batch.clear();
     return {};
   };
-  std::deque<Received> batch;
+  std::vector<Received> batch;
   while (!stop.stop_requested()) {
     if (duration.count() > 0 && std::chrono::steady_clock::now() - start >= duration) break;
-    {
-      std::unique_lock lock(s.mutex);
-      s.arrived.wait_for(lock, std::chrono::milliseconds(50), [&] { return !s.queue.empty(); });
-      batch.swap(s.queue);
-    }
+    // Taken in batches, not per sample: waking for every lockstep tick cost the recorder
+    // ~60 µs of CPU per sample; the readers keep everything meanwhile (keep all).
+    if (stop.WaitFor(batch_period)) break;
+    s.TakeAll(&batch);
     if (status = write_all(batch); !status) break;
     if (std::chrono::steady_clock::now() - last_report > std::chrono::seconds(5)) {
       last_report = std::chrono::steady_clock::now();
@@ -147,18 +139,11 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
       if (s.health != nullptr) s.health->SetState(HEALTH_OK, std::to_string(written) + " samples recorded");
     }
   }
-  // Whatever the readers still hold, then the queue, then the file is closed.
-  {
-    std::lock_guard take_lock(s.take_mutex);
-    s.closing = true;
+  // What the readers still hold, then the file is closed.
+  if (status) {
+    s.TakeAll(&batch);
+    status = write_all(batch);
   }
-  for (std::size_t i = 0; i < s.readers.size(); ++i) s.Drain(i, /*final=*/true);
-  {
-    std::lock_guard lock(s.mutex);
-    batch.insert(batch.end(), std::make_move_iterator(s.queue.begin()), std::make_move_iterator(s.queue.end()));
-    s.queue.clear();
-  }
-  if (status) status = write_all(batch);
   if (!status) {
     if (s.health != nullptr) s.health->ReportError(status.error().message);
     (void)s.recording->Close();
@@ -168,6 +153,6 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
 }
 
 const Recording& RecorderService::recording() const { return *state_->recording; }
-std::uint64_t RecorderService::received() const { return state_->received.load(); }
+std::uint64_t RecorderService::received() const { return state_->received; }
 
 }  // namespace triprtd::services

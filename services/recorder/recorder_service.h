@@ -1,11 +1,9 @@
 #pragma once
 /// The recorder's DDS side: a raw (payload-verbatim) DataReader on every selected topic, keep
-/// all and reliable where the topic is, taking samples in Fast DDS's listener thread as they
-/// arrive (stamped with the reception time, MCAP's log_time) and handing them to a writer
-/// thread that appends them to the Recording. Nothing is dropped on the way: the queue is
-/// unbounded and a full reader history makes the DDS writers retransmit instead.
+/// all and reliable where the topic is. The Run thread takes every sample in batches (each
+/// stamped with its DDS reception time, MCAP's log_time) and appends it to the Recording.
+/// Nothing is dropped on the way: a full reader history makes the DDS writers retransmit.
 
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -35,9 +33,10 @@ class RecorderService {
                                                           Recording recording, transport::HealthPublisher* health);
   ~RecorderService();
 
-  /// Records until `stop` is requested, or `duration` has passed (if > 0), then takes what
-  /// is left, closes the recording and returns the per-topic counts.
-  Result<void> Run(transport::StopSignal& stop, std::chrono::duration<double> duration);
+  /// Records until `stop` is requested, or `duration` has passed (if > 0), taking what the
+  /// readers hold every `batch_period`; then takes what is left and closes the recording.
+  Result<void> Run(transport::StopSignal& stop, std::chrono::duration<double> duration,
+                   std::chrono::milliseconds batch_period = std::chrono::milliseconds(5));
 
   const Recording& recording() const;
   std::uint64_t received() const;

@@ -18,7 +18,7 @@ struct Recording::State {
   bool file_has_messages = false;
   std::map<std::string, std::uint16_t> channels;  // of the open file, by topic
   std::vector<fs::path> files;
-  std::map<std::string, std::uint64_t> counts;
+  std::map<std::string, TopicTotals> totals;
   std::uint64_t bytes = 0;
   std::uint64_t messages = 0;
   std::uint64_t first_log_time = 0, last_log_time = 0;
@@ -59,7 +59,9 @@ struct Recording::State {
     auto schema = writer->AddSchema(topic.type_name, "omgidl", std::string(text));
     if (!schema) return std::unexpected(schema.error());
     auto channel = writer->AddChannel(*schema, topic.topic, "cdr",
-                                      {{"dds_type", topic.type_name}, {"qos_profile", topic.qos_profile}});
+                                      {{"dds_type", topic.type_name},
+                                       {"dds_keyed", topic.keyed ? "true" : "false"},
+                                       {"qos_profile", topic.qos_profile}});
     if (!channel) return std::unexpected(channel.error());
     channels[topic.topic] = *channel;
     return *channel;
@@ -119,7 +121,11 @@ Result<void> Recording::Write(const RecordedTopic& topic, std::span<const std::u
   m.publish_time_ns = publish_time_ns;
   m.data.assign(payload.begin(), payload.end());
   if (Result<void> ok = s.writer->Write(m); !ok) return ok;
-  ++s.counts[topic.topic];
+  TopicTotals& t = s.totals[topic.topic];
+  if (t.messages == 0) t.first_log_time_ns = log_time_ns;
+  t.last_log_time_ns = log_time_ns;
+  ++t.messages;
+  t.bytes += payload.size();
   s.bytes += payload.size();
   if (s.messages == 0) s.first_log_time = log_time_ns;
   s.last_log_time = log_time_ns;
@@ -129,7 +135,12 @@ Result<void> Recording::Write(const RecordedTopic& topic, std::span<const std::u
 
 Result<void> Recording::Close() { return state_->CloseFile(); }
 const std::vector<fs::path>& Recording::files() const { return state_->files; }
-const std::map<std::string, std::uint64_t>& Recording::counts() const { return state_->counts; }
+const std::map<std::string, Recording::TopicTotals>& Recording::totals() const { return state_->totals; }
+std::map<std::string, std::uint64_t> Recording::counts() const {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& [topic, t] : state_->totals) out[topic] = t.messages;
+  return out;
+}
 std::uint64_t Recording::bytes() const { return state_->bytes; }
 double Recording::log_span_s() const {
   return static_cast<double>(state_->last_log_time - state_->first_log_time) * 1e-9;

@@ -4,7 +4,7 @@
 ///
 /// Every file is self-describing: a Schema per type (`omgidl`, the type's self-contained IDL
 /// text embedded at build time, idl/schema.h) and a Channel per topic (`cdr`, with the DDS type
-/// name and QoS profile as channel metadata), written before the topic's first message in that
+/// name, whether it is keyed and the QoS profile as channel metadata), written before the topic's first message in that
 /// file, and a Metadata record "triprtd" (software version, config hash, bundle id, ...).
 
 #include <cstdint>
@@ -34,6 +34,7 @@ struct RecordedTopic {
   std::string topic;
   std::string type_name;    ///< "triprtd::SensorState"
   std::string qos_profile;  ///< the services' profile, for the channel metadata
+  bool keyed = false;       ///< the type has @key members (instances)
 };
 
 class Recording {
@@ -54,8 +55,13 @@ class Recording {
 
   /// Files finished so far (all of them after Close).
   const std::vector<std::filesystem::path>& files() const;
+  /// Per topic, over all files: messages, payload bytes, first and last log time.
+  struct TopicTotals {
+    std::uint64_t messages = 0, bytes = 0, first_log_time_ns = 0, last_log_time_ns = 0;
+  };
+  const std::map<std::string, TopicTotals>& totals() const;
   /// Messages written per topic, over all files.
-  const std::map<std::string, std::uint64_t>& counts() const;
+  std::map<std::string, std::uint64_t> counts() const;
   std::uint64_t bytes() const;  ///< payload bytes written
   /// From the first to the last message's log time [s] (0 with fewer than two messages).
   double log_span_s() const;

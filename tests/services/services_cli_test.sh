@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The service binaries' command lines: --help exits 0; a bad flag, a bad value, a missing
 # bundle or an unknown DDS profile is refused with one line on stderr naming the problem and
-# exit code 2; SIGTERM/SIGINT leave the loop and exit 0 after the shutdown summary.
+# exit code 2; SIGTERM/SIGINT leave the loop and exit 0 after the shutdown summary (the
+# recorder's with a complete MCAP file, checked with triprtd_replay).
 # Usage: services_cli_test.sh <triprtd_planner_worker> <triprtd_arbiter> <triprtd_human_prediction>
-#        <triprtd_knee_tracker> <triprtd_simulator> <triprtd_latency_bench>
+#        <triprtd_knee_tracker> <triprtd_simulator> <triprtd_latency_bench> <triprtd_recorder>
+#        <triprtd_replay>
 set -euo pipefail
 worker="$1"
 arbiter="$2"
@@ -11,6 +13,8 @@ prediction="$3"
 tracker="$4"
 simulator="$5"
 bench="$6"
+recorder="$7"
+replay="$8"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -93,5 +97,48 @@ done
 expect_refusal "$tracker" "--command-wait-ms" --command-wait-ms -1
 expect_refusal "$simulator" "--workers" --workers 0
 expect_refusal "$simulator" "--audit" --audit 1
+
+# recorder
+expect_help "$recorder"
+expect_refusal "$recorder" "--no-such-flag" --out "$work/r.mcap" --no-such-flag
+expect_refusal "$recorder" "--out is required"
+expect_refusal "$recorder" "--topics '(': not a regular expression" --out "$work/r.mcap" --topics '('
+expect_refusal "$recorder" "--topics 'NoSuchTopic' matches none of the system's topics" --out "$work/r.mcap" --topics NoSuchTopic
+expect_refusal "$recorder" "--zstd-level" --out "$work/r.mcap" --zstd-level 0
+expect_refusal "$recorder" "--chunk-bytes" --out "$work/r.mcap" --chunk-bytes 10
+expect_refusal "$recorder" "--split-seconds" --out "$work/r.mcap" --split-seconds -1
+expect_refusal "$recorder" "--domain" --out "$work/r.mcap" --domain 999
+expect_refusal "$recorder" "'nosuch'" --out "$work/r.mcap" --profile nosuch --domain "$domain"
+touch "$work/plain_file"
+expect_refusal "$recorder" "cannot create the directory $work/plain_file/sub" --out "$work/plain_file/sub/r.mcap" --domain "$domain"
+touch "$work/taken.mcap"
+expect_refusal "$recorder" "--out: $work/taken.mcap exists (--overwrite replaces it)" --out "$work/taken.mcap"
+# Split recordings start with out_000.mcap: that is the name checked.
+touch "$work/taken_000.mcap"
+expect_refusal "$recorder" "--out: $work/taken_000.mcap exists" --out "$work/taken.mcap" --split-bytes 1000000
+[[ ! -s "$work/taken.mcap" ]] || fail "a refused recorder wrote into the existing file"
+
+# A stopped recorder leaves a complete MCAP file (magic at both ends, a summary), no .part, and
+# stats with ok: true. With no traffic it records its own Health samples.
+printf '\x89MCAP0\r\n' >"$work/magic"
+expect_complete_recording() {  # <file> <stats file>
+  [[ -f "$1" ]] || fail "recorder left no $1: $(ls "$work")"
+  [[ ! -e "$1.part" ]] || fail "recorder left $1.part behind"
+  cmp -s "$work/magic" <(head -c 8 "$1") || fail "$1 does not start with the MCAP magic"
+  cmp -s "$work/magic" <(tail -c 8 "$1") || fail "$1 does not end with the MCAP magic"
+  jq -e '.ok == true and .files == ["'"$1"'"]' "$2" >/dev/null || fail "stats: $(cat "$2")"
+  "$replay" info --json "$1" >"$work/info.json" 2>"$work/err" || fail "replay info $1: $(cat "$work/err")"
+  jq -e --slurpfile stats "$2" '.[0] | .summary == true and .truncated_bytes == 0 and
+      .messages == $stats[0].recorded and all(.channels[]; .topic == "Health") and
+      .metadata.triprtd.dds_domain == "'"$domain"'"' "$work/info.json" >/dev/null \
+    || fail "replay info of $1 does not match the stats: $(cat "$work/info.json" "$2")"
+}
+expect_clean_stop "$recorder" TERM --out "$work/rec/stopped.mcap" --stats-file "$work/term.json"
+expect_complete_recording "$work/rec/stopped.mcap" "$work/term.json"
+cp "$work/rec/stopped.mcap" "$work/first_copy.mcap"
+expect_clean_stop "$recorder" INT --out "$work/rec/stopped.mcap" --overwrite --stats-file "$work/int.json" --topics 'Health|Sensor.*'
+expect_complete_recording "$work/rec/stopped.mcap" "$work/int.json"
+cmp -s "$work/rec/stopped.mcap" "$work/first_copy.mcap" && fail "--overwrite did not replace the recording"
+[[ -z $(find "$work" -name '*.part') ]] || fail "recorder left .part files: $(find "$work" -name '*.part')"
 
 echo "services_cli_test: OK"

@@ -132,8 +132,9 @@ roundtrip)
     || fail "the re-recorded replay differs"
   grep -q "identical payloads on every topic" "$work/compare.txt" || fail "no comparison" ;;
 record)
+  # The system file's services as they are, its recorder included (into $TRIPRTD_OUT/recordings).
+  export TRIPRTD_OUT="$work"
   sed '/^driver:/,$d' deploy/system/loopback.yaml | sed "s/^domain: .*/domain: $domain/" >"$work/system.yaml"
-  recorder_service '.*' >>"$work/system.yaml"
   cat >>"$work/system.yaml" <<YAML
 driver:
   name: simulator
@@ -144,21 +145,26 @@ YAML
   run_system "$work/system.yaml"
   r="$work/report/report.json"
   jq -e '.trip_rtd_successes == .trials and .trials > 0' "$r" >/dev/null || fail "the experiment did not run"
-  "$replay" info --json "$work/out.mcap" >"$work/info.json"
-  # Sent against recorded: what the simulator wrote, and what it took (each sent once).
-  for side in written_by_simulator taken_by_simulator; do
-    for topic in $(jq -r ".deployment.messages.$side | keys[]" "$r"); do
-      sent=$(jq ".deployment.messages.$side.$topic" "$r")
-      got=$(jq "[.[0].channels[] | select(.topic == \"$topic\") | .messages] | add // 0" "$work/info.json")
-      [ "$sent" -eq "$got" ] || fail "$topic: $sent sent ($side), $got recorded"
-      echo "$topic: $sent sent, $got recorded"
-    done
+  ln -s "$work/recordings/experiment.mcap" "$work/out.mcap"
+  ln -s "$work/recordings/experiment_recorder.json" "$work/recorder.json"
+  "$replay" info --json --check "$work/out.mcap" >"$work/info.json"
+  # Sent against recorded: exactly what the simulator wrote; at least what it took (it stops
+  # reading a round's PlanResults after a grace period); and what the protocol implies.
+  count_of() { jq "[.[0].channels[] | select(.topic == \"$1\") | .messages] | add // 0" "$work/info.json"; }
+  for topic in $(jq -r ".deployment.messages.written_by_simulator | keys[]" "$r"); do
+    sent=$(jq ".deployment.messages.written_by_simulator.$topic" "$r")
+    [ "$sent" -eq "$(count_of "$topic")" ] || fail "$topic: $sent written, $(count_of "$topic") recorded"
+    echo "$topic: $sent written by the simulator, $(count_of "$topic") recorded"
+  done
+  for topic in $(jq -r ".deployment.messages.taken_by_simulator | keys[]" "$r"); do
+    took=$(jq ".deployment.messages.taken_by_simulator.$topic" "$r")
+    [ "$(count_of "$topic")" -ge "$took" ] || fail "$topic: $took taken by the simulator, $(count_of "$topic") recorded"
   done
   rounds=$(jq '.deployment.rounds' "$r")
-  for topic in HumanPrediction PlanRequest; do
-    got=$(jq "[.[0].channels[] | select(.topic == \"$topic\") | .messages] | add // 0" "$work/info.json")
-    [ "$got" -eq "$rounds" ] || fail "$topic: $got recorded for $rounds planning rounds"
+  for topic in StumbleEvent HumanPrediction PlanRequest KneeCommand; do
+    [ "$(count_of "$topic")" -eq "$rounds" ] || fail "$topic: $(count_of "$topic") recorded for $rounds planning rounds"
   done
+  [ "$(count_of PlanResult)" -eq $((10 * rounds)) ] || fail "PlanResult: $(count_of PlanResult) recorded, 10 workers x $rounds rounds"
   jq -e '.recorded == .received' "$work/recorder.json" >/dev/null || fail "the recorder lost samples it received"
   if command -v node >/dev/null && [ -d tools/mcap_check/node_modules ]; then
     node tools/mcap_check/mcap_check.mjs "$work/out.mcap" || fail "the reference MCAP reader refuses the recording"

@@ -15,6 +15,7 @@ case_name="$3"
 cd "$src"
 PATH="$PATH:/usr/sbin:/sbin"
 domain=$((100 + $$ % 100))
+export TRIPRTD_OUT="$work"  # the system file's recorder writes below it
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 
 case "$case_name" in

@@ -13,3 +13,4 @@ add_test(NAME tools.offline_stumbles
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.offline_stumbles PROPERTIES TIMEOUT 600)
 add_subdirectory(launch)
+add_subdirectory(replay)

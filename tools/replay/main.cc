@@ -1,5 +1,6 @@
 // triprtd_replay: plays MCAP recordings back onto the DDS topics, and describes them (README.md).
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -82,13 +83,18 @@ void PrintInfo(const nlohmann::json& j) {
   }
 }
 
-int RunInfo(const std::vector<std::string>& files, bool json, bool allow_truncated) {
+int RunInfo(const std::vector<std::string>& files, bool json, bool allow_truncated, bool check) {
   nlohmann::json all = nlohmann::json::array();
   for (const auto& f : files) {
     auto reader = mcap::Reader::Open(f, mcap::ReadOptions{allow_truncated});
     if (!reader) return Refuse(reader.error().message);
     auto info = reader->ReadInfo();
     if (!info) return Refuse(info.error().message);
+    if (check) {
+      // The summary alone says nothing about the chunks: read every message (CRCs checked).
+      Result<void> read = reader->ForEachMessage([](const auto&, const auto*, const auto&) { return true; });
+      if (!read) return Refuse(read.error().message);
+    }
     nlohmann::json j = InfoJson(f, *info);
     if (json) {
       all.push_back(j);
@@ -102,7 +108,9 @@ int RunInfo(const std::vector<std::string>& files, bool json, bool allow_truncat
 
 // ---- compare ----
 
-// Per topic, the payload sequences of two recordings, byte for byte and in order.
+// Per topic, the payloads of two recordings byte for byte: in order for an unkeyed topic; as a
+// multiset for a keyed one, whose order DDS defines only per instance (a reader takes instance
+// by instance), so two recordings of one stream may interleave its instances differently.
 int RunCompare(const std::string& a, const std::string& b, const std::vector<std::string>& topics) {
   replay::Selection selection;
   selection.topic_patterns = topics;
@@ -110,33 +118,50 @@ int RunCompare(const std::string& a, const std::string& b, const std::vector<std
   if (!ra) return Refuse(ra.error().message);
   auto rb = replay::LoadRecordedMessages({b}, selection);
   if (!rb) return Refuse(rb.error().message);
+  using Payloads = std::vector<std::vector<std::uint8_t>>;
+  struct Side {
+    std::map<std::string, Payloads> payloads;
+    std::map<std::string, bool> keyed;
+  };
   const auto by_topic = [](const replay::RecordedMessages& r) {
-    std::map<std::string, std::vector<const std::vector<std::uint8_t>*>> out;
-    for (const auto& m : r.messages) out[r.topics[static_cast<std::size_t>(m.topic)].name].push_back(&m.payload);
+    Side out;
+    for (const auto& m : r.messages) {
+      const replay::RecordedTopic& t = r.topics[static_cast<std::size_t>(m.topic)];
+      out.payloads[t.name].push_back(m.payload);
+      out.keyed[t.name] = t.keyed;
+    }
     return out;
   };
-  const auto pa = by_topic(*ra);
-  const auto pb = by_topic(*rb);
-  std::map<std::string, int> names;
-  for (const auto& [t, v] : pa) names[t] = 0;
-  for (const auto& [t, v] : pb) names[t] = 0;
+  Side sa = by_topic(*ra);
+  Side sb = by_topic(*rb);
+  std::map<std::string, bool> names;
+  for (const auto& [t, k] : sa.keyed) names[t] = k;
+  for (const auto& [t, k] : sb.keyed) names[t] = names[t] || k;
   bool same = true;
   std::printf("%-16s %10s %10s  %s\n", "topic", "messages A", "messages B", "payloads");
-  for (const auto& [topic, unused] : names) {
-    static const std::vector<const std::vector<std::uint8_t>*> kNone;
-    const auto& va = pa.contains(topic) ? pa.at(topic) : kNone;
-    const auto& vb = pb.contains(topic) ? pb.at(topic) : kNone;
-    std::size_t first_diff = std::min(va.size(), vb.size());
-    for (std::size_t i = 0; i < std::min(va.size(), vb.size()); ++i) {
-      if (*va[i] != *vb[i]) {
-        first_diff = i;
-        break;
-      }
+  for (const auto& [topic, keyed] : names) {
+    Payloads& va = sa.payloads[topic];
+    Payloads& vb = sb.payloads[topic];
+    if (keyed) {
+      // Any total order will do; by size, then bytes (std::vector's own operator< trips a
+      // false -Wstringop-overread in g++ 12).
+      const auto less = [](const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
+        if (x.size() != y.size()) return x.size() < y.size();
+        for (std::size_t i = 0; i < x.size(); ++i) {
+          if (x[i] != y[i]) return x[i] < y[i];
+        }
+        return false;
+      };
+      std::sort(va.begin(), va.end(), less);
+      std::sort(vb.begin(), vb.end(), less);
     }
-    const bool equal = va.size() == vb.size() && first_diff == va.size();
+    const auto [ia, ib] = std::mismatch(va.begin(), va.end(), vb.begin(), vb.end());
+    const bool equal = ia == va.end() && ib == vb.end();
     same &= equal;
-    std::printf("%-16s %10zu %10zu  %s\n", topic.c_str(), va.size(), vb.size(),
-                equal ? "identical" : ("differ from message " + std::to_string(first_diff)).c_str());
+    const std::string verdict = equal ? (keyed ? "identical (keyed: compared as a set)" : "identical")
+                                      : keyed ? "differ (as a set)"
+                                              : "differ from message " + std::to_string(ia - va.begin());
+    std::printf("%-16s %10zu %10zu  %s\n", topic.c_str(), va.size(), vb.size(), verdict.c_str());
   }
   std::printf("%s\n", same ? "identical payloads on every topic" : "recordings differ");
   return same ? 0 : 1;
@@ -242,6 +267,8 @@ int main(int argc, char** argv) {
   info->add_option("files", info_files, "MCAP files")->required()->check(CLI::ExistingFile);
   info->add_flag("--json", json, "print JSON instead of a table");
   info->add_flag("--allow-truncated", allow_truncated, "describe a file cut short (e.g. a crashed recorder's .part)");
+  bool check = false;
+  info->add_flag("--check", check, "also read every message, checking chunk and data CRCs");
 
   CLI::App* compare = app.add_subcommand("compare", "Compare two recordings' payloads per topic (exit 1 if they differ)");
   std::string compare_a, compare_b;
@@ -285,7 +312,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return Refuse(e.what());
   }
-  if (info->parsed()) return RunInfo(info_files, json, allow_truncated);
+  if (info->parsed()) return RunInfo(info_files, json, allow_truncated, check);
   if (compare->parsed()) return RunCompare(compare_a, compare_b, compare_topics);
   return RunPlay(o);
 }

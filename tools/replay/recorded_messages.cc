@@ -33,7 +33,11 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
       any_message = true;
       if (!selected(channel.topic)) return true;
       auto [it, added] = topic_index.try_emplace(channel.topic, static_cast<int>(out.topics.size()));
-      if (added) out.topics.push_back({channel.topic, schema != nullptr ? schema->name : ""});
+      if (added) {
+        const auto keyed = channel.metadata.find("dds_keyed");
+        out.topics.push_back({channel.topic, schema != nullptr ? schema->name : "",
+                              keyed != channel.metadata.end() && keyed->second == "true"});
+      }
       out.messages.push_back({it->second, message.log_time_ns, message.publish_time_ns, message.data});
       return true;
     });
@@ -51,7 +55,15 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
   std::erase_if(out.messages, [&](const RecordedMessage& m) { return m.log_time_ns < start_ns; });
   std::stable_sort(out.messages.begin(), out.messages.end(),
                    [](const RecordedMessage& a, const RecordedMessage& b) { return a.log_time_ns < b.log_time_ns; });
-  if (out.messages.empty()) return Fail("the recording has no messages for the selected topics after --start");
+  if (out.messages.empty()) {
+    std::string which = "any topic";
+    if (!selection.topic_patterns.empty()) {
+      which = "topics matching";
+      for (const std::string& p : selection.topic_patterns) which += " '" + p + "'";
+    }
+    return Fail("the recording has no messages on " + which +
+                (selection.start_s > 0 ? " after --start " + std::to_string(selection.start_s) + " s" : ""));
+  }
   return out;
 }
 

@@ -23,6 +23,7 @@ struct RecordedMessage {
 struct RecordedTopic {
   std::string name;
   std::string type_name;  ///< the channel's schema name ("triprtd::SensorState")
+  bool keyed = false;     ///< channel metadata dds_keyed: DDS orders it only per instance
 };
 
 struct RecordedMessages {

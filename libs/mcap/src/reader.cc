@@ -135,8 +135,8 @@ Result<void> Reader::State::Frame() {
     if (options.allow_truncated) return FindTruncatedEnd(pos);
     return Fail(name + ": truncated: no Footer record and trailing magic at the end (file size " +
                 std::to_string(size) +
-                "); the writer did not finish it (a .part file?). Open it with "
-                "ReadOptions::allow_truncated to read its complete records");
+                "); the writer did not finish it (a .part file?). Its complete records can still be "
+                "read (triprtd_replay info --allow-truncated; ReadOptions::allow_truncated)");
   }
 
   internal::FooterRecord footer;

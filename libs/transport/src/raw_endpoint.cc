@@ -35,11 +35,11 @@ constexpr std::string_view kReplayVolatile = "replay_volatile";
 constexpr std::string_view kReplayTransientLocal = "replay_transient_local";
 
 template <typename T>
-constexpr TopicInfo InfoOf(std::string_view type_name) {
+TopicInfo InfoOf(std::string_view type_name) {
   const std::string_view qos = TopicTraits<T>::kQosProfile;
   return TopicInfo{TopicTraits<T>::kTopic, type_name, qos,
                    qos == kBestEffortSensor ? kRecordBestEffort : kRecordReliable,
-                   qos == kHealthQos ? kReplayTransientLocal : kReplayVolatile};
+                   qos == kHealthQos ? kReplayTransientLocal : kReplayVolatile, T::isKeyDefined()};
 }
 
 const TopicInfo kTopics[] = {
@@ -208,7 +208,6 @@ struct RawReader::State final : dds::DataReaderListener {
   std::shared_ptr<internal::ParticipantCore> participant;
   const TopicInfo* info = nullptr;
   std::string topic_name;
-  std::function<void()> on_data;
   dds::Topic* topic = nullptr;
   dds::Subscriber* subscriber = nullptr;
   dds::DataReader* reader = nullptr;
@@ -216,9 +215,6 @@ struct RawReader::State final : dds::DataReaderListener {
 
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
     matched.Set(status.current_count);
-  }
-  void on_data_available(dds::DataReader*) override {
-    if (on_data) on_data();
   }
   ~State() override {
     if (reader != nullptr) subscriber->delete_datareader(reader);
@@ -232,7 +228,7 @@ RawReader& RawReader::operator=(RawReader&&) noexcept = default;
 RawReader::~RawReader() = default;
 
 Result<RawReader> RawReader::Create(const Participant& participant, std::string_view topic,
-                                    std::function<void()> on_data, std::string qos_profile) {
+                                    std::string qos_profile) {
   auto info = Known(topic);
   if (!info) return std::unexpected(info.error());
   if (qos_profile.empty()) qos_profile = std::string((*info)->record_profile);
@@ -240,7 +236,6 @@ Result<RawReader> RawReader::Create(const Participant& participant, std::string_
   state->participant = participant.core();
   state->info = *info;
   state->topic_name = std::string(topic);
-  state->on_data = std::move(on_data);
   auto subscriber = state->participant->subscriber();
   if (!subscriber) return std::unexpected(subscriber.error());
   state->subscriber = *subscriber;
@@ -253,9 +248,8 @@ Result<RawReader> RawReader::Create(const Participant& participant, std::string_
                                                    std::make_unique<RawTopicDataType>(TypedTypeFor(topic)));
   if (!acquired) return std::unexpected(acquired.error());
   state->topic = *acquired;
-  dds::StatusMask mask = dds::StatusMask::subscription_matched();
-  if (state->on_data) mask << dds::StatusMask::data_available();
-  state->reader = state->subscriber->create_datareader_with_profile(state->topic, qos_profile, state.get(), mask);
+  state->reader = state->subscriber->create_datareader_with_profile(state->topic, qos_profile, state.get(),
+                                                                    dds::StatusMask::subscription_matched());
   if (state->reader == nullptr) {
     return Fail("DDS topic '" + state->topic_name + "': could not create a DataReader with profile '" +
                 qos_profile + "'");
@@ -268,8 +262,11 @@ std::optional<RawSample> RawReader::TakeNext() {
   dds::SampleInfo info;
   while (state_->reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;  // a disposal or unregistration carries no payload
-    sample.source_timestamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1'000'000'000 +
-                                 static_cast<std::int64_t>(info.source_timestamp.nanosec());
+    const auto ns = [](const eprosima::fastrtps::rtps::Time_t& t) {
+      return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+    };
+    sample.source_timestamp_ns = ns(info.source_timestamp);
+    sample.reception_timestamp_ns = ns(info.reception_timestamp);
     return sample;
   }
   return std::nullopt;

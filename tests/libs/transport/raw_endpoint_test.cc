@@ -60,6 +60,8 @@ TYPED_TEST(RawEndpointTypedTest, RawReaderReceivesTheSerializedBytes) {
   const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::system_clock::now().time_since_epoch()).count();
   EXPECT_LT(std::abs(now_ns - got->source_timestamp_ns), std::int64_t{60'000'000'000});
+  EXPECT_LT(std::abs(now_ns - got->reception_timestamp_ns), std::int64_t{60'000'000'000});
+  EXPECT_GE(got->reception_timestamp_ns, got->source_timestamp_ns - 1'000'000);  // same clock, 1 ms slack
 }
 
 // Raw writer → typed reader: the sample decodes to what was serialized.
@@ -144,6 +146,7 @@ TEST(RawEndpointTest, KnownTopicsCoverEveryWireTypeOnce) {
   for (const TopicInfo& t : KnownTopics()) {
     EXPECT_EQ(FindTopic(t.topic), &t);
     EXPECT_EQ(t.type_name, "triprtd::" + std::string(t.topic));
+    EXPECT_EQ(t.keyed, t.topic == "PlanResult" || t.topic == "Health") << t.topic;
   }
   EXPECT_EQ(FindTopic("nope"), nullptr);
 }

@@ -10,7 +10,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -30,6 +29,7 @@ struct TopicInfo {
   std::string_view qos_profile;     ///< the services' endpoint profile
   std::string_view record_profile;  ///< data_reader profile the recorder uses (keep all)
   std::string_view replay_profile;  ///< data_writer profile replay uses (keep all, blocking)
+  bool keyed = false;               ///< the type has @key members: DDS orders samples only per instance
 };
 
 /// Every topic of topics.h, in a fixed order.
@@ -40,7 +40,8 @@ const TopicInfo* FindTopic(std::string_view topic);
 /// A serialized sample as it crossed the wire.
 struct RawSample {
   std::vector<std::uint8_t> payload;   ///< CDR, encapsulation header first
-  std::int64_t source_timestamp_ns = 0;  ///< the writer's timestamp (Unix time)
+  std::int64_t source_timestamp_ns = 0;     ///< the writer's timestamp (Unix time)
+  std::int64_t reception_timestamp_ns = 0;  ///< when this reader received it (Unix time)
 };
 
 /// Publishes recorded payloads on a known topic.
@@ -72,10 +73,9 @@ class RawWriter {
 /// Receives the payloads of a known topic.
 class RawReader {
  public:
-  /// `on_data`, if set, is called from a Fast DDS thread whenever samples arrive (the caller
-  /// then Takes them); keep it short. `qos_profile` empty: the topic's record_profile.
+  /// `qos_profile` empty: the topic's record_profile.
   static Result<RawReader> Create(const Participant& participant, std::string_view topic,
-                                  std::function<void()> on_data = {}, std::string qos_profile = {});
+                                  std::string qos_profile = {});
   RawReader(RawReader&&) noexcept;
   RawReader& operator=(RawReader&&) noexcept;
   ~RawReader();

@@ -1,0 +1,6 @@
+# The replay CLI (tools/replay) on the committed recording tests/fixtures/replay_stumble.mcap:
+# info, compare, corrupt inputs and play on a test-unique DDS domain (no readers needed).
+add_test(NAME tools.replay.cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_cli_test.sh $<TARGET_FILE:triprtd_replay>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.replay.cli PROPERTIES TIMEOUT 60 LABELS replay)
