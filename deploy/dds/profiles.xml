@@ -161,6 +161,68 @@
       </qos>
     </data_reader>
 
+    <!-- SensorState and KneeTorque in lockstep: one sample per 1 ms control tick, every one
+         awaited. Keep last 1024 (a second at the tick rate) with 5 ms heartbeats, so a reader
+         that lost a datagram (the recorder, descheduled on a busy machine) gets it
+         retransmitted: with keep last 8 and the default 3 s heartbeat it was gone from the
+         writer's history before the reader could ask (6 of 703 780 torques, measured). -->
+    <data_writer profile_name="reliable_stream">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1024</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1024</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="reliable_stream">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1024</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1024</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- SensorState: only the newest state is worth anything; a lost sample is replaced by
          the next tick's rather than retransmitted. -->
     <data_writer profile_name="best_effort_sensor">

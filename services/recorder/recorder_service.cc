@@ -65,12 +65,15 @@ struct RecorderService::State {
   // instance by instance).
   void TakeAll(std::vector<Received>* batch) {
     last_log_time.resize(readers.size(), 0);
+    std::vector<transport::RawSample> taken;
     for (std::size_t i = 0; i < readers.size(); ++i) {
-      while (std::optional<transport::RawSample> sample = readers[i].TakeNext()) {
-        const std::int64_t received_ns = sample->reception_timestamp_ns;
+      taken.clear();
+      readers[i].TakeAll(&taken);
+      for (transport::RawSample& sample : taken) {
+        const std::int64_t received_ns = sample.reception_timestamp_ns;
         const std::uint64_t t = received_ns > 0 ? static_cast<std::uint64_t>(received_ns) : UnixNanoseconds();
         last_log_time[i] = std::max(last_log_time[i], t);
-        batch->push_back({i, std::move(*sample), last_log_time[i]});
+        batch->push_back({i, std::move(sample), last_log_time[i]});
       }
     }
     std::stable_sort(batch->begin(), batch->end(),

@@ -283,6 +283,8 @@ int main(int argc, char** argv) {
   play->add_option("--topics", o.selection.topic_patterns, "only topics fully matching any of these regexes");
   play->add_option("--start", o.selection.start_s, "skip the first S seconds of the recording")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  play->add_option("--duration", o.selection.duration_s, "only the S seconds after --start (0: to the end)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   play->add_option("--rate", o.rate, "time scale: 2 plays twice as fast")->capture_default_str()
       ->check(CLI::PositiveNumber);
   play->add_flag("--fast", o.fast, "as fast as possible (keeps the order, not the timing)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <limits>
 #include <regex>
 
 namespace triprtd::replay {
@@ -52,7 +53,11 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
     }
   }
   const auto start_ns = out.first_log_time_ns + static_cast<std::uint64_t>(std::max(0.0, selection.start_s) * 1e9);
-  std::erase_if(out.messages, [&](const RecordedMessage& m) { return m.log_time_ns < start_ns; });
+  const auto end_ns = selection.duration_s > 0
+                          ? start_ns + static_cast<std::uint64_t>(selection.duration_s * 1e9)
+                          : std::numeric_limits<std::uint64_t>::max();
+  std::erase_if(out.messages,
+                [&](const RecordedMessage& m) { return m.log_time_ns < start_ns || m.log_time_ns >= end_ns; });
   std::stable_sort(out.messages.begin(), out.messages.end(),
                    [](const RecordedMessage& a, const RecordedMessage& b) { return a.log_time_ns < b.log_time_ns; });
   if (out.messages.empty()) {

@@ -9,6 +9,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "endpoint_internal.h"
@@ -114,6 +115,10 @@ Result<const TopicInfo*> Known(std::string_view topic) {
   std::string names;
   for (const TopicInfo& t : kTopics) names += (names.empty() ? "" : ", ") + std::string(t.topic);
   return Fail("DDS topic '" + std::string(topic) + "' is not one of the system's topics (" + names + ")");
+}
+
+std::int64_t NanosecondsOf(const eprosima::fastrtps::rtps::Time_t& t) {
+  return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
 }
 
 }  // namespace
@@ -262,14 +267,33 @@ std::optional<RawSample> RawReader::TakeNext() {
   dds::SampleInfo info;
   while (state_->reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;  // a disposal or unregistration carries no payload
-    const auto ns = [](const eprosima::fastrtps::rtps::Time_t& t) {
-      return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
-    };
-    sample.source_timestamp_ns = ns(info.source_timestamp);
-    sample.reception_timestamp_ns = ns(info.reception_timestamp);
+    sample.source_timestamp_ns = NanosecondsOf(info.source_timestamp);
+    sample.reception_timestamp_ns = NanosecondsOf(info.reception_timestamp);
     return sample;
   }
   return std::nullopt;
+}
+
+std::size_t RawReader::TakeAll(std::vector<RawSample>* out) {
+  // Batches under one reader lock each (take_next_sample locks per sample and competed with
+  // the reception thread for the reader, measured as the recorder's limit). A take returns at
+  // most max_samples_per_read samples: repeat until the reader is empty.
+  std::size_t n = 0;
+  for (;;) {
+    dds::LoanableSequence<RawSample> data;
+    dds::SampleInfoSeq infos;
+    if (state_->reader->take(data, infos) != ReturnCode_t::RETCODE_OK) return n;
+    for (dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+      if (!infos[i].valid_data) continue;  // a disposal or unregistration carries no payload
+      RawSample sample;
+      sample.payload = std::move(data[i].payload);
+      sample.source_timestamp_ns = NanosecondsOf(infos[i].source_timestamp);
+      sample.reception_timestamp_ns = NanosecondsOf(infos[i].reception_timestamp);
+      out->push_back(std::move(sample));
+      ++n;
+    }
+    state_->reader->return_loan(data, infos);
+  }
 }
 
 bool RawReader::WaitFor(std::chrono::nanoseconds timeout) {

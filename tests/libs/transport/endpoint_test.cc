@@ -55,8 +55,7 @@ void ExpectRoundTrip(const std::string& profile) {
 template <typename T>
 class TransportEndpointTypedTest : public ::testing::Test {};
 
-using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest,
-                                   PlanResult, KneeCommand, KneeTorque, Health>;
+using testing::dds::WireTypes;
 TYPED_TEST_SUITE(TransportEndpointTypedTest, WireTypes);
 
 TYPED_TEST(TransportEndpointTypedTest, RoundTripsEveryFieldOverLoopbackUdp) {

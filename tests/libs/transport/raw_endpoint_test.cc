@@ -25,17 +25,14 @@ using testing::dds::MakeSample;
 // The oracle: the bytes fastddsgen's own type serializes a sample to.
 template <typename T>
 std::vector<std::uint8_t> TypedBytes(const T& sample) {
-  typename TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
-  EXPECT_TRUE(type.serialize(const_cast<T*>(&sample), &payload));
+  const auto payload = testing::dds::Serialize(sample);
   return {payload.data, payload.data + payload.length};
 }
 
 template <typename T>
 class RawEndpointTypedTest : public ::testing::Test {};
 
-using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest,
-                                   PlanResult, KneeCommand, KneeTorque, Health>;
+using testing::dds::WireTypes;
 TYPED_TEST_SUITE(RawEndpointTypedTest, WireTypes);
 
 // Typed writer → raw reader: the bytes are the serialization, verbatim.
@@ -167,6 +164,41 @@ TEST(RawEndpointTest, RawAndTypedEndpointsCannotShareAParticipant) {
   auto raw = RawReader::Create(p, "Health");
   ASSERT_FALSE(raw);
   EXPECT_NE(raw.error().message.find("cannot share a participant"), std::string::npos) << raw.error().message;
+}
+
+}  // namespace
+}  // namespace triprtd::transport
+
+namespace triprtd::transport {
+namespace {
+
+// TakeAll empties the reader even past one take's max_samples_per_read (32 by default), in
+// order: a recorder that took one batch per period lost everything beyond it at shutdown.
+TEST(RawEndpointTest, TakeAllTakesEverySampleInOrder) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant typed = MakeParticipant(factory);
+  Participant raw = MakeParticipant(factory);
+  auto writer = Writer<KneeTorque>::Create(typed);
+  ASSERT_TRUE(writer);
+  auto reader = RawReader::Create(raw, "KneeTorque");
+  ASSERT_TRUE(reader);
+  ASSERT_TRUE(writer->WaitForMatched(1, kTimeout));
+  ASSERT_TRUE(reader->WaitForMatched(1, kTimeout));
+  constexpr int kCount = 300;
+  std::vector<std::vector<std::uint8_t>> sent;
+  for (int i = 0; i < kCount; ++i) {
+    KneeTorque t = MakeSample<KneeTorque>();
+    t.tick(static_cast<std::uint64_t>(i));
+    ASSERT_TRUE(writer->Write(t));
+    sent.push_back(TypedBytes(t));
+  }
+  std::vector<RawSample> got;
+  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  while (got.size() < sent.size() && std::chrono::steady_clock::now() < deadline) {
+    if (reader->WaitFor(std::chrono::milliseconds(100))) reader->TakeAll(&got);
+  }
+  ASSERT_EQ(got.size(), sent.size());
+  for (int i = 0; i < kCount; ++i) EXPECT_EQ(got[i].payload, sent[i]) << "sample " << i;
 }
 
 }  // namespace

@@ -2,9 +2,26 @@
 /// One sample of every wire type with every field set to a distinct, non-default value, so a
 /// round trip that drops or swaps a field shows.
 
+#include <gtest/gtest.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include "triprtd/transport/topics.h"
 
 namespace triprtd::testing::dds {
+
+/// The nine wire types, for typed test suites.
+using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest, PlanResult,
+                                   KneeCommand, KneeTorque, Health>;
+
+/// `sample` serialised by fastddsgen's own TopicDataType: the bytes on the wire.
+template <typename T>
+eprosima::fastrtps::rtps::SerializedPayload_t Serialize(T sample) {
+  typename transport::TopicTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return payload;
+}
 
 template <typename T>
 T MakeSample();

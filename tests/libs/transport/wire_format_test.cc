@@ -20,19 +20,12 @@ namespace {
 
 using testing::dds::MakeSample;
 
-template <typename T>
-eprosima::fastrtps::rtps::SerializedPayload_t Serialize(T sample) {
-  typename TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
-  EXPECT_TRUE(type.serialize(&sample, &payload));
-  return payload;
-}
+using testing::dds::Serialize;
 
 template <typename T>
 class TransportWireTypedTest : public ::testing::Test {};
 
-using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest,
-                                   PlanResult, KneeCommand, KneeTorque, Health>;
+using testing::dds::WireTypes;
 TYPED_TEST_SUITE(TransportWireTypedTest, WireTypes);
 
 // RTPS encapsulation identifier CDR_LE = 0x0001 (XCDR2 would be 0x0007 / 0x0009 / 0x000b),

@@ -24,7 +24,7 @@ fs::path ScratchDir(const std::string& name) {
   return dir;
 }
 
-const RecordedTopic kTorque{"KneeTorque", "triprtd::KneeTorque", "reliable_keep_last"};
+const RecordedTopic kTorque{"KneeTorque", "triprtd::KneeTorque", "reliable_stream"};
 const RecordedTopic kHealth{"Health", "triprtd::Health", "health"};
 
 std::vector<std::uint8_t> Payload(int i, std::size_t size = 24) {

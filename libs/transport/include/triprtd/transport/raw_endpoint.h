@@ -82,6 +82,9 @@ class RawReader {
 
   /// The next received sample with data, oldest first; nullopt if none.
   std::optional<RawSample> TakeNext();
+  /// Appends every received sample with data to `out`, in the order the reader hands them out
+  /// (per instance, oldest first), taking them in one call; returns how many.
+  std::size_t TakeAll(std::vector<RawSample>* out);
   bool WaitFor(std::chrono::nanoseconds timeout);
   int matched() const;
   bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const;

@@ -16,6 +16,7 @@ namespace triprtd::transport {
 /// Endpoint QoS profile names in deploy/dds/profiles.xml (each exists as data_writer and
 /// data_reader profile).
 inline constexpr std::string_view kReliableKeepLast = "reliable_keep_last";
+inline constexpr std::string_view kReliableStream = "reliable_stream";
 inline constexpr std::string_view kBestEffortSensor = "best_effort_sensor";
 inline constexpr std::string_view kHealthQos = "health";
 
@@ -33,15 +34,18 @@ struct TopicTraits;
   }
 
 // Lockstep co-simulation: the simulator waits for the torque of every tick, so a lost state
-// would stall it — reliable. (best_effort_sensor remains for a free-running robot's stream.)
-TRIPRTD_TOPIC(SensorState, kReliableKeepLast);
+// would stall it — reliable; and at one sample per tick a reader that lost a datagram must
+// still find it in the writer's history when it asks again (reliable_stream: 1024 deep,
+// 5 ms heartbeats), or a second reader such as the recorder misses it for good.
+// (best_effort_sensor remains for a free-running robot's stream.)
+TRIPRTD_TOPIC(SensorState, kReliableStream);
 TRIPRTD_TOPIC(StumbleEvent, kReliableKeepLast);
 TRIPRTD_TOPIC(TrialOutcome, kReliableKeepLast);
 TRIPRTD_TOPIC(HumanPrediction, kReliableKeepLast);
 TRIPRTD_TOPIC(PlanRequest, kReliableKeepLast);
 TRIPRTD_TOPIC(PlanResult, kReliableKeepLast);
 TRIPRTD_TOPIC(KneeCommand, kReliableKeepLast);
-TRIPRTD_TOPIC(KneeTorque, kReliableKeepLast);  // lockstep: the simulator waits for every torque
+TRIPRTD_TOPIC(KneeTorque, kReliableStream);  // lockstep: the simulator waits for every torque
 TRIPRTD_TOPIC(Health, kHealthQos);
 
 #undef TRIPRTD_TOPIC
