@@ -40,7 +40,7 @@ nlohmann::json InfoJson(const fs::path& file, const mcap::Info& info) {
                            ? info.statistics.channel_message_counts.at(c.id)
                            : 0;
     channels.push_back({{"id", c.id}, {"topic", c.topic}, {"type", schema_names[c.schema_id]},
-                        {"encoding", c.message_encoding}, {"messages", count}});
+                        {"encoding", c.message_encoding}, {"messages", count}, {"metadata", c.metadata}});
   }
   nlohmann::json metadata = nlohmann::json::object();
   for (const auto& m : info.metadata) metadata[m.name] = m.entries;

@@ -15,7 +15,9 @@ work="$(mktemp -d)"
 mkdir -p "$work/logs"
 trap 'rm -rf "$work"' EXIT
 # Step length 1, K_h index 5 (feasible on the small bundle): 1 sampled and 2 audit trials.
-sed '/^driver:/,$d' deploy/system/loopback.yaml >"$work/system.yaml"
+# The system file's services, its recorder replaced by one that leaves Health out.
+sed '/^driver:/,$d' deploy/system/loopback.yaml |
+  awk '/^  - name: recorder/{skip=1; next} skip && /^(  - name:|driver:)/{skip=0} !skip' >"$work/system.yaml"
 cat >>"$work/system.yaml" <<YAML
   - name: recorder
     binary: triprtd_recorder

@@ -130,6 +130,7 @@ size=$(stat -c %s "$rec/experiment.mcap")
   echo "|---|---|---|---|---|"
   printf '%s' "$sent_rows"
   echo
+  jq -r '"- The recorder during that run: \(.cpu_s * 10 | round / 10) s CPU in \(.wall_s | round) s (\(.cpu_s / .wall_s * 100 | round) % of one core), \(.recorded) of \(.received) received samples recorded."' "$rec/experiment_recorder.json"
   echo "- Reference MCAP reader (@mcap/core 2.2.2, indexed and streamed, CRCs checked): **$check**."
   echo "- Round trip (replayed as fast as possible, recorded again): **$roundtrip**."
   jq -r '"- Recorder throughput during the round trip: \(.messages) messages in \(.seconds * 100 | round / 100) s = **\(.msgs_per_s | round) messages/s, \(.mb_per_s * 100 | round / 100) MB/s** of payload (recorder CPU \(.cpu_s * 10 | round / 10) s)."' <<<"$throughput"
