@@ -349,7 +349,21 @@ std::string ArbiterService::Summary() const {
   return s.str();
 }
 
+void ArbiterService::WaitForWorkers(transport::StopSignal& stop) {
+  const int n = settings_.workers;
+  const auto deadline = std::chrono::steady_clock::now() + settings_.startup_wait;
+  while (!stop.stop_requested() && std::chrono::steady_clock::now() < deadline) {
+    if (requests_.matched() >= n && results_.matched() >= n) return;
+    (void)requests_.WaitForMatched(n, std::chrono::milliseconds(100));
+  }
+  if (requests_.matched() < n || results_.matched() < n) {
+    spdlog::warn("arbiter: after {} ms, {} of {} workers read PlanRequest and {} write PlanResult; serving anyway",
+                 settings_.startup_wait.count(), requests_.matched(), n, results_.matched());
+  }
+}
+
 void ArbiterService::Run(transport::StopSignal& stop) {
+  WaitForWorkers(stop);
   SetReady();
   while (!stop.stop_requested()) Poll(std::chrono::milliseconds(20));
   FinishOpenRound();

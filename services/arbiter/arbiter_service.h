@@ -34,6 +34,9 @@ class ArbiterService {
     arbiter::RequestSettings request;  ///< cost, preferred k_p, deadline (also the solver budget), solver
     double pending_timeout_s = 3.0;    ///< an unjoined event/prediction is dropped after this [s]
     std::size_t max_pending = 64;      ///< unjoined rounds kept at most (the oldest goes first)
+    /// Run waits this long at start for every worker's PlanRequest reader and PlanResult writer
+    /// to be matched (a volatile PlanRequest written before would never reach that worker).
+    std::chrono::milliseconds startup_wait{10000};
     transport::EndpointOptions events, predictions, results, requests, commands;  ///< defaults: topics.h
   };
   struct Stats {
@@ -52,13 +55,15 @@ class ArbiterService {
   static Result<std::unique_ptr<ArbiterService>> Create(const transport::Participant& participant,
                                                          transport::HealthPublisher* health, Settings settings);
 
-  /// Sets Health OK, then serves until `stop` is requested; decides a round still open (so
+  /// Waits (up to settings.startup_wait) until every worker is matched both ways, sets Health
+  /// OK, then serves until `stop` is requested; decides a round still open (so
   /// its command is written) and logs a summary, the results' statistics included.
   void Run(transport::StopSignal& stop);
   /// One step: waits up to `timeout` (less while a round's deadline is nearer) for the input
   /// the service needs next, takes everything that arrived, and advances the round.
   void Poll(std::chrono::nanoseconds timeout);
   void SetReady();
+  void WaitForWorkers(transport::StopSignal& stop);
   /// Decides the open round now, if there is one (used at shutdown).
   void FinishOpenRound();
 

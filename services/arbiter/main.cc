@@ -39,11 +39,17 @@ int main(int argc, char** argv) {
                  "A StumbleEvent whose HumanPrediction has not come after this long is answered KNEE_FALLBACK [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  int startup_wait_ms = 10000;
+  app.add_option("--startup-wait-ms", startup_wait_ms,
+                 "At start, wait this long for every worker to be matched before serving [ms]")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 600000));
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
   settings.request.deadline_s = 1e-3 * deadline_ms;
   settings.request.solver = solver == "ipopt" ? SOLVER_IPOPT : SOLVER_EXACT;
   settings.request.cost = cost == "preferred" ? COST_PREFERRED : cost == "knee_work" ? COST_KNEE_WORK : COST_ZERO;
   settings.pending_timeout_s = pending_timeout_s;
+  settings.startup_wait = std::chrono::milliseconds(startup_wait_ms);
   try {
     Result<services::ServiceRuntime> rt = services::StartService(options, name);
     if (!rt) return services::Refuse(name, rt.error().message);

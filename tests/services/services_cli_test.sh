@@ -75,7 +75,7 @@ expect_refusal "$arbiter" "--preferred-kp" --preferred-kp 1.5
 expect_refusal "$arbiter" "--bundle" --bundle out/bundle   # it loads no bundle
 expect_refusal "$arbiter" "'nosuch'" --profile nosuch --domain "$domain"
 expect_refusal "$arbiter" "$work/none.xml" --profiles "$work/none.xml"
-expect_clean_stop "$arbiter" TERM --workers 3
+expect_clean_stop "$arbiter" TERM --workers 3 --startup-wait-ms 0  # no workers run here
 
 # human_prediction
 expect_help "$prediction"

@@ -5,7 +5,7 @@ set(system_bundle ${CMAKE_CURRENT_BINARY_DIR}/small_bundle)
 add_test(NAME system.bundle
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/small_bundle.sh $<TARGET_FILE:triprtd_offline> ${system_bundle})
 set_tests_properties(system.bundle PROPERTIES FIXTURES_SETUP system_bundle TIMEOUT 300 LABELS system)
-foreach(case loopback netns)
+foreach(case loopback netns realtime)
   add_test(NAME system.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/system_test.sh $<TARGET_FILE:triprtd_launch> ${system_bundle} ${case}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

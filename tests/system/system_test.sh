@@ -8,6 +8,9 @@
 #   loopback  deploy/system/loopback.yaml on a test-unique domain
 #   netns     deploy/system/multi_host_netns.yaml: workers in one network namespace, the rest in
 #             another, joined by veth (exit 77 = SKIP where namespaces cannot be created)
+#   realtime  deploy/system/loopback.yaml with the driver in real-time mode only (one step length,
+#             +0 and +100 ms added latency): simulated time runs on; the plan is applied only after
+#             it has arrived and the added latency has passed
 # Usage: system_test.sh LAUNCH_BINARY BUNDLE_DIR CASE
 source "$(dirname "$0")/../support/cli_test_prelude.sh"
 bundle_dir="$2"
@@ -19,7 +22,7 @@ export TRIPRTD_OUT="$work"  # the system file's recorder writes below it
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 
 case "$case_name" in
-loopback) system=deploy/system/loopback.yaml ;;
+loopback | realtime) system=deploy/system/loopback.yaml ;;
 netns)
   netns="$src/deploy/netns/netns.sh"
   if ! reason=$("$netns" check 2>&1); then echo "SKIP: $reason"; exit 77; fi
@@ -33,6 +36,9 @@ esac
 # The system file with the driver's run shortened and its report in the scratch folder: the
 # file's services as they are, its driver block replaced.
 args='[--workers, "10", --out, '"$work/report"', --sampled, "1", --audit, "2", --oracle-grid, "0", --compare-in-process, --discovery-timeout-s, "30"]'
+if [ "$case_name" = realtime ]; then
+  args='[--workers, "10", --out, '"$work/report"', --real-time-only, --real-time-latencies, "0", "100", --only-step-lengths, "1", --discovery-timeout-s, "30"]'
+fi
 sed '/^driver:/,$d' "$system" >"$work/system.yaml"
 {
   echo "driver:"
@@ -68,6 +74,21 @@ leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
 # The outcomes.
+if [ "$case_name" = realtime ]; then
+  r="$work/report/realtime.json"
+  [ -s "$r" ] || fail "no realtime.json written"
+  jq -e 'length == 2' "$r" >/dev/null || fail "expected two real-time runs: $(jq -c . "$r")"
+  # The plan is applied only once it has arrived and the added latency has passed.
+  jq -e '.[1].added_latency_ms == 100 and .[1].plan_applied_median_ms >= 100' "$r" >/dev/null \
+    || fail "at +100 ms a plan was applied early: $(jq -c '.[1]' "$r")"
+  jq -e '.[0].plan_applied_median_ms < .[1].plan_applied_median_ms' "$r" >/dev/null || fail "latency had no effect"
+  # Every K_h with a recovery plan at +0 ms recovers (the deterministic run certifies them).
+  jq -e '.[0].recovery_plans > 0 and .[0].recovered >= .[0].recovery_plans' "$r" >/dev/null \
+    || fail "at +0 ms a planned recovery failed: $(jq -c '.[0]' "$r")"
+  echo "[ measured ] $(jq -c . "$r")"
+  echo "PASS: system $case_name"
+  exit 0
+fi
 r="$work/report/report.json"
 [ -s "$r" ] || fail "no report written"
 jq -e '.feasible_k_h > 0' "$r" >/dev/null || fail "no feasible K_h"
