@@ -85,7 +85,7 @@ struct RecorderService::State {
 RecorderService::RecorderService(std::unique_ptr<State> state) : state_(std::move(state)) {}
 
 RecorderService::~RecorderService() {
-  // The readers first: no listener callback runs after this.
+  // Stop receiving (readers unmatched at once) before the recording is closed.
   if (state_) state_->readers.clear();
 }
 
