@@ -69,7 +69,7 @@ class ByteWriter {
   /// Map<uint16, uint64>.
   void U16U64Map(const std::map<std::uint16_t, std::uint64_t>& map);
 
-  /// Writes the opcode and a placeholder length; returns the position for EndRecord.
+  /// Writes the opcode and a zero length that EndRecord fills in; returns the position for it.
   std::size_t BeginRecord(Op op);
   /// Patches the content length of the record begun at `begin`; returns the record's full size.
   std::uint64_t EndRecord(std::size_t begin);
