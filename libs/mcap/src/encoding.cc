@@ -77,26 +77,27 @@ bool ByteReader::Take(std::uint64_t n, Bytes* out) {
   return true;
 }
 
-bool ByteReader::String(std::string* s) {
+bool ByteReader::Prefixed(Bytes* out) {
   std::uint32_t length = 0;
-  Bytes bytes;
   const std::size_t start = pos_;
-  if (!U32(&length) || !Take(length, &bytes)) {
+  if (!U32(&length) || !Take(length, out)) {
     pos_ = start;
     return false;
   }
+  return true;
+}
+
+bool ByteReader::String(std::string* s) {
+  Bytes bytes;
+  if (!Prefixed(&bytes)) return false;
   s->assign(bytes.begin(), bytes.end());
   return true;
 }
 
 bool ByteReader::StringMap(std::map<std::string, std::string>* map) {
-  std::uint32_t length = 0;
   Bytes bytes;
   const std::size_t start = pos_;
-  if (!U32(&length) || !Take(length, &bytes)) {
-    pos_ = start;
-    return false;
-  }
+  if (!Prefixed(&bytes)) return false;
   map->clear();
   ByteReader entries(bytes);
   while (entries.remaining() > 0) {
@@ -113,10 +114,10 @@ bool ByteReader::StringMap(std::map<std::string, std::string>* map) {
 }
 
 bool ByteReader::U16U64Map(std::map<std::uint16_t, std::uint64_t>* map) {
-  std::uint32_t length = 0;
   Bytes bytes;
   const std::size_t start = pos_;
-  if (!U32(&length) || !Take(length, &bytes) || length % 10 != 0) {
+  if (!Prefixed(&bytes)) return false;
+  if (bytes.size() % 10 != 0) {  // entries of uint16 key + uint64 value
     pos_ = start;
     return false;
   }

@@ -106,6 +106,9 @@ class ByteReader {
   bool U64(std::uint64_t* v) { return Fixed(v, 8); }
   /// `n` bytes as a view into the underlying buffer.
   bool Take(std::uint64_t n, Bytes* out);
+  /// uint32 length + that many bytes (the body of a String, Map or Array); on failure the
+  /// position is unchanged.
+  bool Prefixed(Bytes* out);
   /// uint32 length + bytes (String, and Schema.data which has the same layout).
   bool String(std::string* s);
   bool StringMap(std::map<std::string, std::string>* map);
