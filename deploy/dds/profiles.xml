@@ -162,10 +162,11 @@
     </data_reader>
 
     <!-- SensorState and KneeTorque in lockstep: one sample per 1 ms control tick, every one
-         awaited. Keep last 1024 (a second at the tick rate) with 5 ms heartbeats, so a reader
-         that lost a datagram (the recorder, descheduled on a busy machine) gets it
-         retransmitted: with keep last 8 and the default 3 s heartbeat it was gone from the
-         writer's history before the reader could ask (6 of 703 780 torques, measured). -->
+         awaited. Keep last 1024, so a reader that lost a datagram (the recorder, descheduled on
+         a busy machine) still finds it in the writer's history when the next heartbeat makes it
+         ask: with keep last 8 it was gone first (6 of 703 780 torques lost, measured). The
+         heartbeat stays Fast DDS's default: 5 ms heartbeats with this depth made the tracker and
+         the recorder retransmit to each other at full CPU once the machine was loaded. -->
     <data_writer profile_name="reliable_stream">
       <topic>
         <historyQos>
@@ -190,12 +191,6 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <times>
-        <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>5000000</nanosec>
-        </heartbeatPeriod>
-      </times>
     </data_writer>
     <data_reader profile_name="reliable_stream">
       <topic>

@@ -35,8 +35,8 @@ struct TopicTraits;
 
 // Lockstep co-simulation: the simulator waits for the torque of every tick, so a lost state
 // would stall it — reliable; and at one sample per tick a reader that lost a datagram must
-// still find it in the writer's history when it asks again (reliable_stream: 1024 deep,
-// 5 ms heartbeats), or a second reader such as the recorder misses it for good.
+// still find it in the writer's history when it asks again (reliable_stream: 1024 deep), or
+// a second reader such as the recorder misses it for good.
 // (best_effort_sensor remains for a free-running robot's stream.)
 TRIPRTD_TOPIC(SensorState, kReliableStream);
 TRIPRTD_TOPIC(StumbleEvent, kReliableKeepLast);
