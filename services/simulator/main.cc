@@ -108,25 +108,27 @@ int main(int argc, char** argv) {
                    "), k_h drawn in it; simulated time runs with the wall clock from the catch, the knee is nominal "
                    "until the plan arrives and the added latency has passed. Nominal knee throughout: " +
                    std::to_string(nominal_ok) + " / " + std::to_string(k_hs.size()) + " recover.\n\n"
-                   "| added latency [ms] | recovered | with a recovery plan | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|\n";
+                   "| added latency [ms] | recovered | with a recovery plan | without a KneeCommand | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|---|\n";
     for (int latency : latencies) {
-      int ok = 0, planned = 0;
+      int ok = 0, planned = 0, without = 0;
       std::vector<double> applied;
       for (const Stumble& x : k_hs) {
         const auto o = (*dds)->RealTimeTrial(steps[x.s], x.s, reach::UniformSubinterval(x.ih, settings.subintervals),
                                              x.k_h, std::chrono::milliseconds(latency));
         ok += o.recovered;
         planned += o.recovery_command;
+        without += !o.command_received;
         if (o.plan_applied_after_ms >= 0) applied.push_back(o.plan_applied_after_ms);
       }
       std::sort(applied.begin(), applied.end());
       const double median = applied.empty() ? 0 : applied[applied.size() / 2];
       const double max = applied.empty() ? 0 : applied.back();
       char line[256];
-      std::snprintf(line, sizeof line, "| %d | %d / %zu | %d | %.1f | %.1f |\n", latency, ok, k_hs.size(), planned, median, max);
+      std::snprintf(line, sizeof line, "| %d | %d / %zu | %d | %d | %.1f | %.1f |\n", latency, ok, k_hs.size(), planned, without,
+                    median, max);
       real_time_md += line;
       real_time_json.push_back({{"added_latency_ms", latency}, {"trials", k_hs.size()}, {"recovered", ok},
-                                {"recovery_plans", planned}, {"plan_applied_median_ms", median}, {"plan_applied_max_ms", max},
+                                {"recovery_plans", planned}, {"without_command", without}, {"plan_applied_median_ms", median}, {"plan_applied_max_ms", max},
                                 {"nominal_knee_recovered", nominal_ok}});
       std::printf("simulator: real time, +%d ms: %d / %zu recovered\n", latency, ok, k_hs.size());
       std::fflush(stdout);

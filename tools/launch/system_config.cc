@@ -134,12 +134,24 @@ void CheckProfileDefined(const ConfigNode& node, std::string_view key, const std
   node.Throw(key, "participant profile '" + profile + "' is not defined in " + list);
 }
 
+std::string Substitute(std::string text, int index, int count) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"{i}", std::to_string(index)},
+                                 std::pair<std::string, std::string>{"{n}", std::to_string(count)}}) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+      text.replace(at, from.size(), to);
+    }
+  }
+  return text;
+}
+
 ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, const LoadOptions& options,
                          bool driver) {
   if (driver) {
-    node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile", "bundle_flags"});
+    node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile", "bundle_flags",
+                            "domain_offset"});
   } else {
-    node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile", "bundle_flags"});
+    node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile", "bundle_flags",
+                            "domain_offset"});
   }
   ServiceSpec s;
   s.name = node.GetString("name");
@@ -153,6 +165,12 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, con
   }
   s.args = Strings(node, "args");
   s.bundle_flags = node.GetBoolOr("bundle_flags", true);
+  // A second domain splits the system, e.g. the workers behind a fault-injecting bridge.
+  s.domain_offset = node.GetIntOr("domain_offset", 0);
+  if (s.domain_offset < 0 || system.domain + static_cast<std::uint32_t>(s.domain_offset) > kMaxDomainId) {
+    node.Throw("domain_offset", "domain " + std::to_string(system.domain) + " + " + std::to_string(s.domain_offset) +
+                                    " must be in [0, " + std::to_string(kMaxDomainId) + "]");
+  }
   s.netns = String(node, "netns", "");
   if (!s.netns.empty()) {
     // sbin is not on every PATH (ctest's, sudo's); iproute2 lives there.
@@ -165,25 +183,20 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, con
                               "; create it with deploy/netns/netns.sh up)");
     }
   }
+  // {i} and {n} as in args: a file per instance, e.g. each worker's DDS Security identity
+  // (deploy/security). Every instance's file must exist and define the profile.
   for (const std::string& file : Strings(node, "extra_profiles")) {
-    s.extra_profiles.push_back(ExistingFile(node, "extra_profiles", file));
+    for (int i = 0; i < s.count; ++i) (void)ExistingFile(node, "extra_profiles", Substitute(file, i, s.count));
+    s.extra_profiles.push_back(fs::absolute(file).lexically_normal().string());
   }
   s.profile = String(node, "profile", "");
   if (s.profile.empty()) s.profile = system.profile;
-  std::vector<std::string> files{system.profiles};
-  files.insert(files.end(), s.extra_profiles.begin(), s.extra_profiles.end());
-  CheckProfileDefined(node, node.Has("profile") ? "profile" : "name", s.profile, files);
-  return s;
-}
-
-std::string Substitute(std::string text, int index, int count) {
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"{i}", std::to_string(index)},
-                                 std::pair<std::string, std::string>{"{n}", std::to_string(count)}}) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
-      text.replace(at, from.size(), to);
-    }
+  for (int i = 0; i < s.count; ++i) {
+    std::vector<std::string> files{system.profiles};
+    for (const std::string& file : s.extra_profiles) files.push_back(Substitute(file, i, s.count));
+    CheckProfileDefined(node, node.Has("profile") ? "profile" : "name", s.profile, files);
   }
-  return text;
+  return s;
 }
 
 ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool driver) {
@@ -197,12 +210,13 @@ ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool 
   if (!s.netns.empty()) p.argv = {s.ip_command.string(), "netns", "exec", s.netns};
   p.argv.push_back(s.binary.string());
   for (const std::string& arg : s.args) p.argv.push_back(Substitute(arg, index, s.count));
-  p.argv.insert(p.argv.end(), {"--profiles", c.profiles, "--profile", s.profile, "--domain", std::to_string(c.domain)});
+  p.argv.insert(p.argv.end(), {"--profiles", c.profiles, "--profile", s.profile, "--domain",
+                                 std::to_string(c.domain + static_cast<std::uint32_t>(s.domain_offset))});
   if (s.bundle_flags) p.argv.insert(p.argv.end(), {"--bundle", c.bundle, "--config", c.config});
   p.argv.insert(p.argv.end(), {"--instance", p.instance});
   for (const std::string& file : s.extra_profiles) {
     p.argv.push_back("--extra-profiles");
-    p.argv.push_back(file);
+    p.argv.push_back(Substitute(file, index, s.count));
   }
   return p;
 }

@@ -22,9 +22,10 @@ struct ServiceSpec {
   std::vector<std::string> args;         ///< before {i}/{n} substitution
   std::string netns;                     ///< empty: the launcher's own namespace
   std::filesystem::path ip_command;      ///< iproute2's `ip`, when netns is set
-  std::vector<std::string> extra_profiles;  ///< absolute paths, passed as --extra-profiles
+  std::vector<std::string> extra_profiles;  ///< absolute paths before {i}/{n}, passed as --extra-profiles
   std::string profile;                   ///< participant profile (the file's `profile` if not set)
   bool bundle_flags = true;              ///< append --bundle/--config (services that load the bundle)
+  int domain_offset = 0;                 ///< this service's domain = the system's + offset
 };
 
 struct SystemConfig {

@@ -70,6 +70,17 @@ driver: {name: sleeper, binary: bash}")" "driver.name: duplicate"
     "services[0].profile: participant profile 'no_such_profile' is not defined"
   expect_refused "$(system env <<< "services: [{name: a, binary: bash, netns: \"\${TRIPRTD_UNSET_$$}\"}]")" \
     "services[0].netns: environment variable TRIPRTD_UNSET_$$ is not set"
+  expect_refused "$(system offset <<< "services: [{name: a, binary: bash, domain_offset: 300}]")" \
+    "services[0].domain_offset: domain $domain + 300 must be in [0, 232]"
+  # extra_profiles with {i}: a file per instance (deploy/security identities); each must exist.
+  for i in 0 1; do echo '<dds/>' > "$work/site_$i.xml"; done
+  per=$(system per <<< "services: [{name: w, binary: bash, count: 2, extra_profiles: [\"$work/site_{i}.xml\"]}]")
+  launch "$per" --dry-run
+  [[ $rc == 0 ]] || fail "dry run (extra_profiles {i}): $(cat "$work/err.txt")"
+  grep -q -- "--instance w_0 --extra-profiles $work/site_0.xml" "$work/out.txt" || fail "{i}: $(cat "$work/out.txt")"
+  grep -q -- "--instance w_1 --extra-profiles $work/site_1.xml" "$work/out.txt" || fail "{i}: $(cat "$work/out.txt")"
+  rm "$work/site_1.xml"
+  expect_refused "$per" "services[0].extra_profiles: file not found: $work/site_1.xml"
   expect_refused "$(system empty <<< "services: []")" "services: expected a non-empty list"
   expect_refused "$(system yaml <<< "services: [a, b")" "not valid YAML"
   # --domain out of range, and a valid file under --dry-run (starts nothing).
@@ -80,6 +91,12 @@ driver: {name: sleeper, binary: bash}")" "driver.name: duplicate"
   [[ $(wc -l < "$work/out.txt") == 3 ]] || fail "dry run lists $(wc -l < "$work/out.txt") processes"
   grep -q -- "--domain 5 --bundle $work --config $work/offline.yaml --instance sleeper_1" "$work/out.txt" ||
     fail "common flags: $(cat "$work/out.txt")"
+  # domain_offset: that service alone on domain + offset.
+  split=$(system split <<< "services: [$SLEEPER, {name: far, binary: bash, domain_offset: 1}]")
+  launch "$split" --dry-run --domain 5
+  [[ $rc == 0 ]] || fail "dry run (domain_offset): $(cat "$work/err.txt")"
+  grep -q -- "--domain 6 .*--instance far_0" "$work/out.txt" || fail "domain_offset: $(cat "$work/out.txt")"
+  grep -q -- "--domain 5 .*--instance sleeper_0" "$work/out.txt" || fail "domain_offset leaked: $(cat "$work/out.txt")"
   ;;
 driver)
   # The driver's exit code is the launcher's; every service gets SIGTERM and is gone after.

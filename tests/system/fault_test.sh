@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# Fault injection (issue 9), bounded: the deployment under the launcher with the 10 planner
+# workers on a second DDS domain behind triprtd_fault_bridge, which also runs the arbiter as
+# its child. The simulator runs a short experiment (2 step lengths × 10 K̄h, deterministic, then
+# real time at +0, +10 and +50 ms: 80 planning rounds) while the bridge goes through its schedule:
+# dropped, duplicated, reordered, stale and delayed PlanResults; the arbiter stopped mid-round
+# and killed mid-trial, each time started again; then workers killed mid-plan until 1, 3 and 9
+# of the 10 are dead. Asserts:
+#   - every round the arbiter started was decided by the deadline, as a recovery from a result
+#     forwarded for that round in time (the lowest feasible K̄p of those), or as an explicit
+#     fallback when none was feasible in time (fault_oracle.h): 0 violations;
+#   - every fault of the schedule had its rounds, and the faults really happened (counts);
+#   - the experiment kept going: the simulator ran to its end (exit 0) with its report, and
+#     only rounds that fell into an arbiter restart went without a KneeCommand;
+#   - the launcher reports exactly the 9 killed workers, every other process stopped cleanly,
+#     no process and no /dev/shm file is left.
+# Usage: fault_test.sh BUILD_DIR BUNDLE_DIR [SCHEDULE]
+source "$(dirname "$0")/../support/cli_test_prelude.sh"
+build="$1"
+bundle_dir="$2"
+schedule="${3:-none:1,drop:5,duplicate:4,reorder:4,stale:4,delay:4,arbiter_term:2,arbiter_kill:2,kill1:4,kill3:4,kill9:4}"
+cd "$src"
+# TRIPRTD_KEEP=DIR keeps the scratch folder (logs, status, the bridge's per-round report) there.
+if [ -n "${TRIPRTD_KEEP:-}" ]; then trap 'rm -rf "$TRIPRTD_KEEP"; cp -r "$work" "$TRIPRTD_KEEP"; rm -rf "$work"' EXIT; fi
+domain=$((100 + $$ % 100))  # the workers are on domain + 1
+[ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
+bridge="$build/tests/system/triprtd_fault_bridge"
+launch="$build/tools/launch/triprtd_launch"
+for b in "$bridge" "$launch" "$build/services/arbiter/triprtd_arbiter"; do [ -x "$b" ] || fail "missing $b"; done
+
+cat >"$work/system.yaml" <<EOF
+domain: $domain
+profiles: deploy/dds/profiles.xml
+profile: loopback_udp
+services:
+  - name: planner_worker
+    binary: triprtd_planner_worker
+    count: 10
+    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    domain_offset: 1
+  - name: human_prediction
+    binary: triprtd_human_prediction
+    bundle_flags: false
+  - name: knee_tracker
+    binary: triprtd_knee_tracker
+  - name: fault_bridge
+    binary: $bridge
+    bundle_flags: false
+    args: [--arbiter-binary, $build/services/arbiter/triprtd_arbiter, --launch-status, $work/status.json,
+           --report, $work/faults.json, --deadline-ms, "200", --schedule, "$schedule"]
+driver:
+  name: simulator
+  binary: triprtd_simulator
+  args: [--workers, "10", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
+         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "50"]
+EOF
+mkdir -p "$work/logs"
+ls /dev/shm | sort >"$work/shm_before"
+
+set +e
+timeout 280 "$launch" "$work/system.yaml" --on-failure keep --bundle "$bundle_dir/bundle" \
+  --config "$bundle_dir/offline.yaml" --status-file "$work/status.json" --log-dir "$work/logs" >"$work/launch.txt" 2>&1
+rc=$?
+set -e
+cat "$work/launch.txt"
+show_logs() { tail -n 30 "$work/logs/fault_bridge_0.log" "$work/logs/simulator_0.log"; }
+# The launcher says 1: services (the killed workers) exited unexpectedly; the driver's own code
+# is in the status file.
+[ "$rc" -eq 1 ] || { show_logs; fail "launcher exit $rc, expected 1 (the killed workers)"; }
+jq -e '.processes[] | select(.driver) | .exit_code == 0' "$work/status.json" >/dev/null \
+  || { show_logs; fail "the simulator did not run to its end: $(jq -c '.processes[] | select(.driver)' "$work/status.json")"; }
+
+f="$work/faults.json"
+[ -s "$f" ] || { show_logs; fail "the bridge wrote no report"; }
+sed -n '/^fault_bridge: [0-9]* rounds/,$p' "$work/logs/fault_bridge_0.log"
+
+# No round decided against the rules.
+jq -e '.violations | length == 0' "$f" >/dev/null || fail "violations: $(jq -c .violations "$f")"
+jq -e '[.by_fault[].lost] | add == 0' "$f" >/dev/null || fail "rounds started but never decided: $(jq -c .by_fault "$f")"
+# Every phase had its rounds in which the fault bit (a feasible result duplicated, reordered,
+# delayed or injected stale; the arbiter killed during trials; …), and each fault happened.
+jq -e '.phases_completed == .phases' "$f" >/dev/null \
+  || fail "the experiment ended in phase $(jq .phases_completed "$f") of $(jq .phases "$f"): $(jq -c .by_fault "$f")"
+IFS=, read -ra phases <<<"$schedule"
+for p in "${phases[@]}"; do
+  name=${p%%:*} n=${p##*:}
+  jq -e --arg f "$name" --argjson n "$n" '.by_fault[$f].effective >= $n' "$f" >/dev/null \
+    || fail "fault $name: $(jq -c --arg f "$name" '.by_fault[$f]' "$f"), expected $n rounds in which it bit"
+done
+count() { jq "[.by_fault[].$1] | add" "$f"; }
+has() { [[ ",$schedule" == *",$1:"* ]]; }
+if has drop; then [ "$(count results_dropped)" -gt 0 ] || fail "no result was dropped"; fi
+if has duplicate; then [ "$(count results_duplicated)" -gt 0 ] || fail "no result was duplicated"; fi
+if has delay; then [ "$(count results_delayed)" -gt 0 ] || fail "no result was delayed"; fi
+if has stale; then [ "$(count stale_injected)" -gt 0 ] || fail "no stale result was injected"; fi
+restarts=0
+for p in "${phases[@]}"; do [[ $p == arbiter_* ]] && restarts=$((restarts + ${p##*:})); done
+jq -e --argjson n "$((restarts + 1))" '.arbiter_starts == $n' "$f" >/dev/null \
+  || fail "arbiter started $(jq .arbiter_starts "$f") times, expected $((restarts + 1))"
+if has kill9; then
+  jq -e '.workers_killed | length == 9' "$f" >/dev/null || fail "killed $(jq -c .workers_killed "$f"), expected 9"
+  # The bridge killed no fault rounds' worth of the wrong thing: the launcher saw those 9 pids
+  # die by SIGKILL, and every other process stop cleanly.
+  for pid in $(jq -r '.workers_killed_pids[]' "$f"); do
+    jq -e --argjson p "$pid" '.processes[] | select(.pid == $p) | .signal == "SIGKILL" and .service == "planner_worker"' \
+      "$work/status.json" >/dev/null || fail "killed pid $pid is not a SIGKILLed worker in the launcher's status"
+  done
+  jq -e --argjson k "$(jq -c .workers_killed_pids "$f")" \
+    '[.processes[] | select((.pid | IN($k[])) | not) | select(.killed or (.signal != null and .signal != "SIGTERM") or ((.exit_code // 0) != 0 and (.exit_code // 0) != 143))] | length == 0' \
+    "$work/status.json" >/dev/null || fail "a process other than the killed workers ended badly: $(jq -c '.processes[] | {instance, exit_code, signal, killed}' "$work/status.json")"
+fi
+
+# The experiment kept going: its report is there, with the deterministic run and the three
+# real-time runs; rounds without a KneeCommand only where an arbiter restart was under way (at
+# most one per restart: a StumbleEvent written while no arbiter was matched).
+r="$work/report/report.json"
+[ -s "$r" ] || fail "the simulator wrote no report"
+jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 3' "$r" >/dev/null \
+  || fail "the experiment is incomplete: $(jq -c '.deployment | {rounds, real_time}' "$r")"
+missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
+[ "$missing" -le "$restarts" ] || fail "$missing rounds without a KneeCommand, more than the $restarts arbiter restarts"
+started=$(jq .rounds_total "$f")
+[ $((started + missing)) -eq 80 ] || fail "$started rounds started + $missing without a command != the 80 stumbles"
+
+# Nothing left behind.
+for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
+  if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
+done
+if pgrep -f "triprtd_arbiter.*--domain $domain " >/dev/null; then fail "an arbiter of the bridge is still running"; fi
+ls /dev/shm | sort >"$work/shm_after"
+leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+[ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
+
+echo "[ measured ] $(jq -c '{rounds_total, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
+echo "[ measured ] simulator: $(jq -c '.deployment | {rounds, missing_commands, fallbacks, real_time: [.real_time[] | {added_latency_ms, recovered, trials, recovery_plans, without_command}]}' "$r")"
+grep -h "arbiter: .*rounds:" "$work/logs/fault_bridge_0.log" | sed 's/^/[ arbiter summary ] /' || true
+echo "PASS: system faults"
