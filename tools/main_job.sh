@@ -12,7 +12,8 @@
 # out/recordings/experiment.mcap. (4) Record and replay: sent against recorded, the reference
 # MCAP reader, the recording replayed and recorded again, the recorder's throughput and CPU
 # overhead (tools/replay/record_replay_report.sh) into out/report_record/. (5) The latency
-# benchmark over the deployment (deploy/system/latency_bench.yaml). (6) The nominal RABBIT model
+# benchmark over the deployment (deploy/system/latency_bench.yaml), and again with DDS
+# Security (latency_bench_secure.yaml, identities from deploy/security). (6) The nominal RABBIT model
 # walking under joint PD into out/simulate/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,6 +42,11 @@ bash tools/replay/record_replay_report.sh "$out"
 echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command)"
 ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
   --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
+# The same with DDS Security (authentication, access control, encryption): its latency cost.
+deploy/security/make_security.sh --out "$out/security" >/dev/null
+TRIPRTD_SECURITY="$out/security" ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
+  --bundle "$out/bundle" --status-file "$out/launch_status_bench_secure.json" --log-dir "$out/logs" \
+  || echo "secure latency bench: rounds lost (see $out/logs)"
 echo "== 8/8 simulate the nominal model under joint PD"
 ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
@@ -50,6 +56,7 @@ for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.
 echo "== report: the experiment through the DDS deployment ($out/report_dds/report.md)"
 sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
 cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
+cat "$out/report_dds_secure/latency.md" 2>/dev/null || echo "(no secure latency report)"
 cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"
 cat <<TXT
 
@@ -69,7 +76,8 @@ main job done:
   $out/report/plots/ (fig2b_reachable_sets.png; fig3_trip_rtd/ and fig3_nominal/ stick figures).
 - the experiment through the DDS deployment: $out/report_dds/report.json and report.md (the
   same report, plus the deployment: latencies, the comparison with the in-process planner, the
-  real-time mode), latency.md/json (the benchmark), $out/launch_status.json (where each
+  real-time mode), latency.md/json (the benchmark; $out/report_dds_secure/ with DDS
+  Security), $out/launch_status.json (where each
   process ran) and $out/logs/ (one log per process).
 - the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove and the
   mcap CLI; \`build/tools/replay/triprtd_replay info\` lists it), its replay recorded again

@@ -1,4 +1,4 @@
-add_library(triprtd_simulator_service STATIC dds_link.cc deployment_report.cc)
+add_library(triprtd_simulator_service STATIC dds_link.cc deployment_report.cc soak_monitor.cc)
 target_include_directories(triprtd_simulator_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_simulator_service PUBLIC triprtd_service_support triprtd::experiment nlohmann_json::nlohmann_json)
 triprtd_apply_warnings(triprtd_simulator_service)

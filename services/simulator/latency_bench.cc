@@ -16,6 +16,7 @@
 
 #include "deployment_report.h"
 #include "service_support.h"
+#include "soak_monitor.h"
 #include "wire_state.h"
 #include "triprtd/common/file_io.h"
 #include "triprtd/transport/endpoint.h"
@@ -68,6 +69,20 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "Planner workers in the deployment")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--out", out_dir, "Folder for latency.json and latency.md")->capture_default_str();
   app.add_flag("--echo", echo, "Internal: run as the echo process of the bare round trip");
+  int window = 1000;
+  std::string launch_status;
+  double max_rss_growth_pct = 5.0, max_p99_ratio = 1.5;
+  bool soak = false;
+  app.add_option("--window", window, "Requests per window of the soak view (p99 per window, RSS at each end)")
+      ->capture_default_str()->check(CLI::Range(10, 1000000));
+  app.add_option("--launch-status", launch_status,
+                 "The launcher's --status-file: also sample the RSS of every process of the deployment")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--soak", soak,
+               "Fail (exit 1) if a process's RSS grows by more than --max-rss-growth-pct from the first window's end "
+               "to the last's, or the last window's p99 exceeds --max-p99-ratio times the first's");
+  app.add_option("--max-rss-growth-pct", max_rss_growth_pct, "Soak limit on RSS growth [%]")->capture_default_str();
+  app.add_option("--max-p99-ratio", max_p99_ratio, "Soak limit on p99(last window) / p99(first window)")->capture_default_str();
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "latency_bench")) return *rc;
   if (echo) return RunEcho(options);
 
@@ -101,6 +116,12 @@ int main(int argc, char** argv) {
     predictions_seen.emplace(std::move(*p));
     requests_seen.emplace(std::move(*q));
     results_seen.emplace(std::move(*r));
+  }
+  services::SoakMonitor monitor = services::SoakMonitor::SelfOnly();
+  if (!launch_status.empty()) {
+    auto m = services::SoakMonitor::FromLaunchStatus(launch_status);
+    if (!m) return services::Refuse("latency_bench", m.error().message);
+    monitor = std::move(*m);
   }
   std::printf("latency_bench: %d rounds (+%d warm-up) through the deployment\n", requests, warmup);
   for (int i = 0; i < warmup + requests; ++i) {
@@ -144,6 +165,7 @@ int main(int argc, char** argv) {
       }
     }
     lost += !got && i >= warmup;
+    if (i >= warmup && (i + 1 - warmup) % window == 0) monitor.Sample();
     if ((i + 1) % 200 == 0) std::printf("  %d/%d\n", i + 1, warmup + requests), std::fflush(stdout);
   }
 
@@ -154,6 +176,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> args{argv[0], "--echo", "--profile", options.profile, "--domain", std::to_string(options.domain),
                                   "--bundle", options.bundle, "--config", options.config};
     if (!options.profiles.empty()) args.insert(args.end(), {"--profiles", options.profiles});
+    for (const std::string& f : options.extra_profiles) args.insert(args.end(), {"--extra-profiles", f});
     std::vector<char*> c;
     for (std::string& a : args) c.push_back(a.data());
     c.push_back(nullptr);
@@ -213,6 +236,19 @@ int main(int argc, char** argv) {
                       {"ratio_end_to_end_over_bare_median", b.median > 0 ? a.median / b.median : 0.0},
                       {"ratio_end_to_end_over_sequential_median", c.median > 0 ? a.median / c.median : 0.0},
                       {"targets", {{"median_us", 2000}, {"p99_us", 5000}}}};
+  const nlohmann::json soak_view = monitor.Json(e2e, window);
+  j["soak"] = soak_view;
+  std::vector<std::string> soak_failures;
+  if (soak_view["rss_growth_max_pct"].get<double>() > max_rss_growth_pct) {
+    soak_failures.push_back("RSS of " + soak_view["rss_growth_max_instance"].get<std::string>() + " grew by " +
+                            std::to_string(soak_view["rss_growth_max_pct"].get<double>()) + " %");
+  }
+  if (soak_view.value("p99_last_over_first", 0.0) > max_p99_ratio) {
+    soak_failures.push_back("p99 of the last window is " + std::to_string(soak_view["p99_last_over_first"].get<double>()) +
+                            " times the first's");
+  }
+  j["soak"]["limits"] = {{"max_rss_growth_pct", max_rss_growth_pct}, {"max_p99_ratio", max_p99_ratio}};
+  j["soak"]["failures"] = soak_failures;
   char md[2048];
   std::snprintf(md, sizeof md,
                 "# Latency: stumble event → knee command over DDS\n\n"
@@ -228,7 +264,10 @@ int main(int argc, char** argv) {
                 b.median > 0 ? a.median / b.median : 0.0, c.median > 0 ? a.median / c.median : 0.0);
   std::filesystem::create_directories(out_dir);
   (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.json", j.dump(2) + "\n");
-  (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.md", md);
-  std::printf("%s", md);
-  return lost == 0 ? 0 : 1;
+  const std::string soak_md = requests >= 2 * window ? services::SoakMonitor::Markdown(soak_view) : "";
+  (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.md", md + soak_md);
+  std::printf("%s%s", md, soak_md.c_str());
+  for (const std::string& f : soak_failures) std::printf("latency_bench: soak: %s\n", f.c_str());
+  if (soak && requests < 2 * window) std::printf("latency_bench: soak: fewer than two windows, nothing compared\n");
+  return lost == 0 && (!soak || soak_failures.empty()) ? 0 : 1;
 }

@@ -26,3 +26,35 @@ foreach(case tracker workers arbiter roundtrip record)
   set_tests_properties(replay.${case} PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
     TIMEOUT 240 LABELS "system;replay")
 endforeach()
+
+# Fault injection (issue 9): the workers behind a bridge on a second domain that drops,
+# duplicates, reorders, delays and injects stale PlanResults, kills workers mid-plan and
+# restarts the arbiter, while the simulator runs a short experiment; fault_oracle judges every
+# round. The judge itself is tested on synthetic rounds (it must catch each rule broken).
+add_library(triprtd_fault_oracle STATIC fault_oracle.cc)
+target_include_directories(triprtd_fault_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(triprtd_fault_oracle PUBLIC triprtd::common)
+triprtd_apply_warnings(triprtd_fault_oracle)
+triprtd_cc_test(NAME fault_oracle_test SRCS fault_oracle_test.cc DEPS triprtd_fault_oracle)
+add_executable(triprtd_fault_bridge fault_bridge.cc)
+target_link_libraries(triprtd_fault_bridge PRIVATE triprtd_fault_oracle triprtd_service_support
+  nlohmann_json::nlohmann_json)
+triprtd_apply_warnings(triprtd_fault_bridge)
+add_test(NAME system.faults
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh ${CMAKE_BINARY_DIR} ${system_bundle}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.faults PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
+  TIMEOUT 300 LABELS "system;faults")
+
+# DDS Security (deploy/security): access — a knee tracker on its own identity refuses
+# unauthenticated, unauthorised, forged and impersonating publishers of KneeCommand, and takes
+# the arbiter's; only the tracker's identity may write KneeTorque; nothing on the wire names the
+# topic. stack — deploy/system/loopback_secure.yaml decides what the in-process planner does.
+foreach(case access stack)
+  add_test(NAME system.security.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh ${CMAKE_BINARY_DIR} ${system_bundle} ${case}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.security.${case} PROPERTIES FIXTURES_REQUIRED system_bundle
+    RESOURCE_LOCK system_cpu TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS "system;security")
+endforeach()
+
