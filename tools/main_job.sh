@@ -13,7 +13,8 @@
 # MCAP reader, the recording replayed and recorded again, the recorder's throughput and CPU
 # overhead (tools/replay/record_replay_report.sh) into out/report_record/. (5) The latency
 # benchmark over the deployment (deploy/system/latency_bench.yaml), and again with DDS
-# Security (latency_bench_secure.yaml, identities from deploy/security). (6) The nominal RABBIT model
+# Security (latency_bench_secure.yaml, identities from deploy/security), and the soak: 10 000
+# planning rounds, every process's RSS and the p99 drift (tools/soak.sh). (6) The nominal RABBIT model
 # walking under joint PD into out/simulate/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,7 +40,7 @@ mkdir -p "$out/logs"
   --status-file "$out/launch_status.json" --log-dir "$out/logs"
 echo "== 6/8 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead"
 bash tools/replay/record_replay_report.sh "$out"
-echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command)"
+echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command), with DDS Security, and the soak"
 ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
   --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
 # The same with DDS Security (authentication, access control, encryption): its latency cost.
@@ -47,6 +48,8 @@ deploy/security/make_security.sh --out "$out/security" >/dev/null
 TRIPRTD_SECURITY="$out/security" ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
   --bundle "$out/bundle" --status-file "$out/launch_status_bench_secure.json" --log-dir "$out/logs" \
   || echo "secure latency bench: rounds lost (see $out/logs)"
+# The soak: 10 000 rounds; RSS growth ≤ 5 %, p99 of the last 1 000 against the first, /dev/shm.
+tools/soak.sh --out "$out" || echo "soak: a limit was broken (see $out/report_soak/latency.md)"
 echo "== 8/8 simulate the nominal model under joint PD"
 ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
 
@@ -57,6 +60,7 @@ echo "== report: the experiment through the DDS deployment ($out/report_dds/repo
 sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
 cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
 cat "$out/report_dds_secure/latency.md" 2>/dev/null || echo "(no secure latency report)"
+sed -n '/^## Soak/,$p' "$out/report_soak/latency.md" 2>/dev/null || echo "(no soak report)"
 cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"
 cat <<TXT
 
@@ -83,4 +87,5 @@ main job done:
   mcap CLI; \`build/tools/replay/triprtd_replay info\` lists it), its replay recorded again
   ($out/recordings/replayed.mcap) and $out/report_record/record.md/json (sent against recorded,
   round trip, throughput, CPU overhead).
+- the soak: $out/report_soak/latency.md/json (10 000 rounds: p99 per 1 000, every process's RSS).
 TXT

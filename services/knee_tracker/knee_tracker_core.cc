@@ -11,11 +11,12 @@ namespace {
 constexpr std::size_t kKeptCommands = 256;
 }
 
-KneeTrackerCore::KneeTrackerCore(const Bundle& bundle) : bundle_(bundle) {
+KneeTrackerCore::KneeTrackerCore(const Bundle& bundle, std::optional<tracking::KneeEnvelope> envelope)
+    : bundle_(bundle) {
   const auto& fits = bundle_.planning->fits();
   for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
     const tracking::KneeTrackingSettings k = offline::KneeTrackingFor(bundle_.config, fits[s].step_length);
-    trackers_.emplace_back(bundle_.GaitOf(s), k.gains, k.envelope);
+    trackers_.emplace_back(bundle_.GaitOf(s), k.gains, envelope.value_or(k.envelope));
     nominal_.emplace_back(bundle_.GaitOf(s), bundle_.config.toe_catch.nominal);
   }
 }

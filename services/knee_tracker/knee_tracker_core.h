@@ -32,7 +32,8 @@ class KneeTrackerCore {
   };
 
   /// `bundle` must outlive this.
-  explicit KneeTrackerCore(const Bundle& bundle);
+  /// `envelope`: the actuator's limits (every step length); default: the bundle config's.
+  explicit KneeTrackerCore(const Bundle& bundle, std::optional<tracking::KneeEnvelope> envelope = std::nullopt);
   /// Stores the command under its request id (the last 256 are kept); an error says why it was
   /// rejected (the request then runs on the nominal knee).
   Result<void> Accept(const KneeCommand& command);

@@ -21,7 +21,7 @@ Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bun
 KneeTrackerService::KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands,
                                        transport::Reader<SensorState> states, transport::Writer<KneeTorque> torques,
                                        transport::HealthPublisher* health, Settings settings)
-    : core_(bundle), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
+    : core_(bundle, settings.envelope), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
       health_(health), settings_(settings) {}
 
 void KneeTrackerService::TakeCommands() {
@@ -55,6 +55,15 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
     }
     KneeTrackerCore::Source source;
     const KneeTorque torque = core_.Torque(s, &source);
+    // Clamped to the torque limit: once per trial on Health (every tick would flood it at 1 kHz).
+    if (torque.saturated() && (!saturation_reported_ || torque.trial_id() != saturated_trial_)) {
+      saturation_reported_ = true;
+      saturated_trial_ = torque.trial_id();
+      const std::string m = "torque clamped to the envelope's limit at tick " + std::to_string(s.tick()) + " (trial " +
+                            std::to_string(s.trial_id()) + ", request " + std::to_string(s.request_id()) + ")";
+      spdlog::warn("knee_tracker: {}", m);
+      if (health_) health_->ReportError(m);
+    }
     if (source == KneeTrackerCore::Source::kBadState && health_) {
       health_->ReportError("SensorState tick " + std::to_string(s.tick()) + " has non-finite fields: passive knee");
     }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include "knee_tracker_core.h"
 #include "triprtd/transport/endpoint.h"
@@ -16,6 +17,7 @@ class KneeTrackerService {
  public:
   struct Settings {
     std::chrono::milliseconds command_wait{200};
+    std::optional<tracking::KneeEnvelope> envelope;  ///< the actuator's limits; default: the bundle's
   };
   static Result<std::unique_ptr<KneeTrackerService>> Create(const Bundle& bundle, const transport::Participant& p,
                                                              transport::HealthPublisher* health, Settings settings);
@@ -36,6 +38,8 @@ class KneeTrackerService {
   transport::Writer<KneeTorque> torques_;
   transport::HealthPublisher* health_;
   Settings settings_;
+  std::uint32_t saturated_trial_ = 0;  // the last trial whose clamping went to Health
+  bool saturation_reported_ = false;
 };
 
 }  // namespace triprtd::services

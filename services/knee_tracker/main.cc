@@ -5,6 +5,7 @@
 
 #include "knee_tracker_service.h"
 #include "service_support.h"
+#include "triprtd/common/check.h"
 
 int main(int argc, char** argv) {
   using namespace triprtd;
@@ -15,13 +16,32 @@ int main(int argc, char** argv) {
   app.add_option("--command-wait-ms", command_wait_ms,
                  "How long a tick waits for its request's KneeCommand before the nominal knee [ms]")
       ->capture_default_str()->check(CLI::Range(0, 10000));
+  // The actuator's limits: a site sets its own prosthesis's (defaults: tracking::KneeEnvelope).
+  tracking::KneeEnvelope envelope;
+  std::vector<CLI::Option*> limits;
+  limits.push_back(app.add_option("--q-min", envelope.q_min, "Safety envelope: lowest knee angle (flexion) [rad]")->capture_default_str());
+  limits.push_back(app.add_option("--q-max", envelope.q_max, "Safety envelope: highest knee angle (hyperextension stop) [rad]")
+      ->capture_default_str());
+  limits.push_back(app.add_option("--rate-max", envelope.rate_max, "Safety envelope: largest |knee reference rate| [rad/s]")
+      ->capture_default_str());
+  limits.push_back(app.add_option("--torque-max", envelope.torque_max, "Safety envelope: torque limit, clamped to ±this [N·m]")
+      ->capture_default_str());
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "knee_tracker")) return *rc;
+  std::optional<tracking::KneeEnvelope> override;  // only when a limit was given
+  for (const CLI::Option* o : limits) {
+    if (o->count() > 0) override = envelope;
+  }
+  try {
+    envelope.Validate();
+  } catch (const ContractViolation& e) {
+    return services::Refuse("knee_tracker", std::string("safety envelope: ") + e.what());
+  }
   Result<services::Bundle> bundle = services::LoadBundle(options);
   if (!bundle) return services::Refuse("knee_tracker", bundle.error().message);
   Result<services::ServiceRuntime> rt = services::StartService(options, "knee_tracker");
   if (!rt) return services::Refuse("knee_tracker", rt.error().message);
   auto service = services::KneeTrackerService::Create(*bundle, *rt->participant, rt->health.get(),
-                                                      {std::chrono::milliseconds(command_wait_ms)});
+                                                      {std::chrono::milliseconds(command_wait_ms), override});
   if (!service) return services::Refuse("knee_tracker", service.error().message);
   spdlog::info("knee_tracker: domain {}, profile {}, {} step lengths", options.domain, options.profile,
                bundle->planning->step_lengths());

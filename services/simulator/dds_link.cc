@@ -151,6 +151,12 @@ double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, d
       if (k.trial_id() == trial_id && k.tick() == tick) {
         tick_us_.push_back(MicrosSince(t0));
         ++ticks_;
+        // The tracker clamps to its envelope, so a non-finite torque is a broken tracker (or
+        // writer); integrating it would only turn the trial into NaNs.
+        if (!std::isfinite(k.torque_nm())) {
+          throw TrackerSilent("KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                              ": torque_nm is not finite");
+        }
         return k.torque_nm();
       }
     }

@@ -58,3 +58,14 @@ foreach(case access stack)
     RESOURCE_LOCK system_cpu TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS "system;security")
 endforeach()
 
+# Bad input (issue 9): each service, started as its own process, fed NaN/inf/out-of-range
+# fields, unknown ids and malformed CDR on every topic it reads (bad_input_injector.cc), and
+# malformed XML profiles, configs and bundle files at start (bad_input_test.sh).
+add_executable(triprtd_bad_input bad_input_injector.cc)
+target_link_libraries(triprtd_bad_input PRIVATE triprtd_service_support)
+triprtd_apply_warnings(triprtd_bad_input)
+add_test(NAME system.bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh ${CMAKE_BINARY_DIR} ${system_bundle}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.bad_input PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
+  TIMEOUT 300 LABELS "system;bad_input")

@@ -24,6 +24,9 @@ std::string Number(double v) {
 
 // Empty if the request is well formed, else what is wrong, naming the field first.
 std::string Validate(const PlanRequestData& r, int step_lengths) {
+  // 0 means "no round" on every topic (KneeCommand, SensorState): an answer to it could only
+  // be matched to nothing.
+  if (r.request_id == 0) return "request_id: 0 is not a planning round";
   for (int j = 0; j < biped::kNq; ++j) {
     if (!std::isfinite(r.q0[j])) {
       return "q0[" + std::to_string(j) + "] (" + biped::kCoordinateNames[j] + "): not finite (got " +

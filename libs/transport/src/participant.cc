@@ -1,10 +1,14 @@
 #include "triprtd/transport/participant.h"
 
 #include <cstdlib>
+#include <memory>
+#include <mutex>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutConsumer.hpp>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 
 #include "participant_internal.h"
@@ -32,6 +36,45 @@ std::vector<std::string> ToStrings(const eprosima::fastrtps::ResourceLimitedVect
   }
   return out;
 }
+
+// While profiles load, Fast DDS's log (its XML parser's reasons, several colored lines) goes
+// here instead of the terminal, so a refusal is one line that quotes them.
+class CapturingConsumer : public dds::LogConsumer {
+ public:
+  explicit CapturingConsumer(std::shared_ptr<std::vector<std::string>> out) : out_(std::move(out)) {}
+  void Consume(const dds::Log::Entry& entry) override {
+    const std::lock_guard lock(mutex_);
+    out_->push_back(entry.message);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::shared_ptr<std::vector<std::string>> out_;
+};
+
+class CapturedLog {
+ public:
+  CapturedLog() : lines_(std::make_shared<std::vector<std::string>>()) {
+    dds::Log::Flush();
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<CapturingConsumer>(lines_));
+  }
+  ~CapturedLog() {
+    dds::Log::Flush();
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<dds::StdoutConsumer>());  // Fast DDS's default
+  }
+  // What Fast DDS said so far, "; "-joined.
+  std::string Text() const {
+    dds::Log::Flush();
+    std::string out;
+    for (const std::string& line : *lines_) out += (out.empty() ? "" : "; ") + line;
+    return out;
+  }
+
+ private:
+  std::shared_ptr<std::vector<std::string>> lines_;
+};
 
 }  // namespace
 
@@ -63,10 +106,13 @@ Result<ParticipantFactory> ParticipantFactory::Load(std::vector<std::filesystem:
       return Fail(file.string() + ": no such DDS profiles file");
     }
     // Fast DDS parses a file once per process and answers OK when it is loaded again.
+    const CapturedLog log;
     if (factory->load_XML_profiles_file(file.string()) != ReturnCode_t::RETCODE_OK) {
+      const std::string said = log.Text();
       return Fail(file.string() +
                   ": Fast DDS rejected these XML profiles (malformed XML, an unknown element or "
-                  "value, or a profile name another file already defined; Fast DDS's log names it)");
+                  "value, or a profile name another file already defined)" +
+                  (said.empty() ? "" : ": " + said));
     }
   }
   return ParticipantFactory(std::move(files));

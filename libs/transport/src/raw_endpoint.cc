@@ -14,6 +14,7 @@
 
 #include "endpoint_internal.h"
 #include "participant_internal.h"
+#include "triprtd/transport/topic_type.h"
 #include "triprtd/transport/topics.h"
 
 namespace triprtd::transport {
@@ -52,15 +53,15 @@ const TopicInfo kTopics[] = {
 };
 
 std::unique_ptr<dds::TopicDataType> TypedTypeFor(std::string_view topic) {
-  if (topic == "SensorState") return std::make_unique<SensorStatePubSubType>();
-  if (topic == "StumbleEvent") return std::make_unique<StumbleEventPubSubType>();
-  if (topic == "TrialOutcome") return std::make_unique<TrialOutcomePubSubType>();
-  if (topic == "HumanPrediction") return std::make_unique<HumanPredictionPubSubType>();
-  if (topic == "PlanRequest") return std::make_unique<PlanRequestPubSubType>();
-  if (topic == "PlanResult") return std::make_unique<PlanResultPubSubType>();
-  if (topic == "KneeCommand") return std::make_unique<KneeCommandPubSubType>();
-  if (topic == "KneeTorque") return std::make_unique<KneeTorquePubSubType>();
-  if (topic == "Health") return std::make_unique<HealthPubSubType>();
+  if (topic == "SensorState") return MakeCheckedType<SensorStatePubSubType>();
+  if (topic == "StumbleEvent") return MakeCheckedType<StumbleEventPubSubType>();
+  if (topic == "TrialOutcome") return MakeCheckedType<TrialOutcomePubSubType>();
+  if (topic == "HumanPrediction") return MakeCheckedType<HumanPredictionPubSubType>();
+  if (topic == "PlanRequest") return MakeCheckedType<PlanRequestPubSubType>();
+  if (topic == "PlanResult") return MakeCheckedType<PlanResultPubSubType>();
+  if (topic == "KneeCommand") return MakeCheckedType<KneeCommandPubSubType>();
+  if (topic == "KneeTorque") return MakeCheckedType<KneeTorquePubSubType>();
+  if (topic == "Health") return MakeCheckedType<HealthPubSubType>();
   return nullptr;
 }
 
@@ -103,7 +104,15 @@ class RawTopicDataType final : public dds::TopicDataType {
     void* sample = typed_->createData();
     const bool ok = typed_->deserialize(&copy, sample) && typed_->getKey(sample, handle, force_md5);
     typed_->deleteData(sample);
-    return ok;
+    if (!ok) {
+      // Bytes that do not decode (a broken or hostile writer) still need an instance: Fast DDS
+      // 2.9.1 aborts on an assertion (DataReaderHistory::update_instance_nts) when a keyed
+      // reader's history holds a change without one, as the recorder did under
+      // tests/system/bad_input_test.sh. They all share the instance "undecodable" (16 × 0xff),
+      // and are passed on verbatim like every other sample.
+      std::memset(handle->value, 0xff, sizeof handle->value);
+    }
+    return true;
   }
 
  private:

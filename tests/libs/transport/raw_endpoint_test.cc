@@ -201,5 +201,33 @@ TEST(RawEndpointTest, TakeAllTakesEverySampleInOrder) {
   for (int i = 0; i < kCount; ++i) EXPECT_EQ(got[i].payload, sent[i]) << "sample " << i;
 }
 
+// Keyed bytes that do not decode: Fast DDS 2.9.1 aborts (an assertion in its reader history)
+// on a keyed change without an instance, which is what the recorder did when fed garbage
+// (tests/system/bad_input_test.sh). They get the shared instance "undecodable" and pass
+// through verbatim; a good sample after them still arrives.
+TEST(RawEndpointTest, KeyedBytesThatDoNotDecodePassVerbatimWithoutAnInstanceCrash) {
+  const ParticipantFactory factory = LoadProfiles();
+  Participant sender = MakeParticipant(factory);
+  Participant receiver = MakeParticipant(factory);
+  auto writer = RawWriter::Create(sender, "Health");
+  auto reader = RawReader::Create(receiver, "Health");
+  ASSERT_TRUE(writer && reader);
+  ASSERT_TRUE(writer->WaitForMatched(1, kTimeout));
+  // A string length of 2^31 where Health's first key member begins.
+  std::vector<std::uint8_t> garbage = TypedBytes(MakeSample<Health>());
+  garbage[4] = 0x00, garbage[5] = 0x00, garbage[6] = 0x00, garbage[7] = 0x80;
+  const std::vector<std::uint8_t> good = TypedBytes(MakeSample<Health>());
+  ASSERT_TRUE(writer->Write(garbage));
+  ASSERT_TRUE(writer->Write(good));
+  ASSERT_TRUE(writer->WaitForAcknowledgments(kTimeout));
+  std::vector<RawSample> got;
+  while (got.size() < 2 && reader->WaitFor(kTimeout)) reader->TakeAll(&got);
+  ASSERT_EQ(got.size(), 2u);
+  // Per instance, so in either order.
+  const bool first_is_garbage = got[0].payload == garbage;
+  EXPECT_EQ(got[first_is_garbage ? 0 : 1].payload, garbage);
+  EXPECT_EQ(got[first_is_garbage ? 1 : 0].payload, good);
+}
+
 }  // namespace
 }  // namespace triprtd::transport

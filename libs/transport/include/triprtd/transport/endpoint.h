@@ -14,6 +14,7 @@
 
 #include "triprtd/common/result.h"
 #include "triprtd/transport/participant.h"
+#include "triprtd/transport/topic_type.h"  // decoding that never throws
 #include "triprtd/transport/topics.h"  // the PubSubTypes, hence a complete TopicDataType
 
 namespace eprosima::fastdds::dds {
@@ -96,7 +97,7 @@ class Writer {
   using Traits = TopicTraits<T>;
 
   static Result<Writer> Create(const Participant& participant, const EndpointOptions& options = {}) {
-    auto core = internal::WriterCore::Create(participant, std::make_unique<typename Traits::PubSubType>(),
+    auto core = internal::WriterCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
                                              internal::OrDefault(options.topic, Traits::kTopic),
                                              internal::OrDefault(options.qos_profile, Traits::kQosProfile));
     if (!core) return std::unexpected(core.error());
@@ -132,7 +133,7 @@ class Reader {
   using Traits = TopicTraits<T>;
 
   static Result<Reader> Create(const Participant& participant, const EndpointOptions& options = {}) {
-    auto core = internal::ReaderCore::Create(participant, std::make_unique<typename Traits::PubSubType>(),
+    auto core = internal::ReaderCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
                                              internal::OrDefault(options.topic, Traits::kTopic),
                                              internal::OrDefault(options.qos_profile, Traits::kQosProfile));
     if (!core) return std::unexpected(core.error());

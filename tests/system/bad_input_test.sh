@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# Bad input for every service (issue 9).
+#  1. At start: a malformed XML profiles file, an XML file that is not Fast DDS's, a malformed
+#     offline config, and a bundle with a changed, truncated, missing or unparsable file → every
+#     binary refuses with exit 2 and one line on stderr that names the file.
+#  2. Running: each of planner_worker, arbiter, knee_tracker, human_prediction and recorder is
+#     started as its own process and fed, on every topic it reads, NaN/inf/out-of-range
+#     fields, enum values outside the IDL's, unknown request ids and malformed CDR
+#     (triprtd_bad_input checks the answers: an error naming the field, a fallback, the
+#     nominal knee, a Health error); it must still serve a good message, still be running,
+#     stop on SIGTERM with exit 0 and its summary, and never print a crash.
+#  3. The knee tracker's safety envelope, one limit at a time (tight --q-min/--q-max,
+#     --rate-max, --torque-max): a plannable recovery command is refused naming the angle or
+#     rate limit, or its torque is clamped to the limit and flagged; each with a Health error.
+# Usage: bad_input_test.sh BUILD_DIR BUNDLE_DIR
+source "$(dirname "$0")/../support/cli_test_prelude.sh"
+build="$1"
+bundle_dir="$2"
+cd "$src"
+[ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
+config="$bundle_dir/offline.yaml"
+domain=$((1 + ($$ * 13 + 57) % 232))
+worker="$build/services/planner_worker/triprtd_planner_worker"
+arbiter="$build/services/arbiter/triprtd_arbiter"
+prediction="$build/services/human_prediction/triprtd_human_prediction"
+tracker="$build/services/knee_tracker/triprtd_knee_tracker"
+recorder="$build/services/recorder/triprtd_recorder"
+simulator="$build/services/simulator/triprtd_simulator"
+bench="$build/services/simulator/triprtd_latency_bench"
+injector="$build/tests/system/triprtd_bad_input"
+replay="$build/tools/replay/triprtd_replay"
+
+expect_refusal() {  # <binary> <text the line must contain> <args...>
+  local bin="$1" want="$2"
+  shift 2
+  local rc=0
+  "$bin" "$@" >"$work/out" 2>"$work/err" || rc=$?
+  [[ $rc -eq 2 ]] || fail "$(basename "$bin") $* exited $rc, expected 2: $(cat "$work/err")"
+  [[ $(wc -l <"$work/err") -eq 1 ]] || fail "$(basename "$bin") $*: expected one line on stderr, got: $(cat "$work/err")"
+  grep -q "^$(basename "$bin"): " "$work/err" || fail "$(basename "$bin") $*: line does not start with the binary's name"
+  grep -qF -- "$want" "$work/err" || fail "$(basename "$bin") $*: '$want' not in: $(cat "$work/err")"
+  echo "refused: $(cat "$work/err" | cut -c1-200)"
+}
+
+# ---- 1. at start ----
+printf '<?xml version="1.0"?>\n<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles><participant profile_name="x"><rtps>\n' >"$work/cut.xml"
+printf '<html><body/></html>\n' >"$work/html.xml"
+printf 'biped: [1, 2\n  gaits: }\n' >"$work/broken.yaml"
+declare -A extra=([planner_worker]="--worker-id 0" [recorder]="--out $work/r.mcap")
+for b in "$worker" "$arbiter" "$prediction" "$tracker" "$recorder" "$simulator" "$bench"; do
+  name=$(basename "$b"); name=${name#triprtd_}
+  # shellcheck disable=SC2086
+  for xml in cut html; do expect_refusal "$b" "$work/$xml.xml: Fast DDS rejected" ${extra[$name]:-} --profiles "$work/$xml.xml" --domain "$domain"; done
+done
+corrupt() {  # <name> <how>: a copy of the bundle with one file spoiled
+  rm -rf "$work/b_$1"
+  cp -r "$bundle_dir/bundle" "$work/b_$1"
+  case "$2" in
+    append) printf ' ' >>"$work/b_$1/fits.json" ;;
+    truncate) truncate -s 100 "$work/b_$1/targetsets.json" ;;
+    remove) rm "$work/b_$1/reach.json" ;;
+    manifest) echo '{"files": ' >"$work/b_$1/manifest.json" ;;
+  esac
+}
+corrupt changed append
+corrupt cut truncate
+corrupt missing remove
+corrupt manifest manifest
+for b in "$worker" "$tracker" "$simulator" "$bench"; do
+  name=$(basename "$b"); name=${name#triprtd_}
+  # shellcheck disable=SC2086
+  {
+    expect_refusal "$b" "fits.json: checksum mismatch" ${extra[$name]:-} --bundle "$work/b_changed" --config "$config" --domain "$domain"
+    expect_refusal "$b" "targetsets.json: checksum mismatch" ${extra[$name]:-} --bundle "$work/b_cut" --config "$config" --domain "$domain"
+    expect_refusal "$b" "reach.json: cannot open" ${extra[$name]:-} --bundle "$work/b_missing" --config "$config" --domain "$domain"
+    expect_refusal "$b" "manifest.json: malformed manifest" ${extra[$name]:-} --bundle "$work/b_manifest" --config "$config" --domain "$domain"
+    expect_refusal "$b" "$work/broken.yaml:2: not valid YAML" ${extra[$name]:-} --bundle "$bundle_dir/bundle" --config "$work/broken.yaml" --domain "$domain"
+  }
+done
+
+# ---- 2. running ----
+injector_args=()  # extra flags for the injector's next run
+run_target() {  # <target> <ready line pattern> <summary line pattern> <binary> <args...>
+  local target="$1" ready="$2" summary="$3" bin="$4"
+  shift 4
+  local log="$work/$target.log"
+  "$bin" --domain "$domain" --instance "$target" "$@" >"$log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 100); do grep -q "$ready" "$log" && break; sleep 0.1; done
+  grep -q "$ready" "$log" || { kill -9 "$pid"; fail "$target did not get ready: $(cat "$log")"; }
+  local rc=0
+  "$injector" --target "$target" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$config" \
+    "${injector_args[@]}" >"$work/inject_$target.txt" 2>&1 || rc=$?
+  cat "$work/inject_$target.txt"
+  kill -0 "$pid" 2>/dev/null || { cat "$log"; fail "$target died under bad input"; }
+  [[ $rc -eq 0 ]] || { tail -n 20 "$log"; fail "$target: the injector's checks failed"; }
+  kill -TERM "$pid"
+  rc=0
+  wait "$pid" || rc=$?
+  [[ $rc -eq 0 ]] || { cat "$log"; fail "$target exited $rc after SIGTERM"; }
+  grep -q "$summary" "$log" || fail "$target wrote no shutdown summary: $(tail -n 5 "$log")"
+  if grep -qiE "terminate called|segmentation|core dumped|AddressSanitizer|runtime error" "$log"; then
+    cat "$log"
+    fail "$target printed a crash"
+  fi
+  echo "[ summary ] $(grep "$summary" "$log" | tail -n 1)"
+  domain=$((domain % 232 + 1))
+}
+run_target planner_worker serving stopping "$worker" --worker-id 0 --subintervals 10 --bundle "$bundle_dir/bundle" --config "$config"
+run_target arbiter serving stopping "$arbiter" --workers 1 --deadline-ms 300 --startup-wait-ms 0
+run_target knee_tracker "step lengths" "commands (" "$tracker" --bundle "$bundle_dir/bundle" --config "$config"
+# The safety envelope, one limit at a time, each far inside what the planner commands.
+injector_args=(--envelope angle)
+run_target knee_tracker "step lengths" "commands (" "$tracker" --bundle "$bundle_dir/bundle" --config "$config" --q-min -0.01 --q-max 0.01
+injector_args=(--envelope rate)
+run_target knee_tracker "step lengths" "commands (" "$tracker" --bundle "$bundle_dir/bundle" --config "$config" --rate-max 0.01
+injector_args=(--envelope torque --torque-max 0.5)
+run_target knee_tracker "step lengths" "commands (" "$tracker" --bundle "$bundle_dir/bundle" --config "$config" --torque-max 0.5
+injector_args=()
+expect_refusal "$tracker" "safety envelope: KneeEnvelope: need q_min < q_max" --q-min 0.5 --q-max 0.1 --bundle "$bundle_dir/bundle" --config "$config"
+expect_refusal "$tracker" "safety envelope: KneeEnvelope.torque_max must be > 0" --torque-max -1 --bundle "$bundle_dir/bundle" --config "$config"
+run_target human_prediction "predictor" stopping "$prediction"
+run_target recorder serving stopping "$recorder" --out "$work/garbage.mcap" --stats-file "$work/garbage.json"
+# The recorder kept what came, as it came, in a complete file.
+"$replay" info --check "$work/garbage.mcap" >"$work/info.txt" 2>&1 || fail "recording after garbage: $(cat "$work/info.txt")"
+jq -e '.recorded > 0 and .recorded == .received' "$work/garbage.json" >/dev/null || fail "recorder stats: $(cat "$work/garbage.json")"
+echo "PASS: bad input"
