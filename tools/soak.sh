@@ -29,12 +29,13 @@ status="$out/launch_status_soak.json"
 shm_before=$(mktemp)
 shm_after=$(mktemp)
 trap 'rm -f "$shm_before" "$shm_after"' EXIT
-ls /dev/shm | sort >"$shm_before"
+# Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
+ls /dev/shm | sed -n "/fastrtps/p" | sort >"$shm_before"
 rc=0
 TRIPRTD_OUT="$out" TRIPRTD_LAUNCH_STATUS="$status" TRIPRTD_SOAK_REQUESTS="$requests" TRIPRTD_SOAK_PROFILE="$profile" \
   ./build/tools/launch/triprtd_launch deploy/system/soak.yaml --bundle "$out/bundle" --status-file "$status" \
   --log-dir "$out/logs" || rc=$?
-ls /dev/shm | sort >"$shm_after"
+ls /dev/shm | sed -n "/fastrtps/p" | sort >"$shm_after"
 leaked=$(comm -13 "$shm_before" "$shm_after" || true)
 for pid in $(jq -r '.processes[].pid' "$status"); do
   if kill -0 "$pid" 2>/dev/null; then echo "soak: process $pid still running" >&2; rc=1; fi

@@ -18,6 +18,7 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -144,6 +145,9 @@ class Bridge {
       from_arbiter_.push_back(std::move(*r));
       to_arbiter_.push_back(std::move(*w));
     }
+    auto e = transport::Reader<StumbleEvent>::Create(*rt_.participant);
+    if (!e) return std::unexpected(e.error());
+    events_.emplace(std::move(*e));
     auto c = transport::Reader<KneeCommand>::Create(*rt_.participant);
     auto q = transport::Writer<PlanRequest>::Create(workers_side_);
     auto r = transport::Reader<PlanResult>::Create(workers_side_);
@@ -165,6 +169,7 @@ class Bridge {
       for (const PlanResult& p : from_workers_->Take()) OnResult(p);
       ReleaseDue();
       for (const KneeCommand& c : commands_->Take()) OnCommand(c);
+      for (const StumbleEvent& e : events_->Take()) stumbles_.emplace(e.request_id(), Clock::now());
       ManageArbiter();
     }
   }
@@ -186,6 +191,8 @@ class Bridge {
     r.record.fault = s_.schedule[std::min(phase_, s_.schedule.size() - 1)].fault;
     r.requested = Clock::now();
     order_.push_back(q.request_id());
+    // The first round a new arbiter serves closes its restart window.
+    if (!windows_.empty() && !windows_.back().second) windows_.back().second = Clock::now();
     (void)to_workers_->Write(q);
     switch (r.record.fault) {
       case Fault::kKill1:
@@ -309,6 +316,7 @@ class Bridge {
     Round* r = Find(c.request_id());
     if (r == nullptr) {
       ++unknown_commands_;
+      answered_unplanned_.insert(c.request_id());  // e.g. a fallback before any PlanRequest
       return;
     }
     if (r->record.command) {
@@ -346,8 +354,10 @@ class Bridge {
 
   void ManageArbiter() {
     const auto now = Clock::now();
-    if (term_at_ && now >= *term_at_) arbiter_.Signal(SIGTERM), term_at_.reset();
-    if (kill_at_ && now >= *kill_at_) arbiter_.Signal(SIGKILL), kill_at_.reset();
+    // A restart window runs from the signal to the first round the next arbiter serves: a
+    // StumbleEvent written in it may reach no arbiter (volatile; the new one is not matched yet).
+    if (term_at_ && now >= *term_at_) arbiter_.Signal(SIGTERM), term_at_.reset(), windows_.push_back({now, {}});
+    if (kill_at_ && now >= *kill_at_) arbiter_.Signal(SIGKILL), kill_at_.reset(), windows_.push_back({now, {}});
     // Not while stopping: the launcher's SIGTERM reaches the arbiter too (same process group).
     if (!rt_.stop->stop_requested() && arbiter_.Reaped()) {
       arbiter_.Start();
@@ -391,6 +401,10 @@ class Bridge {
   std::vector<transport::Reader<PlanRequest>> from_arbiter_;
   std::vector<transport::Writer<PlanResult>> to_arbiter_;
   std::optional<transport::Reader<KneeCommand>> commands_;
+  std::optional<transport::Reader<StumbleEvent>> events_;
+  std::map<std::uint64_t, Clock::time_point> stumbles_;  // every StumbleEvent, when it came
+  std::set<std::uint64_t> answered_unplanned_;
+  std::vector<std::pair<Clock::time_point, std::optional<Clock::time_point>>> windows_;
   std::optional<transport::Writer<PlanRequest>> to_workers_;
   std::optional<transport::Reader<PlanResult>> from_workers_;
   std::map<std::uint64_t, Round> rounds_;
@@ -436,6 +450,19 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     rounds.push_back(row);
     if (j.verdict == faults::Verdict::kViolation) violations.push_back(row);
   }
+  // Stumbles that started no round: lost in a restart window, or lost otherwise (a violation).
+  int lost_in_restart = 0;
+  nlohmann::json lost_elsewhere = nlohmann::json::array();
+  for (const auto& [id, when] : stumbles_) {
+    if (rounds_.contains(id) || answered_unplanned_.contains(id)) continue;
+    bool in_window = false;
+    for (const auto& [from, to] : windows_) in_window |= when >= from && (!to || when <= *to);
+    if (in_window) {
+      ++lost_in_restart;
+    } else {
+      lost_elsewhere.push_back(id);
+    }
+  }
   nlohmann::json table = nlohmann::json::object();
   for (const auto& [name, c] : by_fault) {
     table[name] = {{"rounds", c.rounds}, {"effective", c.effective}, {"recovery", c.recovery}, {"fallback", c.fallback}, {"lost", c.lost},
@@ -446,6 +473,10 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   return {{"deadline_ms", 1e3 * s_.deadline_s},
           {"oracle", {{"delivery_margin_ms", 1e3 * oracle.delivery_margin_s}, {"decision_slack_ms", 1e3 * oracle.decision_slack_s}}},
           {"rounds_total", order_.size()},
+          {"stumbles_seen", stumbles_.size()},
+          {"stumbles_lost_in_restart", lost_in_restart},
+          {"stumbles_lost_elsewhere", lost_elsewhere},
+          {"restart_windows", windows_.size()},
           {"phases_completed", phase_},
           {"phases", s_.schedule.size()},
           {"by_fault", table},

@@ -11,7 +11,7 @@
 #     fallback when none was feasible in time (fault_oracle.h): 0 violations;
 #   - every fault of the schedule had its rounds, and the faults really happened (counts);
 #   - the experiment kept going: the simulator ran to its end (exit 0) with its report, and
-#     only rounds that fell into an arbiter restart went without a KneeCommand;
+#     only stumbles written while an arbiter was being replaced went without a KneeCommand;
 #   - the launcher reports exactly the 9 killed workers, every other process stopped cleanly,
 #     no process and no /dev/shm file is left.
 # Usage: fault_test.sh BUILD_DIR BUNDLE_DIR [SCHEDULE]
@@ -55,7 +55,8 @@ driver:
          --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "50"]
 EOF
 mkdir -p "$work/logs"
-ls /dev/shm | sort >"$work/shm_before"
+# Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
+ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
 
 set +e
 timeout 280 "$launch" "$work/system.yaml" --on-failure keep --bundle "$bundle_dir/bundle" \
@@ -117,8 +118,15 @@ r="$work/report/report.json"
 [ -s "$r" ] || fail "the simulator wrote no report"
 jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 3' "$r" >/dev/null \
   || fail "the experiment is incomplete: $(jq -c '.deployment | {rounds, real_time}' "$r")"
+# Every stumble (the bridge saw each StumbleEvent) started a round, or fell into a restart
+# window (from the signal to the first round the next arbiter served: the event is volatile and
+# the new arbiter not yet matched), and the simulator counts exactly those without a command.
+jq -e '.stumbles_seen == 80' "$f" >/dev/null || fail "the bridge saw $(jq .stumbles_seen "$f") of the 80 stumbles"
+jq -e '.stumbles_lost_elsewhere | length == 0' "$f" >/dev/null \
+  || fail "stumbles lost outside an arbiter restart: $(jq -c .stumbles_lost_elsewhere "$f")"
 missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
-[ "$missing" -le "$restarts" ] || fail "$missing rounds without a KneeCommand, more than the $restarts arbiter restarts"
+[ "$missing" -eq "$(jq .stumbles_lost_in_restart "$f")" ] \
+  || fail "the simulator counts $missing rounds without a KneeCommand, the bridge $(jq .stumbles_lost_in_restart "$f") lost in restarts"
 started=$(jq .rounds_total "$f")
 [ $((started + missing)) -eq 80 ] || fail "$started rounds started + $missing without a command != the 80 stumbles"
 
@@ -127,11 +135,11 @@ for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
   if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
 done
 if pgrep -f "triprtd_arbiter.*--domain $domain " >/dev/null; then fail "an arbiter of the bridge is still running"; fi
-ls /dev/shm | sort >"$work/shm_after"
+ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
 leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
-echo "[ measured ] $(jq -c '{rounds_total, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
+echo "[ measured ] $(jq -c '{rounds_total, stumbles_seen, stumbles_lost_in_restart, restart_windows, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
 echo "[ measured ] simulator: $(jq -c '.deployment | {rounds, missing_commands, fallbacks, real_time: [.real_time[] | {added_latency_ms, recovered, trials, recovery_plans, without_command}]}' "$r")"
 grep -h "arbiter: .*rounds:" "$work/logs/fault_bridge_0.log" | sed 's/^/[ arbiter summary ] /' || true
 echo "PASS: system faults"
