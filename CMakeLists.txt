@@ -18,6 +18,7 @@ option(TRIPRTD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TriprtdTargets)
+include(TriprtdSanitizers)  # TRIPRTD_SANITIZE, TRIPRTD_FUZZ (off by default)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)          # header-only: odeint, math root finding
@@ -44,4 +45,7 @@ if(TRIPRTD_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(TRIPRTD_FUZZ)
+  add_subdirectory(tests/fuzz)  # libFuzzer targets (clang), built by tools/fuzz.sh
 endif()

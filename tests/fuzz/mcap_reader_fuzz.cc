@@ -1,8 +1,7 @@
 // libFuzzer entry point for the MCAP reader: any bytes must give an Error or a successful read,
-// never a crash, hang, throw or unbounded allocation. Not built by CMake yet (fuzzers are built
-// with clang: -fsanitize=fuzzer,address,undefined; it needs a clang that compiles libstdc++'s
-// <expected>, which Debian 12's clang 14 does not). Seed corpus: the McapNodeConformance
-// samples (build/tests/libs/mcap/conformance/*.mcap).
+// never a crash, hang, throw or unbounded allocation. Built with TRIPRTD_FUZZ (tools/fuzz.sh;
+// clang >= 16, -fsanitize=fuzzer,address,undefined). Seed corpus: small recordings written by
+// fuzz_seeds with the MCAP tests' sample writer (chunked, zstd and raw, without summary, empty).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -82,7 +82,16 @@ std::optional<ConfigNode> ConfigNode::OptionalChild(std::string_view key) const 
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!node_.IsMap()) return keys;
-  for (const auto& entry : node_) keys.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_) {
+    // `{[1, 2]: x}` is valid YAML but names no key; as<std::string>() would throw
+    // YAML::TypedBadConversion, which ParseConfig does not turn into an error value (found by
+    // tests/fuzz/config_fuzz.cc).
+    if (entry.first.IsSequence() || entry.first.IsMap()) {
+      throw ConfigError(Location(entry.first) + ": " + (path_.empty() ? "" : path_ + ": ") +
+                        "a key must be a name, not a sequence or mapping");
+    }
+    keys.push_back(entry.first.as<std::string>());
+  }
   return keys;
 }
 

@@ -65,6 +65,17 @@ TEST(ConfigTest, UnknownKeysAreRejectedWithTheAllowedList) {
   EXPECT_NE(message.find("mass, length"), std::string::npos) << message;
 }
 
+// A sequence or mapping as a key is an error value, not an exception out of the loader
+// (found by the config fuzzers; their seed tests/fixtures/fuzz/simulate_sequence_key.yaml).
+TEST(ConfigTest, AKeyThatIsASequenceOrMappingIsRefused) {
+  const ConfigNode root = Load("model: {params_file: p.yaml, [1.5, 2]: x}\n{a: 1}: 2\n");
+  std::string message =
+      ErrorOf(root, [](const ConfigNode& n) { n.Child("model").RejectUnknownKeys({"params_file"}); });
+  EXPECT_NE(message.find("test.yaml:1: model: a key must be a name"), std::string::npos) << message;
+  message = ErrorOf(root, [](const ConfigNode& n) { (void)n.Keys(); });
+  EXPECT_NE(message.find("test.yaml:2: a key must be a name"), std::string::npos) << message;
+}
+
 TEST(ConfigTest, LoadFileFailuresNameTheFile) {
   Result<ConfigNode> missing = ConfigNode::LoadFile("/nonexistent/dir/x.yaml");
   ASSERT_FALSE(missing.has_value());
