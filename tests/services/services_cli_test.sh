@@ -26,16 +26,7 @@ expect_help() {  # <binary>
   grep -q "Usage:" "$work/help" || fail "$1 --help printed no usage"
 }
 
-expect_refusal() {  # <binary> <text the line must contain> <args...>
-  local bin="$1" want="$2"
-  shift 2
-  local rc=0
-  "$bin" "$@" >"$work/out" 2>"$work/err" || rc=$?
-  [[ $rc -eq 2 ]] || fail "$(basename "$bin") $* exited $rc, expected 2: $(cat "$work/err")"
-  [[ $(wc -l <"$work/err") -eq 1 ]] || fail "$(basename "$bin") $*: expected one line on stderr, got: $(cat "$work/err")"
-  grep -q "^$(basename "$bin"): " "$work/err" || fail "$(basename "$bin") $*: line does not start with the binary's name"
-  grep -qF -- "$want" "$work/err" || fail "$(basename "$bin") $*: '$want' not in: $(cat "$work/err")"
-}
+source "$(dirname "$0")/../support/expect_refusal.sh"
 
 expect_clean_stop() {  # <binary> <signal> <args...>
   local bin="$1" sig="$2"

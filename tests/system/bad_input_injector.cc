@@ -157,6 +157,22 @@ PlanRequest GoodRequest(Context& c, std::uint64_t id) {
   return q;
 }
 
+// A recovery command the planner could have sent (k_p* 0.5 of the first step length), valid
+// for every tick, under a fresh request id.
+KneeCommand GoodCommand(Context& c, std::uint32_t trial) {
+  KneeCommand x;
+  x.request_id(++c.next_id);
+  x.trial_id(trial);
+  x.mode(KNEE_RECOVERY);
+  x.kp_star(0.5);
+  x.step_length_index(0);
+  x.kh_model(0.05);
+  x.valid_from_tick(0);
+  x.valid_until_tick(std::numeric_limits<std::uint64_t>::max());
+  x.kp_subinterval(5);
+  return x;
+}
+
 // ---- planner_worker: PlanRequest in, PlanResult out ----
 void Worker(Context& c) {
   auto requests = transport::Writer<PlanRequest>::Create(*c.rt->participant);
@@ -324,16 +340,7 @@ void Tracker(Context& c, HealthWatch& health) {
            {"valid_from_tick", [](KneeCommand& x) { x.valid_from_tick(9); x.valid_until_tick(3); }},
            {"mode", [](KneeCommand& x) { x.mode(static_cast<KneeMode>(11)); }},
        }) {
-    KneeCommand x;
-    x.request_id(++c.next_id);
-    x.trial_id(2);
-    x.mode(KNEE_RECOVERY);
-    x.kp_star(0.5);
-    x.step_length_index(0);
-    x.kh_model(0.05);
-    x.valid_from_tick(0);
-    x.valid_until_tick(std::numeric_limits<std::uint64_t>::max());
-    x.kp_subinterval(5);
+    KneeCommand x = GoodCommand(c, 2);
     k.spoil(x);
     const std::uint64_t before = health.Errors();
     (void)commands->Write(x);
@@ -371,16 +378,7 @@ void Envelope(Context& c, HealthWatch& health, const std::string& limit, double 
   if (!commands || !states || !torques) return Check(false, "endpoints");
   Check(commands->WaitForMatched(1, std::chrono::seconds(10)) && states->WaitForMatched(1, std::chrono::seconds(10)),
         "the tracker matched");
-  KneeCommand x;
-  x.request_id(++c.next_id);
-  x.trial_id(3);
-  x.mode(KNEE_RECOVERY);
-  x.kp_star(0.5);
-  x.step_length_index(0);
-  x.kh_model(0.05);
-  x.valid_from_tick(0);
-  x.valid_until_tick(std::numeric_limits<std::uint64_t>::max());
-  x.kp_subinterval(5);
+  const KneeCommand x = GoodCommand(c, 3);
   const std::uint64_t before = health.Errors();
   (void)commands->Write(x);
   const auto& fit = c.bundle->planning->fits().front();

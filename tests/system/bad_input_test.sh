@@ -30,17 +30,7 @@ bench="$build/services/simulator/triprtd_latency_bench"
 injector="$build/tests/system/triprtd_bad_input"
 replay="$build/tools/replay/triprtd_replay"
 
-expect_refusal() {  # <binary> <text the line must contain> <args...>
-  local bin="$1" want="$2"
-  shift 2
-  local rc=0
-  "$bin" "$@" >"$work/out" 2>"$work/err" || rc=$?
-  [[ $rc -eq 2 ]] || fail "$(basename "$bin") $* exited $rc, expected 2: $(cat "$work/err")"
-  [[ $(wc -l <"$work/err") -eq 1 ]] || fail "$(basename "$bin") $*: expected one line on stderr, got: $(cat "$work/err")"
-  grep -q "^$(basename "$bin"): " "$work/err" || fail "$(basename "$bin") $*: line does not start with the binary's name"
-  grep -qF -- "$want" "$work/err" || fail "$(basename "$bin") $*: '$want' not in: $(cat "$work/err")"
-  echo "refused: $(cat "$work/err" | cut -c1-200)"
-}
+source "$(dirname "$0")/../support/expect_refusal.sh"
 
 # ---- 1. at start ----
 printf '<?xml version="1.0"?>\n<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles><participant profile_name="x"><rtps>\n' >"$work/cut.xml"
