@@ -38,6 +38,13 @@ void Check(bool ok, const std::string& what, const std::string& detail = {}) {
   failures += !ok;
 }
 
+// One bad-input case: the field the answer must name, and how the good message is spoiled.
+template <typename T>
+struct Spoiled {
+  std::string field;
+  std::function<void(T&)> spoil;
+};
+
 // The first sample `pred` accepts within `timeout`; others are discarded.
 template <typename T, typename Pred>
 std::optional<T> Await(transport::Reader<T>& reader, Pred pred, std::chrono::nanoseconds timeout = kAnswerWait) {
@@ -179,11 +186,7 @@ void Worker(Context& c) {
   auto results = transport::Reader<PlanResult>::Create(*c.rt->participant);
   if (!requests || !results) return Check(false, "endpoints");
   Check(requests->WaitForMatched(1, std::chrono::seconds(10)), "a worker's PlanRequest reader matched");
-  struct Case {
-    std::string field;
-    std::function<void(PlanRequest&)> spoil;
-  };
-  const std::vector<Case> cases{
+  const std::vector<Spoiled<PlanRequest>> cases{
       {"q0[1]", [](PlanRequest& q) { auto a = q.q0_rad(); a[1] = kNaN; q.q0_rad(a); }},
       {"q0[3]", [](PlanRequest& q) { auto a = q.q0_rad(); a[3] = kInf; q.q0_rad(a); }},
       {"kh_hi", [](PlanRequest& q) { q.kh_hi(kInf); }},
@@ -198,7 +201,7 @@ void Worker(Context& c) {
       {"solver", [](PlanRequest& q) { q.solver(static_cast<SolverKind>(9)); }},
       {"request_id", [](PlanRequest& q) { q.request_id(0); }},
   };
-  for (const Case& k : cases) {
+  for (const Spoiled<PlanRequest>& k : cases) {
     PlanRequest q = GoodRequest(c, ++c.next_id);
     k.spoil(q);
     (void)requests->Write(q);
@@ -242,11 +245,7 @@ void Arbiter(Context& c) {
           "arbiter: " + what + " → KNEE_FALLBACK naming " + field,
           k ? "mode " + std::to_string(k->mode()) + ", reason '" + k->reason().to_string() + "'" : "no KneeCommand");
   };
-  struct EventCase {
-    std::string field;
-    std::function<void(StumbleEvent&)> spoil;
-  };
-  for (const EventCase& k : std::vector<EventCase>{
+  for (const Spoiled<StumbleEvent>& k : std::vector<Spoiled<StumbleEvent>>{
            {"q0_rad", [](StumbleEvent& e) { auto a = e.q0_rad(); a[0] = kNaN; e.q0_rad(a); }},
            {"qd0_rad_s", [](StumbleEvent& e) { auto a = e.qd0_rad_s(); a[2] = -kInf; e.qd0_rad_s(a); }},
            {"onset_time_s", [](StumbleEvent& e) { e.onset_time_s(kNaN); }},
@@ -258,11 +257,7 @@ void Arbiter(Context& c) {
     (void)predictions->Write(prediction_for(e));
     fallback_naming(e.request_id(), k.field, "bad StumbleEvent " + k.field);
   }
-  struct PredictionCase {
-    std::string field;
-    std::function<void(HumanPrediction&)> spoil;
-  };
-  for (const PredictionCase& k : std::vector<PredictionCase>{
+  for (const Spoiled<HumanPrediction>& k : std::vector<Spoiled<HumanPrediction>>{
            {"kh_lo", [](HumanPrediction& p) { p.kh_lo(kNaN); }},
            {"kh_hi", [](HumanPrediction& p) { p.kh_hi(1.5); }},
            {"kh_lo", [](HumanPrediction& p) { p.kh_lo(0.9); p.kh_hi(0.1); }},
@@ -328,11 +323,7 @@ void Tracker(Context& c, HealthWatch& health) {
     (void)states->Write(s);
     return Await(*torques, [&](const KneeTorque& k) { return k.tick() == s.tick() && k.trial_id() == s.trial_id(); });
   };
-  struct CommandCase {
-    std::string field;
-    std::function<void(KneeCommand&)> spoil;
-  };
-  for (const CommandCase& k : std::vector<CommandCase>{
+  for (const Spoiled<KneeCommand>& k : std::vector<Spoiled<KneeCommand>>{
            {"kp_star", [](KneeCommand& x) { x.kp_star(kNaN); }},
            {"kp_star", [](KneeCommand& x) { x.kp_star(3.0); }},
            {"kh_model", [](KneeCommand& x) { x.kh_model(-kInf); }},
