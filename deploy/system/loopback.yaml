@@ -33,5 +33,5 @@ driver:
   binary: triprtd_simulator
   # The paper's protocol (3 sampled + 20 audit k_h per feasible K_h, a 21-point oracle), every
   # decision compared with the in-process planner, then the real-time mode at 0/10/50/100 ms.
-  args: [--workers, "10", --out, "${TRIPRTD_OUT:-out}/report_dds", --compare-in-process,
+  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT:-out}/report_dds", --compare-in-process,
          --real-time-latencies, "0", "10", "50", "100"]

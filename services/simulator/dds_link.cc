@@ -65,9 +65,11 @@ Result<void> DdsExperimentLink::WaitForSystem() {
     const char* what;
     bool ok;
   };
+  const int r = settings_.recorders;
   const Need needs[] = {
-      {"StumbleEvent readers (arbiter, human_prediction)", events_.WaitForMatched(2, t)},
-      {"SensorState reader (knee_tracker)", states_.WaitForMatched(1, t)},
+      {"StumbleEvent readers (arbiter, human_prediction, recorders)", events_.WaitForMatched(2 + r, t)},
+      {"SensorState reader (knee_tracker, recorders)", states_.WaitForMatched(1 + r, t)},
+      {"TrialOutcome readers (recorders)", outcomes_.WaitForMatched(r, t)},
       {"KneeCommand writer (arbiter)", commands_.WaitForMatched(1, t)},
       {"KneeTorque writer (knee_tracker)", torques_.WaitForMatched(1, t)},
       {"PlanResult writers (planner workers)", results_.WaitForMatched(settings_.workers, t)},

@@ -32,6 +32,9 @@ class DdsExperimentLink {
     std::chrono::milliseconds results_grace{200};     ///< after the command, for late PlanResults
     std::chrono::milliseconds tick_timeout{2000};     ///< no KneeTorque by then: the trial fails
     std::chrono::milliseconds discovery_timeout{20000};
+    /// Readers beyond the deployment's own on every topic the simulator writes (a recorder):
+    /// waited for too, or the first samples could go out before they are matched (volatile).
+    int recorders = 0;
     stumble::StumbleRunSettings trial;
   };
   /// Per K̄h, what the deployment said, for the comparison with the in-process run.

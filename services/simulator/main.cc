@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
   bool compare = false;
   int plan_timeout_ms = 5000, tick_timeout_ms = 2000, discovery_s = 20;
   app.add_option("--out", out_dir, "Folder for report.json and report.md")->capture_default_str();
+  app.add_option("--recorders", link.recorders,
+                 "Recorders in the deployment: also wait for their readers of StumbleEvent, SensorState and "
+                 "TrialOutcome before the first round")
+      ->capture_default_str()->check(CLI::Range(0, 8));
   app.add_option("--workers", link.workers, "Planner workers, one per K_p subinterval")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--sampled", settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--audit", settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));

@@ -36,7 +36,10 @@ source "$(dirname "$0")/../support/expect_refusal.sh"
 printf '<?xml version="1.0"?>\n<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles><participant profile_name="x"><rtps>\n' >"$work/cut.xml"
 printf '<html><body/></html>\n' >"$work/html.xml"
 printf 'biped: [1, 2\n  gaits: }\n' >"$work/broken.yaml"
-declare -A extra=([planner_worker]="--worker-id 0" [recorder]="--out $work/r.mcap")
+# What each binary needs besides the file under test (the bundle loaders read the bundle first).
+b_args="--bundle $bundle_dir/bundle --config $config"
+declare -A extra=([planner_worker]="--worker-id 0 $b_args" [knee_tracker]="$b_args" [simulator]="$b_args"
+                  [latency_bench]="$b_args" [recorder]="--out $work/r.mcap")
 for b in "$worker" "$arbiter" "$prediction" "$tracker" "$recorder" "$simulator" "$bench"; do
   name=$(basename "$b"); name=${name#triprtd_}
   # shellcheck disable=SC2086
@@ -56,8 +59,10 @@ corrupt changed append
 corrupt cut truncate
 corrupt missing remove
 corrupt manifest manifest
+declare -A own=([planner_worker]="--worker-id 0")
 for b in "$worker" "$tracker" "$simulator" "$bench"; do
   name=$(basename "$b"); name=${name#triprtd_}
+  extra[$name]=${own[$name]:-}
   # shellcheck disable=SC2086
   {
     expect_refusal "$b" "fits.json: checksum mismatch" ${extra[$name]:-} --bundle "$work/b_changed" --config "$config" --domain "$domain"

@@ -140,8 +140,8 @@ record)
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "$work/report", --only-step-lengths, "1", --sampled, "1", --audit, "2",
-         --oracle-grid, "0"]
+  args: [--workers, "10", --recorders, "1", --out, "$work/report", --only-step-lengths, "1", --sampled, "1",
+         --audit, "2", --oracle-grid, "0"]
 YAML
   run_system "$work/system.yaml"
   r="$work/report/report.json"
