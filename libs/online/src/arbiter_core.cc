@@ -107,7 +107,11 @@ std::string ArbiterCore::Malformation(const PlanResultData& r, int index) const 
     return s.str();
   }
   if (!KnownStatus(r.status)) return "unknown status " + std::to_string(static_cast<int>(r.status));
-  if (r.worker_id < 0) return "worker_id " + std::to_string(r.worker_id) + " < 0";
+  // Worker i owns K̄p i (--worker-id I --subintervals N): an answer for another worker's
+  // subinterval is not this worker's to give, whatever arrives first.
+  if (r.worker_id != index) {
+    return "worker_id " + std::to_string(r.worker_id) + " does not own K_p subinterval " + std::to_string(index);
+  }
   for (const auto& [value, name] : {std::pair{r.kp_star, "kp_star"}, std::pair{r.cost, "cost"},
                                     std::pair{r.margin, "margin"}, std::pair{r.reach_us, "reach_us"},
                                     std::pair{r.constraint_us, "constraint_us"},

@@ -103,20 +103,28 @@ TEST(OnlineArbiterCoreTest, RequestIdsAreMonotonicAndOldOnesAreStale) {
   EXPECT_EQ(restarted.Begin(1, 0.0), 5001u);
 }
 
-TEST(OnlineArbiterCoreTest, DuplicatesAreRejectedByKpAndByWorker) {
+TEST(OnlineArbiterCoreTest, DuplicatesAndAnswersForAnotherWorkersKpAreRejected) {
   ArbiterCore arbiter(kN, kDeadline);
   const std::uint64_t id = arbiter.Begin(1, 0.0);
+  // Worker 7 claiming K̄p 3 before worker 3 has answered: not its subinterval, so malformed
+  // (the bad-input test once saw such an answer win because it arrived first).
+  PlanResultData early_impostor = Result(id, 3, true, 0.0);
+  early_impostor.worker_id = 7;
+  const AcceptResult a = arbiter.Offer(early_impostor, 0.005);
+  EXPECT_EQ(a.outcome, OfferOutcome::kMalformed);
+  EXPECT_NE(a.reason.find("worker_id 7 does not own K_p subinterval 3"), std::string::npos) << a.reason;
   ASSERT_TRUE(arbiter.Offer(Result(id, 4, true, 0.3), 0.01).accepted());
-  // The same K̄p from another worker, with a better cost: still the first answer counts.
+  // The same K̄p from another worker, with a better cost: refused.
   PlanResultData other = Result(id, 4, true, 0.0);
   other.worker_id = 11;
-  EXPECT_EQ(arbiter.Offer(other, 0.02).outcome, OfferOutcome::kDuplicate);
+  EXPECT_EQ(arbiter.Offer(other, 0.02).outcome, OfferOutcome::kMalformed);
   // Worker 4 again, now claiming K̄p 5.
   PlanResultData impostor = Result(id, 5, true, 0.0);
   impostor.worker_id = 4;
-  EXPECT_EQ(arbiter.Offer(impostor, 0.02).outcome, OfferOutcome::kDuplicate);
+  EXPECT_EQ(arbiter.Offer(impostor, 0.02).outcome, OfferOutcome::kMalformed);
   EXPECT_EQ(arbiter.Offer(Result(id, 4, true, 0.3), 0.03).outcome, OfferOutcome::kDuplicate);
-  EXPECT_EQ(arbiter.stats().duplicate, 3u);
+  EXPECT_EQ(arbiter.stats().duplicate, 1u);
+  EXPECT_EQ(arbiter.stats().malformed, 3u);
   const Decision d = arbiter.Decide(kDeadline);
   EXPECT_TRUE(d.recovery());
   EXPECT_EQ(d.kp_index, 4);
