@@ -161,6 +161,63 @@
       </qos>
     </data_reader>
 
+    <!-- KneeCommand from the arbiter: reliable_keep_last, but the writer keeps its last 8 for
+         late joiners (TRANSIENT_LOCAL). A volatile reader drops what a writer sends before the
+         reader has matched it and never asks again, so a freshly (re)started arbiter's first
+         commands were lost to readers still matching it (seen in the fault test). Readers that
+         must not miss one (the simulator, the fault bridge) use the reader profile of this name;
+         the tracker stays volatile, so volatile writers (replay, tests) still reach it. -->
+    <data_writer profile_name="reliable_transient_local">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="reliable_transient_local">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- SensorState and KneeTorque in lockstep: one sample per 1 ms control tick, every one
          awaited. Keep last 1024, so a reader that lost a datagram (the recorder, descheduled on
          a busy machine) still finds it in the writer's history when the next heartbeat makes it

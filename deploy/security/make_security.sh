@@ -98,7 +98,7 @@ ossl() {
 all_topics="SensorState StumbleEvent HumanPrediction PlanRequest PlanResult KneeCommand KneeTorque TrialOutcome Health"
 declare -A pub sub
 pub[simulator]="StumbleEvent SensorState TrialOutcome Health"
-sub[simulator]="KneeCommand PlanResult KneeTorque"
+sub[simulator]="KneeCommand PlanResult KneeTorque Health"
 pub[human_prediction]="HumanPrediction Health"
 sub[human_prediction]="StumbleEvent"
 for (( i = 0; i < workers; ++i )); do
@@ -114,7 +114,7 @@ sub[recorder]="$all_topics"
 # services/simulator/latency_bench.cc: drives StumbleEvents, times KneeCommands, watches the
 # round (--breakdown), and its bare round trip (LatencyPing/LatencyPong, also its echo child).
 pub[latency_bench]="StumbleEvent LatencyPing LatencyPong Health"
-sub[latency_bench]="KneeCommand HumanPrediction PlanRequest PlanResult LatencyPing LatencyPong"
+sub[latency_bench]="KneeCommand HumanPrediction PlanRequest PlanResult LatencyPing LatencyPong Health"
 # tools/replay: may play any topic but the two that move the knee (replaying those needs the
 # arbiter's or the tracker's identity, on purpose).
 pub[replay]="SensorState StumbleEvent HumanPrediction PlanRequest PlanResult TrialOutcome Health"

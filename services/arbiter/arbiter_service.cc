@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "readiness.h"
+
 namespace triprtd::services {
 namespace {
 
@@ -334,7 +336,7 @@ void ArbiterService::SetReady() {
     << (settings_.request.solver == SOLVER_IPOPT ? "ipopt" : "exact") << ", cost "
     << (settings_.request.cost == COST_PREFERRED ? "preferred" : settings_.request.cost == COST_KNEE_WORK ? "knee_work"
                                                                                                       : "zero");
-  if (health_ != nullptr) health_->SetState(HEALTH_OK, m.str());
+  AnnounceReady(health_, m.str());
   spdlog::info("arbiter: {}", m.str());
 }
 
@@ -364,9 +366,20 @@ void ArbiterService::WaitForWorkers(transport::StopSignal& stop) {
 
 void ArbiterService::Run(transport::StopSignal& stop) {
   WaitForWorkers(stop);
-  SetReady();
-  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(20));
+  InputGate gate("arbiter",
+                 {{"StumbleEvent", [this] { return events_.matched(); }},
+                  {"HumanPrediction", [this] { return predictions_.matched(); }}},
+                 kInputWait);
+  while (!stop.stop_requested()) {
+    if (gate.Opens()) SetReady();
+    Poll(std::chrono::milliseconds(20));
+  }
   FinishOpenRound();
+  // The last command must reach its readers before the participant goes: a deleted writer
+  // resends nothing, and a stopping arbiter's fallback is the one the tracker must get.
+  if (!commands_.WaitForAcknowledgments(std::chrono::milliseconds(500))) {
+    spdlog::warn("arbiter: the last KneeCommand was not acknowledged by every reader within 500 ms");
+  }
   spdlog::info("arbiter: stopping: {}", Summary());
 }
 

@@ -37,7 +37,9 @@ class ArbiterService {
     /// Run waits this long at start for every worker's PlanRequest reader and PlanResult writer
     /// to be matched (a volatile PlanRequest written before would never reach that worker).
     std::chrono::milliseconds startup_wait{10000};
-    transport::EndpointOptions events, predictions, results, requests, commands;  ///< defaults: topics.h
+    transport::EndpointOptions events, predictions, results, requests;  ///< defaults: topics.h
+    /// Transient local: a reader that matches this arbiter late still gets its commands.
+    transport::EndpointOptions commands{"", std::string(transport::kReliableTransientLocal)};
   };
   struct Stats {
     std::uint64_t rounds = 0;       ///< PlanRequests written

@@ -4,6 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "readiness.h"
+
 #include "wire.h"
 
 namespace triprtd::services {
@@ -71,13 +73,16 @@ bool HumanPredictionService::Poll(std::chrono::nanoseconds timeout) {
 
 void HumanPredictionService::SetReady() {
   const std::string message = std::string("serving, predictor ") + predictor_->name();
-  if (health_ != nullptr) health_->SetState(HEALTH_OK, message);
+  AnnounceReady(health_, message);
   spdlog::info("human_prediction: {}", message);
 }
 
 void HumanPredictionService::Run(transport::StopSignal& stop) {
-  SetReady();
-  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(50));
+  InputGate gate("human_prediction", {{"StumbleEvent", [this] { return events_.matched(); }}}, kInputWait);
+  while (!stop.stop_requested()) {
+    if (gate.Opens()) SetReady();
+    Poll(std::chrono::milliseconds(50));
+  }
   spdlog::info("human_prediction: stopping: {} events, {} predictions, {} bad input, {} write failures",
                stats_.events, stats_.predictions, stats_.bad_input, stats_.write_failures);
 }

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "readiness.h"
+
 namespace triprtd::services {
 
 Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bundle& bundle,
@@ -76,8 +78,14 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
 }
 
 void KneeTrackerService::Run(transport::StopSignal& stop) {
-  if (health_) health_->SetState(HEALTH_OK, "serving");
-  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(50));
+  InputGate gate("knee_tracker",
+                 {{"KneeCommand", [this] { return commands_.matched(); }},
+                  {"SensorState", [this] { return states_.matched(); }}},
+                 kInputWait);
+  while (!stop.stop_requested()) {
+    if (gate.Opens()) AnnounceReady(health_, "serving");
+    Poll(std::chrono::milliseconds(50));
+  }
   const KneeTrackerCore::Stats& s = core_.stats();
   spdlog::info("knee_tracker: {} commands ({} rejected), {} ticks: {} recovery, {} nominal, {} stale, {} unknown "
                "request, {} bad states, {} saturated",

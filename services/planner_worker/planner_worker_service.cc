@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "readiness.h"
+
 #include "wire.h"
 
 namespace triprtd::services {
@@ -96,17 +98,25 @@ bool PlannerWorkerService::Poll(std::chrono::nanoseconds timeout) {
   return any;
 }
 
-void PlannerWorkerService::SetReady() {
+std::string PlannerWorkerService::ServingMessage() const {
   const reach::Subinterval& kp = core_.kp();
-  const std::string message = "serving K_p [" + std::to_string(kp.lo) + ", " + std::to_string(kp.hi) + "] as worker " +
-                              std::to_string(core_.worker_id());
-  if (health_ != nullptr) health_->SetState(HEALTH_OK, message);
+  return "serving K_p [" + std::to_string(kp.lo) + ", " + std::to_string(kp.hi) + "] as worker " +
+         std::to_string(core_.worker_id());
+}
+
+void PlannerWorkerService::SetReady() {
+  const std::string message = ServingMessage();
+  AnnounceReady(health_, message);
   spdlog::info("planner_worker: {}", message);
 }
 
 void PlannerWorkerService::Run(transport::StopSignal& stop) {
-  SetReady();
-  while (!stop.stop_requested()) Poll(std::chrono::milliseconds(50));
+  InputGate gate("planner_worker", {{"PlanRequest", [this] { return requests_.matched(); }}}, kInputWait,
+                 ServingMessage());
+  while (!stop.stop_requested()) {
+    if (gate.Opens()) SetReady();
+    Poll(std::chrono::milliseconds(50));
+  }
   spdlog::info("planner_worker: worker {} stopping: {} requests ({} feasible, {} bad input), {} write failures",
                core_.worker_id(), stats_.requests, stats_.feasible, stats_.bad_input, stats_.write_failures);
 }

@@ -41,6 +41,8 @@ class PlannerWorkerService {
   bool Poll(std::chrono::nanoseconds timeout);
   /// Health OK with what this worker serves (Run calls it).
   void SetReady();
+  /// "serving K_p [lo, hi] as worker I": the ready line and Health message.
+  std::string ServingMessage() const;
 
   const online::WorkerCore& core() const { return core_; }
   const Stats& stats() const { return stats_; }

@@ -36,7 +36,9 @@ Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(const trans
   if (!states) return std::unexpected(states.error());
   auto outcomes = transport::Writer<TrialOutcome>::Create(p);
   if (!outcomes) return std::unexpected(outcomes.error());
-  auto commands = transport::Reader<KneeCommand>::Create(p);
+  // Transient local: after an arbiter restart, its first commands may precede this reader's
+  // match of the new writer; the writer's history brings them (profiles.xml).
+  auto commands = transport::Reader<KneeCommand>::Create(p, {"", std::string(transport::kReliableTransientLocal)});
   if (!commands) return std::unexpected(commands.error());
   auto results = transport::Reader<PlanResult>::Create(p);
   if (!results) return std::unexpected(results.error());

@@ -11,6 +11,7 @@
 
 #include "dds_link.h"
 #include "deployment_report.h"
+#include "readiness.h"
 #include "service_support.h"
 #include "triprtd/common/file_io.h"
 #include "triprtd/common/rng.h"
@@ -32,6 +33,11 @@ int main(int argc, char** argv) {
                  "Recorders in the deployment: also wait for their readers of StumbleEvent, SensorState and "
                  "TrialOutcome before the first round")
       ->capture_default_str()->check(CLI::Range(0, 8));
+  std::string await_healthy;
+  app.add_option("--await-healthy", await_healthy,
+                 "Before the first round, wait until Health shows these services serving (they say OK once their "
+                 "inputs have a writer): service[*count],... (default: arbiter,human_prediction,knee_tracker,"
+                 "planner_worker*WORKERS; empty: do not wait)");
   app.add_option("--workers", link.workers, "Planner workers, one per K_p subinterval")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--sampled", settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--audit", settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
@@ -72,6 +78,14 @@ int main(int argc, char** argv) {
               options.profile.c_str(), link.workers);
   std::fflush(stdout);
   if (Result<void> ok = (*dds)->WaitForSystem(); !ok) return services::Refuse("simulator", ok.error().message);
+  if (!app.count("--await-healthy")) {
+    await_healthy = "arbiter,human_prediction,knee_tracker,planner_worker*" + std::to_string(link.workers);
+  }
+  Result<std::vector<services::HealthyNeed>> needs = services::ParseHealthyNeeds(await_healthy);
+  if (!needs) return services::Refuse("simulator", "--await-healthy: " + needs.error().message);
+  if (Result<void> ok = services::WaitForHealthy(*rt->participant, *needs, link.discovery_timeout, rt->stop.get()); !ok) {
+    return services::Refuse("simulator", "deployment " + ok.error().message);
+  }
   rt->health->SetState(HEALTH_OK, "running the experiment");
 
   std::vector<experiment::StepLengthInputs> steps;

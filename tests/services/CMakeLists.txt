@@ -15,7 +15,10 @@ triprtd_cc_test(NAME services_arbiter_test
 triprtd_cc_test(NAME services_human_prediction_test
   SRCS human_prediction/human_prediction_service_test.cc
   DEPS triprtd_human_prediction_service)
-foreach(t services_planner_worker_test services_arbiter_test services_human_prediction_test)
+triprtd_cc_test(NAME services_readiness_test
+  SRCS common/readiness_test.cc
+  DEPS triprtd_service_support)
+foreach(t services_planner_worker_test services_arbiter_test services_human_prediction_test services_readiness_test)
   target_include_directories(${t} PRIVATE ${services_test_includes})
   target_compile_definitions(${t} PRIVATE TRIPRTD_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -18,6 +18,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "readiness.h"
 #include "service_support.h"
 #include "wire_state.h"
 #include "triprtd/transport/endpoint.h"
@@ -141,6 +142,15 @@ struct Context {
   std::uint64_t next_id = (static_cast<std::uint64_t>(std::time(nullptr)) << 20) + (3u << 18);
 };
 
+// A writer that sees the service's reader matched may still write before that reader has
+// matched the writer, and the reader drops the sample for good (readiness.h): wait for the
+// service's HEALTH_OK, which it gives once its readers have a writer.
+void AwaitServing(Context& c, const std::string& service) {
+  Result<void> ok = services::WaitForHealthy(*c.rt->participant, {{service, 1}}, std::chrono::seconds(10));
+  Check(ok.has_value(), service + " says OK: its readers have matched this program's writers",
+        ok ? "" : ok.error().message);
+}
+
 StumbleEvent GoodEvent(Context& c, std::uint64_t id) {
   const auto& fit = c.bundle->planning->fits().front();
   return services::ToStumbleEvent(fit.onset_state, 1, id, 0, 0.0, 0.0, 0.1, 0.05);
@@ -186,6 +196,7 @@ void Worker(Context& c) {
   auto results = transport::Reader<PlanResult>::Create(*c.rt->participant);
   if (!requests || !results) return Check(false, "endpoints");
   Check(requests->WaitForMatched(1, std::chrono::seconds(10)), "a worker's PlanRequest reader matched");
+  AwaitServing(c, "planner_worker");
   const std::vector<Spoiled<PlanRequest>> cases{
       {"q0[1]", [](PlanRequest& q) { auto a = q.q0_rad(); a[1] = kNaN; q.q0_rad(a); }},
       {"q0[3]", [](PlanRequest& q) { auto a = q.q0_rad(); a[3] = kInf; q.q0_rad(a); }},
@@ -230,6 +241,7 @@ void Arbiter(Context& c) {
   if (!events || !predictions || !results || !requests || !commands) return Check(false, "endpoints");
   Check(events->WaitForMatched(1, std::chrono::seconds(10)) && commands->WaitForMatched(1, std::chrono::seconds(10)),
         "the arbiter matched");
+  AwaitServing(c, "arbiter");
   const auto prediction_for = [](const StumbleEvent& e) {
     HumanPrediction p;
     p.request_id(e.request_id());
@@ -317,6 +329,7 @@ void Tracker(Context& c, HealthWatch& health) {
   if (!commands || !states || !torques) return Check(false, "endpoints");
   Check(commands->WaitForMatched(1, std::chrono::seconds(10)) && states->WaitForMatched(1, std::chrono::seconds(10)),
         "the tracker matched");
+  AwaitServing(c, "knee_tracker");
   const auto& fit = c.bundle->planning->fits().front();
   std::uint64_t tick = 0;
   const auto torque_for = [&](const SensorState& s) {
@@ -369,6 +382,7 @@ void Envelope(Context& c, HealthWatch& health, const std::string& limit, double 
   if (!commands || !states || !torques) return Check(false, "endpoints");
   Check(commands->WaitForMatched(1, std::chrono::seconds(10)) && states->WaitForMatched(1, std::chrono::seconds(10)),
         "the tracker matched");
+  AwaitServing(c, "knee_tracker");
   const KneeCommand x = GoodCommand(c, 3);
   const std::uint64_t before = health.Errors();
   (void)commands->Write(x);
@@ -403,6 +417,7 @@ void Prediction(Context& c, HealthWatch& health) {
   auto predictions = transport::Reader<HumanPrediction>::Create(*c.rt->participant);
   if (!events || !predictions) return Check(false, "endpoints");
   Check(events->WaitForMatched(1, std::chrono::seconds(10)), "the predictor matched");
+  AwaitServing(c, "human_prediction");
   for (const auto& [what, spoil] : std::vector<std::pair<std::string, std::function<void(StumbleEvent&)>>>{
            {"truth_kh NaN", [](StumbleEvent& e) { e.truth_kh(kNaN); }},
            {"truth_kh_hi 4", [](StumbleEvent& e) { e.truth_kh_hi(4.0); }},

@@ -75,12 +75,16 @@ done
 
 # ---- 2. running ----
 injector_args=()  # extra flags for the injector's next run
+# The service under test, killed on any exit (a failed check must not leave it running).
+target_pid=
+trap '[ -n "$target_pid" ] && kill -9 "$target_pid" 2>/dev/null; rm -rf "$work"' EXIT
 run_target() {  # <target> <ready line pattern> <summary line pattern> <binary> <args...>
   local target="$1" ready="$2" summary="$3" bin="$4"
   shift 4
   local log="$work/$target.log"
   "$bin" --domain "$domain" --instance "$target" "$@" >"$log" 2>&1 &
   local pid=$!
+  target_pid=$pid
   for _ in $(seq 100); do grep -q "$ready" "$log" && break; sleep 0.1; done
   grep -q "$ready" "$log" || { kill -9 "$pid"; fail "$target did not get ready: $(cat "$log")"; }
   local rc=0
@@ -88,10 +92,11 @@ run_target() {  # <target> <ready line pattern> <summary line pattern> <binary> 
     "${injector_args[@]}" >"$work/inject_$target.txt" 2>&1 || rc=$?
   cat "$work/inject_$target.txt"
   kill -0 "$pid" 2>/dev/null || { cat "$log"; fail "$target died under bad input"; }
-  [[ $rc -eq 0 ]] || { tail -n 20 "$log"; fail "$target: the injector's checks failed"; }
+  [[ $rc -eq 0 ]] || { tail -n 60 "$log"; fail "$target: the injector's checks failed"; }
   kill -TERM "$pid"
   rc=0
   wait "$pid" || rc=$?
+  target_pid=
   [[ $rc -eq 0 ]] || { cat "$log"; fail "$target exited $rc after SIGTERM"; }
   grep -q "$summary" "$log" || fail "$target wrote no shutdown summary: $(tail -n 5 "$log")"
   if grep -qiE "terminate called|segmentation|core dumped|AddressSanitizer|runtime error" "$log"; then

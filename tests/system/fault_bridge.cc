@@ -148,7 +148,9 @@ class Bridge {
     auto e = transport::Reader<StumbleEvent>::Create(*rt_.participant);
     if (!e) return std::unexpected(e.error());
     events_.emplace(std::move(*e));
-    auto c = transport::Reader<KneeCommand>::Create(*rt_.participant);
+    // Transient local, as the simulator's: a new arbiter's first command is not lost to a
+    // reader that has not matched it yet.
+    auto c = transport::Reader<KneeCommand>::Create(*rt_.participant, {"", std::string(transport::kReliableTransientLocal)});
     auto q = transport::Writer<PlanRequest>::Create(workers_side_);
     auto r = transport::Reader<PlanResult>::Create(workers_side_);
     if (!c) return std::unexpected(c.error());

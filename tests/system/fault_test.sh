@@ -52,8 +52,10 @@ driver:
   name: simulator
   binary: triprtd_simulator
   args: [--workers, "10", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
-         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "50"]
+         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "50",
+         --await-healthy, "arbiter,human_prediction,knee_tracker"]
 EOF
+# (The workers' Health is on domain + 1, out of the simulator's sight: it waits for the rest.)
 mkdir -p "$work/logs"
 # Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
 ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
@@ -64,7 +66,7 @@ timeout 280 "$launch" "$work/system.yaml" --on-failure keep --bundle "$bundle_di
 rc=$?
 set -e
 cat "$work/launch.txt"
-show_logs() { tail -n 30 "$work/logs/fault_bridge_0.log" "$work/logs/simulator_0.log"; }
+show_logs() { tail -n 60 "$work/logs/fault_bridge_0.log" "$work/logs/simulator_0.log"; }
 # The launcher says 1: services (the killed workers) exited unexpectedly; the driver's own code
 # is in the status file.
 [ "$rc" -eq 1 ] || { show_logs; fail "launcher exit $rc, expected 1 (the killed workers)"; }
@@ -77,7 +79,12 @@ sed -n '/^fault_bridge: [0-9]* rounds/,$p' "$work/logs/fault_bridge_0.log"
 
 # No round decided against the rules.
 jq -e '.violations | length == 0' "$f" >/dev/null || fail "violations: $(jq -c .violations "$f")"
-jq -e '[.by_fault[].lost] | add == 0' "$f" >/dev/null || fail "rounds started but never decided: $(jq -c .by_fault "$f")"
+if ! jq -e '[.by_fault[].lost] | add == 0' "$f" >/dev/null; then
+  echo "lost rounds: $(jq -c '[.rounds[] | select(.verdict == "lost")]' "$f")"
+  echo "restart windows: $(jq -c .restart_windows "$f"), arbiter exits: $(jq -c .arbiter_exits "$f")"
+  show_logs
+  fail "rounds started but never decided: $(jq -c .by_fault "$f")"
+fi
 # Every phase had its rounds in which the fault bit (a feasible result duplicated, reordered,
 # delayed or injected stale; the arbiter killed during trials; …), and each fault happened.
 jq -e '.phases_completed == .phases' "$f" >/dev/null \

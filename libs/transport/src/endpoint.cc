@@ -84,6 +84,9 @@ int WriterCore::matched() const { return state_->matched.Get(); }
 bool WriterCore::WaitForMatched(int n, std::chrono::nanoseconds timeout) const {
   return state_->matched.WaitFor(n, timeout);
 }
+bool WriterCore::WaitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+  return state_->writer->wait_for_acknowledgments(ToDuration(timeout)) == ReturnCode_t::RETCODE_OK;
+}
 const std::string& WriterCore::topic() const { return state_->topic_name; }
 dds::DataWriter* WriterCore::get() const { return state_->writer; }
 

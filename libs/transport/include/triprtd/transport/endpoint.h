@@ -47,6 +47,7 @@ class WriterCore {
   std::uint64_t written() const;
   int matched() const;
   bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const;
+  bool WaitForAcknowledgments(std::chrono::nanoseconds timeout) const;
   const std::string& topic() const;
   eprosima::fastdds::dds::DataWriter* get() const;
 
@@ -118,6 +119,9 @@ class Writer {
   int matched() const { return core_->matched(); }
   /// Waits until at least `n` DataReaders are matched; false on timeout.
   bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const { return core_->WaitForMatched(n, timeout); }
+  /// True once every matched reliable reader has acknowledged every sample written, within
+  /// `timeout` (before a writer goes: a deleted writer resends nothing).
+  bool WaitForAcknowledgments(std::chrono::nanoseconds timeout) const { return core_->WaitForAcknowledgments(timeout); }
   const std::string& topic() const { return core_->topic(); }
   eprosima::fastdds::dds::DataWriter* get() const { return core_->get(); }
 

@@ -16,6 +16,9 @@ namespace triprtd::transport {
 /// Endpoint QoS profile names in deploy/dds/profiles.xml (each exists as data_writer and
 /// data_reader profile).
 inline constexpr std::string_view kReliableKeepLast = "reliable_keep_last";
+/// reliable_keep_last whose writer keeps its last samples for late-joining readers
+/// (KneeCommand: a new arbiter's first commands reach readers that match it late).
+inline constexpr std::string_view kReliableTransientLocal = "reliable_transient_local";
 inline constexpr std::string_view kReliableStream = "reliable_stream";
 inline constexpr std::string_view kBestEffortSensor = "best_effort_sensor";
 inline constexpr std::string_view kHealthQos = "health";
