@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "deployment_report.h"
+#include "readiness.h"
 #include "service_support.h"
 #include "soak_monitor.h"
 #include "wire_state.h"
@@ -45,6 +46,13 @@ int RunEcho(const services::ServiceOptions& options) {
   return 0;
 }
 
+// One series of planning rounds: end-to-end times and, with --breakdown, the bench's view of
+// each hop [µs from the StumbleEvent's write].
+struct RoundSeries {
+  std::vector<double> e2e, to_request, to_first_result, to_last_result, to_prediction;
+  int fallbacks = 0, lost = 0;
+};
+
 services::LatencyStats Stats(std::vector<double> v) { return services::StatsOf(std::move(v)); }
 
 nlohmann::json Json(const services::LatencyStats& s) {
@@ -65,6 +73,14 @@ int main(int argc, char** argv) {
                "(its polling adds load: the end-to-end figures are then not the benchmark's)");
   app.add_option("--requests", requests, "Planning rounds measured")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--warmup", warmup, "Rounds before measuring")->capture_default_str()->check(CLI::Range(0, 100000));
+  int gap_ms = 20, back_to_back = 1000;
+  app.add_option("--gap-ms", gap_ms,
+                 "Pause between a round's KneeCommand and the next StumbleEvent [ms], so that each stumble meets an "
+                 "idle deployment as in use (stumbles come at most once a step); 0 = back to back")
+      ->capture_default_str()->check(CLI::Range(0, 10000));
+  app.add_option("--back-to-back", back_to_back,
+                 "Also measure this many rounds back to back (the saturated case; 0 = no; only with --gap-ms > 0)")
+      ->capture_default_str()->check(CLI::Range(0, 1000000));
   app.add_option("--pings", pings, "Bare DDS round trips measured")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--workers", workers, "Planner workers in the deployment")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--out", out_dir, "Folder for latency.json and latency.md")->capture_default_str();
@@ -96,18 +112,19 @@ int main(int argc, char** argv) {
   if (!events->WaitForMatched(2, std::chrono::seconds(20)) || !commands->WaitForMatched(1, std::chrono::seconds(20))) {
     return services::Refuse("latency_bench", "no arbiter and human_prediction matched within 20 s (is the deployment running?)");
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the workers' PlanRequest readers
+  // Every planning service says OK once its inputs have a writer (readiness.h).
+  const std::vector<services::HealthyNeed> needs{{"arbiter", 1}, {"human_prediction", 1}, {"planner_worker", workers}};
+  if (Result<void> ok = services::WaitForHealthy(*rt->participant, needs, std::chrono::seconds(20), rt->stop.get()); !ok) {
+    return services::Refuse("latency_bench", "deployment " + ok.error().message);
+  }
 
   const auto& fits = bundle->planning->fits();
   const int steps = static_cast<int>(fits.size());
   std::uint64_t id = (static_cast<std::uint64_t>(std::time(nullptr)) << 20) + (1u << 19);
-  std::vector<double> e2e, to_request, to_first_result, to_last_result;
-  int fallbacks = 0, lost = 0;
   // Where the time goes (--breakdown): the bench also watches the round's messages.
   std::optional<transport::Reader<HumanPrediction>> predictions_seen;
   std::optional<transport::Reader<PlanRequest>> requests_seen;
   std::optional<transport::Reader<PlanResult>> results_seen;
-  std::vector<double> to_prediction;
   if (breakdown) {
     auto p = transport::Reader<HumanPrediction>::Create(*rt->participant);
     auto q = transport::Reader<PlanRequest>::Create(*rt->participant);
@@ -123,51 +140,64 @@ int main(int argc, char** argv) {
     if (!m) return services::Refuse("latency_bench", m.error().message);
     monitor = std::move(*m);
   }
-  std::printf("latency_bench: %d rounds (+%d warm-up) through the deployment\n", requests, warmup);
-  for (int i = 0; i < warmup + requests; ++i) {
-    const int s = i % steps, ih = (i / steps) % workers;
-    const reach::Subinterval kh = reach::UniformSubinterval(ih, workers);
-    const StumbleEvent e = services::ToStumbleEvent(fits[s].onset_state, static_cast<std::uint32_t>(i), ++id, s, 0.0,
-                                                    kh.lo, kh.hi, kh.mid());
-    const auto t0 = Clock::now();
-    (void)events->Write(e);
-    bool got = false;
-    double t_request = -1, t_first = -1, t_last = -1, t_prediction = -1;
-    int results_in = 0;
-    while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
-      if (!breakdown) {
-        commands->WaitFor(std::chrono::milliseconds(100));
-      } else {
-        commands->WaitFor(std::chrono::microseconds(200));
-      }
-      for (const HumanPrediction& p : predictions_seen ? predictions_seen->Take() : std::vector<HumanPrediction>{}) {
-        if (p.request_id() == id && t_prediction < 0) t_prediction = Us(t0, Clock::now());
-      }
-      for (const PlanRequest& r : requests_seen ? requests_seen->Take() : std::vector<PlanRequest>{}) {
-        if (r.request_id() == id && t_request < 0) t_request = Us(t0, Clock::now());
-      }
-      for (const PlanResult& r : results_seen ? results_seen->Take() : std::vector<PlanResult>{}) {
-        if (r.request_id() != id) continue;
-        t_last = Us(t0, Clock::now());
-        if (results_in++ == 0) t_first = t_last;
-      }
-      for (const KneeCommand& c : commands->Take()) {
-        if (c.request_id() != id) continue;
-        got = true;
-        if (i >= warmup) {
-          e2e.push_back(Us(t0, Clock::now()));
-          fallbacks += c.mode() != KNEE_RECOVERY;
-          if (t_request >= 0) to_request.push_back(t_request);
-          if (t_prediction >= 0) to_prediction.push_back(t_prediction);
-          if (t_first >= 0) to_first_result.push_back(t_first);
-          if (t_last >= 0) to_last_result.push_back(t_last);
+  // One series of planning rounds: `gap` between a round's KneeCommand and the next
+  // StumbleEvent. Round i uses step length i mod steps and K̄h (i / steps) mod workers.
+  auto run_rounds = [&](const char* what, int count, std::chrono::milliseconds gap, bool sample_soak) {
+    RoundSeries out;
+    std::printf("latency_bench: %d rounds (+%d warm-up) %s\n", count, warmup, what);
+    for (int i = 0; i < warmup + count; ++i) {
+      if (gap.count() > 0 && i > 0) std::this_thread::sleep_for(gap);
+      const int s = i % steps, ih = (i / steps) % workers;
+      const reach::Subinterval kh = reach::UniformSubinterval(ih, workers);
+      const StumbleEvent e = services::ToStumbleEvent(fits[s].onset_state, static_cast<std::uint32_t>(i), ++id, s, 0.0,
+                                                      kh.lo, kh.hi, kh.mid());
+      const auto t0 = Clock::now();
+      (void)events->Write(e);
+      bool got = false;
+      double t_request = -1, t_first = -1, t_last = -1, t_prediction = -1;
+      int results_in = 0;
+      while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
+        if (!breakdown) {
+          commands->WaitFor(std::chrono::milliseconds(100));
+        } else {
+          commands->WaitFor(std::chrono::microseconds(200));
+        }
+        for (const HumanPrediction& p : predictions_seen ? predictions_seen->Take() : std::vector<HumanPrediction>{}) {
+          if (p.request_id() == id && t_prediction < 0) t_prediction = Us(t0, Clock::now());
+        }
+        for (const PlanRequest& r : requests_seen ? requests_seen->Take() : std::vector<PlanRequest>{}) {
+          if (r.request_id() == id && t_request < 0) t_request = Us(t0, Clock::now());
+        }
+        for (const PlanResult& r : results_seen ? results_seen->Take() : std::vector<PlanResult>{}) {
+          if (r.request_id() != id) continue;
+          t_last = Us(t0, Clock::now());
+          if (results_in++ == 0) t_first = t_last;
+        }
+        for (const KneeCommand& c : commands->Take()) {
+          if (c.request_id() != id) continue;
+          got = true;
+          if (i >= warmup) {
+            out.e2e.push_back(Us(t0, Clock::now()));
+            out.fallbacks += c.mode() != KNEE_RECOVERY;
+            if (t_request >= 0) out.to_request.push_back(t_request);
+            if (t_prediction >= 0) out.to_prediction.push_back(t_prediction);
+            if (t_first >= 0) out.to_first_result.push_back(t_first);
+            if (t_last >= 0) out.to_last_result.push_back(t_last);
+          }
         }
       }
+      out.lost += !got && i >= warmup;
+      if (sample_soak && i >= warmup && (i + 1 - warmup) % window == 0) monitor.Sample();
+      if ((i + 1) % 200 == 0) std::printf("  %d/%d\n", i + 1, warmup + count), std::fflush(stdout);
     }
-    lost += !got && i >= warmup;
-    if (i >= warmup && (i + 1 - warmup) % window == 0) monitor.Sample();
-    if ((i + 1) % 200 == 0) std::printf("  %d/%d\n", i + 1, warmup + requests), std::fflush(stdout);
-  }
+    return out;
+  };
+  char spaced_what[96];
+  std::snprintf(spaced_what, sizeof spaced_what, "through the deployment, %d ms apart", gap_ms);
+  const RoundSeries spaced = run_rounds(spaced_what, requests, std::chrono::milliseconds(gap_ms), true);
+  const RoundSeries packed = back_to_back > 0 && gap_ms > 0
+                                 ? run_rounds("back to back", back_to_back, std::chrono::milliseconds(0), false)
+                                 : RoundSeries{};
 
   // The bare round trip between two processes, on the same profile and domain.
   std::vector<double> bare;
@@ -223,20 +253,27 @@ int main(int argc, char** argv) {
     sequential.push_back(Us(t0, Clock::now()));
   }
 
-  const services::LatencyStats a = Stats(e2e), b = Stats(bare), c = Stats(sequential);
-  const services::LatencyStats sr = Stats(to_request), sf = Stats(to_first_result), sl = Stats(to_last_result);
-  const services::LatencyStats sp = Stats(to_prediction);
-  if (breakdown) std::printf("breakdown: event->HumanPrediction %.0f/%.0f\n", sp.median, sp.p99);
-  if (breakdown) std::printf("breakdown (bench's view, medians/p99 µs): event->PlanRequest %.0f/%.0f, ->first PlanResult %.0f/%.0f, "
-              "->last PlanResult seen before the command %.0f/%.0f\n",
-              sr.median, sr.p99, sf.median, sf.p99, sl.median, sl.p99);
-  nlohmann::json j = {{"end_to_end", Json(a)}, {"bare_round_trip", Json(b)}, {"sequential_in_process", Json(c)},
-                      {"fallbacks", fallbacks}, {"lost", lost}, {"workers", workers},
-                      {"profile", options.profile},
+  const services::LatencyStats a = Stats(spaced.e2e), b = Stats(bare), c = Stats(sequential);
+  const services::LatencyStats p = Stats(packed.e2e);
+  if (breakdown) {
+    for (const auto& [name, series] : {std::pair{"spaced", &spaced}, std::pair{"back to back", &packed}}) {
+      if (series->e2e.empty()) continue;
+      const services::LatencyStats sp = Stats(series->to_prediction), sr = Stats(series->to_request);
+      const services::LatencyStats sf = Stats(series->to_first_result), sl = Stats(series->to_last_result);
+      std::printf("breakdown, %s (bench's view, medians/p99 µs): event->HumanPrediction %.0f/%.0f, ->PlanRequest "
+                  "%.0f/%.0f, ->first PlanResult %.0f/%.0f, ->last PlanResult seen before the command %.0f/%.0f\n",
+                  name, sp.median, sp.p99, sr.median, sr.p99, sf.median, sf.p99, sl.median, sl.p99);
+    }
+  }
+  const int fallbacks = spaced.fallbacks, lost = spaced.lost + packed.lost;
+  nlohmann::json j = {{"end_to_end", Json(a)}, {"gap_ms", gap_ms}, {"end_to_end_back_to_back", Json(p)},
+                      {"bare_round_trip", Json(b)}, {"sequential_in_process", Json(c)},
+                      {"fallbacks", fallbacks}, {"fallbacks_back_to_back", packed.fallbacks}, {"lost", lost},
+                      {"workers", workers}, {"profile", options.profile},
                       {"ratio_end_to_end_over_bare_median", b.median > 0 ? a.median / b.median : 0.0},
                       {"ratio_end_to_end_over_sequential_median", c.median > 0 ? a.median / c.median : 0.0},
                       {"targets", {{"median_us", 2000}, {"p99_us", 5000}}}};
-  const nlohmann::json soak_view = monitor.Json(e2e, window);
+  const nlohmann::json soak_view = monitor.Json(spaced.e2e, window);
   j["soak"] = soak_view;
   std::vector<std::string> soak_failures;
   if (soak_view["rss_growth_max_pct"].get<double>() > max_rss_growth_pct) {
@@ -249,18 +286,28 @@ int main(int argc, char** argv) {
   }
   j["soak"]["limits"] = {{"max_rss_growth_pct", max_rss_growth_pct}, {"max_p99_ratio", max_p99_ratio}};
   j["soak"]["failures"] = soak_failures;
-  char md[2048];
+  char packed_row[256] = "";
+  if (!packed.e2e.empty()) {
+    std::snprintf(packed_row, sizeof packed_row,
+                  "| the same, back to back (the next stumble as soon as the command is in) | %d | %.0f | %.0f | %.0f |\n",
+                  p.count, p.median, p.p99, p.max);
+  }
+  char md[3072];
   std::snprintf(md, sizeof md,
                 "# Latency: stumble event → knee command over DDS\n\n"
-                "Profile %s, %d planner workers, this 2-core machine; %d rounds (%d lost, %d explicit fallbacks).\n\n"
+                "Profile %s, %d planner workers, this 2-core machine; %d rounds %d ms apart (%d lost, %d explicit "
+                "fallbacks). A stumble comes at most once a step (about 1 s), so each one meets an idle deployment; "
+                "the back-to-back row is the saturated case, where the workers not needed for the last decision are "
+                "still busy when the next stumble comes.\n\n"
                 "| | count | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|---|\n"
                 "| StumbleEvent → KneeCommand (prediction, %d workers, arbiter) | %d | %.0f | %.0f | %.0f |\n"
+                "%s"
                 "| bare DDS round trip between two processes | %d | %.0f | %.0f | %.0f |\n"
                 "| sequential in-process planner, %d subproblems | %d | %.0f | %.0f | %.0f |\n\n"
-                "Targets: median ≤ 2000 µs, p99 ≤ 5000 µs. Ratios of medians: end to end / bare round trip = %.1f, "
-                "end to end / sequential in process = %.2f.\n",
-                options.profile.c_str(), workers, requests, lost, fallbacks, workers, a.count, a.median, a.p99, a.max,
-                b.count, b.median, b.p99, b.max, workers, c.count, c.median, c.p99, c.max,
+                "Targets (first row): median ≤ 2000 µs, p99 ≤ 5000 µs. Ratios of medians: end to end / bare round "
+                "trip = %.1f, end to end / sequential in process = %.2f.\n",
+                options.profile.c_str(), workers, requests, gap_ms, lost, fallbacks, workers, a.count, a.median, a.p99,
+                a.max, packed_row, b.count, b.median, b.p99, b.max, workers, c.count, c.median, c.p99, c.max,
                 b.median > 0 ? a.median / b.median : 0.0, c.median > 0 ? a.median / c.median : 0.0);
   std::filesystem::create_directories(out_dir);
   (void)WriteFileAtomically(std::filesystem::path(out_dir) / "latency.json", j.dump(2) + "\n");
