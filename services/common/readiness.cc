@@ -12,6 +12,17 @@
 namespace triprtd::services {
 
 namespace {
+const char* StateName(HealthState state) {
+  switch (state) {
+    case HEALTH_STARTING: return "STARTING";
+    case HEALTH_OK: return "OK";
+    case HEALTH_DEGRADED: return "DEGRADED";
+    case HEALTH_ERROR: return "ERROR";
+    case HEALTH_STOPPING: return "STOPPING";
+  }
+  return "unknown";
+}
+
 std::string Joined(const std::vector<InputGate::Input>& inputs, bool only_unmatched) {
   std::string out;
   for (const InputGate::Input& in : inputs) {
@@ -98,8 +109,7 @@ Result<void> WaitForHealthy(const transport::Participant& participant, const std
     std::string seen;
     for (const auto& [key, state] : latest) {
       if (key.first != need.service) continue;
-      seen += (seen.empty() ? "" : ", ") + key.second + " " +
-              (state == HEALTH_STARTING ? "STARTING" : state == HEALTH_ERROR ? "ERROR" : state == HEALTH_STOPPING ? "STOPPING" : "OK");
+      seen += (seen.empty() ? "" : ", ") + key.second + " " + StateName(state);
     }
     why += (why.empty() ? "" : "; ") + need.service + " (need " + std::to_string(need.count) + " serving, seen: " +
            (seen.empty() ? "none" : seen) + ")";
