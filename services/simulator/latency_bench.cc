@@ -292,13 +292,17 @@ int main(int argc, char** argv) {
                   "| the same, back to back (the next stumble as soon as the command is in) | %d | %.0f | %.0f | %.0f |\n",
                   p.count, p.median, p.p99, p.max);
   }
+  const char* why = gap_ms > 0
+                        ? "A stumble comes at most once a step (about 1 s), so each one meets an idle deployment; the "
+                          "back-to-back row is the saturated case, where the workers not needed for the last decision "
+                          "are still busy when the next stumble comes."
+                        : "Back to back: the next stumble as soon as the command is in, while the workers not needed "
+                          "for the last decision are still busy (the saturated case).";
   char md[3072];
   std::snprintf(md, sizeof md,
                 "# Latency: stumble event → knee command over DDS\n\n"
                 "Profile %s, %d planner workers, this 2-core machine; %d rounds %d ms apart (%d lost, %d explicit "
-                "fallbacks). A stumble comes at most once a step (about 1 s), so each one meets an idle deployment; "
-                "the back-to-back row is the saturated case, where the workers not needed for the last decision are "
-                "still busy when the next stumble comes.\n\n"
+                "fallbacks). %s\n\n"
                 "| | count | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|---|\n"
                 "| StumbleEvent → KneeCommand (prediction, %d workers, arbiter) | %d | %.0f | %.0f | %.0f |\n"
                 "%s"
@@ -306,7 +310,7 @@ int main(int argc, char** argv) {
                 "| sequential in-process planner, %d subproblems | %d | %.0f | %.0f | %.0f |\n\n"
                 "Targets (first row): median ≤ 2000 µs, p99 ≤ 5000 µs. Ratios of medians: end to end / bare round "
                 "trip = %.1f, end to end / sequential in process = %.2f.\n",
-                options.profile.c_str(), workers, requests, gap_ms, lost, fallbacks, workers, a.count, a.median, a.p99,
+                options.profile.c_str(), workers, requests, gap_ms, lost, fallbacks, why, workers, a.count, a.median, a.p99,
                 a.max, packed_row, b.count, b.median, b.p99, b.max, workers, c.count, c.median, c.p99, c.max,
                 b.median > 0 ? a.median / b.median : 0.0, c.median > 0 ? a.median / c.median : 0.0);
   std::filesystem::create_directories(out_dir);
