@@ -376,9 +376,12 @@ void ArbiterService::Run(transport::StopSignal& stop) {
   }
   FinishOpenRound();
   // The last command must reach its readers before the participant goes: a deleted writer
-  // resends nothing, and a stopping arbiter's fallback is the one the tracker must get.
-  if (!commands_.WaitForAcknowledgments(std::chrono::milliseconds(500))) {
-    spdlog::warn("arbiter: the last KneeCommand was not acknowledged by every reader within 500 ms");
+  // resends nothing, and a stopping arbiter's fallback is the one the tracker must get. An
+  // arbiter stopped soon after it started may be known to a reader that has not matched it
+  // yet; once it does, the transient-local history brings the command, and it acknowledges.
+  // 2 s fits inside the launcher's 5 s SIGTERM → SIGKILL grace.
+  if (!commands_.WaitForAcknowledgments(std::chrono::seconds(2))) {
+    spdlog::warn("arbiter: the last KneeCommand was not acknowledged by every reader within 2 s");
   }
   spdlog::info("arbiter: stopping: {}", Summary());
 }
