@@ -12,13 +12,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <numeric>
 #include <optional>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -318,7 +318,9 @@ class Bridge {
     Round* r = Find(c.request_id());
     if (r == nullptr) {
       ++unknown_commands_;
-      answered_unplanned_.insert(c.request_id());  // e.g. a fallback before any PlanRequest
+      // E.g. a fallback before any PlanRequest: a new arbiter that got the StumbleEvent but not
+      // its HumanPrediction (written before it matched) falls back when the wait runs out.
+      answered_unplanned_.emplace(c.request_id(), Clock::now());
       return;
     }
     if (r->record.command) {
@@ -405,7 +407,7 @@ class Bridge {
   std::optional<transport::Reader<KneeCommand>> commands_;
   std::optional<transport::Reader<StumbleEvent>> events_;
   std::map<std::uint64_t, Clock::time_point> stumbles_;  // every StumbleEvent, when it came
-  std::set<std::uint64_t> answered_unplanned_;
+  std::map<std::uint64_t, Clock::time_point> answered_unplanned_;  // request id → when answered
   std::vector<std::pair<Clock::time_point, std::optional<Clock::time_point>>> windows_;
   std::optional<transport::Writer<PlanRequest>> to_workers_;
   std::optional<transport::Reader<PlanResult>> from_workers_;
@@ -452,14 +454,27 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     rounds.push_back(row);
     if (j.verdict == faults::Verdict::kViolation) violations.push_back(row);
   }
-  // Stumbles that started no round: lost in a restart window, or lost otherwise (a violation).
-  int lost_in_restart = 0;
-  nlohmann::json lost_elsewhere = nlohmann::json::array();
+  // Stumbles that started no round: answered without one (a fallback), or never answered. Each
+  // is inside a restart window or not; only the windows may hold such stumbles.
+  const auto in_window = [this](Clock::time_point when) {
+    bool in = false;
+    for (const auto& [from, to] : windows_) in |= when >= from && (!to || when <= *to);
+    return in;
+  };
+  int lost_in_restart = 0, unplanned_in_restart = 0;
+  nlohmann::json lost_elsewhere = nlohmann::json::array(), unplanned_elsewhere = nlohmann::json::array();
+  nlohmann::json unplanned_after_ms = nlohmann::json::array();
   for (const auto& [id, when] : stumbles_) {
-    if (rounds_.contains(id) || answered_unplanned_.contains(id)) continue;
-    bool in_window = false;
-    for (const auto& [from, to] : windows_) in_window |= when >= from && (!to || when <= *to);
-    if (in_window) {
+    if (rounds_.contains(id)) continue;
+    const bool window = in_window(when);
+    if (const auto a = answered_unplanned_.find(id); a != answered_unplanned_.end()) {
+      unplanned_after_ms.push_back(std::round(std::chrono::duration<double, std::milli>(a->second - when).count()));
+      if (window) {
+        ++unplanned_in_restart;
+      } else {
+        unplanned_elsewhere.push_back(id);
+      }
+    } else if (window) {
       ++lost_in_restart;
     } else {
       lost_elsewhere.push_back(id);
@@ -478,6 +493,9 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
           {"stumbles_seen", stumbles_.size()},
           {"stumbles_lost_in_restart", lost_in_restart},
           {"stumbles_lost_elsewhere", lost_elsewhere},
+          {"stumbles_answered_unplanned_in_restart", unplanned_in_restart},
+          {"stumbles_answered_unplanned_elsewhere", unplanned_elsewhere},
+          {"unplanned_answer_after_ms", unplanned_after_ms},
           {"restart_windows", windows_.size()},
           {"phases_completed", phase_},
           {"phases", s_.schedule.size()},

@@ -127,15 +127,23 @@ jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 3' "$r" 
   || fail "the experiment is incomplete: $(jq -c '.deployment | {rounds, real_time}' "$r")"
 # Every stumble (the bridge saw each StumbleEvent) started a round, or fell into a restart
 # window (from the signal to the first round the next arbiter served: the event is volatile and
-# the new arbiter not yet matched), and the simulator counts exactly those without a command.
+# the new arbiter not yet matched). A stumble in a window either got no command at all, or got a
+# fallback without a round: the new arbiter had its StumbleEvent but not its HumanPrediction,
+# and fell back when the join wait (3 s) ran out. The simulator counts every stumble without a
+# command, and a late fallback as one without (its trial ended before it came), or not.
 jq -e '.stumbles_seen == 80' "$f" >/dev/null || fail "the bridge saw $(jq .stumbles_seen "$f") of the 80 stumbles"
 jq -e '.stumbles_lost_elsewhere | length == 0' "$f" >/dev/null \
   || fail "stumbles lost outside an arbiter restart: $(jq -c .stumbles_lost_elsewhere "$f")"
-missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
-[ "$missing" -eq "$(jq .stumbles_lost_in_restart "$f")" ] \
-  || fail "the simulator counts $missing rounds without a KneeCommand, the bridge $(jq .stumbles_lost_in_restart "$f") lost in restarts"
+jq -e '.stumbles_answered_unplanned_elsewhere | length == 0' "$f" >/dev/null \
+  || fail "stumbles answered without a round outside an arbiter restart: $(jq -c .stumbles_answered_unplanned_elsewhere "$f")"
 started=$(jq .rounds_total "$f")
-[ $((started + missing)) -eq 80 ] || fail "$started rounds started + $missing without a command != the 80 stumbles"
+lost=$(jq .stumbles_lost_in_restart "$f")
+unplanned=$(jq .stumbles_answered_unplanned_in_restart "$f")
+[ $((started + lost + unplanned)) -eq 80 ] \
+  || fail "$started rounds + $lost stumbles lost + $unplanned answered without a round != the 80 stumbles"
+missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
+[ "$missing" -ge "$lost" ] && [ "$missing" -le $((lost + unplanned)) ] \
+  || fail "the simulator counts $missing rounds without a KneeCommand; the bridge $lost lost in restarts and $unplanned answered there without a round"
 
 # Nothing left behind.
 for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
@@ -146,7 +154,7 @@ ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
 leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
-echo "[ measured ] $(jq -c '{rounds_total, stumbles_seen, stumbles_lost_in_restart, restart_windows, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
+echo "[ measured ] $(jq -c '{rounds_total, stumbles_seen, stumbles_lost_in_restart, stumbles_answered_unplanned_in_restart, unplanned_answer_after_ms, restart_windows, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
 echo "[ measured ] simulator: $(jq -c '.deployment | {rounds, missing_commands, fallbacks, real_time: [.real_time[] | {added_latency_ms, recovered, trials, recovery_plans, without_command}]}' "$r")"
 grep -h "arbiter: .*rounds:" "$work/logs/fault_bridge_0.log" | sed 's/^/[ arbiter summary ] /' || true
 echo "PASS: system faults"
