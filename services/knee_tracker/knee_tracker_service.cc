@@ -42,15 +42,20 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
   TakeCommands();
   if (!states_.WaitFor(timeout)) return false;
   for (const SensorState& s : states_.Take()) {
-    if (s.request_id() != 0 && !core_.Knows(s.request_id())) {
+    // Wait once per request: after a wait in vain the rest of its ticks go on nominal at once
+    // (a command that still comes is applied from then on). Waiting again on every tick held
+    // a lockstep trial for 200 ms a tick — a minute for a command this reader never got.
+    if (s.request_id() != 0 && !core_.Knows(s.request_id()) && s.request_id() != waited_in_vain_) {
       const auto until = std::chrono::steady_clock::now() + settings_.command_wait;
       while (!core_.Knows(s.request_id()) && std::chrono::steady_clock::now() < until) {
         commands_.WaitFor(std::chrono::milliseconds(5));
         TakeCommands();
       }
       if (!core_.Knows(s.request_id())) {
+        waited_in_vain_ = s.request_id();
         const std::string m = "no KneeCommand for request " + std::to_string(s.request_id()) + " (trial " +
-                              std::to_string(s.trial_id()) + "): nominal knee";
+                              std::to_string(s.trial_id()) + ") within " + std::to_string(settings_.command_wait.count()) +
+                              " ms: nominal knee until one comes";
         spdlog::warn("knee_tracker: {}", m);
         if (health_) health_->ReportError(m);
       }

@@ -1,10 +1,12 @@
 #pragma once
 /// The knee_tracker service: KneeCommand and SensorState in, KneeTorque out, one torque per
-/// tick (lockstep with the simulator). A tick whose request id has no command yet waits up to
-/// `command_wait` for it (the arbiter's command and the simulator's first tick travel on
-/// different writers, so DDS does not order them).
+/// tick (lockstep with the simulator). The first tick whose request id has no command yet waits
+/// up to `command_wait` for it (the arbiter's command and the simulator's first tick travel on
+/// different writers, so DDS does not order them); if none comes, that request's ticks go on
+/// with the nominal knee without waiting again, and a command that comes later applies.
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -40,6 +42,7 @@ class KneeTrackerService {
   Settings settings_;
   std::uint32_t saturated_trial_ = 0;  // the last trial whose clamping went to Health
   bool saturation_reported_ = false;
+  std::uint64_t waited_in_vain_ = 0;  // the last request whose command did not come in command_wait
 };
 
 }  // namespace triprtd::services

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   services::AddServiceOptions(app, &options);
   int command_wait_ms = 200;
   app.add_option("--command-wait-ms", command_wait_ms,
-                 "How long a tick waits for its request's KneeCommand before the nominal knee [ms]")
+                 "How long the first tick of a request waits for its KneeCommand before the nominal knee [ms] "
+                 "(once per request; its later ticks do not wait)")
       ->capture_default_str()->check(CLI::Range(0, 10000));
   // The actuator's limits: a site sets its own prosthesis's (defaults: tracking::KneeEnvelope).
   tracking::KneeEnvelope envelope;

@@ -18,7 +18,11 @@ triprtd_cc_test(NAME services_human_prediction_test
 triprtd_cc_test(NAME services_readiness_test
   SRCS common/readiness_test.cc
   DEPS triprtd_service_support)
-foreach(t services_planner_worker_test services_arbiter_test services_human_prediction_test services_readiness_test)
+triprtd_cc_test(NAME services_knee_tracker_test
+  SRCS knee_tracker/knee_tracker_core_test.cc knee_tracker/knee_tracker_service_test.cc
+  DEPS triprtd_knee_tracker_service)
+foreach(t services_planner_worker_test services_arbiter_test services_human_prediction_test services_readiness_test
+          services_knee_tracker_test)
   target_include_directories(${t} PRIVATE ${services_test_includes})
   target_compile_definitions(${t} PRIVATE TRIPRTD_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
@@ -31,10 +35,6 @@ add_test(NAME services.cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(services.cli PROPERTIES TIMEOUT 60)
 
-triprtd_cc_test(NAME services_knee_tracker_test
-  SRCS knee_tracker/knee_tracker_core_test.cc
-  DEPS triprtd_knee_tracker_service)
-target_include_directories(services_knee_tracker_test PRIVATE ${services_test_includes})
 
 triprtd_cc_test(NAME services_recording_test
   SRCS recorder/recording_test.cc
