@@ -43,6 +43,9 @@ bash tools/replay/record_replay_report.sh "$out"
 echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command), with DDS Security, and the soak"
 ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
   --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
+# The messaging floor: the same deployment with workers that plan nothing (--messaging-only).
+./build/tools/launch/triprtd_launch deploy/system/latency_floor.yaml --bundle "$out/bundle" \
+  --status-file "$out/launch_status_floor.json" --log-dir "$out/logs" || echo "latency floor: rounds lost (see $out/logs)"
 # The same with DDS Security (authentication, access control, encryption): its latency cost.
 deploy/security/make_security.sh --out "$out/security" >/dev/null
 TRIPRTD_SECURITY="$out/security" ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
@@ -59,6 +62,7 @@ for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.
 echo "== report: the experiment through the DDS deployment ($out/report_dds/report.md)"
 sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
 cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
+cat "$out/report_dds/floor/latency.md" 2>/dev/null || echo "(no latency floor report)"
 cat "$out/report_dds_secure/latency.md" 2>/dev/null || echo "(no secure latency report)"
 sed -n '/^## Soak/,$p' "$out/report_soak/latency.md" 2>/dev/null || echo "(no soak report)"
 cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"

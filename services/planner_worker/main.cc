@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   app.add_option("--subintervals", settings.subintervals, "Number N of K_p subintervals (= workers)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_flag("--messaging-only", settings.messaging_only,
+               "Benchmark only: answer every request at once with PLAN_DEADLINE, planning nothing (the "
+               "deployment's messaging floor, deploy/system/latency_floor.yaml); the arbiter falls back every round");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
   if (settings.worker_id >= settings.subintervals) {
     return services::Refuse(name, "--worker-id " + std::to_string(settings.worker_id) + " is not in [0, " +
@@ -38,6 +41,9 @@ int main(int argc, char** argv) {
     spdlog::info("planner_worker: domain {}, profile {}, bundle {} ({} step lengths, reach {})", options.domain,
                  options.profile, options.bundle, bundle->planning->step_lengths(),
                  bundle->planning->reach_from_bundle() ? "from reach.json" : "built from the fits");
+    if (settings.messaging_only) {
+      spdlog::warn("planner_worker: --messaging-only: every request is answered PLAN_DEADLINE without planning");
+    }
     (*service)->Run(*rt->stop);
   } catch (const std::exception& error) {
     // Expected failures are values above; an exception here is a bug, not a refusal.

@@ -44,7 +44,16 @@ void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::stead
   const online::PlanRequestData data = planner_worker::FromWire(request);
   online::PlanResultData result;
   try {
-    result = core_.Handle(data);  // never throws for wire input; anything else must not end the worker
+    if (settings_.messaging_only) {
+      result.request_id = data.request_id;
+      result.worker_id = core_.worker_id();
+      result.kp_lo = core_.kp().lo;
+      result.kp_hi = core_.kp().hi;
+      result.status = planner::PlanStatus::kDeadline;
+      result.detail = "not planned: --messaging-only (the latency floor benchmark)";
+    } else {
+      result = core_.Handle(data);  // never throws for wire input; anything else must not end the worker
+    }
   } catch (const std::exception& error) {
     result = online::PlanResultData{};
     result.request_id = data.request_id;

@@ -20,6 +20,10 @@ class PlannerWorkerService {
     int subintervals = 10; ///< N: this worker owns K̄p = reach::UniformSubinterval(I, N)
     transport::EndpointOptions requests;  ///< PlanRequest reader (defaults: topics.h)
     transport::EndpointOptions results;   ///< PlanResult writer
+    /// Benchmark only: answer each request at once with PLAN_DEADLINE and plan nothing, so
+    /// that the latency bench measures the deployment's messaging floor (the arbiter then
+    /// falls back every round). Never in a deployment that drives a knee.
+    bool messaging_only = false;
   };
   struct Stats {
     std::uint64_t requests = 0;   ///< handled

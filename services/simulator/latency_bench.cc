@@ -50,6 +50,9 @@ int RunEcho(const services::ServiceOptions& options) {
 // each hop [µs from the StumbleEvent's write].
 struct RoundSeries {
   std::vector<double> e2e, to_request, to_first_result, to_last_result, to_prediction;
+  // What the workers say of themselves (PlanResult): the reachable set's composition, and
+  // taken from the reader → handed to the writer.
+  std::vector<double> worker_reach_us, worker_total_us;
   int fallbacks = 0, lost = 0;
 };
 
@@ -84,6 +87,9 @@ int main(int argc, char** argv) {
   app.add_option("--pings", pings, "Bare DDS round trips measured")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--workers", workers, "Planner workers in the deployment")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--out", out_dir, "Folder for latency.json and latency.md")->capture_default_str();
+  std::string note;
+  app.add_option("--note", note,
+                 "A sentence for the report, under its title (e.g. that the workers plan nothing: the floor run)");
   app.add_flag("--echo", echo, "Internal: run as the echo process of the bare round trip");
   int window = 1000;
   std::string launch_status;
@@ -170,6 +176,7 @@ int main(int argc, char** argv) {
         }
         for (const PlanResult& r : results_seen ? results_seen->Take() : std::vector<PlanResult>{}) {
           if (r.request_id() != id) continue;
+          if (i >= warmup) out.worker_reach_us.push_back(r.reach_us()), out.worker_total_us.push_back(r.total_us());
           t_last = Us(t0, Clock::now());
           if (results_in++ == 0) t_first = t_last;
         }
@@ -263,6 +270,10 @@ int main(int argc, char** argv) {
       std::printf("breakdown, %s (bench's view, medians/p99 µs): event->HumanPrediction %.0f/%.0f, ->PlanRequest "
                   "%.0f/%.0f, ->first PlanResult %.0f/%.0f, ->last PlanResult seen before the command %.0f/%.0f\n",
                   name, sp.median, sp.p99, sr.median, sr.p99, sf.median, sf.p99, sl.median, sl.p99);
+      const services::LatencyStats wr = Stats(series->worker_reach_us), wt = Stats(series->worker_total_us);
+      std::printf("breakdown, %s (each worker's own view, medians/p99 µs): reachable set %.0f/%.0f, "
+                  "request taken -> result written %.0f/%.0f\n",
+                  name, wr.median, wr.p99, wt.median, wt.p99);
     }
   }
   const int fallbacks = spaced.fallbacks, lost = spaced.lost + packed.lost;
@@ -272,7 +283,7 @@ int main(int argc, char** argv) {
                       {"workers", workers}, {"profile", options.profile},
                       {"ratio_end_to_end_over_bare_median", b.median > 0 ? a.median / b.median : 0.0},
                       {"ratio_end_to_end_over_sequential_median", c.median > 0 ? a.median / c.median : 0.0},
-                      {"targets", {{"median_us", 2000}, {"p99_us", 5000}}}};
+                      {"targets", {{"median_us", 2000}, {"p99_us", 5000}}}, {"note", note}};
   const nlohmann::json soak_view = monitor.Json(spaced.e2e, window);
   j["soak"] = soak_view;
   std::vector<std::string> soak_failures;
@@ -300,7 +311,7 @@ int main(int argc, char** argv) {
                           "for the last decision are still busy (the saturated case).";
   char md[3072];
   std::snprintf(md, sizeof md,
-                "# Latency: stumble event → knee command over DDS\n\n"
+                "# Latency: stumble event → knee command over DDS\n\n%s"
                 "Profile %s, %d planner workers, this 2-core machine; %d rounds %d ms apart (%d lost, %d explicit "
                 "fallbacks). %s\n\n"
                 "| | count | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|---|\n"
@@ -310,7 +321,7 @@ int main(int argc, char** argv) {
                 "| sequential in-process planner, %d subproblems | %d | %.0f | %.0f | %.0f |\n\n"
                 "Targets (first row): median ≤ 2000 µs, p99 ≤ 5000 µs. Ratios of medians: end to end / bare round "
                 "trip = %.1f, end to end / sequential in process = %.2f.\n",
-                options.profile.c_str(), workers, requests, gap_ms, lost, fallbacks, why, workers, a.count, a.median, a.p99,
+                note.empty() ? "" : (note + "\n\n").c_str(), options.profile.c_str(), workers, requests, gap_ms, lost, fallbacks, why, workers, a.count, a.median, a.p99,
                 a.max, packed_row, b.count, b.median, b.p99, b.max, workers, c.count, c.median, c.p99, c.max,
                 b.median > 0 ? a.median / b.median : 0.0, c.median > 0 ? a.median / c.median : 0.0);
   std::filesystem::create_directories(out_dir);

@@ -50,7 +50,7 @@ class PlannerWorkerServiceTest : public ::testing::Test {
     ASSERT_TRUE(health) << health.error().message;
     health_ = std::move(*health);
     auto service = PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
-                                                {kWorker, kN, {}, {}});
+                                                {kWorker, kN, {}, {}, messaging_only_});
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
     service_->SetReady();
@@ -74,6 +74,7 @@ class PlannerWorkerServiceTest : public ::testing::Test {
     return TakeMatching<PlanResult>(*results_, [&](const PlanResult& r) { return r.request_id() == request.request_id(); });
   }
 
+  bool messaging_only_ = false;  // set by a derived fixture before SetUp
   transport::ParticipantFactory factory_ = dds::LoadProfiles();
   transport::Participant service_side_ = dds::MakeParticipant(factory_);
   transport::Participant driver_ = dds::MakeParticipant(factory_);
@@ -168,6 +169,33 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
   poll_.reset();
   EXPECT_EQ(service_->stats().bad_input, cases.size());
   EXPECT_EQ(service_->stats().requests, cases.size() + 1);
+}
+
+// The latency floor benchmark's mode: every request answered at once, PLAN_DEADLINE, nothing
+// planned, even where the worker's own decision is feasible; it says so in the detail.
+class PlannerWorkerMessagingOnlyTest : public PlannerWorkerServiceTest {
+ protected:
+  PlannerWorkerMessagingOnlyTest() { messaging_only_ = true; }
+};
+
+TEST_F(PlannerWorkerMessagingOnlyTest, AnswersEveryRequestDeadlineWithoutPlanning) {
+  const online::WorkerCore reference(testing::FixtureContext(), kWorker, reach::UniformSubinterval(kWorker, kN));
+  int would_be_feasible = 0;
+  for (int ih = 0; ih < kN; ++ih) {
+    const PlanRequest request = FixtureRequest(2000 + static_cast<std::uint64_t>(ih), 9, 3, ih);
+    would_be_feasible += reference.Handle(planner_worker::FromWire(request)).feasible();
+    const std::optional<PlanResult> got = RoundTrip(request);
+    ASSERT_TRUE(got) << "ih " << ih;
+    EXPECT_EQ(got->status(), PLAN_DEADLINE) << "ih " << ih;
+    EXPECT_EQ(got->worker_id(), static_cast<std::uint32_t>(kWorker));
+    EXPECT_TRUE(got->feasible().empty());
+    EXPECT_EQ(got->reach_us(), 0.0);
+    EXPECT_NE(got->detail().to_string().find("--messaging-only"), std::string::npos) << got->detail().to_string();
+  }
+  poll_.reset();
+  EXPECT_GT(would_be_feasible, 0) << "pick fixture requests of which some are feasible";
+  EXPECT_EQ(service_->stats().requests, static_cast<std::uint64_t>(kN));
+  EXPECT_EQ(service_->stats().feasible, 0u);
 }
 
 TEST(PlannerWorkerServiceCreateTest, RefusesAWorkerIdOutsideTheSubintervals) {
