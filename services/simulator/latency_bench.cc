@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-p99-ratio", max_p99_ratio, "Soak limit on p99(last window) / p99(first window)")->capture_default_str();
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "latency_bench")) return *rc;
   if (echo) return RunEcho(options);
+  if (note.size() > 1000) {
+    return services::Refuse("latency_bench", "--note: at most 1000 characters, got " + std::to_string(note.size()));
+  }
 
   Result<services::Bundle> bundle = services::LoadBundle(options);
   if (!bundle) return services::Refuse("latency_bench", bundle.error().message);
@@ -309,7 +312,7 @@ int main(int argc, char** argv) {
                           "are still busy when the next stumble comes."
                         : "Back to back: the next stumble as soon as the command is in, while the workers not needed "
                           "for the last decision are still busy (the saturated case).";
-  char md[3072];
+  char md[4096];  // with a --note of up to 1000 characters
   std::snprintf(md, sizeof md,
                 "# Latency: stumble event → knee command over DDS\n\n%s"
                 "Profile %s, %d planner workers, this 2-core machine; %d rounds %d ms apart (%d lost, %d explicit "
