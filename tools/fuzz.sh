@@ -148,9 +148,11 @@ for i in "${!names[@]}"; do
   done
   printf '[%2d/%d] %-24s ' "$((i + 1))" "$n" "$name"
   t0=$(date +%s)
+  # Its own TMPDIR, so that scratch files it leaves behind are found (and then removed).
+  scratch=$(mktemp -d "${TMPDIR:-/tmp}/triprtd_fuzz_target.XXXXXX")
   set +e
   # -error_exitcode/-timeout_exitcode: libFuzzer's default 77 would read as "skipped" in ctest.
-  "${bins[$i]}" "${limit[@]}" -max_len="${max_lens[$i]}" -timeout=10 -rss_limit_mb=2048 \
+  TMPDIR="$scratch" "${bins[$i]}" "${limit[@]}" -max_len="${max_lens[$i]}" -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=2048 -error_exitcode=1 -timeout_exitcode=3 -print_final_stats=1 \
     -close_fd_mask=1 -artifact_prefix="$artifacts/" "$corpus" > "$log" 2>&1
   rc=$?
@@ -171,6 +173,12 @@ for i in "${!names[@]}"; do
     status="FAIL (exit $rc)"
     failed=1
     [ "$crashes" -gt 0 ] || crashes=1
+  fi
+  left=$(ls -A "$scratch")
+  rm -rf "$scratch"
+  if [ -n "$left" ]; then
+    status="FAIL (left scratch files behind: $(echo $left))"
+    failed=1
   fi
   printf '%s\n' "$status: ${runs:-0} runs, ${execs:-0}/s, cov ${cov:-0}, corpus $corpus_size, ${secs} s"
   if [ "$status" != ok ]; then

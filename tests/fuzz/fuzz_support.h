@@ -15,19 +15,21 @@
 namespace triprtd::fuzz {
 
 /// This process's scratch directory (created on first use, removed at exit; parallel fuzzing
-/// jobs each get their own).
+/// jobs each get their own). The path is never destroyed: the exit handler is registered while
+/// the static is still being built, so a static path's destructor would run before the handler
+/// and leave it an empty path to remove (every run left its directory in /dev/shm).
 inline const std::filesystem::path& ScratchDir() {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path d =
-        std::filesystem::temp_directory_path() / ("triprtd_fuzz." + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
+  static const std::filesystem::path* const dir = [] {
+    auto* d = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                        ("triprtd_fuzz." + std::to_string(::getpid())));
+    std::filesystem::create_directories(*d);
     std::atexit([] {
       std::error_code ec;
       std::filesystem::remove_all(ScratchDir(), ec);
     });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 /// Writes the input to ScratchDir()/`name` (replacing it) and returns the path.
