@@ -204,6 +204,7 @@ int main(int argc, char** argv) {
   };
   char spaced_what[96];
   std::snprintf(spaced_what, sizeof spaced_what, "through the deployment, %d ms apart", gap_ms);
+  if (soak) monitor.SampleStart();
   const RoundSeries spaced = run_rounds(spaced_what, requests, std::chrono::milliseconds(gap_ms), true);
   const RoundSeries packed = back_to_back > 0 && gap_ms > 0
                                  ? run_rounds("back to back", back_to_back, std::chrono::milliseconds(0), false)
@@ -293,6 +294,9 @@ int main(int argc, char** argv) {
   if (soak_view["rss_growth_max_pct"].get<double>() > max_rss_growth_pct) {
     soak_failures.push_back("RSS of " + soak_view["rss_growth_max_instance"].get<std::string>() + " grew by " +
                             std::to_string(soak_view["rss_growth_max_pct"].get<double>()) + " %");
+  }
+  for (const auto& instance : soak_view["gone"]) {
+    soak_failures.push_back(instance.get<std::string>() + " exited during the soak");
   }
   if (soak_view.value("p99_last_over_first", 0.0) > max_p99_ratio) {
     soak_failures.push_back("p99 of the last window is " + std::to_string(soak_view["p99_last_over_first"].get<double>()) +

@@ -31,15 +31,19 @@ Result<SoakMonitor> SoakMonitor::FromLaunchStatus(const std::filesystem::path& s
   for (const auto& p : status["processes"]) {
     const int pid = p.value("pid", 0);
     if (pid <= 0 || pid == getpid() || p.value("state", "") != "running") continue;
-    m.watched_.push_back({p.value("instance", "pid " + std::to_string(pid)), pid, {}});
+    m.watched_.push_back({p.value("instance", "pid " + std::to_string(pid)), pid, 0, {}});
   }
   return m;
 }
 
 SoakMonitor SoakMonitor::SelfOnly() {
   SoakMonitor m;
-  m.watched_.push_back({"latency_bench (this process)", getpid(), {}});
+  m.watched_.push_back({"latency_bench (this process)", getpid(), 0, {}});
   return m;
+}
+
+void SoakMonitor::SampleStart() {
+  for (Watched& w : watched_) w.start_kb = ResidentKb(w.pid);
 }
 
 void SoakMonitor::Sample() {
@@ -60,11 +64,14 @@ nlohmann::json SoakMonitor::Json(const std::vector<double>& e2e_us, int window) 
     j["p99_last_us"] = last;
     j["p99_last_over_first"] = first > 0 ? last / first : 0.0;
   }
-  nlohmann::json rss = nlohmann::json::object(), growth = nlohmann::json::object();
+  nlohmann::json rss = nlohmann::json::object(), growth = nlohmann::json::object(), start = nlohmann::json::object();
+  nlohmann::json gone = nlohmann::json::array();
   double worst = 0;
   std::string worst_instance;
   for (const Watched& w : watched_) {
     rss[w.instance] = w.rss_kb;
+    start[w.instance] = w.start_kb;
+    if (w.rss_kb.size() >= 2 && w.rss_kb.front() > 0 && w.rss_kb.back() <= 0) gone.push_back(w.instance);
     if (w.rss_kb.size() < 2 || w.rss_kb.front() <= 0 || w.rss_kb.back() <= 0) continue;
     const double pct = 100.0 * static_cast<double>(w.rss_kb.back() - w.rss_kb.front()) / static_cast<double>(w.rss_kb.front());
     growth[w.instance] = pct;
@@ -74,6 +81,8 @@ nlohmann::json SoakMonitor::Json(const std::vector<double>& e2e_us, int window) 
   j["rss_growth_pct"] = growth;
   j["rss_growth_max_pct"] = worst;
   j["rss_growth_max_instance"] = worst_instance;
+  j["rss_start_kb"] = start;
+  j["gone"] = gone;
   j["processes_watched"] = watched_.size();
   return j;
 }
@@ -97,18 +106,22 @@ std::string SoakMonitor::Markdown(const nlohmann::json& soak) {
                   soak["p99_last_over_first"].get<double>());
     md << line;
   }
-  md << "\n| process | RSS after the first window [kB] | at the end [kB] | growth [%] |\n|---|---|---|---|\n";
+  md << "\n| process | RSS before the first round [kB] | after the first window [kB] | at the end [kB] | growth "
+        "[%] |\n|---|---|---|---|---|\n";
+  const nlohmann::json no_start = nlohmann::json::object();
+  const nlohmann::json& start = soak.contains("rss_start_kb") ? soak["rss_start_kb"] : no_start;
   for (const auto& [instance, samples] : soak["rss_kb"].items()) {
     if (samples.size() < 2) continue;
     const double pct = soak["rss_growth_pct"].value(instance, 0.0);
-    std::snprintf(line, sizeof line, "| %s | %ld | %ld | %+.2f |\n", instance.c_str(), samples.front().get<long>(),
-                  samples.back().get<long>(), pct);
+    std::snprintf(line, sizeof line, "| %s | %ld | %ld | %ld | %+.2f |\n", instance.c_str(), start.value(instance, 0L),
+                  samples.front().get<long>(), samples.back().get<long>(), pct);
     md << line;
   }
   std::snprintf(line, sizeof line, "\nLargest growth: %+.2f %% (%s), over %zu processes.\n",
                 soak["rss_growth_max_pct"].get<double>(), soak["rss_growth_max_instance"].get<std::string>().c_str(),
                 soak["processes_watched"].get<std::size_t>());
   md << line;
+  if (soak.contains("gone") && !soak["gone"].empty()) md << "Gone before the end: " << soak["gone"].dump() << ".\n";
   return md.str();
 }
 
