@@ -140,6 +140,46 @@ TEST_F(KneeTrackerTest, EnvelopeAdmitsTheLibraryAndRefusesTighterLimitsNamingThe
   EXPECT_THROW(KneeTracker(gait_, {}, bad), ContractViolation);
 }
 
+// Each limit of the envelope on its own (issue 9): the trajectory that reaches the lowest angle,
+// the highest angle or the fastest rate over k_p in [0, 1] is refused by a limit 0.01 inside that
+// extreme, naming the limit, while the other k_p that stay inside it are still admitted.
+TEST_F(KneeTrackerTest, EachEnvelopeLimitRefusesOnItsOwnNamingIt) {
+  struct Extreme {
+    double value;
+    double k_p;
+  };
+  Extreme lowest{1e9, 0}, highest{-1e9, 0}, fastest{0, 0};
+  for (int i = 0; i <= 10; ++i) {
+    const KneeTrajectory trajectory(fit_, 0.5, i / 10.0);
+    for (int j = 0; j <= 100; ++j) {
+      const KneeReference r = trajectory.AtTau(j / 100.0);
+      if (r.q < lowest.value) lowest = {r.q, i / 10.0};
+      if (r.q > highest.value) highest = {r.q, i / 10.0};
+      if (std::abs(r.rate) > fastest.value) fastest = {std::abs(r.rate), i / 10.0};
+    }
+  }
+  struct Case {
+    const char* limit;
+    KneeEnvelope envelope;
+    double k_p;
+    const char* named;
+  };
+  KneeEnvelope q_min, q_max, rate_max;
+  q_min.q_min = lowest.value + 0.01;
+  q_max.q_max = highest.value - 0.01;
+  rate_max.rate_max = fastest.value - 0.01;
+  for (const Case& c : {Case{"q_min", q_min, lowest.k_p, "knee angle"}, Case{"q_max", q_max, highest.k_p, "knee angle"},
+                        Case{"rate_max", rate_max, fastest.k_p, "knee rate"}}) {
+    SCOPED_TRACE(c.limit);
+    const KneeTracker tracker(gait_, {}, c.envelope);
+    const Result<void> r = tracker.Admit(KneeTrajectory(fit_, 0.5, c.k_p));
+    ASSERT_FALSE(r) << "a trajectory past " << c.limit << " must be refused";
+    EXPECT_NE(r.error().message.find(c.named), std::string::npos) << r.error().message;
+    EXPECT_TRUE(KneeTracker(gait_, {}, {}).Admit(KneeTrajectory(fit_, 0.5, c.k_p)))
+        << "the default envelope admits it, so the refusal is this limit's";
+  }
+}
+
 // The default envelope must admit every trajectory the planner can command (every step
 // length, k_h_model and k_p in [0, 1]); a tighter one would turn feasible plans into
 // fallbacks (measured with q_max = 0.2 rad: 5 of 92 plans refused at 0.201-0.204 rad).
