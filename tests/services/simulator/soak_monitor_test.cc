@@ -39,7 +39,9 @@ TEST(SoakMonitorTest, SeesTheGrowthOfMemoryThatIsTouched) {
   ASSERT_EQ(kb.size(), 2u);
   const long grown_kb = kb[1] - kb[0];
   EXPECT_GE(grown_kb, static_cast<long>(0.95 * kBytes / 1024)) << "the touched block must show in VmRSS";
-  EXPECT_LE(grown_kb, static_cast<long>(1.10 * kBytes / 1024));
+  // Under AddressSanitizer every 8 bytes touched also make 1 byte of shadow resident (measured
+  // 147 488 kB for the 131 072 kB block, 1.125x); without it, 1.00-1.01x.
+  EXPECT_LE(grown_kb, static_cast<long>(1.20 * kBytes / 1024));
   EXPECT_GT(j["rss_growth_max_pct"].get<double>(), 5.0);
   EXPECT_EQ(j["rss_growth_max_instance"], "latency_bench (this process)");
   EXPECT_GT(j["rss_start_kb"]["latency_bench (this process)"].get<long>(), 0);
