@@ -1,5 +1,6 @@
 #include "dds_link.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -270,6 +271,20 @@ namespace triprtd::services {
 std::map<std::string, std::uint64_t> DdsExperimentLink::written() const {
   return {{events_.topic(), events_.written()}, {states_.topic(), states_.written()},
           {outcomes_.topic(), outcomes_.written()}};
+}
+
+std::vector<std::string> DdsExperimentLink::WaitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+  // One deadline for the three writers, not `timeout` each.
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  auto left = [&] {
+    return std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                     until - std::chrono::steady_clock::now()));
+  };
+  std::vector<std::string> unacknowledged;
+  if (!events_.WaitForAcknowledgments(left())) unacknowledged.push_back(events_.topic());
+  if (!states_.WaitForAcknowledgments(left())) unacknowledged.push_back(states_.topic());
+  if (!outcomes_.WaitForAcknowledgments(left())) unacknowledged.push_back(outcomes_.topic());
+  return unacknowledged;
 }
 
 std::map<std::string, std::uint64_t> DdsExperimentLink::taken() const {

@@ -71,6 +71,10 @@ class DdsExperimentLink {
   /// nothing-lost check.
   std::map<std::string, std::uint64_t> written() const;
   std::map<std::string, std::uint64_t> taken() const;
+  /// Waits up to `timeout` for every reader to acknowledge what this process wrote; the topics
+  /// still unacknowledged (empty: all delivered). A reliable sample whose datagram was lost is
+  /// repaired only while its writer lives, so the process must not exit before this.
+  std::vector<std::string> WaitForAcknowledgments(std::chrono::nanoseconds timeout) const;
   /// Round trips SensorState → KneeTorque [µs], every tick of every trial.
   const std::vector<double>& tick_round_trips_us() const { return tick_us_; }
 

@@ -152,7 +152,18 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+  // Before this process goes: a datagram lost under load is repaired only while its writer
+  // lives, and a recorder must get every sample written (replay.record once recorded 26 of 27
+  // TrialOutcomes under CI load). A sample whose DATA and piggybacked heartbeat were lost
+  // together waits for the next periodic heartbeat (Fast DDS's default, 3 s): hence 5 s.
+  // Normally everything is acknowledged already and this returns at once.
+  auto deliver_everything = [&] {
+    for (const std::string& topic : (*dds)->WaitForAcknowledgments(std::chrono::seconds(5))) {
+      spdlog::warn("simulator: not every reader acknowledged {} within 5 s", topic);
+    }
+  };
   if (real_time_only) {
+    deliver_everything();
     std::filesystem::create_directories(out_dir);
     (void)WriteFileAtomically(std::filesystem::path(out_dir) / "realtime.md", real_time_md);
     (void)WriteFileAtomically(std::filesystem::path(out_dir) / "realtime.json", real_time_json.dump(2) + "\n");
@@ -175,6 +186,7 @@ int main(int argc, char** argv) {
       },
       (*dds)->Backends());
   if (interrupted) return 130;
+  deliver_everything();
 
   services::DeploymentSummary summary = services::Summarise(**dds, result);
   if (compare) services::CompareWithInProcess(model, steps, settings, **dds, result, &summary);
