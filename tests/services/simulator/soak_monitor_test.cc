@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/biped_fixtures.h"
 #include "triprtd/experiment/experiment.h"
 
 namespace triprtd::services {
@@ -38,9 +39,10 @@ TEST(SoakMonitorTest, SeesTheGrowthOfMemoryThatIsTouched) {
   const std::vector<long> kb = j["rss_kb"]["latency_bench (this process)"].get<std::vector<long>>();
   ASSERT_EQ(kb.size(), 2u);
   const long grown_kb = kb[1] - kb[0];
+  triprtd::testing::ReportMeasured("rss_growth_over_touched", static_cast<double>(grown_kb) / (kBytes / 1024.0));
   EXPECT_GE(grown_kb, static_cast<long>(0.95 * kBytes / 1024)) << "the touched block must show in VmRSS";
   // Under AddressSanitizer every 8 bytes touched also make 1 byte of shadow resident (measured
-  // 147 488 kB for the 131 072 kB block, 1.125x); without it, 1.00-1.01x.
+  // 147 488 kB for the 131 072 kB block, 1.125x); without it, 1.00003x.
   EXPECT_LE(grown_kb, static_cast<long>(1.20 * kBytes / 1024));
   EXPECT_GT(j["rss_growth_max_pct"].get<double>(), 5.0);
   EXPECT_EQ(j["rss_growth_max_instance"], "latency_bench (this process)");
