@@ -7,10 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "libs/online/online_fixtures.h"
 #include "support/dds_fixtures.h"
@@ -28,6 +32,24 @@ inline transport::HealthOptions HealthFor(const std::string& service, const std:
   options.instance = instance;
   return options;
 }
+
+/// Base of the fixtures that run one service in process: the service's participant, the test's
+/// own (the driver), and the service's Health publisher. As a base these outlive the derived
+/// fixture's service, endpoints and poll thread, which are destroyed first.
+class OneServiceTest : public ::testing::Test {
+ protected:
+  /// Creates health_ on the service's participant (call with ASSERT_NO_FATAL_FAILURE).
+  void StartHealth(const std::string& service, const std::string& instance) {
+    auto health = transport::HealthPublisher::Create(service_side_, HealthFor(service, instance));
+    ASSERT_TRUE(health) << health.error().message;
+    health_ = std::move(*health);
+  }
+
+  transport::ParticipantFactory factory_ = dds::LoadProfiles();
+  transport::Participant service_side_ = dds::MakeParticipant(factory_);
+  transport::Participant driver_ = dds::MakeParticipant(factory_);
+  std::unique_ptr<transport::HealthPublisher> health_;
+};
 
 /// Calls `poll` in a loop on its own thread until destroyed (declare it after what it uses).
 class PollThread {

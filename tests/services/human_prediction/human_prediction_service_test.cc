@@ -21,12 +21,10 @@ using testing::services::FixtureEvent;
 using testing::services::PollThread;
 using testing::services::TakeMatching;
 
-class HumanPredictionServiceTest : public ::testing::Test {
+class HumanPredictionServiceTest : public testing::services::OneServiceTest {
  protected:
   void Start(std::unique_ptr<online::HumanPredictor> predictor) {
-    auto health = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("human_prediction", "human_prediction"));
-    ASSERT_TRUE(health) << health.error().message;
-    health_ = std::move(*health);
+    ASSERT_NO_FATAL_FAILURE(StartHealth("human_prediction", "human_prediction"));
     auto service = HumanPredictionService::Create(std::move(predictor), service_side_, health_.get());
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
@@ -47,10 +45,6 @@ class HumanPredictionServiceTest : public ::testing::Test {
         *predictions_, [&](const HumanPrediction& p) { return p.request_id() == e.request_id(); }, timeout);
   }
 
-  transport::ParticipantFactory factory_ = dds::LoadProfiles();
-  transport::Participant service_side_ = dds::MakeParticipant(factory_);
-  transport::Participant driver_ = dds::MakeParticipant(factory_);
-  std::unique_ptr<transport::HealthPublisher> health_;
   std::unique_ptr<HumanPredictionService> service_;
   std::optional<transport::Writer<StumbleEvent>> events_;
   std::optional<transport::Reader<HumanPrediction>> predictions_;

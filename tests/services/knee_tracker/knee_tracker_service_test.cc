@@ -26,12 +26,10 @@ using testing::services::TakeMatching;
 constexpr std::chrono::milliseconds kCommandWait{300};
 constexpr std::uint64_t kRequest = 77;
 
-class KneeTrackerServiceTest : public ::testing::Test {
+class KneeTrackerServiceTest : public testing::services::OneServiceTest {
  protected:
   void SetUp() override {
-    auto health = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("knee_tracker", "knee_tracker"));
-    ASSERT_TRUE(health) << health.error().message;
-    health_ = std::move(*health);
+    ASSERT_NO_FATAL_FAILURE(StartHealth("knee_tracker", "knee_tracker"));
     auto service = KneeTrackerService::Create(bundle_, service_side_, health_.get(), {kCommandWait, {}});
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
@@ -60,10 +58,6 @@ class KneeTrackerServiceTest : public ::testing::Test {
   }
 
   Bundle bundle_ = FixtureBundle();
-  transport::ParticipantFactory factory_ = dds::LoadProfiles();
-  transport::Participant service_side_ = dds::MakeParticipant(factory_);
-  transport::Participant driver_ = dds::MakeParticipant(factory_);
-  std::unique_ptr<transport::HealthPublisher> health_;
   std::unique_ptr<KneeTrackerService> service_;
   std::optional<transport::Writer<SensorState>> states_;
   std::optional<transport::Writer<KneeCommand>> commands_;

@@ -43,12 +43,10 @@ constexpr int kN = 10;
 
 bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
-class PlannerWorkerServiceTest : public ::testing::Test {
+class PlannerWorkerServiceTest : public testing::services::OneServiceTest {
  protected:
   void SetUp() override {
-    auto health = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("planner_worker", "worker_4"));
-    ASSERT_TRUE(health) << health.error().message;
-    health_ = std::move(*health);
+    ASSERT_NO_FATAL_FAILURE(StartHealth("planner_worker", "worker_4"));
     auto service = PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
                                                 {kWorker, kN, {}, {}, messaging_only_});
     ASSERT_TRUE(service) << service.error().message;
@@ -75,10 +73,6 @@ class PlannerWorkerServiceTest : public ::testing::Test {
   }
 
   bool messaging_only_ = false;  // set by a derived fixture before SetUp
-  transport::ParticipantFactory factory_ = dds::LoadProfiles();
-  transport::Participant service_side_ = dds::MakeParticipant(factory_);
-  transport::Participant driver_ = dds::MakeParticipant(factory_);
-  std::unique_ptr<transport::HealthPublisher> health_;
   std::unique_ptr<PlannerWorkerService> service_;
   std::optional<transport::Writer<PlanRequest>> requests_;
   std::optional<transport::Reader<PlanResult>> results_;
