@@ -33,6 +33,25 @@ echo "offline stages: $(( $(date +%s) - start )) s wall"
 echo "== 4/8 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
 ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
   --bundle "$out/bundle" --out "$out/report" | grep -v "^- "
+# The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own
+# chain, and the scenarios side by side in the report.
+scenario_specs=(--scenario "$(sed -n 's/^  scenario: *\([a-z_]*\).*/\1/p' deploy/config/offline.yaml)=$out/bundle:$out/report")
+for scenario in weak_hold paper_physics; do
+  mkdir -p "$out/bundle_$scenario"
+  if ! cmp -s "$out/bundle/gaits.json" "$out/bundle_$scenario/gaits.json"; then
+    cp "$out/bundle/gaits.json" "$out/bundle/manifest.json" "$out/bundle_$scenario/"  # the same gaits
+  fi
+  for stage in stumbles fits targetsets reach; do
+    ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml \
+      --bundle "$out/bundle_$scenario" --scenario "$scenario" --no-plots | grep -E "^[a-z]+:" || true
+  done
+  ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
+    --scenario "$scenario" --bundle "$out/bundle_$scenario" --out "$out/report_$scenario" \
+    --no-plots --no-ipopt | sed -n '/^| feasible/p;/^| \*\*unsound/p' || true
+  scenario_specs+=(--scenario "$scenario=$out/bundle_$scenario:$out/report_$scenario")
+done
+./build/tools/experiment/triprtd_scenarios --config deploy/config/offline.yaml "${scenario_specs[@]}" \
+  --out "$out/report/scenarios.md" && cat "$out/report/scenarios.md"
 echo "== 5/8 the paper's experiment through the DDS deployment (15 processes on loopback, recorded)"
 export TRIPRTD_OUT="$out"
 mkdir -p "$out/logs"

@@ -34,27 +34,15 @@ gaits:
     convergence_tolerance: 1.0e-3   # scaled distance to the fixed point after those steps
 
 stumbles:
-  # Toe catch (DESIGN.md §3, paper Sec. III-B): the prosthesis is in stance; from onset_phase to
-  # release_phase of the θ-range the swing foot is held in place by a torque-limited hold of
-  # the swing hip and knee, then the human swings to one of `configurations` final
-  # configurations k ∈ [0, 1] (step length L·(1 + base_of_support_range·(2k − 1))).
+  # Toe catch (DESIGN.md §3, paper Sec. III-B): the prosthesis is in stance; at onset_phase of
+  # the θ-range the swing foot is caught, at the scenario's release_phase the human swings to
+  # one of `configurations` final configurations k ∈ [0, 1] (step length
+  # L·(1 + base_of_support_range·(2k − 1))). The scenario named by `scenario` is the one the
+  # bundle (library, fits, target sets, reachable sets) and the experiment are built on; the
+  # stumbles stage also compares all of them on the same gaits (stumbles.md, "Scenarios").
+  scenario: obstacle           # a key of `scenarios`
   onset_phase: 0.6             # s [-]
-  release_phase: 0.8           # s [-]
-  base_of_support_range: 0.05  # half-range of the final step length [-], [0, 0.49]
-  recovery_time_fraction: 0.15 # swing duration after release, × the gait's step time [-]
-  knee_lift: 0.0               # extra mid-swing knee flexion [rad]; measured: 0.3 makes the
-                               # stance foot slip in every trial
-  # Trip severity and leg retraction, linear in step length between the shortest and the
-  # longest gait. These holds slow the caught foot but do not pin it: at 0.44 m (5.6 N·m) it
-  # still moves 15 cm of the 19 cm it would move uncaught. Measured at 0.44 m, k = 0.5, over
-  # the 289-plan knee grid: holds of 15 N·m and more (drift ≤ 10 cm; 50 N·m: 4 cm) leave no
-  # recovering plan for any tried recovery timing, retraction, knee lift, torso gains, or μ up
-  # to 5; with a 10 N·m hold no plan recovers a 0.55 m step. See the stumble issue's note.
-  hold_torque_limit: {shortest: 10.0, longest: 2.0}   # [N·m], > 0
-  retraction_rate: {shortest: 1.0, longest: 0.0}      # swing-hip backward rate at landing [rad/s]
   swing_gains: [1500, 60]      # swing hip/knee PD [N·m/rad, N·m·s/rad]
-  torso_gains: [0, 0]          # stance-hip torso righting; 0: the torso is left free (trunk
-                               # flexion), righting it pushes the stance foot past friction
   knee_gains: [1500, 60]       # prosthetic stance knee on its velocity plan
   torque_limit: 100.0          # every joint [N·m]
   configurations: 10           # final configurations per step length, >= 2
@@ -64,10 +52,76 @@ stumbles:
     grid: 17                   # cells per axis
   steps_after: 10              # nominal steps walked after the stumble step
   convergence_tolerance: 0.02  # recovered: max(|q − q*| [rad], 0.1·|q̇ − q̇*| [rad/s]) below this
-  friction_utilisation: 0.9    # a library recovery may use this fraction of μ at the stance
-                               # foot, (0, 1]. Measured: at 1.0 the recoveries touch the friction
-                               # cone at release, and 30 of 264 planned trials of a prototype
-                               # experiment slipped there; at 0.9 all 100 still recover
+  # Every scenario sets: catch (obstacle | torque_hold); release_phase (s, after onset_phase);
+  # knee_lift (extra mid-swing knee flexion [rad]); and, each either one number or
+  # {shortest, longest} (linear in step length in between, as the paper interpolated its
+  # hand-picked recoveries): base_of_support_range (half-range of the final step length [-],
+  # [0, 0.49]); recovery_time_fraction (swing to the final configuration, × the gait's step
+  # time [-]); hold_torque_limit (the swing hip/knee bound while caught [N·m]: the human's
+  # strength with an obstacle, the hold itself without); retraction_rate (swing-hip backward
+  # rate at landing [rad/s]); torso_gains: {kp [N·m/rad], kd [N·m·s/rad]} (stance-hip torso
+  # righting);
+  # knee_ramp_time (the knee plan's rate changes ramp over this [s], optional, default 0);
+  # friction_utilisation (the fraction of μ a library recovery may use at the stance foot,
+  # (0, 1]); strict_contact (optional, default true: unilateral stance contact, friction
+  # cone, admissible impulses); and, with catch: obstacle, obstacle: {height_above_toe: the
+  # face's top above the toe at onset [m], (0, 1); lift_clearance: the toe lifted this far
+  # above the top before the swing [m]; lift_time_fraction: the lift's duration × the step
+  # time [-], (0, 1]; both may be {shortest, longest}}.
+  scenarios:
+    # The obstacle is part of the model (biped/toe_obstacle.h): a vertical face at the toe at
+    # onset stops it with a plastic impulse and a one-sided force; the human keeps swinging
+    # (bounded by its strength) until release, then lifts the toe over the face and swings.
+    # Measured on the 0.44 m gait (knee plans on a 7×7 grid over ±2 rad/s, k = 0, 0.5, 1):
+    # with the catch to s = 0.8 and any strength from 5 to 60 N·m no plan recovered (the
+    # stance foot slips in the swing over, or the trunk falls forward: 60 N·m stops θ̇ within
+    # 60 ms); to s = 0.65 recoveries exist. The human's recovery below (release 0.65, strength
+    # 20 N·m, the ends at 0.30 and 0.55 m) was found by random search at both ends; the knee
+    # plan's rate steps are ramped (knee_ramp_time): stepped, 14 of 49 plans slipped at the
+    # catch itself. Library: 100 / 100 recover at the full μ (at 0.9 μ: 98), nominal knee
+    # 0 / 100.
+    obstacle:
+      catch: obstacle
+      release_phase: 0.65
+      base_of_support_range: {shortest: 0.055, longest: 0.02}
+      recovery_time_fraction: {shortest: 0.215, longest: 0.208}
+      knee_lift: 0.0
+      hold_torque_limit: 20.0
+      retraction_rate: {shortest: 1.22, longest: 0.65}
+      torso_gains: {kp: {shortest: 121, longest: 100}, kd: {shortest: 15.2, longest: 10.9}}
+      knee_ramp_time: 0.03
+      friction_utilisation: 1.0
+      obstacle:
+        height_above_toe: 0.03
+        lift_clearance: {shortest: 0.018, longest: 0.023}
+        lift_time_fraction: {shortest: 0.093, longest: 0.07}
+    # The catch the project used until 2026-12-21: no obstacle; a torque-limited hold slows
+    # the caught foot but does not pin it (at 0.44 m, 5.6 N·m, it still moves 15 of the 19 cm
+    # it would move uncaught). Holds of 15 N·m and more left no recovering plan.
+    weak_hold:
+      catch: torque_hold
+      release_phase: 0.8
+      base_of_support_range: 0.05
+      recovery_time_fraction: 0.15
+      knee_lift: 0.0           # measured: 0.3 makes the stance foot slip in every trial
+      hold_torque_limit: {shortest: 10.0, longest: 2.0}
+      retraction_rate: {shortest: 1.0, longest: 0.0}
+      torso_gains: {kp: 0, kd: 0}  # the torso is left free (trunk flexion): righting it
+                                   # pushed the stance foot past friction
+      friction_utilisation: 0.9  # at 1.0 the recoveries touch the friction cone at release
+    # A diagnostic of the authors' simulator: an internal 100 N·m pin of the caught foot, the
+    # stance foot held bilaterally, no friction or impulse-sign checks. Not a result.
+    paper_physics:
+      catch: torque_hold
+      release_phase: 0.8
+      base_of_support_range: 0.05
+      recovery_time_fraction: 0.15
+      knee_lift: 0.0
+      hold_torque_limit: 100.0
+      retraction_rate: {shortest: 1.0, longest: 0.0}
+      torso_gains: {kp: 0, kd: 0}
+      friction_utilisation: 1.0
+      strict_contact: false
 
 targetsets:
   grid: 29                     # (k_h, k_p) samples per axis, >= 2 (spacing 0.05 with the extension)

@@ -6,5 +6,6 @@ triprtd_cc_library(NAME biped
     src/model.cc
     src/params.cc
     src/phase.cc
+    src/toe_obstacle.cc
   DEPS triprtd::common Eigen3::Eigen
   PRIVATE_DEPS Boost::headers)

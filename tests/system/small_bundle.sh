@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds a small artifact bundle for the system tests: 2 step lengths, a 9×9 knee-plan grid and
-# a 9×9 target-set grid (the config of tests/tools/offline/offline_stumbles_test.sh), into
+# Builds a small artifact bundle for the system tests: 2 step lengths, the full 17×17 knee-plan
+# grid (a 9×9 one misses 3 of the 20 obstacle-trip recoveries) and a 9×9 target-set grid, into
 # OUT_DIR/bundle with its config in OUT_DIR/offline.yaml. Stages already up to date are skipped.
 # Usage: small_bundle.sh OFFLINE_BINARY OUT_DIR
 set -euo pipefail
@@ -10,7 +10,6 @@ src="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$src"
 mkdir -p "$out"
 sed -e 's/step_lengths: {min: 0.30, max: 0.55, count: 10}/step_lengths: {min: 0.30, max: 0.55, count: 2}/' \
-    -e 's/^    grid: 17 /    grid: 9 /' \
     -e 's/^  grid: 29 /  grid: 9 /' deploy/config/offline.yaml >"$out/offline.yaml"
 grep -q "count: 2" "$out/offline.yaml" && grep -q "^  grid: 9" "$out/offline.yaml" \
   || { echo "FAIL: could not derive the small config"; exit 1; }

@@ -4,3 +4,7 @@ triprtd_cc_binary(NAME triprtd_experiment_cli
   DEPS triprtd_offline_support triprtd::experiment CLI11::CLI11)
 set_target_properties(triprtd_experiment_cli PROPERTIES OUTPUT_NAME triprtd_experiment)
 target_compile_definitions(triprtd_experiment_cli PRIVATE TRIPRTD_PLOT_DIR="${PROJECT_SOURCE_DIR}/tools/plot")
+
+triprtd_cc_binary(NAME triprtd_scenarios
+  SRCS scenarios.cc
+  DEPS triprtd_offline_support triprtd::stumble CLI11::CLI11 nlohmann_json::nlohmann_json)

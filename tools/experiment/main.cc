@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-ipopt", no_ipopt, "Skip the Ipopt comparison");
   app.add_flag("--no-plots", no_plots, "Skip Fig. 2b and Fig. 3");
   app.add_option("--plot-dir", plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
+  std::string scenario;
+  app.add_option("--scenario", scenario,
+                 "The stumbles scenario the bundle was built on, if not the config's (see triprtd_offline --scenario)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -55,6 +58,14 @@ int main(int argc, char** argv) {
     if (!config) {
       std::fprintf(stderr, "triprtd_experiment: %s\n", config.error().message.c_str());
       return 2;
+    }
+    if (!scenario.empty()) {
+      Result<offline::OfflineConfig> chosen = offline::WithScenario(*config, scenario);
+      if (!chosen) {
+        std::fprintf(stderr, "triprtd_experiment: --scenario: %s\n", chosen.error().message.c_str());
+        return 2;
+      }
+      config = std::move(chosen);
     }
     Result<bundle::Manifest> manifest = bundle::ReadManifest(bundle_dir);
     if (!manifest) {

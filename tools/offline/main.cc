@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--plot-dir", options.plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
   app.add_flag("--force", options.force, "Rebuild even if the bundle is up to date");
   app.add_flag("--no-plots", [&options](std::int64_t) { options.plots = false; }, "Skip the plots");
+  std::string scenario;
+  app.add_option("--scenario", scenario,
+                 "Build on this stumbles scenario instead of the config's (a key of stumbles.scenarios)");
   CLI::App* gaits = app.add_subcommand(
       "gaits", "Periodic gaits (Ipopt, HZD Bézier constraints), checked on the full hybrid model");
   CLI::App* stumbles = app.add_subcommand(
@@ -51,6 +54,14 @@ int main(int argc, char** argv) {
     if (!config) {
       std::fprintf(stderr, "triprtd_offline: %s\n", config.error().message.c_str());
       return 2;
+    }
+    if (!scenario.empty()) {
+      Result<triprtd::offline::OfflineConfig> chosen = triprtd::offline::WithScenario(*config, scenario);
+      if (!chosen) {
+        std::fprintf(stderr, "triprtd_offline: --scenario: %s\n", chosen.error().message.c_str());
+        return 2;
+      }
+      config = std::move(chosen);
     }
     if (gaits->parsed()) return triprtd::offline::RunGaitStage(*config, options);
     if (stumbles->parsed()) return triprtd::offline::RunStumbleStage(*config, options);

@@ -5,11 +5,101 @@
 #include <sstream>
 
 #include "simulate_config.h"
+#include "triprtd/common/check.h"
 #include "triprtd/common/config.h"
 
 namespace triprtd::offline {
 
 using simulate::ResolveConfigPath;
+
+namespace {
+
+// A scenario key that is one number, or {shortest, longest}: its values at the two ends.
+std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, double lo, double hi) {
+  if (node.yaml()[std::string(key)].IsMap()) {
+    const ConfigNode ends = node.Child(key);
+    ends.RejectUnknownKeys({"shortest", "longest"});
+    return {ends.GetDoubleIn("shortest", lo, hi), ends.GetDoubleIn("longest", lo, hi)};
+  }
+  const double v = node.GetDoubleIn(key, lo, hi);
+  return {v, v};
+}
+
+// stumbles.scenarios.<name>: what differs between the ways of catching the toe.
+StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
+                              const stumble::ToeCatchConfig& shared) {
+  node.RejectUnknownKeys({"catch", "release_phase", "base_of_support_range",
+                          "recovery_time_fraction", "knee_lift", "hold_torque_limit",
+                          "retraction_rate", "torso_gains", "knee_ramp_time",
+                          "friction_utilisation", "strict_contact", "obstacle"});
+  StumbleScenario sc;
+  sc.name = name;
+  stumble::ToeCatchConfig t = shared;
+  const std::string catch_model = node.GetString("catch");
+  if (catch_model == "obstacle") {
+    t.catch_model = stumble::CatchModel::kObstacle;
+  } else if (catch_model == "torque_hold") {
+    t.catch_model = stumble::CatchModel::kTorqueHold;
+  } else {
+    node.Throw("catch", "must be obstacle or torque_hold, got '" + catch_model + "'");
+  }
+  t.release_phase = node.GetDoubleIn("release_phase", 0.02, 0.99);
+  if (t.release_phase <= t.onset_phase) {
+    node.Throw("release_phase", "must be after stumbles.onset_phase (" +
+                                    std::to_string(t.onset_phase) + "), got " +
+                                    std::to_string(t.release_phase));
+  }
+  t.knee_lift = node.GetDoubleIn("knee_lift", 0.0, 1.49);
+  t.knee_ramp_time = node.Has("knee_ramp_time") ? node.GetDoubleIn("knee_ramp_time", 0.0, 0.49) : 0.0;
+  sc.friction_utilisation = node.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
+  sc.strict_contact = node.GetBoolOr("strict_contact", true);
+  sc.shortest = sc.longest = t;
+  auto ends = [&](const ConfigNode& from, std::string_view key, double lo, double hi,
+                  double stumble::ToeCatchConfig::*field) {
+    const auto [a, b] = GetEnds(from, key, lo, hi);
+    sc.shortest.*field = a;
+    sc.longest.*field = b;
+  };
+  ends(node, "base_of_support_range", 0.0, 0.49, &stumble::ToeCatchConfig::base_of_support_range);
+  ends(node, "recovery_time_fraction", 0.01, 2.0, &stumble::ToeCatchConfig::recovery_time_fraction);
+  ends(node, "hold_torque_limit", 1e-6, 1e4, &stumble::ToeCatchConfig::hold_torque_limit);
+  ends(node, "retraction_rate", 0.0, 20.0, &stumble::ToeCatchConfig::retraction_rate);
+  const ConfigNode torso = node.Child("torso_gains");
+  ends(torso, "kp", 0.0, 1e5, &stumble::ToeCatchConfig::torso_kp);
+  ends(torso, "kd", 0.0, 1e4, &stumble::ToeCatchConfig::torso_kd);
+  torso.RejectUnknownKeys({"kp", "kd"});
+  if (const std::optional<ConfigNode> face = node.OptionalChild("obstacle")) {
+    face->RejectUnknownKeys({"height_above_toe", "lift_clearance", "lift_time_fraction", "swing_over"});
+    const std::string over = face->GetStringOr("swing_over", "joint_space");
+    if (over == "joint_space" || over == "toe_path") {
+      sc.shortest.swing_over = sc.longest.swing_over =
+          over == "toe_path" ? stumble::SwingOver::kToePath : stumble::SwingOver::kJointSpace;
+    } else {
+      face->Throw("swing_over", "must be joint_space or toe_path, got '" + over + "'");
+    }
+    const double height = face->GetDouble("height_above_toe");
+    if (!(height > 0.0) || height >= 1.0) face->Throw("height_above_toe", "must be in (0, 1) m");
+    sc.shortest.obstacle_height_above_toe = sc.longest.obstacle_height_above_toe = height;
+    ends(*face, "lift_clearance", 0.0, 0.49, &stumble::ToeCatchConfig::lift_clearance);
+    ends(*face, "lift_time_fraction", 1e-3, 1.0, &stumble::ToeCatchConfig::lift_time_fraction);
+  } else if (t.catch_model == stumble::CatchModel::kObstacle) {
+    node.Throw("obstacle", "is required with catch: obstacle");
+  }
+  sc.shortest.Validate();
+  sc.longest.Validate();
+  return sc;
+}
+
+void SelectScenario(const StumbleScenario& sc, OfflineConfig* c) {
+  c->scenario = sc.name;
+  c->selected = sc;
+  c->toe_catch = sc.shortest;
+  c->stumble_run.friction_utilisation = sc.friction_utilisation;
+  c->stumble_run.strict_contact = sc.strict_contact;
+  c->target_sets.stumble_run.strict_contact = sc.strict_contact;
+}
+
+}  // namespace
 
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);
@@ -81,33 +171,29 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.toe_catch.nominal = c.analysis.controller;
 
     const ConfigNode st = root->Child("stumbles");
-    st.RejectUnknownKeys({"onset_phase", "release_phase", "base_of_support_range",
-                          "recovery_time_fraction", "knee_lift", "hold_torque_limit", "retraction_rate",
-                          "swing_gains", "torso_gains", "knee_gains", "torque_limit",
-                          "configurations", "knee_search", "steps_after",
-                          "convergence_tolerance", "friction_utilisation"});
-    stumble::ToeCatchConfig& t = c.toe_catch;
-    t.onset_phase = st.GetDoubleIn("onset_phase", 0.01, 0.98);
-    t.release_phase = st.GetDoubleIn("release_phase", 0.02, 0.99);
-    t.base_of_support_range = st.GetDoubleIn("base_of_support_range", 0.0, 0.49);
-    t.recovery_time_fraction = st.GetDoubleIn("recovery_time_fraction", 0.01, 2.0);
-    t.knee_lift = st.GetDoubleIn("knee_lift", 0.0, 1.49);
-    const ConfigNode hold = st.Child("hold_torque_limit");
-    hold.RejectUnknownKeys({"shortest", "longest"});
-    c.hold_torque_limit_shortest = hold.GetPositive("shortest");
-    c.hold_torque_limit_longest = hold.GetPositive("longest");
-    const ConfigNode retraction = st.Child("retraction_rate");
-    retraction.RejectUnknownKeys({"shortest", "longest"});
-    c.retraction_rate_shortest = retraction.GetDoubleIn("shortest", 0.0, 20.0);
-    c.retraction_rate_longest = retraction.GetDoubleIn("longest", 0.0, 20.0);
+    st.RejectUnknownKeys({"scenario", "scenarios", "onset_phase", "swing_gains", "knee_gains",
+                          "torque_limit", "configurations", "knee_search", "steps_after",
+                          "convergence_tolerance"});
+    // What every scenario shares.
+    stumble::ToeCatchConfig shared;
+    shared.nominal = c.analysis.controller;
+    shared.onset_phase = st.GetDoubleIn("onset_phase", 0.01, 0.98);
     const std::vector<double> swing = st.GetDoubles("swing_gains", 2);
-    const std::vector<double> torso = st.GetDoubles("torso_gains", 2);
     const std::vector<double> knee = st.GetDoubles("knee_gains", 2);
-    t.swing_kp = swing[0]; t.swing_kd = swing[1];
-    t.torso_kp = torso[0]; t.torso_kd = torso[1];
-    t.knee_kp = knee[0]; t.knee_kd = knee[1];
-    t.torque_limit = st.GetPositive("torque_limit");
-    t.Validate();
+    shared.swing_kp = swing[0]; shared.swing_kd = swing[1];
+    shared.knee_kp = knee[0]; shared.knee_kd = knee[1];
+    shared.torque_limit = st.GetPositive("torque_limit");
+    const ConfigNode scenarios = st.Child("scenarios");
+    for (const std::string& name : scenarios.Keys()) {
+      c.scenarios[name] = ParseScenario(scenarios.Child(name), name, shared);
+    }
+    c.scenario = st.GetString("scenario");
+    if (!c.scenarios.contains(c.scenario)) {
+      std::string known;
+      for (const auto& [name, unused] : c.scenarios) known += (known.empty() ? "" : ", ") + name;
+      st.Throw("scenario", "'" + c.scenario + "' is not one of stumbles.scenarios (" + known + ")");
+    }
+    SelectScenario(c.scenarios.at(c.scenario), &c);
     c.knee_search.configurations = st.GetInt("configurations");
     const ConfigNode search = st.Child("knee_search");
     search.RejectUnknownKeys({"velocity_min", "velocity_max", "grid"});
@@ -117,7 +203,6 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.knee_search.Validate();
     c.stumble_run.steps_after = st.GetInt("steps_after");
     c.stumble_run.convergence_tolerance = st.GetPositive("convergence_tolerance");
-    c.stumble_run.friction_utilisation = st.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
 
     const ConfigNode ts = root->Child("targetsets");
     ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin", "check_stumble_step",
@@ -131,19 +216,47 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.knee_tick = ts.Has("knee_tick") ? ts.GetDoubleIn("knee_tick", 0.0, 0.1) : 1e-3;
     c.target_sets.stumble_run.steps_after = c.stumble_run.steps_after;
     c.target_sets.stumble_run.convergence_tolerance = c.stumble_run.convergence_tolerance;
+    c.target_sets.stumble_run.strict_contact = c.stumble_run.strict_contact;
     c.target_sets.nominal = c.analysis.controller;
     c.target_sets.Validate();
     return c;
   });
 }
 
-stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length) {
+stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, const StumbleScenario& scenario,
+                                    double step_length) {
   const double span = config.step_length_max - config.step_length_min;
   const double w = span > 0 ? std::clamp((step_length - config.step_length_min) / span, 0.0, 1.0) : 0.0;
-  stumble::ToeCatchConfig t = config.toe_catch;
-  t.hold_torque_limit = (1 - w) * config.hold_torque_limit_shortest + w * config.hold_torque_limit_longest;
-  t.retraction_rate = (1 - w) * config.retraction_rate_shortest + w * config.retraction_rate_longest;
+  stumble::ToeCatchConfig t = scenario.shortest;
+  const stumble::ToeCatchConfig& b = scenario.longest;
+  auto mix = [w](double x, double y) { return (1 - w) * x + w * y; };
+  t.base_of_support_range = mix(t.base_of_support_range, b.base_of_support_range);
+  t.recovery_time_fraction = mix(t.recovery_time_fraction, b.recovery_time_fraction);
+  t.hold_torque_limit = mix(t.hold_torque_limit, b.hold_torque_limit);
+  t.retraction_rate = mix(t.retraction_rate, b.retraction_rate);
+  t.torso_kp = mix(t.torso_kp, b.torso_kp);
+  t.torso_kd = mix(t.torso_kd, b.torso_kd);
+  t.lift_clearance = mix(t.lift_clearance, b.lift_clearance);
+  t.lift_time_fraction = mix(t.lift_time_fraction, b.lift_time_fraction);
   return t;
+}
+
+stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length) {
+  return ToeCatchFor(config, config.selected, step_length);
+}
+
+Result<OfflineConfig> WithScenario(const OfflineConfig& config, const std::string& name) {
+  const auto it = config.scenarios.find(name);
+  if (it == config.scenarios.end()) {
+    std::string known;
+    for (const auto& [key, unused] : config.scenarios) known += (known.empty() ? "" : ", ") + key;
+    return std::unexpected(Error{"'" + name + "' is not one of " + config.file.string() +
+                                 "'s stumbles.scenarios (" + known + ")"});
+  }
+  OfflineConfig out = config;
+  SelectScenario(it->second, &out);
+  out.section_text["stumbles"] += "\n# selected scenario: " + name + "\n";
+  return out;
 }
 
 tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, double step_length) {

@@ -14,6 +14,18 @@
 
 namespace triprtd::offline {
 
+/// One way of catching the toe (stumbles.scenarios.<name>): the catch model, the human's
+/// recovery and the contact physics it is judged under.
+struct StumbleScenario {
+  std::string name;
+  /// At the shortest and the longest step length; ToeCatchFor interpolates between them
+  /// linearly in step length (the paper hand-picked its recoveries at the two ends and
+  /// interpolated, Sec. III-B). A key given as one number is the same at both.
+  stumble::ToeCatchConfig shortest, longest;
+  double friction_utilisation = 0.9;  ///< [-], (0, 1]
+  bool strict_contact = true;
+};
+
 struct OfflineConfig {
   std::filesystem::path file;         ///< the config file itself
   std::string text;                   ///< its content
@@ -29,11 +41,14 @@ struct OfflineConfig {
   gait::AnalysisSettings analysis;
 
   // ---- stumbles ----
-  /// The toe catch and the human's recovery; hold_torque_limit and retraction_rate are set
-  /// per step length from the two ends below (linear in step length).
+  /// The scenarios (stumbles.scenarios), by name; `scenario` names the one the bundle is
+  /// built on, and toe_catch, the two ends and stumble_run below are its.
+  std::map<std::string, StumbleScenario> scenarios;
+  std::string scenario = "obstacle";
+  /// The selected scenario: its toe catch at the shortest step length (ToeCatchFor gives
+  /// any other) and the scenario itself.
   stumble::ToeCatchConfig toe_catch;
-  double hold_torque_limit_shortest = 10, hold_torque_limit_longest = 2;  ///< [N·m]
-  double retraction_rate_shortest = 1, retraction_rate_longest = 0;       ///< [rad/s]
+  StumbleScenario selected;
   stumble::StumbleRunSettings stumble_run;
   stumble::KneeSearchSettings knee_search;
 
@@ -42,8 +57,15 @@ struct OfflineConfig {
   double knee_tick = 1e-3;  ///< [s]; 0 = continuous tracking
 };
 
-/// The toe-catch config of step length L within [L_min, L_max].
+/// The toe-catch config of step length L within [L_min, L_max], in the bundle's scenario or
+/// in another of the config's.
 stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length);
+stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, const StumbleScenario& scenario,
+                                    double step_length);
+/// The config with `name` as its scenario (the comparison of scenarios on the same gaits); the
+/// stumbles section's text (what the stages hash) records the choice. An error names the
+/// scenarios the config has.
+Result<OfflineConfig> WithScenario(const OfflineConfig& config, const std::string& name);
 /// How trials (and the target sets' stumble-step check) track the planned knee at this step
 /// length: the toe catch's knee gains and torque limit, sampled at targetsets.knee_tick.
 tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, double step_length);

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -48,6 +50,92 @@ void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
       std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
     }
   }
+}
+
+// Min/max of a quantity over trials.
+struct Span {
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  std::string Text(int digits) const {
+    return lo > hi ? "—" : Fixed(lo, digits) + " … " + Fixed(hi, digits);
+  }
+};
+
+// The catch itself, over the library's planned trials and the same stumbles with the nominal
+// knee: what the obstacle did (DESIGN.md §3) and where the falls happened.
+std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& config,
+                         const std::vector<stumble::StepLengthRecoveries>& library) {
+  std::ostringstream md;
+  md << "\n## The catch (scenario `" << config.scenario << "`, "
+     << stumble::ToString(config.toe_catch.catch_model) << ")\n\n";
+  Span drift, impulse, stance_t, stance_n, force, fn, ratio, pitch, contact;
+  int impacts = 0, second = 0, cleared = 0, trials = 0;
+  std::map<std::string, int> phases[2];  // planned, nominal
+  for (const stumble::StepLengthRecoveries& r : library) {
+    for (const stumble::RecoveryTrial& t : r.trials) {
+      ++trials;
+      const stumble::StumbleOutcome& o = t.outcome;
+      const double x0 = model.Position(biped::Point::kSwingFoot, o.onset_state.q, true).x();
+      double d = 0.0, q1 = o.onset_state.q[biped::kTorso];
+      for (const biped::Sample& s : o.result.samples) {
+        if (s.t < o.times.onset || s.t > o.times.release) continue;
+        d = std::max(d, std::abs(model.Position(biped::Point::kSwingFoot, s.x.q, true).x() - x0));
+        q1 = s.x.q[biped::kTorso];
+      }
+      drift.Add(d);
+      pitch.Add(q1 - o.onset_state.q[biped::kTorso]);
+      const biped::ObstacleRecord& face = o.result.obstacle;
+      if (face.placed) {
+        impacts += face.impacts >= 1;
+        second += face.impacts > 1;
+        cleared += face.cleared;
+        impulse.Add(face.impulse_x);
+        stance_t.Add(face.stance_impulse.x());
+        stance_n.Add(face.stance_impulse.y());
+        force.Add(face.min_force_x);
+        force.Add(face.max_force_x);
+        fn.Add(face.min_stance_normal);
+        fn.Add(face.max_stance_normal);
+        ratio.Add(face.max_friction_ratio);
+        contact.Add(face.contact_time);
+      }
+      for (int k = 0; k < 2; ++k) {
+        const stumble::StumbleOutcome& which = k == 0 ? t.outcome : t.nominal;
+        ++phases[k][stumble::ToString(which.failure_phase)];
+      }
+    }
+  }
+  md << "| over the " << trials << " planned trials | |\n|---|---|\n"
+     << "| toe drift in x, onset to release [mm] | " << Fixed(1e3 * drift.lo, 4) << " … "
+     << Fixed(1e3 * drift.hi, 4) << " |\n"
+     << "| trunk pitch change over the catch, q_h1 [rad] (negative: forward) | " << pitch.Text(3) << " |\n";
+  if (impacts > 0) {
+    md << "| toe impulse Λx at the catch [N·s] (≤ 0: pushes only) | " << impulse.Text(3) << " |\n"
+       << "| its stance-foot share, tangential / normal [N·s] | " << stance_t.Text(3) << " / "
+       << stance_n.Text(3) << " |\n"
+       << "| face force on the toe λx while held [N] (≤ 0) | " << force.Text(2) << " |\n"
+       << "| stance normal force while held [N] | " << fn.Text(1) << " |\n"
+       << "| stance \\|Ft\\|/Fn while held, max [-] (μ = "
+       << Fixed(model.params().friction_coefficient, 2) << ") | " << ratio.Text(3) << " |\n"
+       << "| time against the face [s] | " << contact.Text(3) << " |\n"
+       << "| toe over the face (cleared) / a second catch below its top | " << cleared << " / "
+       << second << " of " << impacts << " |\n";
+  }
+  md << "\nWhere the stumbles that did not recover fell (catch, swing over the obstacle, the "
+        "stumble heel strike, the nominal steps after):\n\n| knee | "
+        "none (recovered) | catch | swing_over | impact | later_steps |\n|---|---|---|---|---|---|\n";
+  for (int k = 0; k < 2; ++k) {
+    md << "| " << (k == 0 ? "planned" : "nominal") << " | ";
+    for (const char* phase : {"none", "catch", "swing_over", "impact", "later_steps"}) {
+      md << phases[k][phase] << " | ";
+    }
+    md << "\n";
+  }
+  return md.str();
 }
 
 }  // namespace
@@ -137,6 +225,7 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
      << "The nominal phase-based knee recovers " << nominal_recovered << " of " << total
      << " of the same stumbles.\n\nWall time " << Fixed(wall, 1) << " s.\n";
   if (!failures.str().empty()) md << "\nNot recovered:\n" << failures.str();
+  md << CatchSummary(*in->model, config, library);
   std::ofstream(options.bundle_dir / "stumbles.md") << md.str();
 
   if (options.plots && !library.empty()) {

@@ -9,6 +9,7 @@
 #   xmin, xmax, ymin, ymax   plot range [m]
 #   width, height            picture size [px]
 #   dir       folder of this script (for common.gp), with a trailing slash
+#   face_x, face_top   optional: a trip obstacle's face [m] (drawn as a thin board)
 
 if (!exists("dir")) dir = ""
 load dir."common.gp"
@@ -25,6 +26,9 @@ set ylabel "y [m]"
 set grid lc rgb "#e0e0e0"
 set key top left
 set object 1 rect from xmin, ymin to xmax, 0 fc rgb "#d9d2c3" fs solid 1.0 noborder behind
+if (exists("face_x")) {
+  set object 2 rect from face_x - 0.012, 0 to face_x, face_top fc rgb "#8b1a1a" fs solid 0.8 noborder front
+}
 
 do for [i = 0:nframes - 1] {
   stats datafile index i using 4 nooutput

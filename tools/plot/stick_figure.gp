@@ -8,6 +8,7 @@
 #   xmin, xmax, ymin, ymax   plot range [m] (ymin < 0 shows the ground)
 #   width, height            picture size [px]
 #   dir       folder of this script (for common.gp), with a trailing slash
+#   face_x, face_top   optional: a trip obstacle's face [m] (drawn as a thin board)
 
 if (!exists("format")) format = "png"
 if (!exists("dir")) dir = ""
@@ -36,6 +37,9 @@ set title "Stick-figure strobe"
 
 # Ground: shaded half-plane below y = 0.
 set object 1 rect from xmin, ymin to xmax, 0 fc rgb "#d9d2c3" fs solid 1.0 noborder behind
+if (exists("face_x")) {
+  set object 2 rect from face_x - 0.012, 0 to face_x, face_top fc rgb "#8b1a1a" fs solid 0.8 noborder front
+}
 
 plot 0 with lines lc rgb "#6b5b3e" lw 2 notitle, \
      datafile using 1:2:3 with lines lc variable lw 1.2 notitle, \

@@ -223,15 +223,41 @@ PlotReport MakePlots(const biped::BipedModel& model, const biped::SimulationResu
     }
   };
 
+  // A trip obstacle is drawn where it stood in the world, as the thin board the model has.
+  std::string obstacle;
+  const biped::ObstacleRecord& face = result.obstacle;
+  if (face.placed) {
+    double foot_x = 0.0;
+    for (const biped::Sample& s : result.samples) {
+      if (s.step_index == face.step_index) {
+        foot_x = s.stance_foot_x;
+        break;
+      }
+    }
+    obstacle = "; face_x=" + Num(foot_x + face.face.x) + "; face_top=" + Num(face.face.top);
+  }
   const std::string strobe_range = RangeVariables(bounds, 600, 500, 4000);
   draw("stick_figure.gp", out_dir / "stick_figure.png",
-       common + "; format='png'; " + strobe_range);
+       common + "; format='png'; " + strobe_range + obstacle);
   draw("stick_figure.gp", out_dir / "stick_figure.svg",
-       common + "; format='svg'; " + strobe_range);
+       common + "; format='svg'; " + strobe_range + obstacle);
   const int delay_cs = std::max(1, static_cast<int>(std::lround(options.strobe_interval * 100.0)));
   draw("stick_animation.gp", out_dir / "stick_figure.gif",
        common + "; nframes=" + std::to_string(frames.size()) +
-           "; delay=" + std::to_string(delay_cs) + "; " + RangeVariables(bounds, 360, 400, 1600));
+           "; delay=" + std::to_string(delay_cs) + "; " + RangeVariables(bounds, 360, 400, 1600) +
+           obstacle);
+  if (face.placed) {
+    std::string marks;
+    for (const biped::Event& event : result.events) {
+      if (event.kind == biped::EventKind::kPhaseSwitch || event.kind == biped::EventKind::kHeelStrike) {
+        marks += Num(event.time) + " ";
+      }
+    }
+    draw("trip.gp", out_dir / "trip.png",
+         "dir=" + Quote(dir) + "; datafile=" + Quote((out_dir / "trajectory.csv").string()) +
+             "; marks=" + Quote(marks) + "; t_end=" +
+             Num(result.steps.empty() ? result.final_time : result.steps.front().end_time + 0.1));
+  }
   draw("joint_angles.gp", out_dir / "joint_angles.png",
        "dir=" + Quote(dir) + "; datafile=" + Quote((out_dir / "trajectory.csv").string()) +
            "; impacts=" + Quote(impacts));

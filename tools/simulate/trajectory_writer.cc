@@ -57,7 +57,7 @@ Result<void> WriteTrajectoryCsv(const std::filesystem::path& file, const biped::
   for (const char* name : biped::kCoordinateNames) out << ',' << name;
   for (const char* name : biped::kCoordinateNames) out << ',' << name << "_dot";
   out << ",u_stance_hip,u_swing_hip,u_swing_knee,u_stance_knee,theta,theta_dot,energy,"
-         "stance_foot_x,hip_x,hip_y,com_x,com_y,swing_foot_x,swing_foot_y\n";
+         "stance_foot_x,hip_x,hip_y,com_x,com_y,swing_foot_x,swing_foot_y,toe_force_x\n";
 
   for (const biped::Sample& s : result.samples) {
     const bool pis = s.x.prosthesis_in_stance;
@@ -72,7 +72,7 @@ Result<void> WriteTrajectoryCsv(const std::filesystem::path& file, const biped::
       const biped::Vec2& r = points[static_cast<int>(p)];
       out << ',' << s.stance_foot_x + r.x() << ',' << r.y();
     }
-    out << '\n';
+    out << ',' << s.toe_force_x << '\n';
   }
   return Finish(out, file);
 }

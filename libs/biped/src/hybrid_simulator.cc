@@ -52,7 +52,20 @@ struct LastEvaluation {
   OdeState x{};
   Torques u = Torques::Zero();
   Vec5 qdd = Vec5::Zero();
+  double toe_force = 0.0;  // λx while the toe is against an obstacle, else 0
 };
+
+// q̈ and the toe force under u: free single support, or with the toe held against a face.
+Vec5 Accelerations(const BipedModel& model, const BipedState& s, const Torques& u,
+                   bool toe_contact, double* toe_force) {
+  if (!toe_contact) {
+    *toe_force = 0.0;
+    return model.ForwardDynamics(s.q, s.qd, u, s.prosthesis_in_stance);
+  }
+  const ToeContactDynamics held = ConstrainedToeDynamics(model, s.q, s.qd, u, s.prosthesis_in_stance);
+  *toe_force = held.force_x;
+  return held.qdd;
+}
 
 // The single-support vector field under a controller; counts evaluations.
 struct SingleSupportField {
@@ -62,17 +75,19 @@ struct SingleSupportField {
   bool prosthesis_in_stance;
   long* evaluations;
   LastEvaluation* last = nullptr;
+  bool toe_contact = false;  // the swing toe is held against an obstacle's face
 
   void operator()(const OdeState& x, OdeState& dxdt, double t) const {
     ++*evaluations;
     const BipedState s = Unpack(x, prosthesis_in_stance);
     const Torques u = controller->Compute(t, s, *context);
-    const Vec5 qdd = model->ForwardDynamics(s.q, s.qd, u, prosthesis_in_stance);
+    double toe_force = 0.0;
+    const Vec5 qdd = Accelerations(*model, s, u, toe_contact, &toe_force);
     for (int i = 0; i < kNq; ++i) {
       dxdt[i] = x[kNq + i];
       dxdt[kNq + i] = qdd[i];
     }
-    if (last != nullptr) *last = LastEvaluation{t, x, u, qdd};
+    if (last != nullptr) *last = LastEvaluation{t, x, u, qdd, toe_force};
   }
 };
 
@@ -102,7 +117,7 @@ class Run {
 
     while (true) {
       const SingleSupportField field{&model_, controller_, &context_, pis_,
-                                     &result_.rhs_evaluations, &last_evaluation_};
+                                     &result_.rhs_evaluations, &last_evaluation_, toe_contact_};
       const std::pair<double, double> interval = dense_.do_step(field);
       ++result_.integrator_steps;
       const double t_old = interval.first;
@@ -124,7 +139,7 @@ class Run {
       // then the switch is applied and the integrator restarts, so one integrator step only
       // ever sees one control law and one held input.
       double t_end = t_new;
-      enum class Switch { kNone, kPhase, kTime } pending = Switch::kNone;
+      enum class Switch { kNone, kPhase, kTime, kObstacle } pending = Switch::kNone;
       if (const double t_tick = controller_->NextSwitchTime();
           std::isfinite(t_tick) && t_tick > t_old && t_tick <= t_new && t_tick <= config_.max_time) {
         t_end = t_tick;
@@ -139,6 +154,12 @@ class Run {
           pending = Switch::kPhase;
         }
       }
+      // The toe meeting, leaving or clearing the obstacle's face is a switch of the dynamics.
+      if (const std::optional<ObstacleEvent> event = NextObstacleEvent(t_old, t_end); event) {
+        t_end = event->t;
+        pending = Switch::kObstacle;
+        obstacle_event_ = *event;
+      }
       OdeState x_cut;
       if (pending != Switch::kNone) dense_.calc_state(t_end, x_cut);
       const OdeState& x_end = pending == Switch::kNone ? x_new : x_cut;
@@ -149,15 +170,19 @@ class Run {
       // when it is exactly there (odeint keeps its own copy private), else evaluate.
       Torques u_new;
       Vec5 qdd_new;
+      double toe_force_new = 0.0;
       if (last_evaluation_.t == t_end && last_evaluation_.x == x_end) {
         u_new = last_evaluation_.u;
         qdd_new = last_evaluation_.qdd;
+        toe_force_new = last_evaluation_.toe_force;
       } else {
         u_new = controller_->Compute(t_end, s_new, context_);
-        qdd_new = model_.ForwardDynamics(s_new.q, s_new.qd, u_new, pis_);
+        qdd_new = Accelerations(model_, s_new, u_new, toe_contact_, &toe_force_new);
       }
-      const BipedModel::SupportCheck support =
-          model_.EvaluateSupport(s_new.q, s_new.qd, qdd_new, pis_);
+      BipedModel::SupportCheck support = model_.EvaluateSupport(s_new.q, s_new.qd, qdd_new, pis_);
+      // The face pushes the toe: the stance foot carries the rest of the momentum change.
+      support.ground_reaction.x() -= toe_force_new;
+      if (toe_contact_) LogContact(s_new, toe_force_new, support.ground_reaction);
       const double h_new = support.swing_foot.y();
       // Heel strike: bracketed sign change of the swing-foot height while the guard is on.
       const bool guard_on = t_end - context_.step_start_time >= config_.guard_min_step_time &&
@@ -190,14 +215,29 @@ class Run {
       last_good_ = s_new;
       last_good_time_ = t_end;
       if (pending == Switch::kNone) continue;
+      BipedState restart = s_new;
       if (pending == Switch::kPhase) {
         controller_->OnPhaseSwitch(t_end, s_new, context_);
         result_.events.push_back({t_end, EventKind::kPhaseSwitch,
                                   "theta " + Fmt(theta_switch) + " rad"});
-      } else {
+        PlaceObstacle();
+        if (face_ && !toe_contact_ && !result_.obstacle.cleared && ToeAtFace(s_new)) {
+          if (std::optional<SimulationResult> fell = ToeImpact(t_end, &restart); fell) return *fell;
+        }
+      } else if (pending == Switch::kTime) {
         controller_->OnTimeSwitch(t_end, s_new, context_);
+      } else if (std::optional<SimulationResult> fell = ApplyObstacleEvent(t_end, &restart); fell) {
+        return *fell;
       }
-      dense_.initialize(x_end, t_end, std::min(config_.initial_dt, config_.max_dt));
+      // A switch may change the torques at once (a new control mode, a new held knee torque,
+      // the impact's new velocities): the face cannot pull, so a toe it would have to hold
+      // leaves it right here.
+      if (toe_contact_) {
+        double force = 0.0;
+        Accelerations(model_, restart, controller_->Compute(t_end, restart, context_), true, &force);
+        if (force > 0.0) LeaveFace(t_end, false);
+      }
+      dense_.initialize(Pack(restart), t_end, std::min(config_.initial_dt, config_.max_dt));
     }
   }
 
@@ -211,6 +251,9 @@ class Run {
     current_.start_time = t;
     current_.start_state = x;
     controller_->OnStepStart(t, x, context_);
+    face_.reset();
+    toe_contact_ = false;
+    PlaceObstacle();
     {
       const Torques u = controller_->Compute(t, x, context_);
       const Vec5 qdd = model_.ForwardDynamics(x.q, x.qd, u, pis_);
@@ -277,11 +320,17 @@ class Run {
     if (foot_vy >= 0.0) {
       return Fall(t_hit, FallReason::kSwingFootScuff, "swing foot contact without downward velocity");
     }
+    if (toe_contact_) LeaveFace(t_hit, false);
+    if (face_ && !result_.obstacle.cleared &&
+        model_.Position(Point::kSwingFoot, pre.q, pis_).x() <= face_->x) {
+      return Fall(t_hit, FallReason::kLandedBehindObstacle,
+                  "the swing foot landed at the obstacle's face without clearing it");
+    }
     const ImpactResult impact = ApplyImpact(model_, pre);
     current_.post_impact = impact.post;
     current_.impulse = impact.impulse;
-    current_.impact_admissible = impact.admissible();
-    if (!impact.admissible()) {
+    current_.impact_admissible = impact.admissible() || !config_.fall.check_impact_admissibility;
+    if (!current_.impact_admissible) {
       std::string why;
       auto add = [&why](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
       if (!impact.normal_impulse_positive) add("normal impulse " + Fmt(impact.impulse.y()) + " <= 0");
@@ -349,6 +398,7 @@ class Run {
   }
 
   SimulationResult FallAt(double t, const BipedState& x, FallReason reason, std::string detail) {
+    if (toe_contact_) result_.obstacle.contact_time += t - contact_start_;
     current_.end_time = t;
     result_.steps.push_back(current_);
     result_.fall_reason = reason;
@@ -374,6 +424,7 @@ class Run {
     sample.x = s;
     sample.u = controller_->Compute(t, s, context_);
     sample.stance_foot_x = stance_foot_x_;
+    if (toe_contact_) Accelerations(model_, s, sample.u, true, &sample.toe_force_x);
     result_.samples.push_back(sample);
   }
 
@@ -392,9 +443,146 @@ class Run {
     }
   }
 
+  // ---- the trip obstacle (toe_obstacle.h) ----
+  enum class ObstacleEventKind { kLeaves, kOverTop, kMeets, kPassesAbove };
+  struct ObstacleEvent {
+    double t = 0;
+    ObstacleEventKind kind = ObstacleEventKind::kLeaves;
+  };
+
+  void PlaceObstacle() {
+    if (face_) return;
+    face_ = controller_->Obstacle();
+    if (!face_ || result_.obstacle.placed) return;
+    result_.obstacle.placed = true;
+    result_.obstacle.step_index = context_.step_index;
+    result_.obstacle.face = *face_;
+  }
+
+  Vec2 ToeAt(const BipedState& s) const { return model_.Position(Point::kSwingFoot, s.q, pis_); }
+  bool ToeAtFace(const BipedState& s) const {
+    const Vec2 toe = ToeAt(s);
+    return toe.x() >= face_->x - 1e-9 && toe.y() < face_->top;
+  }
+  BipedState StateAt(double t) {
+    OdeState x;
+    dense_.calc_state(t, x);
+    return Unpack(x, pis_);
+  }
+  double ToeForceAt(double t) {
+    const BipedState s = StateAt(t);
+    double force = 0.0;
+    Accelerations(model_, s, controller_->Compute(t, s, context_), true, &force);
+    return force;
+  }
+
+  // The first time in (t_lo, t_hi] at which f rises through 0 (f(t_lo) < 0 ≤ f(t_hi)), if any.
+  template <typename F>
+  std::optional<double> RiseTime(F f, double t_lo, double t_hi) {
+    const double f_lo = f(t_lo), f_hi = f(t_hi);
+    if (!(f_lo < 0.0 && f_hi >= 0.0)) return std::nullopt;
+    if (f_hi == 0.0) return t_hi;
+    std::uintmax_t max_iter = 100;
+    const auto bracket = boost::math::tools::toms748_solve(
+        f, t_lo, t_hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(50), max_iter);
+    return bracket.second;
+  }
+
+  // The toe leaving the face (the face would have to pull, or the toe rises over the top)
+  // or, while free, reaching the face's plane, inside [t_lo, t_hi]. A sign change within one
+  // accepted step is bracketed by its ends (max_dt bounds the step).
+  std::optional<ObstacleEvent> NextObstacleEvent(double t_lo, double t_hi) {
+    if (!face_ || result_.obstacle.cleared) return std::nullopt;
+    const double top = face_->top, face_x = face_->x;
+    if (toe_contact_) {
+      std::optional<ObstacleEvent> first;
+      if (auto t = RiseTime([this](double t) { return ToeForceAt(t); }, t_lo, t_hi)) {
+        first = ObstacleEvent{*t, ObstacleEventKind::kLeaves};
+      }
+      if (auto t = RiseTime([&](double t) { return ToeAt(StateAt(t)).y() - top; }, t_lo, t_hi);
+          t && (!first || *t < first->t)) {
+        first = ObstacleEvent{*t, ObstacleEventKind::kOverTop};
+      }
+      return first;
+    }
+    if (auto t = RiseTime([&](double t) { return ToeAt(StateAt(t)).x() - face_x; }, t_lo, t_hi)) {
+      const bool below = ToeAt(StateAt(*t)).y() < top;
+      return ObstacleEvent{*t, below ? ObstacleEventKind::kMeets : ObstacleEventKind::kPassesAbove};
+    }
+    return std::nullopt;
+  }
+
+  void MarkCleared(double t) {
+    if (result_.obstacle.cleared) return;
+    result_.obstacle.cleared = true;
+    result_.obstacle.cleared_time = t;
+  }
+
+  void LeaveFace(double t, bool over_top) {
+    toe_contact_ = false;
+    result_.obstacle.contact_time += t - contact_start_;
+    result_.obstacle.release_time = t;
+    if (over_top) MarkCleared(t);
+    result_.events.push_back({t, EventKind::kObstacleRelease,
+                              over_top ? "toe over the top edge" : "toe pulled back from the face"});
+  }
+
+  std::optional<SimulationResult> ApplyObstacleEvent(double t, BipedState* state) {
+    switch (obstacle_event_.kind) {
+      case ObstacleEventKind::kLeaves: LeaveFace(t, false); return std::nullopt;
+      case ObstacleEventKind::kOverTop: LeaveFace(t, true); return std::nullopt;
+      case ObstacleEventKind::kPassesAbove: MarkCleared(t); return std::nullopt;
+      case ObstacleEventKind::kMeets: return ToeImpact(t, state);
+    }
+    return std::nullopt;
+  }
+
+  // The plastic impact of the toe on the face; *state becomes the post-impact state.
+  std::optional<SimulationResult> ToeImpact(double t, BipedState* state) {
+    const ToeImpactResult impact = ApplyToeImpact(model_, *state);
+    if (impact.impulse_x == 0.0) return std::nullopt;  // moving away: no contact to make
+    ObstacleRecord& record = result_.obstacle;
+    if (record.impacts++ == 0) {
+      record.first_impact_time = t;
+      record.impulse_x = impact.impulse_x;
+      record.stance_impulse = impact.stance_impulse;
+    }
+    result_.events.push_back({t, EventKind::kObstacleImpact,
+                              "impact " + std::to_string(record.impacts) + ", impulse " +
+                                  Fmt(impact.impulse_x) + " N s"});
+    if (config_.fall.check_impact_admissibility && !impact.admissible()) {
+      return FallAt(t, *state, FallReason::kInadmissibleContact,
+                    "toe impact on the obstacle: stance impulse (" +
+                        Fmt(impact.stance_impulse.x()) + ", " + Fmt(impact.stance_impulse.y()) +
+                        ") N s " +
+                        (impact.stance_not_pulled ? "outside the friction cone" : "pulls the foot"));
+    }
+    *state = impact.post;
+    toe_contact_ = true;
+    contact_start_ = t;
+    return std::nullopt;
+  }
+
+  void LogContact(const BipedState& s, double toe_force, const Vec2& stance_reaction) {
+    ObstacleRecord& r = result_.obstacle;
+    r.max_drift = std::max(r.max_drift, std::abs(ToeAt(s).x() - face_->x));
+    r.max_force_x = std::max(r.max_force_x, toe_force);
+    r.min_force_x = std::min(r.min_force_x, toe_force);
+    r.min_stance_normal = std::min(r.min_stance_normal, stance_reaction.y());
+    r.max_stance_normal = std::max(r.max_stance_normal, stance_reaction.y());
+    if (stance_reaction.y() > 0.0) {
+      r.max_friction_ratio =
+          std::max(r.max_friction_ratio, std::abs(stance_reaction.x()) / stance_reaction.y());
+    }
+  }
+
   const BipedModel& model_;
   Controller* controller_;
   const SimulatorConfig& config_;
+  std::optional<ObstacleFace> face_;  // the obstacle in the current step, if any
+  bool toe_contact_ = false;          // the swing toe is held against it
+  double contact_start_ = 0.0;
+  ObstacleEvent obstacle_event_;      // the pending one
   DenseStepper dense_;
   SimulationResult result_;
   StepRecord current_;
@@ -421,6 +609,7 @@ const char* ToString(FallReason reason) {
     case FallReason::kSwingFootScuff: return "swing_foot_scuff";
     case FallReason::kInadmissibleContact: return "inadmissible_contact";
     case FallReason::kStepTooLong: return "step_too_long";
+    case FallReason::kLandedBehindObstacle: return "landed_behind_obstacle";
     case FallReason::kIntegratorFailure: return "integrator_failure";
   }
   return "unknown";

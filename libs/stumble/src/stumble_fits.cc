@@ -1,5 +1,6 @@
 #include "triprtd/stumble/stumble_fits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -98,22 +99,40 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
 
   // Velocity samples per joint; durations per trial.
   std::array<std::vector<VelocitySample>, biped::kNq> samples;
+  std::array<std::vector<DisplacementSample>, biped::kNq> displacements;
   std::vector<double> ks, catch_durations, after_durations;
   for (int j : fit.fit_trials) {
     const RecoveryTrial& trial = recoveries.trials[j];
     const TimeNormalisation norm = NormalisationOf(trial.outcome.times);
     norm.Validate();
-    for (const biped::Sample& s : trial.outcome.result.samples) {
+    // The heel-strike state weighs as much as the rest of its piece: its velocity (the last
+    // sample, τ = 1) and its position (the displacement since onset). The reachable sets and
+    // the target sets use the fit at τ = 1 only, and unweighted, a degree-4 fit misses a
+    // velocity that changes fast just before the strike (by up to 1.5 rad/s on the obstacle
+    // trip).
+    const std::vector<biped::Sample>& trajectory = trial.outcome.result.samples;
+    const double after_samples = static_cast<double>(std::count_if(
+        trajectory.begin(), trajectory.end(),
+        [&](const biped::Sample& s) { return norm.Tau(s.t) > kStumbleEnd; }));
+    for (const biped::Sample& s : trajectory) {
       const double tau = std::clamp(norm.Tau(s.t), 0.0, 1.0);
       const double rate = norm.TauRate(tau);
-      for (int i = 0; i < biped::kNq; ++i) samples[i].push_back({tau, trial.k, s.x.qd[i] / rate});
+      const double weight = tau == 1.0 ? std::max(1.0, after_samples) : 1.0;
+      for (int i = 0; i < biped::kNq; ++i) {
+        samples[i].push_back({tau, trial.k, s.x.qd[i] / rate, weight});
+      }
+    }
+    for (int i = 0; i < biped::kNq; ++i) {
+      displacements[i].push_back({trial.k,
+                                  trial.outcome.pre_impact.q[i] - trial.outcome.onset_state.q[i],
+                                  std::max(1.0, after_samples)});
     }
     ks.push_back(trial.k);
     catch_durations.push_back(norm.t_catch_end - norm.t_onset);
     after_durations.push_back(norm.t_strike - norm.t_catch_end);
   }
   for (int i = 0; i < biped::kNq; ++i) {
-    Result<JointVelocityFit> joint = FitJointVelocity(samples[i]);
+    Result<JointVelocityFit> joint = FitJointVelocity(samples[i], displacements[i]);
     if (!joint) return Fail(where + ", joint " + biped::kCoordinateNames[i] + ": " + joint.error().message);
     fit.joints[i] = *joint;
   }

@@ -14,10 +14,40 @@ using biped::BipedState;
 using biped::ControlContext;
 using biped::Torques;
 
+const char* ToString(CatchModel model) {
+  switch (model) {
+    case CatchModel::kObstacle: return "obstacle";
+    case CatchModel::kTorqueHold: return "torque_hold";
+  }
+  return "unknown";
+}
+
+const char* ToString(FailurePhase phase) {
+  switch (phase) {
+    case FailurePhase::kNone: return "none";
+    case FailurePhase::kCatch: return "catch";
+    case FailurePhase::kSwingOver: return "swing_over";
+    case FailurePhase::kImpact: return "impact";
+    case FailurePhase::kLaterSteps: return "later_steps";
+  }
+  return "unknown";
+}
+
 void ToeCatchConfig::Validate() const {
   TRIPRTD_THROW_UNLESS(onset_phase > 0.0 && onset_phase < release_phase && release_phase < 1.0,
                        "ToeCatchConfig: need 0 < onset_phase < release_phase < 1, got "
-                           << onset_phase << ", " << release_phase);
+                       "onset_phase " << onset_phase << ", release_phase " << release_phase);
+  TRIPRTD_THROW_UNLESS(std::isfinite(obstacle_height_above_toe) && obstacle_height_above_toe > 0.0,
+                       "ToeCatchConfig.obstacle_height_above_toe must be > 0 m, got "
+                           << obstacle_height_above_toe);
+  TRIPRTD_THROW_UNLESS(std::isfinite(knee_ramp_time) && knee_ramp_time >= 0.0 && knee_ramp_time < 0.5,
+                       "ToeCatchConfig.knee_ramp_time must be in [0, 0.5) s, got " << knee_ramp_time);
+  TRIPRTD_THROW_UNLESS(std::isfinite(lift_clearance) && lift_clearance >= 0.0 && lift_clearance < 0.5,
+                       "ToeCatchConfig.lift_clearance must be in [0, 0.5) m, got " << lift_clearance);
+  TRIPRTD_THROW_UNLESS(std::isfinite(lift_time_fraction) && lift_time_fraction > 0.0 &&
+                           lift_time_fraction <= 1.0,
+                       "ToeCatchConfig.lift_time_fraction must be in (0, 1], got "
+                           << lift_time_fraction);
   TRIPRTD_THROW_UNLESS(base_of_support_range >= 0.0 && base_of_support_range < 0.5,
                        "ToeCatchConfig.base_of_support_range must be in [0, 0.5), got "
                            << base_of_support_range);
@@ -69,6 +99,26 @@ ToeCatchController::ToeCatchController(const biped::BipedModel& model, const gai
   config_.Validate();
   final_ = FinalSwingConfiguration(model_, gait_, config_, spec_.k);
   recovery_duration_ = config_.recovery_time_fraction * gait_.step_time;
+  lift_duration_ = config_.lift_time_fraction * gait_.step_time;
+  if (config_.catch_model == CatchModel::kObstacle) {
+    // On the gait's own path to the onset: a face over the hip is no trip obstacle.
+    const biped::Vec5 q = gait_.ReferenceAt(PhaseAt(config_.onset_phase)).q;
+    const double toe = model_.Position(biped::Point::kSwingFoot, q, true).y();
+    const double hip = model_.Position(biped::Point::kHip, q, true).y();
+    TRIPRTD_THROW_UNLESS(toe + config_.obstacle_height_above_toe < hip,
+                         "ToeCatchConfig.obstacle_height_above_toe "
+                             << config_.obstacle_height_above_toe << " m puts the face's top at "
+                             << toe + config_.obstacle_height_above_toe
+                             << " m, above the hip at onset (" << hip << " m)");
+  }
+}
+
+std::optional<biped::ObstacleFace> ToeCatchController::Obstacle() const {
+  if (config_.catch_model != CatchModel::kObstacle ||
+      !(mode_ == Mode::kCatch || mode_ == Mode::kRecovery)) {
+    return std::nullopt;
+  }
+  return biped::ObstacleFace{caught_foot_.x(), caught_foot_.y() + config_.obstacle_height_above_toe};
 }
 
 double ToeCatchController::PhaseAt(double s) const {
@@ -93,6 +143,7 @@ void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const Cont
     t_onset_ = t;
     onset_state_ = x;
     knee_at_onset_ = x.q[biped::kStanceKnee];
+    knee_rate_at_onset_ = x.qd[biped::kStanceKnee];
     caught_foot_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
     if (spec_.knee_torque) {
       held_knee_torque_ = spec_.knee_torque(t, x);
@@ -101,21 +152,51 @@ void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const Cont
   } else if (mode_ == Mode::kCatch) {
     mode_ = Mode::kRecovery;
     t_release_ = t;
-    swing_at_release_ << x.q[biped::kSwingHip], x.q[biped::kSwingKnee];
-    swing_rate_at_release_ << x.qd[biped::kSwingHip], x.qd[biped::kSwingKnee];
+    release_state_ = x;
+    StartSwing(t, x);
+    toe_at_release_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
+    toe_rate_at_release_ = model_.Velocity(biped::Point::kSwingFoot, x.q, x.qd, x.prosthesis_in_stance);
+    lift_target_ = Eigen::Vector2d(caught_foot_.x(), caught_foot_.y() +
+                                                         config_.obstacle_height_above_toe +
+                                                         config_.lift_clearance);
   }
+}
+
+void ToeCatchController::StartSwing(double t, const BipedState& x) {
+  t_swing_ = t;
+  // After an obstacle the trunk has pitched: the foot is placed in the world, so the hip
+  // follows the swing femur's absolute angle q_h1 + q_h3, not the angle to the trunk.
+  const double trunk = world_frame_swing() ? x.q[biped::kTorso] : 0.0;
+  const double trunk_rate = world_frame_swing() ? x.qd[biped::kTorso] : 0.0;
+  swing_at_release_ << x.q[biped::kSwingHip] + trunk, x.q[biped::kSwingKnee];
+  swing_rate_at_release_ << x.qd[biped::kSwingHip] + trunk_rate, x.qd[biped::kSwingKnee];
 }
 
 double ToeCatchController::NextSwitchTime() const {
   const bool stumbling = mode_ == Mode::kCatch || mode_ == Mode::kRecovery;
-  return spec_.knee_torque && stumbling
-             ? t_onset_ + spec_.knee_tick * static_cast<double>(knee_ticks_)
-             : std::numeric_limits<double>::quiet_NaN();
+  double next = std::numeric_limits<double>::quiet_NaN();
+  if (spec_.knee_torque && stumbling) {
+    next = t_onset_ + spec_.knee_tick * static_cast<double>(knee_ticks_);
+  }
+  if (mode_ == Mode::kRecovery && lifting()) {
+    const double lift_end = t_release_ + lift_duration_;
+    next = std::isnan(next) ? lift_end : std::min(next, lift_end);
+  }
+  return next;
 }
 
 void ToeCatchController::OnTimeSwitch(double t, const BipedState& x, const ControlContext&) {
-  held_knee_torque_ = spec_.knee_torque(t, x);
-  ++knee_ticks_;
+  constexpr double kSameTime = 1e-12;  // the simulator lands on the requested times exactly
+  if (mode_ == Mode::kRecovery && lifting() && t >= t_release_ + lift_duration_ - kSameTime) {
+    // The toe is over the face: the swing to the final configuration starts from here.
+    lifted_ = true;
+    StartSwing(t, x);
+  }
+  if (spec_.knee_torque &&
+      t >= t_onset_ + spec_.knee_tick * static_cast<double>(knee_ticks_) - kSameTime) {
+    held_knee_torque_ = spec_.knee_torque(t, x);
+    ++knee_ticks_;
+  }
 }
 
 bool ToeCatchController::GuardEnabled(double, const BipedState&, const ControlContext&) {
@@ -146,14 +227,114 @@ double HermitePath(double t_rel, double T, double p0, double v0, double p1, doub
 
 }  // namespace
 
+namespace {
+
+// The displacement over `elapsed` of a rate that ramps linearly from v0 to v1 over `ramp`
+// and stays at v1 after; *rate is the rate at `elapsed`. ramp = 0 is a step.
+double RampedTravel(double elapsed, double ramp, double v0, double v1, double* rate) {
+  if (elapsed >= ramp) {
+    *rate = v1;
+    return 0.5 * (v0 + v1) * ramp + v1 * (elapsed - ramp);
+  }
+  const double tau = std::max(elapsed, 0.0);
+  *rate = v0 + (v1 - v0) * tau / ramp;
+  return v0 * tau + 0.5 * (v1 - v0) * tau * tau / ramp;
+}
+
+}  // namespace
+
 double ToeCatchController::KneeReference(double t, double* rate) const {
   const KneeVelocityPlan& plan = *spec_.knee;
+  const double ramp = config_.knee_ramp_time;
+  // From the knee's own rate at the catch to plan.during, and at release to plan.after.
+  const double v0 = ramp > 0.0 ? knee_rate_at_onset_ : plan.during;
   if (mode_ == Mode::kCatch) {
-    *rate = plan.during;
-    return knee_at_onset_ + plan.during * (t - t_onset_);
+    return knee_at_onset_ + RampedTravel(t - t_onset_, ramp, v0, plan.during, rate);
   }
-  *rate = plan.after;
-  return knee_at_onset_ + plan.during * (t_release_ - t_onset_) + plan.after * (t - t_release_);
+  double during_rate = 0.0;
+  const double at_release =
+      knee_at_onset_ + RampedTravel(t_release_ - t_onset_, ramp, v0, plan.during, &during_rate);
+  return at_release + RampedTravel(t - t_release_, ramp, during_rate, plan.after, rate);
+}
+
+void ToeCatchController::SwingReference(double t, const BipedState& x, double theta,
+                                        double theta_rate, Eigen::Vector2d* leg_q,
+                                        Eigen::Vector2d* leg_qd) const {
+  using namespace biped;
+  const bool pis = x.prosthesis_in_stance;
+  if (mode_ == Mode::kCatch) {
+    Eigen::Vector2d target = caught_foot_, target_rate = Eigen::Vector2d::Zero();
+    if (config_.catch_model == CatchModel::kObstacle) {
+      // The human keeps swinging: toward where the toe would be in the untripped step.
+      const gait::GaitReference ref = gait_.ReferenceAt(theta);
+      target = model_.Position(Point::kSwingFoot, ref.q, pis);
+      target_rate = model_.Jacobian(Point::kSwingFoot, ref.q, pis) * ref.dq_dtheta * theta_rate;
+    }
+    const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
+    *leg_q = ik.q;
+    *leg_qd = ik.qd;
+    return;
+  }
+  if (toe_path() && mode_ == Mode::kRecovery) {
+    // Up to the clearance height by the lift's end, while x stays at the face; then forward
+    // to the landing point and down below the ground line, each a quintic (zero acceleration
+    // at the joints of the pieces).
+    constexpr double kBelowGround = 0.02;  // [m]
+    const double elapsed = t - t_release_;
+    const double swing = std::max(recovery_duration_ - lift_duration_, 1e-3);
+    Eigen::Vector2d target, target_rate;
+    if (elapsed < lift_duration_) {
+      target[0] = toe_at_release_[0];
+      target_rate[0] = 0.0;
+      target[1] = HermitePath(elapsed, lift_duration_, toe_at_release_[1], toe_rate_at_release_[1],
+                              lift_target_[1], 0.0, &target_rate[1]);
+    } else {
+      const double after = elapsed - lift_duration_;
+      target[0] = HermitePath(after, swing, toe_at_release_[0], 0.0, final_.step_length, 0.0,
+                              &target_rate[0]);
+      target[1] = HermitePath(after, swing, lift_target_[1], 0.0, -kBelowGround, 0.0, &target_rate[1]);
+    }
+    const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
+    *leg_q = ik.q;
+    *leg_qd = ik.qd;
+    return;
+  }
+  if (lifting()) {
+    // The toe up the face to above its top edge (a quintic path from the toe's velocity at
+    // release, at rest at the end).
+    const double elapsed = t - t_release_;
+    Eigen::Vector2d target, target_rate;
+    for (int i = 0; i < 2; ++i) {
+      target[i] = HermitePath(elapsed, lift_duration_, toe_at_release_[i],
+                              toe_rate_at_release_[i], lift_target_[i], 0.0, &target_rate[i]);
+    }
+    const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
+    *leg_q = ik.q;
+    *leg_qd = ik.qd;
+    return;
+  }
+  const double elapsed = t - t_swing_;
+  double hip_rate = 0.0, knee_rate = 0.0;
+  // The final swing femur angle, to the trunk or (world_frame_swing) absolute with the trunk
+  // as the gait has it at heel strike.
+  const double trunk = world_frame_swing() ? x.q[kTorso] : 0.0;
+  const double trunk_rate = world_frame_swing() ? x.qd[kTorso] : 0.0;
+  const double final_hip =
+      final_.swing_hip + (world_frame_swing() ? gait_.ReferenceAt(gait_.theta_minus).q[kTorso] : 0.0);
+  *leg_q << HermitePath(elapsed, recovery_duration_, swing_at_release_[0],
+                        swing_rate_at_release_[0], final_hip, -config_.retraction_rate,
+                        &hip_rate) - trunk,
+      HermitePath(elapsed, recovery_duration_, swing_at_release_[1], swing_rate_at_release_[1],
+                  final_.swing_knee, 0.0, &knee_rate);
+  // Elevating strategy: extra knee flexion 16σ²(1−σ)²·lift mid-swing lifts the foot clear
+  // of the ground (flexion is negative).
+  const double sigma = std::clamp(elapsed / recovery_duration_, 0.0, 1.0);
+  (*leg_q)[1] -= config_.knee_lift * 16.0 * sigma * sigma * (1.0 - sigma) * (1.0 - sigma);
+  if (sigma < 1.0) {
+    knee_rate -= config_.knee_lift * 32.0 * sigma * (1.0 - sigma) * (1.0 - 2.0 * sigma) /
+                 recovery_duration_;
+  }
+  *leg_qd << hip_rate - trunk_rate, knee_rate;
 }
 
 Torques ToeCatchController::Compute(double t, const BipedState& x, const ControlContext& context) {
@@ -173,29 +354,7 @@ Torques ToeCatchController::Compute(double t, const BipedState& x, const Control
          config_.torso_kd * (x.qd[kTorso] - torso_rate_ref);
 
   Eigen::Vector2d leg_q, leg_qd;
-  if (mode_ == Mode::kCatch) {
-    const SwingLegReference hold =
-        SwingLegInverseKinematics(model_, x, caught_foot_, Eigen::Vector2d::Zero());
-    leg_q = hold.q;
-    leg_qd = hold.qd;
-  } else {
-    const double elapsed = t - t_release_;
-    double hip_rate = 0.0, knee_rate = 0.0;
-    leg_q << HermitePath(elapsed, recovery_duration_, swing_at_release_[0],
-                         swing_rate_at_release_[0], final_.swing_hip, -config_.retraction_rate,
-                         &hip_rate),
-        HermitePath(elapsed, recovery_duration_, swing_at_release_[1], swing_rate_at_release_[1],
-                    final_.swing_knee, 0.0, &knee_rate);
-    // Elevating strategy: extra knee flexion 16σ²(1−σ)²·lift mid-swing lifts the foot clear
-    // of the ground (flexion is negative).
-    const double sigma = std::clamp(elapsed / recovery_duration_, 0.0, 1.0);
-    leg_q[1] -= config_.knee_lift * 16.0 * sigma * sigma * (1.0 - sigma) * (1.0 - sigma);
-    if (sigma < 1.0) {
-      knee_rate -= config_.knee_lift * 32.0 * sigma * (1.0 - sigma) * (1.0 - 2.0 * sigma) /
-                   recovery_duration_;
-    }
-    leg_qd << hip_rate, knee_rate;
-  }
+  SwingReference(t, x, theta_clamped, theta_rate, &leg_q, &leg_qd);
   u[1] = -config_.swing_kp * (x.q[kSwingHip] - leg_q[0]) -
          config_.swing_kd * (x.qd[kSwingHip] - leg_qd[0]);
   u[2] = -config_.swing_kp * (x.q[kSwingKnee] - leg_q[1]) -
@@ -232,6 +391,17 @@ std::string Describe(const biped::SimulationResult& result) {
   return out.str();
 }
 
+// Which part of the stumble a fall belongs to: the catch (before release), the swing over
+// the obstacle to the landing, the stumble heel strike itself, or the nominal steps after.
+FailurePhase PhaseOfFall(const biped::SimulationResult& result, int phase_switches) {
+  if (result.steps.size() > 1) return FailurePhase::kLaterSteps;
+  if (result.fall_reason == biped::FallReason::kLandedBehindObstacle ||
+      result.fall_detail.starts_with("impact:")) {
+    return FailurePhase::kImpact;
+  }
+  return phase_switches < 2 ? FailurePhase::kCatch : FailurePhase::kSwingOver;
+}
+
 }  // namespace
 
 StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait& gait,
@@ -259,6 +429,8 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   sim.sample_interval = settings.sample_interval;
   sim.fall.nominal_step_time = gait.step_time;
   sim.fall.friction_utilisation = settings.friction_utilisation;
+  sim.fall.check_stance_contact = settings.strict_contact;
+  sim.fall.check_impact_admissibility = settings.strict_contact;
 
   BipedState x0 = gait.FixedPoint();
   x0.prosthesis_in_stance = true;  // the catch happens with the prosthesis in stance
@@ -279,8 +451,10 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
     out.pre_impact = out.result.steps[0].pre_impact;
   }
   out.onset_state = controller.onset_state();
+  out.release_state = controller.release_state();
   if (out.result.fell()) {
     out.failure = Describe(out.result);
+    out.failure_phase = PhaseOfFall(out.result, switches);
     return out;
   }
   if (out.result.status != biped::SimulationResult::Status::kCompletedSteps) {
@@ -294,6 +468,7 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   out.recovered = out.completed_stumble_step &&
                   out.distance_to_gait <= settings.convergence_tolerance;
   if (!out.recovered) {
+    out.failure_phase = FailurePhase::kLaterSteps;
     std::ostringstream why;
     why << "distance to the gait " << out.distance_to_gait << " after " << settings.steps_after
         << " steps";

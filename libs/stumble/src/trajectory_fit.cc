@@ -60,38 +60,66 @@ double JointVelocityFit::Position(double tau, double k) const {
   return pq[0] + k * pq[1];
 }
 
-Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples) {
-  std::vector<const VelocitySample*> pieces[2];
+Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples,
+                                          const std::vector<DisplacementSample>& displacements) {
+  int counts[2] = {0, 0};
   double k_min = 2.0, k_max = -1.0;
   for (const VelocitySample& s : samples) {
-    if (!std::isfinite(s.tau) || !std::isfinite(s.k) || !std::isfinite(s.velocity)) {
+    if (!std::isfinite(s.tau) || !std::isfinite(s.k) || !std::isfinite(s.velocity) ||
+        !std::isfinite(s.weight) || !(s.weight > 0.0)) {
       return Fail("FitJointVelocity: non-finite sample (tau " + std::to_string(s.tau) + ", k " +
-                  std::to_string(s.k) + ")");
+                  std::to_string(s.k) + ", weight " + std::to_string(s.weight) + ")");
     }
     if (s.tau < 0 || s.tau > 1 || s.k < 0 || s.k > 1) {
       return Fail("FitJointVelocity: sample outside [0, 1] (tau " + std::to_string(s.tau) +
                   ", k " + std::to_string(s.k) + ")");
     }
-    pieces[s.tau <= kStumbleEnd ? 0 : 1].push_back(&s);
+    ++counts[s.tau <= kStumbleEnd ? 0 : 1];
     k_min = std::min(k_min, s.k);
     k_max = std::max(k_max, s.k);
   }
+  for (const DisplacementSample& d : displacements) {
+    if (!std::isfinite(d.k) || !std::isfinite(d.displacement) || !std::isfinite(d.weight) ||
+        !(d.weight > 0.0) || d.k < 0 || d.k > 1) {
+      return Fail("FitJointVelocity: bad displacement sample (k " + std::to_string(d.k) +
+                  ", weight " + std::to_string(d.weight) + ")");
+    }
+  }
   if (!(k_max > k_min)) return Fail("FitJointVelocity: the samples need at least two values of k");
-  JointVelocityFit fit;
   for (int p = 0; p < 2; ++p) {
-    if (static_cast<int>(pieces[p].size()) < kFitCoefficients) {
+    if (counts[p] < kFitCoefficients) {
       return Fail(std::string("FitJointVelocity: fewer than 6 samples ") +
                   (p == 0 ? "during the stumble (tau <= 0.5)" : "after it (tau > 0.5)"));
     }
-    Eigen::MatrixXd a(pieces[p].size(), kFitCoefficients);
-    Eigen::VectorXd y(pieces[p].size());
-    for (std::size_t i = 0; i < pieces[p].size(); ++i) {
-      a.row(static_cast<int>(i)) = Basis(pieces[p][i]->tau, pieces[p][i]->k).transpose();
-      y[static_cast<int>(i)] = pieces[p][i]->velocity;
-    }
-    const Coeffs c = a.colPivHouseholderQr().solve(y);
-    (p == 0 ? fit.during : fit.after) = c;
   }
+  // Columns: the 6 coefficients of the catch piece, then the 6 of the piece after it.
+  const int rows = static_cast<int>(samples.size() + displacements.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, 2 * kFitCoefficients);
+  Eigen::VectorXd y(rows);
+  int r = 0;
+  for (const VelocitySample& s : samples) {
+    const double w = std::sqrt(s.weight);
+    a.block<1, kFitCoefficients>(r, s.tau <= kStumbleEnd ? 0 : kFitCoefficients) =
+        w * Basis(s.tau, s.k).transpose();
+    y[r++] = w * s.velocity;
+  }
+  // ∫ Basis(τ, k) dτ over [lo, hi].
+  auto basis_integral = [](double lo, double hi, double k) {
+    Coeffs c;
+    c << hi - lo, k * (hi - lo), (hi * hi - lo * lo) / 2, (std::pow(hi, 3) - std::pow(lo, 3)) / 3,
+        (std::pow(hi, 4) - std::pow(lo, 4)) / 4, (std::pow(hi, 5) - std::pow(lo, 5)) / 5;
+    return c;
+  };
+  for (const DisplacementSample& d : displacements) {
+    const double w = std::sqrt(d.weight);
+    a.block<1, kFitCoefficients>(r, 0) = w * basis_integral(0.0, kStumbleEnd, d.k).transpose();
+    a.block<1, kFitCoefficients>(r, kFitCoefficients) = w * basis_integral(kStumbleEnd, 1.0, d.k).transpose();
+    y[r++] = w * d.displacement;
+  }
+  const Eigen::VectorXd c = a.colPivHouseholderQr().solve(y);
+  JointVelocityFit fit;
+  fit.during = c.head<kFitCoefficients>();
+  fit.after = c.tail<kFitCoefficients>();
   return fit;
 }
 

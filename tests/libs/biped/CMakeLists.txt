@@ -8,6 +8,7 @@ triprtd_cc_test(NAME biped_test
     params_test.cc
     phase_test.cc
     spd_solve_test.cc
+    toe_obstacle_test.cc
   DEPS triprtd::biped)
 # spd_solve_test exercises a private header of libs/biped.
 target_include_directories(biped_test PRIVATE ${PROJECT_SOURCE_DIR}/tests

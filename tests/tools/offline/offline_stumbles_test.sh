@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# End-to-end check of the `stumbles`, `fits`, `targetsets` and `reach` stages on a small library (3 gaits,
-# 7 final configurations, a 9×9 knee-plan grid, a 9×9 target-set grid over [-0.2, 1.2]²): each stage writes its
+# End-to-end check of the `stumbles`, `fits`, `targetsets` and `reach` stages on a small library (2 gaits,
+# 10 final configurations, the 17×17 knee-plan grid, a 9×9 target-set grid over [-0.2, 1.2]²): each stage writes its
 # file and report into the bundle with a checksum, reruns are skipped as up to date, and a
 # truncated or corrupted input file is refused with a message naming it (exit 2).
 # Then the in-process experiment runs on that bundle and writes its report, and refuses a
@@ -11,7 +11,6 @@ cd "$src"
 
 "$bin" --help | grep -q "targetsets" || fail "--help does not list the targetsets stage"
 sed -e 's/step_lengths: {min: 0.30, max: 0.55, count: 10}/step_lengths: {min: 0.30, max: 0.55, count: 2}/' \
-    -e 's/^    grid: 17 /    grid: 9 /' \
     -e 's/^  grid: 29 /  grid: 9 /' deploy/config/offline.yaml >"$work/offline.yaml"
 grep -q "count: 2" "$work/offline.yaml" && grep -q "grid: 9" "$work/offline.yaml" \
   && grep -q "^  grid: 9" "$work/offline.yaml" || fail "could not derive the small config"

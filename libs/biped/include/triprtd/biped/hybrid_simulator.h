@@ -7,11 +7,13 @@
 /// with TOMS 748 on the continuous extension, never by the step size.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/model.h"
+#include "triprtd/biped/toe_obstacle.h"
 
 namespace triprtd::biped {
 
@@ -52,6 +54,11 @@ class Controller {
   virtual double NextSwitchTime() const { return std::numeric_limits<double>::quiet_NaN(); }
   virtual void OnTimeSwitch(double /*t*/, const BipedState& /*x*/,
                             const ControlContext& /*context*/) {}
+  /// The trip obstacle the scenario has put in front of the swing toe in the current step, or
+  /// nullopt. Queried after every step start and switch; the simulator owns its physics (the
+  /// toe's impact on the face, the one-sided contact, release and clearance, toe_obstacle.h)
+  /// and removes it at the step's heel strike.
+  virtual std::optional<ObstacleFace> Obstacle() const { return std::nullopt; }
 };
 
 /// Why a simulation ended in a fall.
@@ -64,6 +71,7 @@ enum class FallReason {
                           ///< the stance foot at contact
   kInadmissibleContact,   ///< impact or stance-foot contact violates unilateral/friction limits
   kStepTooLong,           ///< step time beyond the limit (3× nominal by default)
+  kLandedBehindObstacle,  ///< heel strike with the swing toe still behind the obstacle
   kIntegratorFailure,     ///< non-finite state or step size collapse
 };
 const char* ToString(FallReason reason);
@@ -80,6 +88,10 @@ struct FallCriteria {
   /// Fraction of μ the stance foot may use before it counts as slipping, (0, 1]: < 1 asks for
   /// a friction margin (a recovery that slips at 0.99 μ is not a robust recovery).
   double friction_utilisation = 1.0;
+  /// Heel-strike and toe-obstacle impulses must be admissible (normal impulse positive,
+  /// inside the friction cone, old stance foot lifting off). Off only for the "paper physics"
+  /// comparison, together with check_stance_contact (a bilaterally held stance foot).
+  bool check_impact_admissibility = true;
 };
 
 struct SimulatorConfig {
@@ -102,7 +114,15 @@ struct SimulatorConfig {
   void Validate() const;
 };
 
-enum class EventKind { kHeelStrike, kFall, kTimeLimit, kStepLimit, kPhaseSwitch };
+enum class EventKind {
+  kHeelStrike,
+  kFall,
+  kTimeLimit,
+  kStepLimit,
+  kPhaseSwitch,
+  kObstacleImpact,   ///< the swing toe hits the obstacle's face
+  kObstacleRelease,  ///< it leaves the face (pulled back, or over the top edge)
+};
 
 struct Event {
   double time = 0;
@@ -135,6 +155,29 @@ struct Sample {
   BipedState x;
   Torques u = Torques::Zero();
   double stance_foot_x = 0;  ///< world x of the stance foot [m]
+  double toe_force_x = 0;    ///< the obstacle's horizontal force on the swing toe [N] (0: none)
+};
+
+/// What the trip obstacle did in the step it stood in (SimulationResult::obstacle).
+struct ObstacleRecord {
+  bool placed = false;
+  int step_index = 0;
+  ObstacleFace face;
+  int impacts = 0;                ///< the catch, plus one per second catch below the top
+  double first_impact_time = 0;   ///< [s]
+  double impulse_x = 0;           ///< Λ of the first impact [N·s], ≤ 0
+  Vec2 stance_impulse = Vec2::Zero();  ///< the stance foot's share of it (t, n) [N·s]
+  double contact_time = 0;        ///< time the toe spent against the face [s]
+  /// Over the accepted integrator points in contact:
+  double max_drift = 0;           ///< max |x_toe − face.x| [m]
+  double max_force_x = -std::numeric_limits<double>::infinity();  ///< largest λx [N] (≤ 0)
+  double min_force_x = std::numeric_limits<double>::infinity();   ///< strongest push [N]
+  double min_stance_normal = std::numeric_limits<double>::infinity();   ///< [N]
+  double max_stance_normal = -std::numeric_limits<double>::infinity();  ///< [N]
+  double max_friction_ratio = 0;  ///< stance |Ft|/Fn [-]
+  double release_time = std::numeric_limits<double>::quiet_NaN();  ///< last left the face [s]
+  bool cleared = false;           ///< the toe passed above the top edge
+  double cleared_time = std::numeric_limits<double>::quiet_NaN();  ///< when it did [s]
 };
 
 struct SimulationResult {
@@ -145,6 +188,7 @@ struct SimulationResult {
   std::vector<StepRecord> steps;  ///< completed steps (impacts), plus an aborted one on a fall
   std::vector<Event> events;
   std::vector<Sample> samples;
+  ObstacleRecord obstacle;        ///< the trip obstacle, if a controller placed one
   BipedState final_state;
   double final_time = 0;
   double final_stance_foot_x = 0;

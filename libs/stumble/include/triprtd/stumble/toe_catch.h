@@ -3,12 +3,23 @@
 ///
 /// One walking step of a gait, prosthesis in stance, runs in four modes:
 ///   before   s < onset: the nominal phase-based controller;
-///   catch    onset ≤ s < release (θ-range 60–80 %): the swing hip and knee track the
-///            inverse kinematics of the point where the foot was caught, with torques
-///            bounded by hold_torque_limit; the heel-strike guard is masked. A small bound
-///            slows the foot rather than pinning it (measured in the tests);
-///   recovery s ≥ release until heel strike: the swing hip and knee move by quintic
-///            Hermite paths (continuing their velocities at release, arriving at rest) to
+///   catch    onset ≤ s < release (θ-range 60–80 %), the heel-strike guard masked, swing hip
+///            and knee torques bounded by hold_torque_limit. What stops the foot is the catch
+///            model:
+///              kObstacle    a vertical face placed at the toe at onset, its top
+///                           obstacle_height_above_toe above it (biped/toe_obstacle.h):
+///                           the face stops the toe with a plastic impulse and holds it with
+///                           a one-sided force while the human, unaware for now, keeps
+///                           swinging — the swing leg tracks the inverse kinematics of the
+///                           toe's path in the untripped gait (hold_torque_limit is the
+///                           human's strength, and the face, not the torques, stops the toe);
+///              kTorqueHold  no obstacle: the swing leg tracks the inverse kinematics of
+///                           the caught point, and the bounded hold alone stops the foot (a
+///                           small bound slows it; 100 N·m pins it by internal torques);
+///   recovery s ≥ release until heel strike (kObstacle: first the toe is lifted over the
+///            face — the inverse kinematics of a quintic path from the toe to
+///            lift_clearance above the top edge, over lift_time_fraction of the step time):
+///            the swing hip and knee move by quintic Hermite paths (continuing their velocities at release, arriving at rest) to
 ///            final configuration k — the gait's heel-strike swing leg
 ///            rotated about the hip so the step is L·(1 + r(2k − 1)) long (k = 0 narrowest,
 ///            1 widest base of support) — and hold it until the body falls onto the foot;
@@ -28,7 +39,31 @@
 
 namespace triprtd::stumble {
 
+/// What stops the caught foot (see above).
+enum class CatchModel { kObstacle, kTorqueHold };
+const char* ToString(CatchModel model);
+
+/// How the human swings over an obstacle after release:
+///   kJointSpace  the toe lifted (lift_time_fraction) to lift_clearance above the face, then
+///                the joint-space swing to the final configuration (below);
+///   kToePath     one smooth path of the toe in the world: up to lift_clearance above the
+///                face's top by lift_time_fraction, then forward and down onto the ground at
+///                the final configuration's step length by recovery_time_fraction (both
+///                × the step time, from release), tracked through the swing-leg inverse
+///                kinematics; the toe arrives at rest 2 cm below the ground line, so it lands
+///                on the way.
+enum class SwingOver { kJointSpace, kToePath };
+
 struct ToeCatchConfig {
+  CatchModel catch_model = CatchModel::kObstacle;
+  /// kObstacle: height of the face's top above the toe at onset [m], > 0; the face must stay
+  /// below the hip.
+  double obstacle_height_above_toe = 0.03;
+  /// kObstacle: the toe is lifted to this height above the face's top before the swing [m].
+  double lift_clearance = 0.02;
+  /// kObstacle: the lift's duration as a fraction of the gait's step time [-], > 0.
+  double lift_time_fraction = 0.1;
+  SwingOver swing_over = SwingOver::kJointSpace;  ///< kObstacle only
   double onset_phase = 0.6;    ///< s at which the foot is caught [-]
   double release_phase = 0.8;  ///< s at which it is released [-]
   /// Half-range r of the final step length around the gait's: L·(1 + r(2k − 1)) [-].
@@ -42,10 +77,16 @@ struct ToeCatchConfig {
   /// keeps it until contact (leg retraction, as in human walking: it slows the foot relative
   /// to the ground, which keeps the heel-strike impulse inside the friction cone) [rad/s].
   double retraction_rate = 1.0;
-  double hold_torque_limit = 100;  ///< swing hip/knee torque bound while caught [N·m]
+  /// Swing hip/knee torque bound while caught [N·m]: the human's strength (kObstacle), or
+  /// the hold itself (kTorqueHold).
+  double hold_torque_limit = 100;
   double swing_kp = 1500, swing_kd = 60;  ///< swing hip/knee PD on the IK reference
   double torso_kp = 1500, torso_kd = 60;  ///< stance hip torso righting
   double knee_kp = 1500, knee_kd = 60;    ///< prosthetic stance knee on its reference
+  /// A KneeVelocityPlan's rate changes (the knee's own rate → during at the catch, during →
+  /// after at release) ramp linearly over this time instead of stepping [s], >= 0. A step
+  /// through the stiff PD is a torque step that the stance foot's friction may not carry.
+  double knee_ramp_time = 0.0;
   double torque_limit = 100;              ///< every joint [N·m]
   gait::PhaseControllerConfig nominal;    ///< before the catch and after the stumble step
   /// Throws ContractViolation naming the bad field.
@@ -129,15 +170,31 @@ class ToeCatchController final : public biped::Controller {
   double NextSwitchTime() const override;
   void OnTimeSwitch(double t, const biped::BipedState& x,
                     const biped::ControlContext& context) override;
+  /// kObstacle, from the catch to the stumble step's heel strike: the face at the caught toe.
+  std::optional<biped::ObstacleFace> Obstacle() const override;
 
   Mode mode() const { return mode_; }
   /// The state at the catch (valid once the catch has begun).
   const biped::BipedState& onset_state() const { return onset_state_; }
   const FinalConfiguration& final_configuration() const { return final_; }
+  /// The state at release (valid once the recovery has begun).
+  const biped::BipedState& release_state() const { return release_state_; }
 
  private:
   double PhaseAt(double s) const;
   double KneeReference(double t, double* rate) const;
+  bool lifting() const {
+    return config_.catch_model == CatchModel::kObstacle &&
+           config_.swing_over == SwingOver::kJointSpace && !lifted_;
+  }
+  bool toe_path() const {
+    return config_.catch_model == CatchModel::kObstacle && config_.swing_over == SwingOver::kToePath;
+  }
+  bool world_frame_swing() const { return config_.catch_model == CatchModel::kObstacle; }
+  void StartSwing(double t, const biped::BipedState& x);
+  // The swing leg's joint reference (q_h3, q_h4) and rates in catch and recovery.
+  void SwingReference(double t, const biped::BipedState& x, double theta, double theta_rate,
+                      Eigen::Vector2d* q, Eigen::Vector2d* qd) const;
 
   const biped::BipedModel& model_;
   const gait::Gait& gait_;
@@ -146,11 +203,18 @@ class ToeCatchController final : public biped::Controller {
   gait::PhaseController nominal_;
   Mode mode_ = Mode::kBefore;
   double t_onset_ = 0, t_release_ = 0;
-  double knee_at_onset_ = 0;
-  biped::BipedState onset_state_;
+  double knee_at_onset_ = 0, knee_rate_at_onset_ = 0;
+  biped::BipedState onset_state_, release_state_;
   Eigen::Vector2d caught_foot_ = Eigen::Vector2d::Zero();
+  // Where the joint-space swing to the final configuration starts: at release, or, after an
+  // obstacle, when the toe has been lifted over it.
+  double t_swing_ = 0;
   Eigen::Vector2d swing_at_release_ = Eigen::Vector2d::Zero();       // (q_h3, q_h4)
   Eigen::Vector2d swing_rate_at_release_ = Eigen::Vector2d::Zero();  // their rates
+  bool lifted_ = false;                                  // kObstacle: the lift is over
+  double lift_duration_ = 0;                             // [s]
+  Eigen::Vector2d toe_at_release_ = Eigen::Vector2d::Zero(), toe_rate_at_release_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lift_target_ = Eigen::Vector2d::Zero();  // above the face's top
   FinalConfiguration final_;
   double recovery_duration_ = 0;
   double held_knee_torque_ = 0;  // the sampled knee's torque since its last tick [N·m]
@@ -162,17 +226,23 @@ struct StumbleTimes {
   double onset = 0, release = 0, strike = 0;
 };
 
+/// Where a stumble that did not recover went wrong.
+enum class FailurePhase { kNone, kCatch, kSwingOver, kImpact, kLaterSteps };
+const char* ToString(FailurePhase phase);
+
 struct StumbleOutcome {
   biped::SimulationResult result;  ///< the whole run: stumble step, then the nominal steps
   bool completed_stumble_step = false;  ///< the stumble step ended in an admissible heel strike
   StumbleTimes times;
   biped::BipedState onset_state;      ///< at the catch [rad, rad/s]
+  biped::BipedState release_state;    ///< at release (the trunk pitch there: q_h1)
   biped::BipedState pre_impact;       ///< at the stumble step's heel strike
   bool recovered = false;             ///< no fall, and back on the gait (below)
   /// Max over the coordinates of |q − q*| [rad] and 0.1·|q̇ − q̇*| [rad/s] at the last
   /// post-impact state, against the gait's fixed point.
   double distance_to_gait = 0;
   std::string failure;                ///< why it did not recover (empty if it did)
+  FailurePhase failure_phase = FailurePhase::kNone;
 };
 
 struct StumbleRunSettings {
@@ -182,6 +252,10 @@ struct StumbleRunSettings {
   /// Fraction of μ the stance foot may use during the stumble step and after (see
   /// FallCriteria::friction_utilisation).
   double friction_utilisation = 1.0;
+  /// The project's contact physics: the stance foot unilateral and inside the friction cone,
+  /// impulses admissible. false only for the "paper physics" comparison (a stance foot held
+  /// bilaterally, as in the authors' simulator, which computes no ground force).
+  bool strict_contact = true;
   double rel_tol = 1e-8, abs_tol = 1e-8;
 };
 

@@ -40,12 +40,23 @@ struct VelocitySample {
   double tau = 0;
   double k = 0;
   double velocity = 0;  ///< dq/dτ [rad]
+  double weight = 1;    ///< its weight in the least squares, > 0
 };
 
-/// Least-squares fit of eq. (9) to samples from several trials (Eigen's QR). Fails if either
-/// piece has fewer samples than coefficients, the samples do not span two values of k, or a
-/// sample is non-finite or outside τ, k ∈ [0, 1].
-Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples);
+/// A trial's whole displacement: ∫₀¹ q̇ᴺ(τ; k) dτ = q(heel strike) − q(onset) [rad].
+struct DisplacementSample {
+  double k = 0;
+  double displacement = 0;
+  double weight = 1;  ///< > 0
+};
+
+/// Weighted least-squares fit of eq. (9) to velocity samples from several trials, and to
+/// their displacements if given (both pieces in one solve, Eigen's QR): weighting the τ = 1
+/// samples and the displacements fits the heel-strike state that the reachable sets use.
+/// Fails if either piece has fewer samples than coefficients, the samples do not span two
+/// values of k, or a sample is non-finite, outside τ, k ∈ [0, 1], or not of positive weight.
+Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples,
+                                          const std::vector<DisplacementSample>& displacements = {});
 
 /// Maps a piece of physical time to τ: t ∈ [t_onset, t_catch_end] ↦ [0, 0.5],
 /// (t_catch_end, t_strike] ↦ (0.5, 1].
