@@ -92,7 +92,8 @@ main job done:
   $out/bundle/gaits.md, per-gait plots in $out/bundle/plots/gait_NN/: profile.png (q_d and u_ff
   against θ), stick_figure.png/.gif, joint_angles.png);
 - PD walking demo: $out/simulate/ (trajectory.csv, steps.csv, summary.json, stick figures).
-- stumble library: $out/bundle/stumbles.json (+ stumbles.md; example animation in
+- the catch scenarios side by side: $out/report/scenarios.md;
+- stumble library: $out/bundle/stumbles.json (+ stumbles.md; example animation and trip.png in
   $out/bundle/plots/stumble_example/{recovery,nominal_knee}/);
 - eq. (9) fits: $out/bundle/fits.json (+ fits.md); target sets: $out/bundle/targetsets.json
   (+ targetsets.md, Fig. 2a-style plots in $out/bundle/plots/targetsets/).

@@ -64,7 +64,9 @@ stumbles:
   # knee_ramp_time (the knee plan's rate changes ramp over this [s], optional, default 0);
   # friction_utilisation (the fraction of μ a library recovery may use at the stance foot,
   # (0, 1]); strict_contact (optional, default true: unilateral stance contact, friction
-  # cone, admissible impulses); and, with catch: obstacle, obstacle: {height_above_toe: the
+  # cone, admissible impulses); fit_heel_strike_weight (optional, default 0: how much the
+  # eq. (9) fits weigh each trial's heel-strike state, × the samples of its second piece,
+  # >= 0); and, with catch: obstacle, obstacle: {height_above_toe: the
   # face's top above the toe at onset [m], (0, 1); lift_clearance: the toe lifted this far
   # above the top before the swing [m]; lift_time_fraction: the lift's duration × the step
   # time [-], (0, 1]; both may be {shortest, longest}}.
@@ -91,6 +93,8 @@ stumbles:
       torso_gains: {kp: {shortest: 121, longest: 100}, kd: {shortest: 15.2, longest: 10.9}}
       knee_ramp_time: 0.03
       friction_utilisation: 1.0
+      fit_heel_strike_weight: 1.0  # unweighted, the fits missed the heel-strike velocities by
+                                   # up to 1.5 rad/s and no fitted heel strike walked on
       obstacle:
         height_above_toe: 0.03
         lift_clearance: {shortest: 0.018, longest: 0.023}

@@ -2,7 +2,9 @@
 # Fault injection (issue 9), bounded: the deployment under the launcher with the 10 planner
 # workers on a second DDS domain behind triprtd_fault_bridge, which also runs the arbiter as
 # its child. The simulator runs a short experiment (2 step lengths × 10 K̄h, deterministic, then
-# real time at +0, +10 and +50 ms: 80 planning rounds) while the bridge goes through its schedule:
+# real time at +0, +10, +20, +50 and +100 ms: 120 planning rounds; on the obstacle trip about a
+# quarter of the small bundle's rounds have a feasible result, and the faults that only bite on
+# one need their rounds) while the bridge goes through its schedule:
 # dropped, duplicated, reordered, stale and delayed PlanResults; the arbiter stopped mid-round
 # and killed mid-trial, each time started again; then workers killed mid-plan until 1, 3 and 9
 # of the 10 are dead. Asserts:
@@ -18,7 +20,8 @@
 source "$(dirname "$0")/../support/cli_test_prelude.sh"
 build="$1"
 bundle_dir="$2"
-schedule="${3:-none:1,drop:5,duplicate:4,reorder:4,stale:4,delay:4,arbiter_term:2,arbiter_kill:2,kill1:4,kill3:4,kill9:4}"
+schedule="${3:-none:1,drop:5,duplicate:3,reorder:3,stale:3,delay:3,arbiter_term:2,arbiter_kill:2,kill1:4,kill3:4,kill9:4}"
+stumbles=120  # 2 step lengths x 10 K_h x (deterministic + 5 real-time latencies)
 cd "$src"
 # TRIPRTD_KEEP=DIR keeps the scratch folder (logs, status, the bridge's per-round report) there.
 if [ -n "${TRIPRTD_KEEP:-}" ]; then trap 'rm -rf "$TRIPRTD_KEEP"; cp -r "$work" "$TRIPRTD_KEEP"; rm -rf "$work"' EXIT; fi
@@ -52,7 +55,7 @@ driver:
   name: simulator
   binary: triprtd_simulator
   args: [--workers, "10", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
-         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "50",
+         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "20", "50", "100",
          --await-healthy, "arbiter,human_prediction,knee_tracker"]
 EOF
 # (The workers' Health is on domain + 1, out of the simulator's sight: it waits for the rest.)
@@ -118,12 +121,12 @@ if has kill9; then
     "$work/status.json" >/dev/null || fail "a process other than the killed workers ended badly: $(jq -c '.processes[] | {instance, exit_code, signal, killed}' "$work/status.json")"
 fi
 
-# The experiment kept going: its report is there, with the deterministic run and the three
+# The experiment kept going: its report is there, with the deterministic run and the five
 # real-time runs; rounds without a KneeCommand only where an arbiter restart was under way (at
 # most one per restart: a StumbleEvent written while no arbiter was matched).
 r="$work/report/report.json"
 [ -s "$r" ] || fail "the simulator wrote no report"
-jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 3' "$r" >/dev/null \
+jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 5' "$r" >/dev/null \
   || fail "the experiment is incomplete: $(jq -c '.deployment | {rounds, real_time}' "$r")"
 # Every stumble (the bridge saw each StumbleEvent) started a round, or fell into a restart
 # window (from the signal to the first round the next arbiter served: the event is volatile and
@@ -131,7 +134,7 @@ jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 3' "$r" 
 # fallback without a round: the new arbiter had its StumbleEvent but not its HumanPrediction,
 # and fell back when the join wait (3 s) ran out. The simulator counts every stumble without a
 # command, and a late fallback as one without (its trial ended before it came), or not.
-jq -e '.stumbles_seen == 80' "$f" >/dev/null || fail "the bridge saw $(jq .stumbles_seen "$f") of the 80 stumbles"
+jq -e --argjson n "$stumbles" '.stumbles_seen == $n' "$f" >/dev/null || fail "the bridge saw $(jq .stumbles_seen "$f") of the $stumbles stumbles"
 jq -e '.stumbles_lost_elsewhere | length == 0' "$f" >/dev/null \
   || fail "stumbles lost outside an arbiter restart: $(jq -c .stumbles_lost_elsewhere "$f")"
 jq -e '.stumbles_answered_unplanned_elsewhere | length == 0' "$f" >/dev/null \
@@ -139,8 +142,8 @@ jq -e '.stumbles_answered_unplanned_elsewhere | length == 0' "$f" >/dev/null \
 started=$(jq .rounds_total "$f")
 lost=$(jq .stumbles_lost_in_restart "$f")
 unplanned=$(jq .stumbles_answered_unplanned_in_restart "$f")
-[ $((started + lost + unplanned)) -eq 80 ] \
-  || fail "$started rounds + $lost stumbles lost + $unplanned answered without a round != the 80 stumbles"
+[ $((started + lost + unplanned)) -eq "$stumbles" ] \
+  || fail "$started rounds + $lost stumbles lost + $unplanned answered without a round != the $stumbles stumbles"
 missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
 [ "$missing" -ge "$lost" ] && [ "$missing" -le $((lost + unplanned)) ] \
   || fail "the simulator counts $missing rounds without a KneeCommand; the bridge $lost lost in restarts and $unplanned answered there without a round"

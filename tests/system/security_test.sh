@@ -232,10 +232,12 @@ wait "$recorder_pid" || { cat "$work/recorder.log"; fail "1: the plain recorder 
 plain_got=$(jq '.counts.KneeCommand' "$work/plain_recorder.json")
 plain_states=$(jq '.counts.SensorState' "$work/plain_recorder.json")
 [ "$plain_got" -eq 15 ] || fail "1: the plain recorder got $plain_got of 15 KneeCommands (the control)"
-[ "$plain_states" -eq $((15 * 983)) ] || fail "1: the plain recorder got $plain_states of $((15 * 983)) SensorStates"
+# The fixture's own SensorState count, per replay.
+per_replay=$("$replay" info --json "$fixture" | jq '[.[0].channels[] | select(.topic == "SensorState") | .messages] | add')
+[ "$plain_states" -eq $((15 * per_replay)) ] || fail "1: the plain recorder got $plain_states of $((15 * per_replay)) SensorStates"
 sleep 1
 expect_received 0 "1 (unauthenticated)"
-echo "1 (unauthenticated): never matched by the tracker; 15 x (1 KneeCommand + 983 SensorState) published," \
+echo "1 (unauthenticated): never matched by the tracker; 15 x (1 KneeCommand + $per_replay SensorState) published," \
   "the plain recorder got $plain_got commands and $plain_states states, the tracker 0 and 0 ticks"
 
 # ---- 2. authenticated, not authorised for KneeCommand ----

@@ -1,5 +1,6 @@
 /// triprtd_offline: the offline pipeline that builds the artifact bundle, one stage per
-/// subcommand. Stages: `gaits`, `stumbles`, `fits`, `targetsets`, `reach`. Exit status: 0 done, 1 could not run, 2 bad config,
+/// subcommand. Stages: `gaits`, `stumbles`, `fits`, `targetsets`, `reach`; and the study
+/// `severity` (the obstacle's severity grid, not a bundle stage). Exit status: 0 done, 1 could not run, 2 bad config,
 /// 3 finished but some step length has no gait (named in the output and the report).
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 
 #include "gait_stage.h"
 #include "reach_stage.h"
+#include "severity_study.h"
 #include "stumble_stages.h"
 #include "offline_config.h"
 #include "triprtd/common/log.h"
@@ -39,8 +41,15 @@ int main(int argc, char** argv) {
       "targetsets", "Target sets X_T: labelled (k_h, k_p) grid, CGAL hull, failures cut out");
   CLI::App* reach = app.add_subcommand(
       "reach", "Heel-strike joint reachable sets (polynomial zonotopes) per step length and subinterval");
+  triprtd::offline::SeverityGrid severity_grid;
+  CLI::App* severity = app.add_subcommand(
+      "severity", "The obstacle's severity grid: the library rebuilt per catch end and human strength (severity.md)");
+  severity->add_option("--releases", severity_grid.release_phases, "Catch ends s [-]")->capture_default_str();
+  severity->add_option("--strengths", severity_grid.strengths, "Human strengths [N·m]")->capture_default_str();
+  severity->add_option("--knee-grid", severity_grid.knee_grid, "Knee-plan cells per axis (0: the config's)")
+      ->capture_default_str();
   app.require_subcommand(1);
-  for (CLI::App* sub : {gaits, stumbles, fits, targetsets, reach}) sub->fallthrough();  // options may follow
+  for (CLI::App* sub : {gaits, stumbles, fits, targetsets, reach, severity}) sub->fallthrough();  // options may follow
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -56,7 +65,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (!scenario.empty()) {
-      Result<triprtd::offline::OfflineConfig> chosen = triprtd::offline::WithScenario(*config, scenario);
+      triprtd::Result<triprtd::offline::OfflineConfig> chosen = triprtd::offline::WithScenario(*config, scenario);
       if (!chosen) {
         std::fprintf(stderr, "triprtd_offline: --scenario: %s\n", chosen.error().message.c_str());
         return 2;
@@ -68,6 +77,7 @@ int main(int argc, char** argv) {
     if (fits->parsed()) return triprtd::offline::RunFitStage(*config, options);
     if (targetsets->parsed()) return triprtd::offline::RunTargetSetStage(*config, options);
     if (reach->parsed()) return triprtd::offline::RunReachStage(*config, options);
+    if (severity->parsed()) return triprtd::offline::RunSeverityStudy(*config, options, severity_grid);
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "triprtd_offline: %s\n", error.what());

@@ -31,7 +31,8 @@ StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
   node.RejectUnknownKeys({"catch", "release_phase", "base_of_support_range",
                           "recovery_time_fraction", "knee_lift", "hold_torque_limit",
                           "retraction_rate", "torso_gains", "knee_ramp_time",
-                          "friction_utilisation", "strict_contact", "obstacle"});
+                          "friction_utilisation", "strict_contact", "obstacle",
+                          "fit_heel_strike_weight"});
   StumbleScenario sc;
   sc.name = name;
   stumble::ToeCatchConfig t = shared;
@@ -53,6 +54,8 @@ StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
   t.knee_ramp_time = node.Has("knee_ramp_time") ? node.GetDoubleIn("knee_ramp_time", 0.0, 0.49) : 0.0;
   sc.friction_utilisation = node.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
   sc.strict_contact = node.GetBoolOr("strict_contact", true);
+  sc.fits.heel_strike_weight =
+      node.Has("fit_heel_strike_weight") ? node.GetDoubleIn("fit_heel_strike_weight", 0.0, 1e3) : 0.0;
   sc.shortest = sc.longest = t;
   auto ends = [&](const ConfigNode& from, std::string_view key, double lo, double hi,
                   double stumble::ToeCatchConfig::*field) {
@@ -69,14 +72,7 @@ StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
   ends(torso, "kd", 0.0, 1e4, &stumble::ToeCatchConfig::torso_kd);
   torso.RejectUnknownKeys({"kp", "kd"});
   if (const std::optional<ConfigNode> face = node.OptionalChild("obstacle")) {
-    face->RejectUnknownKeys({"height_above_toe", "lift_clearance", "lift_time_fraction", "swing_over"});
-    const std::string over = face->GetStringOr("swing_over", "joint_space");
-    if (over == "joint_space" || over == "toe_path") {
-      sc.shortest.swing_over = sc.longest.swing_over =
-          over == "toe_path" ? stumble::SwingOver::kToePath : stumble::SwingOver::kJointSpace;
-    } else {
-      face->Throw("swing_over", "must be joint_space or toe_path, got '" + over + "'");
-    }
+    face->RejectUnknownKeys({"height_above_toe", "lift_clearance", "lift_time_fraction"});
     const double height = face->GetDouble("height_above_toe");
     if (!(height > 0.0) || height >= 1.0) face->Throw("height_above_toe", "must be in (0, 1) m");
     sc.shortest.obstacle_height_above_toe = sc.longest.obstacle_height_above_toe = height;
@@ -96,6 +92,7 @@ void SelectScenario(const StumbleScenario& sc, OfflineConfig* c) {
   c->toe_catch = sc.shortest;
   c->stumble_run.friction_utilisation = sc.friction_utilisation;
   c->stumble_run.strict_contact = sc.strict_contact;
+  c->fits = sc.fits;
   c->target_sets.stumble_run.strict_contact = sc.strict_contact;
 }
 

@@ -9,6 +9,7 @@
 #include "triprtd/gait/gait_analysis.h"
 #include "triprtd/gait/gait_design.h"
 #include "triprtd/stumble/recovery_library.h"
+#include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/targetset/target_set.h"
 #include "triprtd/tracking/knee_tracker.h"
 
@@ -24,6 +25,7 @@ struct StumbleScenario {
   stumble::ToeCatchConfig shortest, longest;
   double friction_utilisation = 0.9;  ///< [-], (0, 1]
   bool strict_contact = true;
+  stumble::FitSettings fits;          ///< how the eq. (9) fits weigh the heel strike
 };
 
 struct OfflineConfig {
@@ -50,6 +52,7 @@ struct OfflineConfig {
   stumble::ToeCatchConfig toe_catch;
   StumbleScenario selected;
   stumble::StumbleRunSettings stumble_run;
+  stumble::FitSettings fits;
   stumble::KneeSearchSettings knee_search;
 
   // ---- target sets ----

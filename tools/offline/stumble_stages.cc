@@ -17,6 +17,7 @@
 #include "trajectory_writer.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/bundle/manifest.h"
+#include "triprtd/common/check.h"
 #include "triprtd/gait/gait_io.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set_io.h"
@@ -155,6 +156,18 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
     return 2;
   }
   const int n = static_cast<int>(gaits->size());
+  // Settings that only make sense against a gait (an obstacle above the hip) are refused here,
+  // naming the key, before any search starts.
+  for (const gait::Gait& g : *gaits) {
+    try {
+      stumble::ToeCatchController check(*in->model, g, ToeCatchFor(config, g.step_length),
+                                        stumble::StumbleSpec::Nominal(0.5));
+    } catch (const ContractViolation& e) {
+      std::fprintf(stderr, "triprtd_offline: stumbles: %s: stumbles.scenarios.%s at step length %.4f m: %s\n",
+                   config.file.c_str(), config.scenario.c_str(), g.step_length, e.what());
+      return 2;
+    }
+  }
   const int per = config.knee_search.configurations * config.knee_search.grid * config.knee_search.grid;
   std::printf("stumbles: %d step lengths x %d final configurations, %d knee plans searched each "
               "(%d simulations), %u threads\n",
@@ -245,7 +258,7 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
 int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
   if (std::optional<int> rc = BeginStage(
-          "fits", config, options, {"model"}, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}},
+          "fits", config, options, {"model", "stumbles"}, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}},
           stumble::kFitFileName, stumble::kFitFileFormatVersion, &inputs)) {
     return *rc;
   }
@@ -266,7 +279,7 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
   int index = 0;
   for (const stumble::StepLengthRecoveries& r : *library) {
     std::printf("  [%2d/%zu] %.4f m", ++index, library->size(), r.step_length);
-    Result<stumble::StepLengthFit> fit = stumble::FitStepLength(*in->model, r);
+    Result<stumble::StepLengthFit> fit = stumble::FitStepLength(*in->model, r, config.fits);
     if (!fit) {
       std::printf("  no fit: %s\n", fit.error().message.c_str());
       problems << "- " << fit.error().message << "\n";

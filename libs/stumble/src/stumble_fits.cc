@@ -78,7 +78,10 @@ double StepLengthFit::TauAtPhase(double theta, double k_h, double k_p) const {
 }
 
 Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
-                                    const StepLengthRecoveries& recoveries) {
+                                    const StepLengthRecoveries& recoveries,
+                                    const FitSettings& settings) {
+  TRIPRTD_THROW_UNLESS(std::isfinite(settings.heel_strike_weight) && settings.heel_strike_weight >= 0.0,
+                       "FitSettings.heel_strike_weight must be >= 0, got " << settings.heel_strike_weight);
   StepLengthFit fit;
   fit.gait_index = recoveries.gait_index;
   fit.step_length = recoveries.step_length;
@@ -105,11 +108,8 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
     const RecoveryTrial& trial = recoveries.trials[j];
     const TimeNormalisation norm = NormalisationOf(trial.outcome.times);
     norm.Validate();
-    // The heel-strike state weighs as much as the rest of its piece: its velocity (the last
-    // sample, τ = 1) and its position (the displacement since onset). The reachable sets and
-    // the target sets use the fit at τ = 1 only, and unweighted, a degree-4 fit misses a
-    // velocity that changes fast just before the strike (by up to 1.5 rad/s on the obstacle
-    // trip).
+    // The heel-strike state (FitSettings): its velocity (the last sample, τ = 1) and its
+    // position (the displacement since onset), weighted against the rest of its piece.
     const std::vector<biped::Sample>& trajectory = trial.outcome.result.samples;
     const double after_samples = static_cast<double>(std::count_if(
         trajectory.begin(), trajectory.end(),
@@ -117,15 +117,20 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
     for (const biped::Sample& s : trajectory) {
       const double tau = std::clamp(norm.Tau(s.t), 0.0, 1.0);
       const double rate = norm.TauRate(tau);
-      const double weight = tau == 1.0 ? std::max(1.0, after_samples) : 1.0;
+      const double weight =
+          tau == 1.0 && settings.heel_strike_weight > 0.0
+              ? std::max(1.0, settings.heel_strike_weight * after_samples)
+              : 1.0;
       for (int i = 0; i < biped::kNq; ++i) {
         samples[i].push_back({tau, trial.k, s.x.qd[i] / rate, weight});
       }
     }
-    for (int i = 0; i < biped::kNq; ++i) {
-      displacements[i].push_back({trial.k,
-                                  trial.outcome.pre_impact.q[i] - trial.outcome.onset_state.q[i],
-                                  std::max(1.0, after_samples)});
+    if (settings.heel_strike_weight > 0.0) {
+      for (int i = 0; i < biped::kNq; ++i) {
+        displacements[i].push_back({trial.k,
+                                    trial.outcome.pre_impact.q[i] - trial.outcome.onset_state.q[i],
+                                    std::max(1.0, settings.heel_strike_weight * after_samples)});
+      }
     }
     ks.push_back(trial.k);
     catch_durations.push_back(norm.t_catch_end - norm.t_onset);

@@ -225,10 +225,6 @@ double HermitePath(double t_rel, double T, double p0, double v0, double p1, doub
   return p0 * h0 + v0 * T * h1 + p1 * (1.0 - h0) + v1 * T * h4;
 }
 
-}  // namespace
-
-namespace {
-
 // The displacement over `elapsed` of a rate that ramps linearly from v0 to v1 over `ramp`
 // and stays at v1 after; *rate is the rate at `elapsed`. ramp = 0 is a step.
 double RampedTravel(double elapsed, double ramp, double v0, double v1, double* rate) {
@@ -269,30 +265,6 @@ void ToeCatchController::SwingReference(double t, const BipedState& x, double th
       const gait::GaitReference ref = gait_.ReferenceAt(theta);
       target = model_.Position(Point::kSwingFoot, ref.q, pis);
       target_rate = model_.Jacobian(Point::kSwingFoot, ref.q, pis) * ref.dq_dtheta * theta_rate;
-    }
-    const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
-    *leg_q = ik.q;
-    *leg_qd = ik.qd;
-    return;
-  }
-  if (toe_path() && mode_ == Mode::kRecovery) {
-    // Up to the clearance height by the lift's end, while x stays at the face; then forward
-    // to the landing point and down below the ground line, each a quintic (zero acceleration
-    // at the joints of the pieces).
-    constexpr double kBelowGround = 0.02;  // [m]
-    const double elapsed = t - t_release_;
-    const double swing = std::max(recovery_duration_ - lift_duration_, 1e-3);
-    Eigen::Vector2d target, target_rate;
-    if (elapsed < lift_duration_) {
-      target[0] = toe_at_release_[0];
-      target_rate[0] = 0.0;
-      target[1] = HermitePath(elapsed, lift_duration_, toe_at_release_[1], toe_rate_at_release_[1],
-                              lift_target_[1], 0.0, &target_rate[1]);
-    } else {
-      const double after = elapsed - lift_duration_;
-      target[0] = HermitePath(after, swing, toe_at_release_[0], 0.0, final_.step_length, 0.0,
-                              &target_rate[0]);
-      target[1] = HermitePath(after, swing, lift_target_[1], 0.0, -kBelowGround, 0.0, &target_rate[1]);
     }
     const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
     *leg_q = ik.q;

@@ -65,6 +65,36 @@ TEST(TrajectoryFitTest, BadInputIsRejected) {
   EXPECT_FALSE(FitJointVelocity(out_of_range).has_value());
 }
 
+TEST(TrajectoryFitTest, WeightedEndSamplesAndDisplacementsAreMatched) {
+  // Data no degree-4 polynomial fits: a velocity that jumps near τ = 1. Unweighted, the fit
+  // misses the τ = 1 value; with the τ = 1 samples weighted it comes out there (within the
+  // rounding left by the other samples), and a heavily weighted displacement row is matched.
+  auto truth = [](double tau, double k) { return (tau > 0.9 ? 3.0 : 0.0) + 0.5 * k; };
+  std::vector<VelocitySample> plain, weighted;
+  std::vector<DisplacementSample> displacement;
+  for (double k : {0.0, 1.0}) {
+    double integral = 0.0;
+    for (int i = 0; i <= 200; ++i) {
+      const double tau = i / 200.0;
+      plain.push_back({tau, k, truth(tau, k)});
+      weighted.push_back({tau, k, truth(tau, k), i == 200 ? 1e6 : 1.0});
+      if (i > 0) integral += 0.5 * (truth(tau, k) + truth((i - 1) / 200.0, k)) / 200.0;
+    }
+    displacement.push_back({k, integral, 1e6});
+  }
+  Result<JointVelocityFit> a = FitJointVelocity(plain);
+  Result<JointVelocityFit> b = FitJointVelocity(weighted, displacement);
+  ASSERT_TRUE(a && b);
+  for (double k : {0.0, 1.0}) {
+    EXPECT_GT(std::abs(a->Velocity(1.0, k) - truth(1.0, k)), 0.1);
+    EXPECT_NEAR(b->Velocity(1.0, k), truth(1.0, k), 1e-3);
+    EXPECT_NEAR(b->Position(1.0, k), displacement[static_cast<int>(k)].displacement, 1e-3);
+  }
+  std::vector<VelocitySample> zero_weight = plain;
+  zero_weight[3].weight = 0.0;
+  EXPECT_FALSE(FitJointVelocity(zero_weight).has_value());
+}
+
 TEST(TrajectoryFitTest, TimeNormalisationMapsThePiecesAndInverts) {
   const TimeNormalisation n{0.30, 0.42, 0.80};
   EXPECT_DOUBLE_EQ(n.Tau(0.30), 0.0);

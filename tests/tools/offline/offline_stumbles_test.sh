@@ -21,6 +21,18 @@ set +e; "$bin" fits --config "$work/offline.yaml" --bundle "$work/bundle" >"$wor
 
 run() { "$bin" "$@" --config "$work/offline.yaml" --bundle "$work/bundle" --no-plots; }
 run gaits >"$work/log" 2>&1 || { cat "$work/log"; fail "gaits stage failed"; }
+
+# Bad obstacle settings are refused naming the key: a negative height, a release before the
+# onset, an unknown scenario, and (against the gaits) a face whose top is above the hip.
+source "$src/tests/support/expect_refusal.sh"
+bad() { sed "$1" "$work/offline.yaml" >"$work/bad.yaml"; }
+bad 's/^        height_above_toe: 0.03/        height_above_toe: -0.01/'
+expect_refusal "$bin" "height_above_toe" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
+bad '0,/^      release_phase: 0.65/s//      release_phase: 0.55/'
+expect_refusal "$bin" "release_phase" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
+expect_refusal "$bin" "is not one of" stumbles --config "$work/offline.yaml" --bundle "$work/bundle" --scenario nowhere
+bad 's/^        height_above_toe: 0.03/        height_above_toe: 0.9/'
+expect_refusal "$bin" "above the hip" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
 run stumbles >"$work/log" 2>&1 || { cat "$work/log"; fail "stumbles stage failed (not every recovery succeeded?)"; }
 cat "$work/log"
 grep -q "20 of 20 recoveries succeed" "$work/log" || fail "not every recovery succeeded"

@@ -55,9 +55,20 @@ struct StepLengthFit {
   double TauAtPhase(double theta, double k_h, double k_p) const;
 };
 
+struct FitSettings {
+  /// Weight of each fitted trial's heel-strike state — its τ = 1 velocity sample and its
+  /// displacement since onset — as a multiple of the number of samples in its second piece,
+  /// >= 0; 0: an unweighted fit of the velocities alone. The reachable and target sets use
+  /// the fit at τ = 1 only; a velocity that changes fast just before the strike (the obstacle
+  /// trip's) is missed by the unweighted degree-4 fit.
+  double heel_strike_weight = 0.0;
+};
+
 /// Fits one step length's trials. Fails (naming the trial) if a fitted trial did not recover
-/// or has too few samples, or if fewer than two fit trials exist.
+/// or has too few samples, or if fewer than two fit trials exist; throws ContractViolation
+/// for a negative weight.
 Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
-                                    const StepLengthRecoveries& recoveries);
+                                    const StepLengthRecoveries& recoveries,
+                                    const FitSettings& settings = {});
 
 }  // namespace triprtd::stumble

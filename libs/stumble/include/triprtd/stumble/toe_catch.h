@@ -43,16 +43,6 @@ namespace triprtd::stumble {
 enum class CatchModel { kObstacle, kTorqueHold };
 const char* ToString(CatchModel model);
 
-/// How the human swings over an obstacle after release:
-///   kJointSpace  the toe lifted (lift_time_fraction) to lift_clearance above the face, then
-///                the joint-space swing to the final configuration (below);
-///   kToePath     one smooth path of the toe in the world: up to lift_clearance above the
-///                face's top by lift_time_fraction, then forward and down onto the ground at
-///                the final configuration's step length by recovery_time_fraction (both
-///                × the step time, from release), tracked through the swing-leg inverse
-///                kinematics; the toe arrives at rest 2 cm below the ground line, so it lands
-///                on the way.
-enum class SwingOver { kJointSpace, kToePath };
 
 struct ToeCatchConfig {
   CatchModel catch_model = CatchModel::kObstacle;
@@ -63,7 +53,6 @@ struct ToeCatchConfig {
   double lift_clearance = 0.02;
   /// kObstacle: the lift's duration as a fraction of the gait's step time [-], > 0.
   double lift_time_fraction = 0.1;
-  SwingOver swing_over = SwingOver::kJointSpace;  ///< kObstacle only
   double onset_phase = 0.6;    ///< s at which the foot is caught [-]
   double release_phase = 0.8;  ///< s at which it is released [-]
   /// Half-range r of the final step length around the gait's: L·(1 + r(2k − 1)) [-].
@@ -183,13 +172,7 @@ class ToeCatchController final : public biped::Controller {
  private:
   double PhaseAt(double s) const;
   double KneeReference(double t, double* rate) const;
-  bool lifting() const {
-    return config_.catch_model == CatchModel::kObstacle &&
-           config_.swing_over == SwingOver::kJointSpace && !lifted_;
-  }
-  bool toe_path() const {
-    return config_.catch_model == CatchModel::kObstacle && config_.swing_over == SwingOver::kToePath;
-  }
+  bool lifting() const { return config_.catch_model == CatchModel::kObstacle && !lifted_; }
   bool world_frame_swing() const { return config_.catch_model == CatchModel::kObstacle; }
   void StartSwing(double t, const biped::BipedState& x);
   // The swing leg's joint reference (q_h3, q_h4) and rates in catch and recovery.
