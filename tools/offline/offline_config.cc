@@ -16,8 +16,10 @@ namespace {
 
 // A scenario key that is one number, or {shortest, longest}: its values at the two ends.
 std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, double lo, double hi) {
-  if (node.yaml()[std::string(key)].IsMap()) {
-    const ConfigNode ends = node.Child(key);
+  // Child() names a missing key; indexing the YAML node directly would throw YAML's own
+  // InvalidNode out of the loader (found by tests/fuzz/config_fuzz.cc).
+  if (const std::optional<ConfigNode> given = node.OptionalChild(key); given && given->yaml().IsMap()) {
+    const ConfigNode& ends = *given;
     ends.RejectUnknownKeys({"shortest", "longest"});
     return {ends.GetDoubleIn("shortest", lo, hi), ends.GetDoubleIn("longest", lo, hi)};
   }

@@ -30,6 +30,8 @@ bad 's/^        height_above_toe: 0.03/        height_above_toe: -0.01/'
 expect_refusal "$bin" "height_above_toe" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
 bad '0,/^      release_phase: 0.65/s//      release_phase: 0.55/'
 expect_refusal "$bin" "release_phase" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
+bad '0,/^      hold_torque_limit: 20.0$/{/^      hold_torque_limit: 20.0$/d}'  # a missing key (once escaped as YAML's InvalidNode)
+expect_refusal "$bin" "hold_torque_limit: missing" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
 expect_refusal "$bin" "is not one of" stumbles --config "$work/offline.yaml" --bundle "$work/bundle" --scenario nowhere
 bad 's/^        height_above_toe: 0.03/        height_above_toe: 0.9/'
 expect_refusal "$bin" "above the hip" stumbles --config "$work/bad.yaml" --bundle "$work/bundle" --no-plots
