@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       }
       config = std::move(chosen);
     }
+    // Trials are judged at the full μ, under the scenario's contact physics.
+    settings.trial.strict_contact = config->stumble_run.strict_contact;
     Result<bundle::Manifest> manifest = bundle::ReadManifest(bundle_dir);
     if (!manifest) {
       std::fprintf(stderr, "triprtd_experiment: %s (run tools/main_job.sh or the offline stages first)\n",

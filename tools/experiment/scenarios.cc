@@ -28,8 +28,10 @@ struct Row {
   double pitch_median = 0;                 // trunk q_h1 at release − at onset [rad]
   int recovered = 0, nominal = 0, trials = 0;
   int feasible = 0, subintervals = 0;
+  int experiment_trials = 0, nominal_trials_recovered = 0;  // the experiment's sampled trials, nominal knee
   double certified_over_oracle = 0;
   int oracle = 0;
+  std::string no_experiment;  // why there is no experiment report (e.g. no target sets)
 };
 
 double Median(std::vector<double> v) {
@@ -78,13 +80,19 @@ std::string Measure(const offline::OfflineConfig& config, const biped::BipedMode
   row->pitch_median = Median(pitches);
   const std::filesystem::path json_file = report / "report.json";
   std::ifstream in(json_file);
-  if (!in) return json_file.string() + ": cannot be read (run triprtd_experiment --in-process first)";
+  if (!in) {
+    // A scenario whose chain stopped before the experiment (no target set) is a row too.
+    row->no_experiment = "no experiment (" + json_file.string() + " absent)";
+    return "";
+  }
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     row->feasible = j.at("feasible_k_h").get<int>();
     row->subintervals = j.at("k_h_subintervals").get<int>();
     row->oracle = j.at("oracle_feasible_k_h").get<int>();
     row->certified_over_oracle = j.at("certified_over_oracle").get<double>();
+    row->experiment_trials = j.at("trials").get<int>();
+    row->nominal_trials_recovered = j.at("nominal_successes").get<int>();
   } catch (const std::exception& e) {
     return json_file.string() + ": " + e.what();
   }
@@ -138,14 +146,22 @@ int main(int argc, char** argv) {
       << config->scenario << "`). Catch drift: how far the caught toe moved in x from onset to "
          "release, over the library's trials; pitch: the trunk's q_h1 at release minus at onset "
          "(negative is forward).\n\n"
-      << "| scenario | catch | contact physics | catch drift, median / max [mm] | trunk pitch over the catch, median [rad] | library recoveries | nominal knee recovers | feasible K̄h | certified / oracle |\n"
-      << "|---|---|---|---|---|---|---|---|---|\n";
+      << "| scenario | catch | contact physics | catch drift, median / max [mm] | trunk pitch over the catch, median [rad] | library recoveries | nominal knee on the library's stumbles | feasible K̄h | nominal knee on the experiment's trials | certified / oracle |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const Row& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %.3g / %.3g | %+.3f | %d / %d | %d / %d (%.0f %%) | %d / %d | %d; %.2f |\n",
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %.3g / %.3g | %+.3f | %d / %d | %d / %d (%.0f %%) | ",
                   r.name.c_str(), r.catch_model.c_str(), r.physics.c_str(), 1e3 * r.drift_median,
                   1e3 * r.drift_max, r.pitch_median, r.recovered, r.trials, r.nominal, r.trials,
-                  r.trials ? 100.0 * r.nominal / r.trials : 0.0, r.feasible, r.subintervals,
+                  r.trials ? 100.0 * r.nominal / r.trials : 0.0);
+    out << line;
+    if (!r.no_experiment.empty()) {
+      out << r.no_experiment << " | — | — |\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "%d / %d | %d / %d (%.0f %%) | %d; %.2f |\n", r.feasible,
+                  r.subintervals, r.nominal_trials_recovered, r.experiment_trials,
+                  r.experiment_trials ? 100.0 * r.nominal_trials_recovered / r.experiment_trials : 0.0,
                   r.oracle, r.certified_over_oracle);
     out << line;
   }

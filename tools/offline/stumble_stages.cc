@@ -53,6 +53,12 @@ void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
   }
 }
 
+std::string Sci(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g", v);
+  return text;
+}
+
 // Min/max of a quantity over trials.
 struct Span {
   double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
@@ -73,7 +79,7 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
   std::ostringstream md;
   md << "\n## The catch (scenario `" << config.scenario << "`, "
      << stumble::ToString(config.toe_catch.catch_model) << ")\n\n";
-  Span drift, impulse, stance_t, stance_n, force, fn, ratio, pitch, contact;
+  Span drift, impulse, stance_t, stance_n, force, fn, ratio, pitch, lowest, contact;
   int impacts = 0, second = 0, cleared = 0, trials = 0;
   std::map<std::string, int> phases[2];  // planned, nominal
   for (const stumble::StepLengthRecoveries& r : library) {
@@ -81,14 +87,16 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
       ++trials;
       const stumble::StumbleOutcome& o = t.outcome;
       const double x0 = model.Position(biped::Point::kSwingFoot, o.onset_state.q, true).x();
-      double d = 0.0, q1 = o.onset_state.q[biped::kTorso];
+      double d = 0.0, q1 = o.onset_state.q[biped::kTorso], q1_min = q1;
       for (const biped::Sample& s : o.result.samples) {
+        if (s.step_index == 0) q1_min = std::min(q1_min, s.x.q[biped::kTorso]);
         if (s.t < o.times.onset || s.t > o.times.release) continue;
         d = std::max(d, std::abs(model.Position(biped::Point::kSwingFoot, s.x.q, true).x() - x0));
         q1 = s.x.q[biped::kTorso];
       }
       drift.Add(d);
       pitch.Add(q1 - o.onset_state.q[biped::kTorso]);
+      lowest.Add(q1_min - o.onset_state.q[biped::kTorso]);
       const biped::ObstacleRecord& face = o.result.obstacle;
       if (face.placed) {
         impacts += face.impacts >= 1;
@@ -111,9 +119,9 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
     }
   }
   md << "| over the " << trials << " planned trials | |\n|---|---|\n"
-     << "| toe drift in x, onset to release [mm] | " << Fixed(1e3 * drift.lo, 4) << " … "
-     << Fixed(1e3 * drift.hi, 4) << " |\n"
-     << "| trunk pitch change over the catch, q_h1 [rad] (negative: forward) | " << pitch.Text(3) << " |\n";
+     << "| toe drift in x, onset to release [m] | " << Sci(drift.lo) << " … " << Sci(drift.hi) << " |\n"
+     << "| trunk pitch at release − at onset, q_h1 [rad] (negative: forward) | " << pitch.Text(3) << " |\n"
+     << "| trunk pitch, most forward in the stumble step − at onset [rad] | " << lowest.Text(3) << " |\n";
   if (impacts > 0) {
     md << "| toe impulse Λx at the catch [N·s] (≤ 0: pushes only) | " << impulse.Text(3) << " |\n"
        << "| its stance-foot share, tangential / normal [N·s] | " << stance_t.Text(3) << " / "

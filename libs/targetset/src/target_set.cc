@@ -69,8 +69,10 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
     out.failure = "swing foot not descending at heel strike";
     return out;
   }
+  // The walk-on is judged under the scenario's contact physics, as the stumble step is.
+  const bool strict = settings.stumble_run.strict_contact;
   const biped::ImpactResult impact = biped::ApplyImpact(model, pre);
-  if (!impact.admissible()) {
+  if (!impact.admissible() && strict) {
     out.failure = "inadmissible impact";
     return out;
   }
@@ -81,6 +83,8 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
   sim.rel_tol = settings.rel_tol;
   sim.abs_tol = settings.abs_tol;
   sim.fall.nominal_step_time = gait.step_time;
+  sim.fall.check_stance_contact = strict;
+  sim.fall.check_impact_admissibility = strict;
   const biped::SimulationResult walk = biped::Simulate(model, impact.post, &controller, sim);
   if (walk.fell()) {
     std::ostringstream why;
