@@ -60,8 +60,8 @@ driver:
 EOF
 # (The workers' Health is on domain + 1, out of the simulator's sight: it waits for the rest.)
 mkdir -p "$work/logs"
-# Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
+source "$src/tests/support/dds_shm.sh"
+shm_list >"$work/shm_before"
 
 set +e
 timeout 280 "$launch" "$work/system.yaml" --on-failure keep --bundle "$bundle_dir/bundle" \
@@ -153,8 +153,7 @@ for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
   if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
 done
 if pgrep -f "triprtd_arbiter.*--domain $domain " >/dev/null; then fail "an arbiter of the bridge is still running"; fi
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
-leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+leaked=$(shm_leaked "$work/shm_before")
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
 echo "[ measured ] $(jq -c '{rounds_total, stumbles_seen, stumbles_lost_in_restart, stumbles_answered_unplanned_in_restart, unplanned_answer_after_ms, restart_windows, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"

@@ -38,10 +38,11 @@ have=$(jq -r .config_hash "$bundle_dir/bundle/manifest.json")
 [ "$want" = "$have" ] || fail "the fixture was recorded with bundle config $want, the small bundle has $have:" \
   "regenerate it with tools/replay/make_fixtures.sh"
 
+source "$src/tests/support/dds_shm.sh"
+
 # run_system FILE: the launcher on FILE (services + a driver), output in $work/launch.txt.
 run_system() {
-  # Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
-  ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
+  shm_list >"$work/shm_before"
   local rc=0
   "$launch" "$1" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
     --settle-ms 1500 --status-file "$work/status.json" --log-dir "$work/logs" >"$work/launch.txt" 2>&1 || rc=$?
@@ -49,9 +50,8 @@ run_system() {
   for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
     if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
   done
-  ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
   local leaked
-  leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+  leaked=$(shm_leaked "$work/shm_before")
   [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 }
 

@@ -49,8 +49,8 @@ profiles="$src/deploy/dds/profiles.xml"
 domain=$((20 + ($$ + 37) % 80))  # replay_test.sh uses 20 + $$ % 80: shifted, and both lock system_cpu
 command -v openssl >/dev/null || { echo "SKIP: openssl not installed (deploy/security/make_security.sh needs it)"; exit 77; }
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
-# Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
+source "$src/tests/support/dds_shm.sh"
+shm_list >"$work/shm_before"
 
 sec="$work/security"
 workers=1; [ "$case_name" = stack ] && workers=10
@@ -102,8 +102,7 @@ YAML
     [ "$(jq ".counts.$topic" "$counts")" -eq "$rounds" ] || fail "$topic: $(jq ".counts.$topic" "$counts") recorded, $rounds rounds"
   done
   [ "$(jq '.counts.PlanResult' "$counts")" -eq $((10 * rounds)) ] || fail "PlanResult: $(jq .counts.PlanResult "$counts") recorded"
-  ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
-  leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+  leaked=$(shm_leaked "$work/shm_before")
   [ -z "$leaked" ] || fail "/dev/shm files left behind: $leaked"
   echo "stack: 15 processes on 15 identities; $(jq '.trials' "$r") trials recovered, $rounds rounds, decisions" \
     "equal to the in-process planner: $(jq -c '.deployment.comparison_with_in_process | [.decisions_equal, .decisions_compared]' "$r");" \
@@ -326,7 +325,6 @@ fi
 for pid in "${pids[@]}"; do
   if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running"; fi
 done
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
-leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+leaked=$(shm_leaked "$work/shm_before")
 [ -z "$leaked" ] || fail "/dev/shm files left behind: $leaked"
 echo "PASS security.access"

@@ -51,8 +51,8 @@ sed '/^driver:/,$d' "$system" >"$work/system.yaml"
   fi
 } >>"$work/system.yaml"
 mkdir -p "$work/logs"
-# Fast DDS's segments and semaphores only: other programs' /dev/shm files are not this run's.
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_before"
+source "$src/tests/support/dds_shm.sh"
+shm_list >"$work/shm_before"
 
 set +e
 "$bin" "$work/system.yaml" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
@@ -70,8 +70,7 @@ workers=$(jq '[.processes[] | select(.service == "planner_worker")] | length' "$
 for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
   if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
 done
-ls /dev/shm | sed -n "/fastrtps/p" | sort >"$work/shm_after"
-leaked=$(comm -13 "$work/shm_before" "$work/shm_after" || true)
+leaked=$(shm_leaked "$work/shm_before")
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
 # The outcomes.

@@ -320,7 +320,10 @@ class Run {
     if (foot_vy >= 0.0) {
       return Fall(t_hit, FallReason::kSwingFootScuff, "swing foot contact without downward velocity");
     }
-    if (toe_contact_) LeaveFace(t_hit, false);
+    if (toe_contact_) {  // a toe slid down the face onto the ground: the contact ends here
+      result_.obstacle.contact_time += t_hit - contact_start_;
+      toe_contact_ = false;
+    }
     if (face_ && !result_.obstacle.cleared &&
         model_.Position(Point::kSwingFoot, pre.q, pis_).x() <= face_->x) {
       return Fall(t_hit, FallReason::kLandedBehindObstacle,
