@@ -499,18 +499,18 @@ class Run {
     const double top = face_->top, face_x = face_->x;
     if (toe_contact_) {
       std::optional<ObstacleEvent> first;
-      if (auto t = RiseTime([this](double t) { return ToeForceAt(t); }, t_lo, t_hi)) {
-        first = ObstacleEvent{*t, ObstacleEventKind::kLeaves};
+      if (auto leaves = RiseTime([this](double t) { return ToeForceAt(t); }, t_lo, t_hi)) {
+        first = ObstacleEvent{*leaves, ObstacleEventKind::kLeaves};
       }
-      if (auto t = RiseTime([&](double t) { return ToeAt(StateAt(t)).y() - top; }, t_lo, t_hi);
-          t && (!first || *t < first->t)) {
-        first = ObstacleEvent{*t, ObstacleEventKind::kOverTop};
+      if (auto over = RiseTime([&](double t) { return ToeAt(StateAt(t)).y() - top; }, t_lo, t_hi);
+          over && (!first || *over < first->t)) {
+        first = ObstacleEvent{*over, ObstacleEventKind::kOverTop};
       }
       return first;
     }
-    if (auto t = RiseTime([&](double t) { return ToeAt(StateAt(t)).x() - face_x; }, t_lo, t_hi)) {
-      const bool below = ToeAt(StateAt(*t)).y() < top;
-      return ObstacleEvent{*t, below ? ObstacleEventKind::kMeets : ObstacleEventKind::kPassesAbove};
+    if (auto reaches = RiseTime([&](double t) { return ToeAt(StateAt(t)).x() - face_x; }, t_lo, t_hi)) {
+      const bool below = ToeAt(StateAt(*reaches)).y() < top;
+      return ObstacleEvent{*reaches, below ? ObstacleEventKind::kMeets : ObstacleEventKind::kPassesAbove};
     }
     return std::nullopt;
   }
