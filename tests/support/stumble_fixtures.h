@@ -3,9 +3,20 @@
 /// tests/fixtures/gait_0439.json), each scenario's ends interpolated as tools/offline's
 /// ToeCatchFor does for step length 5 of 10.
 
+#include "support/biped_fixtures.h"
+#include "triprtd/gait/gait_io.h"
 #include "triprtd/stumble/toe_catch.h"
 
 namespace triprtd::testing {
+
+/// The fixture gait itself (one gait), or the loader's error.
+inline Result<gait::Gait> Gait0439() {
+  Result<std::vector<gait::Gait>> gaits =
+      gait::LoadGaitLibrary(SourceDir() / "tests" / "fixtures" / "gait_0439.json");
+  if (!gaits) return std::unexpected(gaits.error());
+  if (gaits->size() != 1) return std::unexpected(Error{"gait_0439.json: expected one gait"});
+  return gaits->front();
+}
 
 /// stumbles.scenarios.weak_hold: no obstacle, a torque-limited hold that slows the foot.
 inline stumble::ToeCatchConfig ToeCatchAt0439() {

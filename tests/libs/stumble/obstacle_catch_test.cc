@@ -18,10 +18,9 @@ using biped::Point;
 class ObstacleCatch : public ::testing::Test {
  protected:
   void SetUp() override {
-    Result<std::vector<gait::Gait>> gaits =
-        gait::LoadGaitLibrary(testing::SourceDir() / "tests" / "fixtures" / "gait_0439.json");
-    ASSERT_TRUE(gaits) << gaits.error().message;
-    gait_ = (*gaits)[0];
+    Result<gait::Gait> gait = testing::Gait0439();
+    ASSERT_TRUE(gait) << gait.error().message;
+    gait_ = *gait;
     config_ = testing::ObstacleCatchAt0439();
     run_.sample_interval = 1e-4;
   }
@@ -154,14 +153,13 @@ TEST(ObstacleConfig, BadSettingsAreRefusedNamingTheKey) {
   EXPECT_NE(why.find("onset_phase"), std::string::npos) << why;
   EXPECT_NE(why.find("release_phase"), std::string::npos) << why;
   // A face whose top is above the hip is no trip obstacle: refused when the controller is built.
-  Result<std::vector<gait::Gait>> gaits =
-      gait::LoadGaitLibrary(testing::SourceDir() / "tests" / "fixtures" / "gait_0439.json");
-  ASSERT_TRUE(gaits);
+  Result<gait::Gait> gait = testing::Gait0439();
+  ASSERT_TRUE(gait) << gait.error().message;
   const biped::BipedModel model{biped::RabbitParams()};
   ToeCatchConfig tall = testing::ObstacleCatchAt0439();
   tall.obstacle_height_above_toe = 0.9;
   try {
-    ToeCatchController controller(model, (*gaits)[0], tall, StumbleSpec::Nominal(0.5));
+    ToeCatchController controller(model, *gait, tall, StumbleSpec::Nominal(0.5));
     ADD_FAILURE() << "a face above the hip was accepted";
   } catch (const ContractViolation& e) {
     EXPECT_NE(std::string(e.what()).find("obstacle_height_above_toe"), std::string::npos) << e.what();

@@ -26,11 +26,9 @@ using biped::Point;
 class StumbleOnGait : public ::testing::Test {
  protected:
   void SetUp() override {
-    Result<std::vector<gait::Gait>> gaits =
-        gait::LoadGaitLibrary(testing::SourceDir() / "tests" / "fixtures" / "gait_0439.json");
-    ASSERT_TRUE(gaits) << gaits.error().message;
-    ASSERT_EQ(gaits->size(), 1u);
-    gait_ = (*gaits)[0];
+    Result<gait::Gait> gait = testing::Gait0439();
+    ASSERT_TRUE(gait) << gait.error().message;
+    gait_ = *gait;
     config_ = testing::ToeCatchAt0439();
   }
   const biped::BipedModel model_{biped::RabbitParams()};
