@@ -26,8 +26,10 @@ services:
     binary: triprtd_knee_tracker
   - name: recorder
     binary: triprtd_recorder
+    # Health OK once every writer of the run is matched; the simulator (--recorders 1) waits for it.
     args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment.mcap", --overwrite,
-           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_recorder.json"]
+           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_recorder.json",
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
 driver:
   name: simulator
   binary: triprtd_simulator

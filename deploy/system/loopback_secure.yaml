@@ -33,12 +33,14 @@ services:
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/knee_tracker/secure.xml"]
   - name: recorder
     binary: triprtd_recorder
+    # Health OK once every writer of the run is matched; the simulator (--recorders 1) waits for it.
     args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment_secure.mcap", --overwrite,
-           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_secure_recorder.json"]
+           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_secure_recorder.json",
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/recorder/secure.xml"]
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "${TRIPRTD_OUT:-out}/report_dds_secure", --compare-in-process,
+  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT:-out}/report_dds_secure", --compare-in-process,
          --real-time-latencies, "0", "10", "50", "100"]
   extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/simulator/secure.xml"]

@@ -26,8 +26,11 @@ const char* StateName(HealthState state) {
 std::string Joined(const std::vector<InputGate::Input>& inputs, bool only_unmatched) {
   std::string out;
   for (const InputGate::Input& in : inputs) {
-    if (only_unmatched && in.matched_writers() >= 1) continue;
+    const int matched = in.matched_writers();
+    if (only_unmatched && matched >= in.writers) continue;
     out += (out.empty() ? "" : ", ") + in.topic;
+    if (in.writers > 1) out += only_unmatched ? " (" + std::to_string(matched) + " of " + std::to_string(in.writers) + ")"
+                                              : " (" + std::to_string(in.writers) + " writers)";
   }
   return out;
 }

@@ -30,6 +30,7 @@ class InputGate {
   struct Input {
     std::string topic;
     std::function<int()> matched_writers;
+    int writers = 1;  ///< matched writers needed (e.g. one PlanResult writer per planner worker)
   };
   /// Opens when every input has a writer, or `wait` after construction, whichever is first.
   /// Logs "<service>: <serving>; Health says OK once … have a writer".

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   std::string stats_file;
   bool overwrite = false;
   int batch_ms = 5;
+  std::string await_writers;
   app.add_option("--out", out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
   app.add_option("--topics", patterns, "topic names or regexes (full match), any number")->capture_default_str();
   app.add_option("--split-bytes", split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
@@ -95,6 +96,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-compression", no_compression, "write uncompressed chunks");
   app.add_option("--batch-ms", batch_ms, "take what the readers hold every this many ms")->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_option("--await-writers", await_writers,
+                 "Say HEALTH_OK only once these topics have writers: TOPIC[*count],... (e.g. StumbleEvent,PlanResult*10; "
+                 "a driver that waits for the recorder's Health then loses no first sample; default: OK at once)");
   app.add_flag("--overwrite", overwrite, "replace an existing recording of that name (else refuse to start)");
   app.add_option("--stats-file", stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
@@ -106,6 +110,12 @@ int main(int argc, char** argv) {
   }
   auto topics = services::SelectTopics(patterns);
   if (!topics) return services::Refuse(name, topics.error().message);
+  std::vector<services::AwaitedWriters> await;
+  if (!await_writers.empty()) {
+    auto parsed = services::ParseAwaitedWriters(await_writers, *topics);
+    if (!parsed) return services::Refuse(name, "--await-writers: " + parsed.error().message);
+    await = std::move(*parsed);
+  }
   services::RecordingOptions recording_options;
   recording_options.out = out;
   recording_options.split_bytes = split_bytes;
@@ -123,12 +133,12 @@ int main(int argc, char** argv) {
     // endpoint and a raw Health reader cannot share one (one TopicDataType per type name).
     auto raw = rt->factory->Create(options.profile, options.domain);
     if (!raw) return services::Refuse(name, raw.error().message);
-    auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording), rt->health.get());
+    auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording), rt->health.get(),
+                                                    std::move(await));
     if (!service) return services::Refuse(name, service.error().message);
     std::string names;
     for (const auto* t : *topics) names.append(" ").append(t->topic);
     spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", options.domain, options.profile, names, out);
-    rt->health->SetState(HEALTH_OK, "recording");
     const auto wall_start = std::chrono::steady_clock::now();
     const double cpu_start = CpuSeconds();
     Result<void> ran = (*service)->Run(*rt->stop, std::chrono::duration<double>(duration_s),

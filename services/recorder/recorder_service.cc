@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "readiness.h"
+
 namespace triprtd::services {
 
 namespace {
@@ -47,8 +49,23 @@ Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<
   return selected;
 }
 
+Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(const std::string& text,
+                                                        const std::vector<const transport::TopicInfo*>& topics) {
+  Result<std::vector<HealthyNeed>> parsed = ParseHealthyNeeds(text);
+  if (!parsed) return std::unexpected(parsed.error());
+  std::vector<AwaitedWriters> out;
+  for (const HealthyNeed& need : *parsed) {
+    const bool recorded = std::any_of(topics.begin(), topics.end(),
+                                      [&](const transport::TopicInfo* t) { return t->topic == need.service; });
+    if (!recorded) return Fail("'" + need.service + "' is not one of the recorded topics (--topics)");
+    out.push_back({need.service, need.count});
+  }
+  return out;
+}
+
 struct RecorderService::State {
   std::vector<const transport::TopicInfo*> topics;
+  std::vector<AwaitedWriters> await;
   std::vector<RecordedTopic> recorded;
   std::vector<transport::RawReader> readers;
   std::optional<Recording> recording;
@@ -92,9 +109,11 @@ RecorderService::~RecorderService() {
 Result<std::unique_ptr<RecorderService>> RecorderService::Create(const transport::Participant& participant,
                                                                  std::vector<const transport::TopicInfo*> topics,
                                                                  Recording recording,
-                                                                 transport::HealthPublisher* health) {
+                                                                 transport::HealthPublisher* health,
+                                                                 std::vector<AwaitedWriters> await) {
   auto state = std::make_unique<State>();
   state->topics = std::move(topics);
+  state->await = std::move(await);
   state->recording.emplace(std::move(recording));
   state->health = health;
   state->readers.reserve(state->topics.size());
@@ -128,8 +147,22 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
     batch.clear();
     return {};
   };
+  std::vector<InputGate::Input> inputs;
+  for (const AwaitedWriters& a : s.await) {
+    for (std::size_t i = 0; i < s.topics.size(); ++i) {
+      if (s.topics[i]->topic != a.topic) continue;
+      const transport::RawReader* reader = &s.readers[i];
+      inputs.push_back({a.topic, [reader] { return reader->matched(); }, a.writers});
+    }
+  }
+  InputGate gate("recorder", std::move(inputs), kInputWait, "recording");
+  const auto announce_when_ready = [&] {
+    if (gate.Opens()) AnnounceReady(s.health, "recording");
+  };
+  announce_when_ready();
   std::vector<Received> batch;
   while (!stop.stop_requested()) {
+    announce_when_ready();
     if (duration.count() > 0 && std::chrono::steady_clock::now() - start >= duration) break;
     // Taken in batches, not per sample: waking for every lockstep tick cost the recorder
     // ~60 µs of CPU per sample; the readers keep everything meanwhile (keep all).
@@ -139,7 +172,7 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
     if (std::chrono::steady_clock::now() - last_report > std::chrono::seconds(5)) {
       last_report = std::chrono::steady_clock::now();
       spdlog::info("recorder: {} samples recorded", written);
-      if (s.health != nullptr) s.health->SetState(HEALTH_OK, std::to_string(written) + " samples recorded");
+      if (gate.open()) AnnounceReady(s.health, std::to_string(written) + " samples recorded");
     }
   }
   // What the readers still hold, then the file is closed.

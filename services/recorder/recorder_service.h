@@ -26,11 +26,26 @@ namespace triprtd::services {
 /// regex or that matches no topic.
 Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<std::string>& patterns);
 
+/// A recorded topic whose reader must have matched `writers` writers before the recorder says
+/// HEALTH_OK: a driver that waits for that (readiness.h) loses no first sample to it.
+struct AwaitedWriters {
+  std::string topic;
+  int writers = 1;
+};
+
+/// Parses "StumbleEvent,PlanResult*10" (`*N`: N writers); every topic must be one of `topics`.
+/// Errors name the entry.
+Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(const std::string& text,
+                                                        const std::vector<const transport::TopicInfo*>& topics);
+
 class RecorderService {
  public:
+  /// Health says OK once every `await` topic has its writers (or after kInputWait), at once
+  /// without any.
   static Result<std::unique_ptr<RecorderService>> Create(const transport::Participant& participant,
                                                           std::vector<const transport::TopicInfo*> topics,
-                                                          Recording recording, transport::HealthPublisher* health);
+                                                          Recording recording, transport::HealthPublisher* health,
+                                                          std::vector<AwaitedWriters> await = {});
   ~RecorderService();
 
   /// Records until `stop` is requested, or `duration` has passed (if > 0), taking what the

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--await-healthy", await_healthy,
                  "Before the first round, wait until Health shows these services serving (they say OK once their "
                  "inputs have a writer): service[*count],... (default: arbiter,human_prediction,knee_tracker,"
-                 "planner_worker*WORKERS; empty: do not wait)");
+                 "planner_worker*WORKERS, and recorder*RECORDERS with --recorders; empty: do not wait)");
   app.add_option("--workers", link.workers, "Planner workers, one per K_p subinterval")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--sampled", settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--audit", settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
   if (Result<void> ok = (*dds)->WaitForSystem(); !ok) return services::Refuse("simulator", ok.error().message);
   if (!app.count("--await-healthy")) {
     await_healthy = "arbiter,human_prediction,knee_tracker,planner_worker*" + std::to_string(link.workers);
+    // A recorder says OK once its readers have the deployment's writers (--await-writers).
+    if (link.recorders > 0) await_healthy += ",recorder*" + std::to_string(link.recorders);
   }
   Result<std::vector<services::HealthyNeed>> needs = services::ParseHealthyNeeds(await_healthy);
   if (!needs) return services::Refuse("simulator", "--await-healthy: " + needs.error().message);

@@ -109,6 +109,12 @@ struct Settings {
   std::string report;
 };
 
+// A stumble or round that waits this long past its deadline without an answer is lost: the
+// arbiter drops an unjoined StumbleEvent after 3 s (arbiter_service.h: pending_timeout_s), and
+// decides a round by its deadline.
+constexpr double kDecisionHorizon = 0.05;
+constexpr double kJoinHorizonS = 3.0 + 0.25;
+
 struct Held {
   Clock::time_point release;
   PlanResult result;
@@ -361,7 +367,14 @@ class Bridge {
     // A restart window runs from the signal to the first round the next arbiter serves: a
     // StumbleEvent written in it may reach no arbiter (volatile; the new one is not matched yet).
     if (term_at_ && now >= *term_at_) arbiter_.Signal(SIGTERM), term_at_.reset(), windows_.push_back({now, {}});
-    if (kill_at_ && now >= *kill_at_) arbiter_.Signal(SIGKILL), kill_at_.reset(), windows_.push_back({now, {}});
+    if (kill_at_ && now >= *kill_at_) {
+      arbiter_.Signal(SIGKILL), kill_at_.reset(), windows_.push_back({now, {}});
+      // The kill is meant for the trials after a command; if the simulator was quicker and the
+      // next round is already open, that round dies with its arbiter.
+      for (auto& [id, r] : rounds_) {
+        if (!r.record.command && Since(r) <= s_.deadline_s + kDecisionHorizon) r.record.arbiter_killed_undecided = true;
+      }
+    }
     // Not while stopping: the launcher's SIGTERM reaches the arbiter too (same process group).
     if (!rt_.stop->stop_requested() && arbiter_.Reaped()) {
       arbiter_.Start();
@@ -424,11 +437,12 @@ class Bridge {
 
 nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   struct Counts {
-    int rounds = 0, effective = 0, recovery = 0, fallback = 0, lost = 0, violation = 0;
+    int rounds = 0, effective = 0, recovery = 0, fallback = 0, lost = 0, killed_undecided = 0, violation = 0;
     int dropped = 0, duplicated = 0, delayed = 0, stale = 0;
     double max_decision_ms = 0;
   };
   std::map<std::string, Counts> by_fault;
+  int killed_undecided = 0;
   nlohmann::json rounds = nlohmann::json::array(), violations = nlohmann::json::array();
   for (const std::uint64_t id : order_) {
     const Round& r = rounds_.at(id);
@@ -439,6 +453,8 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     c.recovery += j.verdict == faults::Verdict::kRecovery;
     c.fallback += j.verdict == faults::Verdict::kFallback;
     c.lost += j.verdict == faults::Verdict::kLost;
+    c.killed_undecided += j.verdict == faults::Verdict::kKilledUndecided;
+    killed_undecided += j.verdict == faults::Verdict::kKilledUndecided;
     c.violation += j.verdict == faults::Verdict::kViolation;
     c.dropped += r.dropped, c.duplicated += r.duplicated, c.delayed += r.delayed, c.stale += r.stale_injected;
     const double ms = r.record.command ? 1e3 * r.record.command->t_s : -1.0;
@@ -456,9 +472,15 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   }
   // Stumbles that started no round: answered without one (a fallback), or never answered. Each
   // is inside a restart window or not; only the windows may hold such stumbles.
+  // A stumble falls into a restart if it came while no arbiter served (from the signal to the
+  // first round of the next one), or shortly before the signal, while the stopped arbiter could
+  // still have been joining it with its HumanPrediction.
   const auto in_window = [this](Clock::time_point when) {
     bool in = false;
-    for (const auto& [from, to] : windows_) in |= when >= from && (!to || when <= *to);
+    for (const auto& [from, to] : windows_) {
+      in |= when >= from - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kJoinHorizonS)) &&
+            (!to || when <= *to);
+    }
     return in;
   };
   int lost_in_restart = 0, unplanned_in_restart = 0;
@@ -483,6 +505,7 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   nlohmann::json table = nlohmann::json::object();
   for (const auto& [name, c] : by_fault) {
     table[name] = {{"rounds", c.rounds}, {"effective", c.effective}, {"recovery", c.recovery}, {"fallback", c.fallback}, {"lost", c.lost},
+                   {"killed_undecided", c.killed_undecided},
                    {"violation", c.violation}, {"results_dropped", c.dropped}, {"results_duplicated", c.duplicated},
                    {"results_delayed", c.delayed}, {"stale_injected", c.stale},
                    {"max_decision_ms", c.max_decision_ms}};
@@ -492,6 +515,7 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
           {"rounds_total", order_.size()},
           {"stumbles_seen", stumbles_.size()},
           {"stumbles_lost_in_restart", lost_in_restart},
+          {"rounds_killed_undecided", killed_undecided},
           {"stumbles_lost_elsewhere", lost_elsewhere},
           {"stumbles_answered_unplanned_in_restart", unplanned_in_restart},
           {"stumbles_answered_unplanned_elsewhere", unplanned_elsewhere},
@@ -513,12 +537,13 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
 }
 
 std::string Markdown(const nlohmann::json& j) {
-  std::string md = "| fault | rounds | fault bit | recovery | fallback | lost | violation | dropped | duplicated | delayed | stale | max decision [ms] |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = "| fault | rounds | fault bit | recovery | fallback | lost | killed undecided | violation | dropped | duplicated | delayed | stale | max decision [ms] |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[256];
   for (const auto& [name, c] : j["by_fault"].items()) {
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %.1f |\n", name.c_str(),
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %.1f |\n", name.c_str(),
                   c["rounds"].get<int>(), c["effective"].get<int>(), c["recovery"].get<int>(), c["fallback"].get<int>(), c["lost"].get<int>(),
+                  c["killed_undecided"].get<int>(),
                   c["violation"].get<int>(), c["results_dropped"].get<int>(), c["results_duplicated"].get<int>(),
                   c["results_delayed"].get<int>(), c["stale_injected"].get<int>(), c["max_decision_ms"].get<double>());
     md += line;

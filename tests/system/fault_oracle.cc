@@ -42,6 +42,7 @@ std::string_view ToString(Verdict verdict) {
     case Verdict::kRecovery: return "recovery";
     case Verdict::kFallback: return "fallback";
     case Verdict::kLost: return "lost";
+    case Verdict::kKilledUndecided: return "killed_undecided";
     case Verdict::kViolation: return "violation";
   }
   return "?";
@@ -90,7 +91,10 @@ int DeadWorkersFor(Fault fault) {
 }
 
 Judgement Judge(const RoundRecord& round, const OracleSettings& s) {
-  if (!round.command) return {Verdict::kLost, "no KneeCommand"};
+  if (!round.command) {
+    if (round.arbiter_killed_undecided) return {Verdict::kKilledUndecided, "its arbiter was killed before deciding"};
+    return {Verdict::kLost, "no KneeCommand"};
+  }
   const Command& c = *round.command;
   if (round.extra_commands > 0) {
     return {Verdict::kViolation, std::to_string(1 + round.extra_commands) + " KneeCommands for one round"};

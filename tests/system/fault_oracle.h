@@ -70,6 +70,9 @@ struct RoundRecord {
   std::vector<Forwarded> forwarded;   ///< genuine results written to the arbiter, first copies
   std::optional<Command> command;
   int extra_commands = 0;             ///< KneeCommands after the first for this round
+  /// The bridge SIGKILLed the round's arbiter while it was undecided, before its deadline: a
+  /// killed process cannot answer, so the missing command is the fault's, not the arbiter's.
+  bool arbiter_killed_undecided = false;
 };
 
 struct OracleSettings {
@@ -82,7 +85,9 @@ struct OracleSettings {
   double decision_slack_s = 0.05;
 };
 
-enum class Verdict { kRecovery, kFallback, kLost, kViolation };
+/// kLost: no command, for no reason the bridge caused (a defect); kKilledUndecided: no command
+/// because the arbiter was SIGKILLed mid-round.
+enum class Verdict { kRecovery, kFallback, kLost, kKilledUndecided, kViolation };
 std::string_view ToString(Verdict verdict);
 
 struct Judgement {

@@ -113,5 +113,15 @@ TEST(FaultOracle, LateDecisionTwoCommandsAndNoCommand) {
   EXPECT_EQ(Judge(RoundWith({}, std::nullopt), Settings()).verdict, Verdict::kLost);
 }
 
+TEST(FaultOracle, NoCommandIsExcusedOnlyWhenTheArbiterWasKilledUndecided) {
+  auto killed = RoundWith({{4, true, 0.41, 0.003}}, std::nullopt);
+  killed.arbiter_killed_undecided = true;
+  EXPECT_EQ(Judge(killed, Settings()).verdict, Verdict::kKilledUndecided);
+  // A command that did come is judged as any: the kill excuses only a missing one.
+  auto decided = RoundWith({{4, true, 0.41, 0.003}}, Fallback(kDeadline, "no results"));
+  decided.arbiter_killed_undecided = true;
+  EXPECT_EQ(Judge(decided, Settings()).verdict, Verdict::kViolation);
+}
+
 }  // namespace
 }  // namespace triprtd::faults

@@ -130,7 +130,10 @@ jq -e '.deployment.rounds == 20 and (.deployment.real_time | length) == 5' "$r" 
   || fail "the experiment is incomplete: $(jq -c '.deployment | {rounds, real_time}' "$r")"
 # Every stumble (the bridge saw each StumbleEvent) started a round, or fell into a restart
 # window (from the signal to the first round the next arbiter served: the event is volatile and
-# the new arbiter not yet matched). A stumble in a window either got no command at all, or got a
+# the new arbiter not yet matched; or up to the arbiter's 3 s join wait before the signal, while
+# the stopped one may still have been waiting for its HumanPrediction). A round the next
+# stumble opened before the mid-trial SIGKILL came dies undecided with its arbiter
+# (killed_undecided, the oracle's verdict: only there may a started round have no command). A stumble in a window either got no command at all, or got a
 # fallback without a round: the new arbiter had its StumbleEvent but not its HumanPrediction,
 # and fell back when the join wait (3 s) ran out. The simulator counts every stumble without a
 # command, and a late fallback as one without (its trial ended before it came), or not.
@@ -144,9 +147,10 @@ lost=$(jq .stumbles_lost_in_restart "$f")
 unplanned=$(jq .stumbles_answered_unplanned_in_restart "$f")
 [ $((started + lost + unplanned)) -eq "$stumbles" ] \
   || fail "$started rounds + $lost stumbles lost + $unplanned answered without a round != the $stumbles stumbles"
+killed=$(jq .rounds_killed_undecided "$f")
 missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
-[ "$missing" -ge "$lost" ] && [ "$missing" -le $((lost + unplanned)) ] \
-  || fail "the simulator counts $missing rounds without a KneeCommand; the bridge $lost lost in restarts and $unplanned answered there without a round"
+[ "$missing" -ge $((lost + killed)) ] && [ "$missing" -le $((lost + killed + unplanned)) ] \
+  || fail "the simulator counts $missing rounds without a KneeCommand; the bridge $lost stumbles lost in restarts, $killed rounds whose arbiter was killed undecided and $unplanned answered in restarts without a round"
 
 # Nothing left behind.
 for pid in $(jq -r '.processes[].pid' "$work/status.json"); do

@@ -74,7 +74,7 @@ if [ "$case_name" = stack ]; then
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "$work/report", --compare-in-process, --only-step-lengths, "1",
+  args: [--workers, "10", --recorders, "1", --out, "$work/report", --compare-in-process, --only-step-lengths, "1",
          --sampled, "1", --audit, "2", --oracle-grid, "0"]
   extra_profiles: ["$sec/simulator/secure.xml"]
 YAML

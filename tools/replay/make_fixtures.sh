@@ -21,11 +21,12 @@ sed '/^driver:/,$d' deploy/system/loopback.yaml |
 cat >>"$work/system.yaml" <<YAML
   - name: recorder
     binary: triprtd_recorder
-    args: [--out, "$work/replay_stumble.mcap", --overwrite, --topics, "(?!Health).*", --stats-file, "$work/recorder.json"]
+    args: [--out, "$work/replay_stumble.mcap", --overwrite, --topics, "(?!Health).*", --stats-file, "$work/recorder.json",
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "$work/report", --only-step-lengths, "1", --only-k-h, "5", --sampled, "1",
+  args: [--workers, "10", --recorders, "1", --out, "$work/report", --only-step-lengths, "1", --only-k-h, "5", --sampled, "1",
          --audit, "2", --oracle-grid, "0"]
 YAML
 "$build/tools/launch/triprtd_launch" "$work/system.yaml" --domain $((150 + $$ % 50))  \

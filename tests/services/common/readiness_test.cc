@@ -51,6 +51,21 @@ TEST_F(ReadinessTest, GateOpensAfterItsWaitWithoutAWriter) {
   EXPECT_EQ(matched, 0);
 }
 
+TEST_F(ReadinessTest, GateWithAWriterCountWaitsForThatManyWriters) {
+  auto reader = transport::Reader<PlanResult>::Create(service_side_);
+  ASSERT_TRUE(reader) << reader.error().message;
+  InputGate gate("test", {{"PlanResult", [&] { return reader->matched(); }, 2}}, 60s);
+  transport::Participant second = dds::MakeParticipant(factory_);
+  auto first_writer = transport::Writer<PlanResult>::Create(driver_);
+  ASSERT_TRUE(first_writer) << first_writer.error().message;
+  ASSERT_TRUE(reader->WaitForMatched(1, dds::kTimeout));
+  EXPECT_FALSE(gate.Opens()) << "one writer of the two";
+  auto second_writer = transport::Writer<PlanResult>::Create(second);
+  ASSERT_TRUE(second_writer) << second_writer.error().message;
+  ASSERT_TRUE(reader->WaitForMatched(2, dds::kTimeout));
+  EXPECT_TRUE(gate.Opens());
+}
+
 TEST_F(ReadinessTest, NeedsParseAndBadEntriesAreNamed) {
   auto needs = ParseHealthyNeeds("arbiter,planner_worker*10");
   ASSERT_TRUE(needs) << needs.error().message;
