@@ -11,6 +11,18 @@ namespace {
 constexpr std::size_t kKeptCommands = 256;
 }
 
+TorqueSource KneeTrackerCore::ToWire(Source source) {
+  switch (source) {
+    case Source::kRecovery: return TORQUE_RECOVERY;
+    case Source::kNominalCommanded: return TORQUE_NOMINAL_COMMANDED;
+    case Source::kNominalNoCommand: return TORQUE_NOMINAL_NO_COMMAND;
+    case Source::kNominalRejected: return TORQUE_NOMINAL_REJECTED;
+    case Source::kNominalStale: return TORQUE_NOMINAL_STALE;
+    case Source::kBadState: return TORQUE_PASSIVE_BAD_STATE;
+  }
+  return TORQUE_NOMINAL_NO_COMMAND;
+}
+
 KneeTrackerCore::KneeTrackerCore(const Bundle& bundle, std::optional<tracking::KneeEnvelope> envelope)
     : bundle_(bundle) {
   const auto& fits = bundle_.planning->fits();
@@ -79,6 +91,7 @@ KneeTorque KneeTrackerCore::Torque(const SensorState& s, Source* source) {
   if (!AllFinite(s)) {
     ++stats_.bad_states;
     out.torque_nm(0.0);  // a passive knee rather than a torque computed from garbage
+    out.source(TORQUE_PASSIVE_BAD_STATE);
     if (source) *source = Source::kBadState;
     return out;
   }
@@ -96,6 +109,8 @@ KneeTorque KneeTrackerCore::Torque(const SensorState& s, Source* source) {
     const tracking::KneeTorque t = trackers_[step].Torque(*stored->trajectory, ToBipedState(s));
     out.torque_nm(t.torque);
     out.saturated(t.saturated);
+    out.applied_request_id(s.request_id());
+    out.source(TORQUE_RECOVERY);
     stats_.saturated += t.saturated;
     ++stats_.recovery_ticks;
     if (source) *source = Source::kRecovery;
@@ -111,6 +126,8 @@ KneeTorque KneeTrackerCore::Torque(const SensorState& s, Source* source) {
   // step length, so the middle gait's.
   if (step < 0) step = steps / 2;
   out.torque_nm(NominalTorque(step, s));
+  out.source(ToWire(why));
+  if (why == Source::kNominalCommanded) out.applied_request_id(s.request_id());
   ++stats_.nominal_ticks;
   if (source) *source = why;
   return out;

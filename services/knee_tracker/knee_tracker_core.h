@@ -25,6 +25,9 @@ class KneeTrackerCore {
  public:
   /// Why a tick got the torque it got.
   enum class Source { kRecovery, kNominalCommanded, kNominalNoCommand, kNominalRejected, kNominalStale, kBadState };
+  /// KneeTorque.source; the torque's applied_request_id is the request's only for kRecovery and
+  /// kNominalCommanded (a command followed), else 0.
+  static TorqueSource ToWire(Source source);
 
   struct Stats {
     std::uint64_t commands = 0, rejected = 0, ticks = 0, recovery_ticks = 0, nominal_ticks = 0;

@@ -21,10 +21,35 @@ double MicrosSince(Clock::time_point t0) {
 }
 
 // Thrown from inside the integrator (the knee's tick callback) and caught by Trial: a tracker
-// that does not answer ends the trial, it must not hang the experiment.
-struct TrackerSilent : std::runtime_error {
+// that does not answer, or answers without the plan, ends the trial as a transport failure; it
+// must not hang the experiment, nor simulate a knee the plan did not command.
+struct TransportFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A tracker that has no command for the request yet answers (after its own wait) with the
+// nominal knee; the lockstep then asks again this often until the command has come.
+constexpr auto kResendPeriod = std::chrono::milliseconds(5);
+
+const char* SourceName(TorqueSource source) {
+  switch (source) {
+    case TORQUE_RECOVERY: return "recovery";
+    case TORQUE_NOMINAL_COMMANDED: return "nominal, commanded";
+    case TORQUE_NOMINAL_NO_COMMAND: return "nominal, no command";
+    case TORQUE_NOMINAL_REJECTED: return "nominal, command rejected";
+    case TORQUE_NOMINAL_STALE: return "nominal, tick outside the command's validity";
+    case TORQUE_PASSIVE_BAD_STATE: return "passive, bad state";
+  }
+  return "unknown source";
+}
+
+experiment::TrialCause RealTimeCause(const DdsExperimentLink::RealTimeOutcome& o) {
+  using experiment::TrialCause;
+  if (o.recovered) return TrialCause::kRecovered;
+  if (o.command_received && !o.recovery_command) return TrialCause::kFellNominal;
+  if (o.recovery_command && o.plan_from_catch && o.ticks_plan_not_applied == 0) return TrialCause::kFellPlanned;
+  return TrialCause::kTransport;
+}
 
 }  // namespace
 
@@ -144,63 +169,106 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   }
 }
 
-double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x) {
+double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x,
+                                   std::uint64_t request_id, bool lockstep, TickRecord* record) {
   const auto t0 = Clock::now();
-  if (Result<void> ok = states_.Write(ToSensorState(x, trial_id, tick, t, current_->request_id)); !ok) {
-    throw TrackerSilent("SensorState not written: " + ok.error().message);
-  }
+  const SensorState state = ToSensorState(x, trial_id, tick, t, request_id);
+  const auto send = [&] {
+    if (Result<void> ok = states_.Write(state); !ok) throw TransportFailure("SensorState not written: " + ok.error().message);
+  };
+  send();
   const auto deadline = t0 + settings_.tick_timeout;
+  std::optional<KneeTorque> last;  // the latest answer for this tick
+  int resent = 0;
   while (Clock::now() < deadline) {
-    if (!torques_.WaitFor(std::chrono::milliseconds(50))) continue;
+    if (!torques_.WaitFor(std::chrono::milliseconds(lockstep && last ? kResendPeriod.count() : 50))) {
+      if (lockstep && last) send(), ++resent;
+      continue;
+    }
     for (const KneeTorque& k : torques_.Take()) {
-      if (k.trial_id() == trial_id && k.tick() == tick) {
-        tick_us_.push_back(MicrosSince(t0));
-        ++ticks_;
-        // The tracker clamps to its envelope, so a non-finite torque is a broken tracker (or
-        // writer); integrating it would only turn the trial into NaNs.
-        if (!std::isfinite(k.torque_nm())) {
-          throw TrackerSilent("KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
-                              ": torque_nm is not finite");
-        }
-        return k.torque_nm();
+      if (k.trial_id() != trial_id || k.tick() != tick) continue;
+      // The tracker clamps to its envelope, so a non-finite torque is a broken tracker (or
+      // writer); integrating it would only turn the trial into NaNs.
+      if (!std::isfinite(k.torque_nm())) {
+        throw TransportFailure("KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                               ": torque_nm is not finite");
       }
+      last = k;
+    }
+    if (!last) continue;
+    const bool applied = last->applied_request_id() == request_id;
+    // Deterministic: only a torque that followed the command asked for steps the model; the
+    // plan's request has a command the simulator itself received, so the tracker's is coming.
+    if (applied || !lockstep) {
+      tick_us_.push_back(MicrosSince(t0));
+      ++ticks_;
+      if (record) {
+        record->applied = applied;
+        record->resent = resent;
+        record->source = last->source();
+      }
+      return last->torque_nm();
+    }
+    if (last->source() != TORQUE_NOMINAL_NO_COMMAND) {  // it has the command and did not apply it
+      throw TransportFailure("trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) + ": the tracker answered " +
+                             SourceName(last->source()) + " for request " + std::to_string(request_id));
     }
   }
-  throw TrackerSilent("no KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
-                      " within " + std::to_string(settings_.tick_timeout.count()) + " ms");
+  if (last && lockstep) {
+    throw TransportFailure("trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                           ": the tracker had no KneeCommand for request " + std::to_string(request_id) + " within " +
+                           std::to_string(settings_.tick_timeout.count()) + " ms (asked " + std::to_string(resent + 1) +
+                           " times; it answered " + SourceName(last->source()) + ")");
+  }
+  throw TransportFailure("no KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                         " within " + std::to_string(settings_.tick_timeout.count()) + " ms");
 }
 
 // k_h_model is the experiment's (the middle of K̄h); the tracker follows the command's, which
 // equals it with the oracle predictor and is the prediction's middle otherwise.
-bool DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h, double k_p, double /*k_h_model*/,
-                              std::string* failure) {
+experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h, double k_p) {
+  experiment::TrialRun run;
   if (!current_ || !current_->command || current_->command->mode() != KNEE_RECOVERY ||
       current_->command->kp_star() != k_p) {
-    if (failure) *failure = "the trial's plan is not the deployment's current command";
-    return false;
+    run.cause = experiment::TrialCause::kTransport;
+    run.failure = "the trial's plan is not the deployment's current command";
+    return run;
   }
   const std::uint32_t trial_id = next_trial_id_++;
+  const std::uint64_t request_id = current_->request_id;
   std::uint64_t tick = 0;
+  int resent_ticks = 0;
   const stumble::StumbleSpec spec = stumble::StumbleSpec::Sampled(
-      k_h, [&](double t, const biped::BipedState& x) { return TorqueAt(trial_id, tick++, t, x); }, in.knee.tick);
-  bool recovered = false;
-  std::string why;
+      k_h,
+      [&](double t, const biped::BipedState& x) {
+        TickRecord record;
+        const double u = TorqueAt(trial_id, tick++, t, x, request_id, /*lockstep=*/true, &record);
+        resent_ticks += record.resent > 0;
+        return u;
+      },
+      in.knee.tick);
   try {
     const stumble::StumbleOutcome o = stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, settings_.trial);
-    recovered = o.recovered;
-    why = o.failure;
-  } catch (const TrackerSilent& e) {
-    why = std::string("knee tracker: ") + e.what();
-    spdlog::error("simulator: trial {}: {}", trial_id, why);
+    // Every tick applied the plan (the lockstep saw to it): a fall is the plan's.
+    run.cause = o.recovered ? experiment::TrialCause::kRecovered : experiment::TrialCause::kFellPlanned;
+    run.failure = o.failure;
+  } catch (const TransportFailure& e) {
+    run.cause = experiment::TrialCause::kTransport;
+    run.failure = std::string("transport: ") + e.what();
+    spdlog::error("simulator: trial {}: {}", trial_id, run.failure);
   }
+  if (resent_ticks > 0) {
+    spdlog::warn("simulator: trial {} (request {}): {} tick(s) waited for the tracker's KneeCommand", trial_id, request_id,
+                 resent_ticks);
+  }
+  waited_ticks_ += resent_ticks;
   TrialOutcome out;
   out.trial_id(trial_id);
-  out.success(recovered);
-  out.reason(why.substr(0, 255));
+  out.success(run.recovered());
+  out.reason(run.failure.substr(0, 255));
   out.steps(static_cast<int>(settings_.trial.steps_after));
   if (Result<void> ok = outcomes_.Write(out); !ok) spdlog::warn("simulator: {}", ok.error().message);
-  if (failure) *failure = why;
-  return recovered;
+  return run;
 }
 
 DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experiment::StepLengthInputs& in, int step,
@@ -238,15 +306,26 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
       round.request_id = request_id;
       out.plan_applied_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_onset).count();
     }
-    return TorqueAt(trial_id, tick++, t, x);
+    // Real time does not wait: a tick the tracker answered without the plan asked for goes on
+    // with what it applied, and is counted.
+    TickRecord record;
+    const double u = TorqueAt(trial_id, tick++, t, x, round.request_id, /*lockstep=*/false, &record);
+    if (!record.applied) ++out.ticks_plan_not_applied;
+    if (record.source == TORQUE_RECOVERY) {
+      if (!out.plan_applied && tick == 1) out.plan_from_catch = true;  // tick 0 (tick counts on)
+      out.plan_applied = true;
+    }
+    return u;
   };
   try {
     const stumble::StumbleOutcome o = stumble::SimulateStumble(
         model_, *in.gait, in.toe_catch, stumble::StumbleSpec::Sampled(k_h, torque, in.knee.tick), settings_.trial);
     out.recovered = o.recovered;
     out.failure = o.failure;
-  } catch (const TrackerSilent& e) {
-    out.failure = std::string("knee tracker: ") + e.what();
+    out.cause = RealTimeCause(out);
+  } catch (const TransportFailure& e) {
+    out.failure = std::string("transport: ") + e.what();
+    out.cause = experiment::TrialCause::kTransport;
   }
   current_ = nullptr;
   results_.Take();  // this round's PlanResults: not reported in real-time mode
@@ -258,8 +337,9 @@ experiment::ExperimentBackends DdsExperimentLink::Backends() {
   b.plan = [this](const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r) {
     Plan(in, q0, r);
   };
-  b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p, double k_h_model,
-                   std::string* failure) { return Trial(in, k_h, k_p, k_h_model, failure); };
+  b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p, double /*k_h_model*/) {
+    return Trial(in, k_h, k_p);
+  };
   b.where = "DDS deployment, " + std::to_string(settings_.workers) + " planner workers";
   return b;
 }

@@ -54,7 +54,13 @@ class DdsExperimentLink {
     std::string failure;
     bool command_received = false;
     bool recovery_command = false;    ///< KNEE_RECOVERY (else a fallback, or none)
-    double plan_applied_after_ms = -1;  ///< from the catch to the knee following the plan
+    double plan_applied_after_ms = -1;  ///< from the catch to the simulator asking for the plan
+    bool plan_applied = false;          ///< some tick's torque followed the plan (KneeTorque.source)
+    bool plan_from_catch = false;       ///< the very first tick's did
+    int ticks_plan_not_applied = 0;     ///< ticks whose torque followed another request than asked
+    /// Recovered; fell with a fallback command (nominal knee); fell with the plan applied from
+    /// the catch (planned); else transport — the plan came late (as real time does) or not at all.
+    experiment::TrialCause cause = experiment::TrialCause::kTransport;
   };
   RealTimeOutcome RealTimeTrial(const experiment::StepLengthInputs& in, int step, const reach::Subinterval& k_h_interval,
                                 double k_h, std::chrono::milliseconds added_latency);
@@ -77,16 +83,28 @@ class DdsExperimentLink {
   std::vector<std::string> WaitForAcknowledgments(std::chrono::nanoseconds timeout) const;
   /// Round trips SensorState → KneeTorque [µs], every tick of every trial.
   const std::vector<double>& tick_round_trips_us() const { return tick_us_; }
+  /// Deterministic ticks that had to wait for the tracker to receive the round's KneeCommand.
+  int waited_ticks() const { return waited_ticks_; }
 
  private:
   DdsExperimentLink(const biped::BipedModel& model, Settings settings, transport::Writer<StumbleEvent> events,
                     transport::Writer<SensorState> states, transport::Writer<TrialOutcome> outcomes,
                     transport::Reader<KneeCommand> commands, transport::Reader<PlanResult> results,
                     transport::Reader<KneeTorque> torques);
+  /// What one tick's KneeTorque said.
+  struct TickRecord {
+    bool applied = false;  ///< it followed the request asked for
+    int resent = 0;        ///< SensorState sent again while the tracker lacked the command
+    TorqueSource source = TORQUE_NOMINAL_NO_COMMAND;
+  };
   void Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r);
-  bool Trial(const experiment::StepLengthInputs& in, double k_h, double k_p, double k_h_model,
-             std::string* failure);
-  double TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x);
+  /// A deterministic trial: every tick waits for a torque that followed the round's command.
+  experiment::TrialRun Trial(const experiment::StepLengthInputs& in, double k_h, double k_p);
+  /// Sends the tick's SensorState (asking for `request_id`'s command) and returns the tracker's
+  /// torque. `lockstep`: a torque computed without that command is not used — the state is sent
+  /// again until one is, or tick_timeout; throws TransportFailure then, naming the tick.
+  double TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x,
+                  std::uint64_t request_id, bool lockstep, TickRecord* record);
 
   const biped::BipedModel& model_;
   Settings settings_;
@@ -102,6 +120,7 @@ class DdsExperimentLink {
   const Round* current_ = nullptr;
   std::uint64_t ticks_ = 0;
   std::vector<double> tick_us_;
+  int waited_ticks_ = 0;
 };
 
 }  // namespace triprtd::services

@@ -25,6 +25,7 @@ DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::Exp
   s.event_to_command_us = StatsOf(latency);
   s.tick_round_trip_us = StatsOf(link.tick_round_trips_us());
   s.ticks = link.ticks();
+  s.waited_ticks = link.waited_ticks();
   s.written = link.written();
   s.taken = link.taken();
   return s;
@@ -61,6 +62,17 @@ void CompareWithInProcess(const biped::BipedModel& model, const std::vector<expe
         << ", k_p " << d.k_p << "), in process " << (p.feasible ? "feasible" : "infeasible") << " (K_p "
         << p.k_p_index << ", k_p " << p.k_p << ")";
       note(m.str());
+    }
+    // The same trials in process: a deterministic deployment must simulate what they do.
+    for (const experiment::Trial& t : equal && d.feasible ? d.trials : std::vector<experiment::Trial>{}) {
+      const experiment::TrialRun here = experiment::TrialInProcess(model, in, t.k_h, d.k_p, d.k_h.mid(), settings.trial);
+      ++summary->trials_compared;
+      summary->trial_outcomes_equal += here.cause == t.cause;
+      if (here.cause != t.cause) {
+        note(where.str() + " k_h " + std::to_string(t.k_h) + ": deployment " + std::string(experiment::ToString(t.cause)) +
+             " (" + t.failure + "), in process " + std::string(experiment::ToString(here.cause)) +
+             (here.failure.empty() ? "" : " (" + here.failure + ")"));
+      }
     }
     const auto rit = link.rounds().find({d.step, d.k_h_index});
     for (int i = 0; i < settings.subintervals; ++i) {
@@ -101,12 +113,15 @@ nlohmann::json ToJson(const DeploymentSummary& s) {
           {"event_to_command", stats(s.event_to_command_us)},
           {"tick_round_trip", stats(s.tick_round_trip_us)},
           {"ticks", s.ticks},
+          {"ticks_waited_for_command", s.waited_ticks},
           {"messages", {{"written_by_simulator", s.written}, {"taken_by_simulator", s.taken}}},
           {"comparison_with_in_process",
            {{"decisions_compared", s.decisions_compared},
             {"decisions_equal", s.decisions_equal},
             {"subproblems_compared", s.subproblems_compared},
             {"feasible_sets_equal", s.feasible_sets_equal},
+            {"trials_compared", s.trials_compared},
+            {"trial_outcomes_equal", s.trial_outcomes_equal},
             {"max_kp_difference", s.max_kp_difference},
             {"max_interval_end_difference", s.max_interval_difference},
             {"mismatches", s.mismatches}}}};
@@ -117,7 +132,8 @@ std::string ToMarkdown(const DeploymentSummary& s) {
   char line[512];
   md << "\n## The deployment\n\n" << s.where << ". Planning rounds: " << s.rounds << "; without a KneeCommand: "
      << s.missing_commands << "; explicit fallbacks (no feasible plan): " << s.fallbacks
-     << "; PlanResults missing at the decision: " << s.missing_results << ".\n\n";
+     << "; PlanResults missing at the decision: " << s.missing_results << ". Lockstep ticks that waited for the "
+     << "tracker to receive the round's KneeCommand (stepped only once it had): " << s.waited_ticks << ".\n\n";
   md << "| over DDS, this machine | count | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|---|\n";
   for (const auto& [name, l] : {std::pair{"StumbleEvent → KneeCommand (prediction, 10 workers, arbiter)", s.event_to_command_us},
                                 std::pair{"SensorState → KneeTorque (lockstep tick)", s.tick_round_trip_us}}) {
@@ -129,7 +145,8 @@ std::string ToMarkdown(const DeploymentSummary& s) {
        << " K̄h decided the same (feasibility, K̄p, k_p* within 1e-9; largest |Δk_p*| " << s.max_kp_difference << "); "
        << s.feasible_sets_equal << " / " << s.subproblems_compared
        << " subproblems with the same status and exact feasible set (largest interval-end difference "
-       << s.max_interval_difference << ").\n";
+       << s.max_interval_difference << "); " << s.trial_outcomes_equal << " / " << s.trials_compared
+       << " trials of those K̄h with the same outcome and cause as simulated in process.\n";
     for (const std::string& m : s.mismatches) md << "- " << m << "\n";
   }
   return md.str();

@@ -24,10 +24,12 @@ struct DeploymentSummary {
   LatencyStats event_to_command_us;  ///< StumbleEvent written → KneeCommand read, per round
   LatencyStats tick_round_trip_us;   ///< SensorState written → KneeTorque read, per tick
   std::uint64_t ticks = 0;
+  int waited_ticks = 0;  ///< deterministic ticks that waited for the tracker's KneeCommand
   std::map<std::string, std::uint64_t> written, taken;  ///< by this process, per topic
   // Comparison with the in-process planner (only with --compare-in-process).
   int decisions_compared = 0, decisions_equal = 0;
   int subproblems_compared = 0, feasible_sets_equal = 0;
+  int trials_compared = 0, trial_outcomes_equal = 0;  ///< cause per trial, for equal decisions
   double max_kp_difference = 0, max_interval_difference = 0;
   std::vector<std::string> mismatches;  ///< the first few, described
 };

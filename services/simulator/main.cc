@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -128,9 +129,13 @@ int main(int argc, char** argv) {
                    "), k_h drawn in it; simulated time runs with the wall clock from the catch, the knee is nominal "
                    "until the plan arrives and the added latency has passed. Nominal knee throughout: " +
                    std::to_string(nominal_ok) + " / " + std::to_string(k_hs.size()) + " recover.\n\n"
-                   "| added latency [ms] | recovered | with a recovery plan | without a KneeCommand | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|---|\n";
+                   "Falls by cause: with the plan applied from the catch (planned), with a fallback command (nominal), "
+                   "or with the plan late or never applied (transport: the latency, a missing command, or ticks the "
+                   "tracker answered without the plan).\n\n"
+                   "| added latency [ms] | recovered | fell: planned / nominal / transport | with a recovery plan | without a KneeCommand | ticks without the plan asked for | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|---|---|---|\n";
     for (int latency : latencies) {
-      int ok = 0, planned = 0, without = 0;
+      int ok = 0, planned = 0, without = 0, lagging_ticks = 0;
+      std::map<experiment::TrialCause, int> causes;
       std::vector<double> applied;
       for (const Stumble& x : k_hs) {
         const auto o = (*dds)->RealTimeTrial(steps[x.s], x.s, reach::UniformSubinterval(x.ih, settings.subintervals),
@@ -138,16 +143,23 @@ int main(int argc, char** argv) {
         ok += o.recovered;
         planned += o.recovery_command;
         without += !o.command_received;
+        lagging_ticks += o.ticks_plan_not_applied;
+        ++causes[o.cause];
         if (o.plan_applied_after_ms >= 0) applied.push_back(o.plan_applied_after_ms);
       }
+      using experiment::TrialCause;
       std::sort(applied.begin(), applied.end());
       const double median = applied.empty() ? 0 : applied[applied.size() / 2];
       const double max = applied.empty() ? 0 : applied.back();
       char line[256];
-      std::snprintf(line, sizeof line, "| %d | %d / %zu | %d | %d | %.1f | %.1f |\n", latency, ok, k_hs.size(), planned, without,
-                    median, max);
+      std::snprintf(line, sizeof line, "| %d | %d / %zu | %d / %d / %d | %d | %d | %d | %.1f | %.1f |\n", latency, ok,
+                    k_hs.size(), causes[TrialCause::kFellPlanned], causes[TrialCause::kFellNominal],
+                    causes[TrialCause::kTransport], planned, without, lagging_ticks, median, max);
       real_time_md += line;
+      nlohmann::json by_cause = nlohmann::json::object();
+      for (const TrialCause c : experiment::kTrialCauses) by_cause[std::string(experiment::ToString(c))] = causes[c];
       real_time_json.push_back({{"added_latency_ms", latency}, {"trials", k_hs.size()}, {"recovered", ok},
+                                {"causes", by_cause}, {"ticks_plan_not_applied", lagging_ticks},
                                 {"recovery_plans", planned}, {"without_command", without}, {"plan_applied_median_ms", median}, {"plan_applied_max_ms", max},
                                 {"nominal_knee_recovered", nominal_ok}});
       std::printf("simulator: real time, +%d ms: %d / %zu recovered\n", latency, ok, k_hs.size());

@@ -142,6 +142,8 @@ bool WriteTopics(const fs::path& out) {
   t.trial_id(1);
   t.torque_nm(-12.5);
   t.saturated(false);
+  t.applied_request_id(2);
+  t.source(TORQUE_RECOVERY);
   ok &= WriteSample(out / "topic_KneeTorque", "torque", t);
 
   Health h;

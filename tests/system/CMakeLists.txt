@@ -46,6 +46,18 @@ add_test(NAME system.faults
 set_tests_properties(system.faults PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
   TIMEOUT 300 LABELS "system;faults")
 
+# The lockstep against a late command (issue 25): the tracker on a second domain behind a
+# bridge that holds every KneeCommand back; deterministic ticks wait for it, real-time trials
+# record the ticks without the plan.
+add_executable(triprtd_command_delay_bridge command_delay_bridge.cc)
+target_link_libraries(triprtd_command_delay_bridge PRIVATE triprtd_service_support)
+triprtd_apply_warnings(triprtd_command_delay_bridge)
+add_test(NAME system.command_delay
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/command_delay_test.sh ${CMAKE_BINARY_DIR} ${system_bundle}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.command_delay PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
+  TIMEOUT 300 LABELS system)
+
 # DDS Security (deploy/security): access — a knee tracker on its own identity refuses
 # unauthenticated, unauthorised, forged and impersonating publishers of KneeCommand, and takes
 # the arbiter's; only the tracker's identity may write KneeTorque; nothing on the wire names the

@@ -91,14 +91,31 @@ if [ "$case_name" = realtime ]; then
 fi
 r="$work/report/report.json"
 [ -s "$r" ] || fail "no report written"
-jq -e '.feasible_k_h > 0' "$r" >/dev/null || fail "no feasible K_h"
-jq -e '.unsound_plans == 0' "$r" >/dev/null || fail "unsound plans: $(jq .unsound_plans "$r")"
-jq -e '.trip_rtd_successes == .trials' "$r" >/dev/null || fail "a TRIP-RTD trial did not recover"
-jq -e '.audit_successes == .audit_trials' "$r" >/dev/null || fail "an audit trial did not recover"
-jq -e '.deployment.missing_commands == 0' "$r" >/dev/null || fail "rounds without a KneeCommand"
+# On a failed outcome: what the next reader needs from the CI log alone — every trial that did
+# not recover (cause, why), the comparison's mismatches, and what simulator and tracker logged
+# about commands and waits.
+evidence() {
+  echo "--- evidence"
+  jq -c '.per_k_h[] | select(any(.trials[]; .trip_rtd_recovered | not)) | {step_length, k_h, k_p, k_p_subinterval,
+    trials: [.trials[] | select(.trip_rtd_recovered | not) | {k_h, audit, cause, failure}]}' "$r"
+  jq -c '{trial_causes, deployment: .deployment | {missing_commands, ticks_waited_for_command,
+    mismatches: .comparison_with_in_process.mismatches}}' "$r"
+  grep -hE "warn|error|KneeCommand|waited" "$work"/logs/simulator_0.log "$work"/logs/knee_tracker_0.log | tail -n 40 || true
+}
+check() { jq -e "$1" "$r" >/dev/null || { evidence; fail "$2"; }; }
+check '.feasible_k_h > 0' "no feasible K_h"
+check '([.trial_causes[]] | add) == (.trials + .audit_trials)' \
+  "the trial causes do not add up to the trials"
+check '.trial_causes.transport == 0' "trials whose plan reached the knee late or not at all: $(jq .trial_causes.transport "$r")"
+check '.unsound_plans == 0' "unsound plans (fell with the planned knee on time): $(jq .unsound_plans "$r")"
+check '.trip_rtd_successes == .trials' "a TRIP-RTD trial did not recover"
+check '.audit_successes == .audit_trials' "an audit trial did not recover"
+check '.deployment.missing_commands == 0' "rounds without a KneeCommand"
 c='.deployment.comparison_with_in_process'
+check "$c.trials_compared == (.trials + .audit_trials) and $c.trial_outcomes_equal == $c.trials_compared" \
+  "trial outcomes differ from the in-process simulation: $(jq -c "$c | {trials_compared, trial_outcomes_equal}" "$r")"
 jq -e "$c.decisions_compared == 20 and $c.decisions_equal == 20" "$r" >/dev/null \
-  || fail "decisions differ from the in-process planner: $(jq -c "$c" "$r")"
+  || { evidence; fail "decisions differ from the in-process planner: $(jq -c "$c" "$r")"; }
 jq -e "$c.max_kp_difference <= 1e-9" "$r" >/dev/null || fail "k_p* differs by more than 1e-9"
 if [ "$case_name" = netns ]; then
   # The workers ran in A, everything else in B.
@@ -107,5 +124,5 @@ if [ "$case_name" = netns ]; then
   jq -e --arg b "$TRIPRTD_NETNS_B" '[.processes[] | select(.service != "planner_worker") | .netns == $b] | all' \
     "$work/status.json" >/dev/null || fail "a service ran outside $TRIPRTD_NETNS_B"
 fi
-echo "[ measured ] $(jq -c '{feasible_k_h, trials, audit_trials, unsound_plans, event_to_command: .deployment.event_to_command, tick_round_trip: .deployment.tick_round_trip, comparison: .deployment.comparison_with_in_process | {decisions_equal, decisions_compared, feasible_sets_equal, subproblems_compared}}' "$r")"
+echo "[ measured ] $(jq -c '{feasible_k_h, trials, audit_trials, unsound_plans, trial_causes, ticks_waited_for_command: .deployment.ticks_waited_for_command, event_to_command: .deployment.event_to_command, tick_round_trip: .deployment.tick_round_trip, comparison: .deployment.comparison_with_in_process | {decisions_equal, decisions_compared, feasible_sets_equal, subproblems_compared, trial_outcomes_equal, trials_compared}}' "$r")"
 echo "PASS: system $case_name"

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -32,8 +33,27 @@ bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double
 
 }  // namespace
 
+std::string_view ToString(TrialCause cause) {
+  switch (cause) {
+    case TrialCause::kRecovered: return "recovered";
+    case TrialCause::kFellPlanned: return "fell_planned";
+    case TrialCause::kFellNominal: return "fell_nominal_or_fallback";
+    case TrialCause::kTransport: return "transport";
+  }
+  return "?";
+}
+
 stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p) {
   return tracking::TrackedKneeStumble(*in.fit, *in.gait, k_h, k_h_model, k_p, in.knee);
+}
+
+TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
+                        double k_h_model, const stumble::StumbleRunSettings& run) {
+  TrialRun out;
+  out.cause = Recovers(model, in, k_h, k_p, k_h_model, run, &out.failure) ? TrialCause::kRecovered
+                                                                         : TrialCause::kFellPlanned;
+  if (out.recovered()) out.failure.clear();
+  return out;
 }
 
 namespace {
@@ -118,10 +138,13 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   const int n = settings.subintervals;
   ExperimentResult out;
   out.where = backends.where;
-  const auto trip_rtd = [&](const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model,
-                            std::string* failure) {
-    if (backends.trial) return backends.trial(in, step, k_h, k_p, k_h_model, failure);
-    return Recovers(model, in, k_h, k_p, k_h_model, settings.trial, failure);
+  // In process the planned knee is applied exactly: a fall is the plan's.
+  const auto run_trial = [&](const StepLengthInputs& in, int step, double k_p, double k_h_model, Trial* t) {
+    const TrialRun run = backends.trial ? backends.trial(in, step, t->k_h, k_p, k_h_model)
+                                        : TrialInProcess(model, in, t->k_h, k_p, k_h_model, settings.trial);
+    t->cause = run.cause;
+    t->trip_rtd_recovered = run.recovered();
+    t->failure = run.recovered() ? std::string() : run.failure;
   };
   int done = 0;
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
@@ -154,7 +177,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
         for (double k_h : sampled) {
           Trial t;
           t.k_h = k_h;
-          t.trip_rtd_recovered = trip_rtd(in, s, k_h, r.k_p, r.k_h.mid(), &t.failure);
+          run_trial(in, s, r.k_p, r.k_h.mid(), &t);
           t.nominal_recovered = stumble::SimulateStumble(model, *in.gait, in.toe_catch,
                                                          stumble::StumbleSpec::Nominal(k_h), settings.trial)
                                     .recovered;
@@ -164,10 +187,10 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
           Trial t;
           t.audit = true;
           t.k_h = r.k_h.lo + (r.k_h.hi - r.k_h.lo) * m / (settings.audit_k_h - 1);
-          t.trip_rtd_recovered = trip_rtd(in, s, t.k_h, r.k_p, r.k_h.mid(), &t.failure);
+          run_trial(in, s, r.k_p, r.k_h.mid(), &t);
           r.trials.push_back(t);
         }
-        for (const Trial& t : r.trials) r.unsound |= !t.trip_rtd_recovered;
+        for (const Trial& t : r.trials) r.unsound |= t.cause == TrialCause::kFellPlanned;
       }
       // Oracle: does some k_p on a grid recover every sampled k_h?
       for (int g = 0; g < settings.oracle_grid && !r.oracle_feasible; ++g) {
@@ -195,6 +218,7 @@ namespace {
 struct Totals {
   int k_h = 0, feasible = 0, oracle = 0, certified_and_oracle = 0, trials = 0, rtd = 0, nominal = 0;
   int audits = 0, audit_ok = 0, unsound = 0, ipopt_outside = 0, ipopt_missed = 0, deadlines = 0;
+  std::map<TrialCause, int> causes;  ///< every TRIP-RTD trial, sampled and audit
   Stats exact_sub, ipopt_sub, exact_kh, ipopt_kh;
 };
 
@@ -211,6 +235,7 @@ Totals Summarise(const ExperimentResult& result) {
     t.ipopt_missed += r.ipopt_missed;
     t.deadlines += r.ipopt_deadlines;
     for (const Trial& tr : r.trials) {
+      ++t.causes[tr.cause];
       if (tr.audit) {
         ++t.audits;
         t.audit_ok += tr.trip_rtd_recovered;
@@ -245,7 +270,8 @@ std::string ReportJson(const ExperimentResult& result, const ExperimentSettings&
     nlohmann::json trials = nlohmann::json::array();
     for (const Trial& tr : r.trials) {
       trials.push_back({{"k_h", tr.k_h}, {"audit", tr.audit}, {"trip_rtd_recovered", tr.trip_rtd_recovered},
-                        {"nominal_recovered", tr.nominal_recovered}, {"failure", tr.failure}});
+                        {"cause", ToString(tr.cause)}, {"nominal_recovered", tr.nominal_recovered},
+                        {"failure", tr.failure}});
     }
     per.push_back({{"step_length", r.step_length}, {"k_h", {r.k_h.lo, r.k_h.hi}}, {"feasible", r.feasible},
                    {"k_p", r.k_p}, {"k_p_subinterval", r.k_p_index}, {"margin", r.margin},
@@ -253,13 +279,16 @@ std::string ReportJson(const ExperimentResult& result, const ExperimentSettings&
                    {"exact_total_us", r.exact_total_us}, {"ipopt_total_us", r.ipopt_total_us},
                    {"trials", trials}});
   }
+  nlohmann::json causes = nlohmann::json::object();
+  for (const TrialCause c : kTrialCauses) causes[std::string(ToString(c))] = t.causes.contains(c) ? t.causes.at(c) : 0;
   const nlohmann::json j = {
       {"settings", {{"subintervals", settings.subintervals}, {"sampled_k_h", settings.sampled_k_h},
                     {"audit_k_h", settings.audit_k_h}, {"oracle_grid", settings.oracle_grid},
                     {"ipopt_deadline_s", settings.ipopt_settings.deadline}, {"seed", settings.seed}}},
       {"feasible_k_h", t.feasible}, {"k_h_subintervals", t.k_h}, {"trials", t.trials},
       {"trip_rtd_successes", t.rtd}, {"nominal_successes", t.nominal}, {"audit_trials", t.audits},
-      {"audit_successes", t.audit_ok}, {"unsound_plans", t.unsound}, {"oracle_feasible_k_h", t.oracle},
+      {"audit_successes", t.audit_ok}, {"unsound_plans", t.unsound}, {"trial_causes", causes},
+      {"oracle_feasible_k_h", t.oracle},
       {"certified_over_oracle", t.oracle ? static_cast<double>(t.certified_and_oracle) / t.oracle : 0.0},
       {"ipopt_outside_exact", t.ipopt_outside}, {"ipopt_infeasible_where_exact_feasible", t.ipopt_missed},
       {"ipopt_deadlines", t.deadlines},
@@ -294,7 +323,16 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
   md << line;
   std::snprintf(line, sizeof line, "| audit trials / successes | %d / %d | — |\n", t.audits, t.audit_ok);
   md << line;
-  std::snprintf(line, sizeof line, "| **unsound plans** (feasible, some k_h did not recover) | **%d** | 0 |\n", t.unsound);
+  const auto count = [&](TrialCause c) { return t.causes.contains(c) ? t.causes.at(c) : 0; };
+  std::snprintf(line, sizeof line,
+                "| TRIP-RTD trials (sampled + audit) by cause: recovered / fell, planned knee on time / fell, nominal "
+                "or fallback / transport (plan late or not applied) | %d / %d / %d / %d | — |\n",
+                count(TrialCause::kRecovered), count(TrialCause::kFellPlanned), count(TrialCause::kFellNominal),
+                count(TrialCause::kTransport));
+  md << line;
+  std::snprintf(line, sizeof line,
+                "| **unsound plans** (feasible, some k_h fell with the planned knee applied on time) | **%d** | 0 |\n",
+                t.unsound);
   md << line;
   std::snprintf(line, sizeof line, "| oracle-feasible K̄h; certified / oracle | %d; %.2f | — |\n", t.oracle,
                 t.oracle ? static_cast<double>(t.certified_and_oracle) / t.oracle : 0.0);
@@ -312,13 +350,13 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
     std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f | %.0f |\n", name, s.mean, s.median, s.p99, s.max);
     md << line;
   }
-  md << "\nUnsound plans (step length, K̄h, k_p*, failing k_h and why):\n\n";
+  md << "\nTrials that did not recover (step length, K̄h, k_p*, k_h, cause and why; only fell_planned is unsound):\n\n";
   for (const KhResult& r : result.k_h) {
-    if (!r.unsound) continue;
     for (const Trial& tr : r.trials) {
       if (tr.trip_rtd_recovered) continue;
-      std::snprintf(line, sizeof line, "- %.4f m, [%.1f, %.1f], k_p* %.3f: k_h %.3f%s — %s\n", r.step_length, r.k_h.lo,
-                    r.k_h.hi, r.k_p, tr.k_h, tr.audit ? " (audit)" : "", tr.failure.c_str());
+      std::snprintf(line, sizeof line, "- %.4f m, [%.1f, %.1f], k_p* %.3f: k_h %.3f%s — %s: %s\n", r.step_length,
+                    r.k_h.lo, r.k_h.hi, r.k_p, tr.k_h, tr.audit ? " (audit)" : "", std::string(ToString(tr.cause)).c_str(),
+                    tr.failure.c_str());
       md << line;
     }
   }

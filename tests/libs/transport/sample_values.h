@@ -135,6 +135,8 @@ inline KneeTorque MakeSample<KneeTorque>() {
   s.trial_id(5);
   s.torque_nm(-37.5);
   s.saturated(true);
+  s.applied_request_id(77);
+  s.source(TORQUE_RECOVERY);
   return s;
 }
 

@@ -36,6 +36,8 @@ TEST_F(KneeTrackerCoreTest, RecoveryTorqueIsTheInProcessTrackersToTheBit) {
     EXPECT_EQ(source, KneeTrackerCore::Source::kRecovery);
     EXPECT_EQ(wire.torque_nm(), tracker.Torque(trajectory, ToBipedState(s)).torque);  // bit for bit
     EXPECT_EQ(wire.tick(), 3u);
+    EXPECT_EQ(wire.applied_request_id(), 7u) << "the wire names the command it followed";
+    EXPECT_EQ(wire.source(), TORQUE_RECOVERY);
   }
 }
 
@@ -65,6 +67,8 @@ TEST_F(KneeTrackerCoreTest, MalformedCommandsAreRejectedNamingTheFieldAndGetTheN
     KneeTrackerCore::Source source;
     const KneeTorque t = core_.Torque(State(0.3, c.command.request_id()), &source);
     EXPECT_EQ(source, KneeTrackerCore::Source::kNominalRejected) << c.field;
+    EXPECT_EQ(t.source(), TORQUE_NOMINAL_REJECTED) << c.field;
+    EXPECT_EQ(t.applied_request_id(), 0u) << "a refused command is not applied";
     EXPECT_TRUE(std::isfinite(t.torque_nm()));
   }
   EXPECT_EQ(core_.stats().rejected, cases.size());
@@ -72,16 +76,20 @@ TEST_F(KneeTrackerCoreTest, MalformedCommandsAreRejectedNamingTheFieldAndGetTheN
 
 TEST_F(KneeTrackerCoreTest, UnknownRequestsStaleTicksAndBadStates) {
   KneeTrackerCore::Source source;
-  core_.Torque(State(0.3, 99), &source);
+  const KneeTorque unknown = core_.Torque(State(0.3, 99), &source);
   EXPECT_EQ(source, KneeTrackerCore::Source::kNominalNoCommand);
+  EXPECT_EQ(unknown.source(), TORQUE_NOMINAL_NO_COMMAND);
+  EXPECT_EQ(unknown.applied_request_id(), 0u) << "asked for request 99, followed none";
   KneeCommand c = Recovery(20, 0.5, 0.5);
   c.valid_from_tick(0);
   c.valid_until_tick(10);
   ASSERT_TRUE(core_.Accept(c));
   core_.Torque(State(0.3, 20, 10), &source);
   EXPECT_EQ(source, KneeTrackerCore::Source::kRecovery);
-  core_.Torque(State(0.3, 20, 11), &source);
+  const KneeTorque stale = core_.Torque(State(0.3, 20, 11), &source);
   EXPECT_EQ(source, KneeTrackerCore::Source::kNominalStale);
+  EXPECT_EQ(stale.source(), TORQUE_NOMINAL_STALE);
+  EXPECT_EQ(stale.applied_request_id(), 0u);
   SensorState bad = State(0.3, 20, 5);
   std::array<double, 5> q = bad.q_rad();
   q[2] = std::numeric_limits<double>::infinity();
@@ -89,6 +97,7 @@ TEST_F(KneeTrackerCoreTest, UnknownRequestsStaleTicksAndBadStates) {
   const KneeTorque passive = core_.Torque(bad, &source);
   EXPECT_EQ(source, KneeTrackerCore::Source::kBadState);
   EXPECT_EQ(passive.torque_nm(), 0.0);
+  EXPECT_EQ(passive.source(), TORQUE_PASSIVE_BAD_STATE);
   EXPECT_EQ(core_.stats().bad_states, 1u);
 }
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "triprtd/gait/gait.h"
@@ -53,10 +54,28 @@ struct StepLengthInputs {
   tracking::KneeTrackingSettings knee;  ///< as the target sets were labelled
 };
 
+/// Why a TRIP-RTD trial ended as it did (DESIGN.md §7). Only kFellPlanned — the planned knee
+/// applied on time, and the body fell — makes a plan unsound. kFellNominal: the knee was
+/// nominal or the fallback (no recovery plan applied); kTransport: the plan reached the knee
+/// late or not at all, or the lockstep failed (a deployment's cause; never in process).
+enum class TrialCause { kRecovered, kFellPlanned, kFellNominal, kTransport };
+inline constexpr TrialCause kTrialCauses[] = {TrialCause::kRecovered, TrialCause::kFellPlanned, TrialCause::kFellNominal,
+                                              TrialCause::kTransport};
+/// "recovered", "fell_planned", "fell_nominal_or_fallback", "transport" (the reports' keys).
+std::string_view ToString(TrialCause cause);
+
+/// One trial as a backend ran it.
+struct TrialRun {
+  TrialCause cause = TrialCause::kFellPlanned;
+  std::string failure;  ///< why, unless recovered
+  bool recovered() const { return cause == TrialCause::kRecovered; }
+};
+
 struct Trial {
   double k_h = 0;
   bool audit = false;            ///< an audit sample (else one of the sampled k_h)
   bool trip_rtd_recovered = false;
+  TrialCause cause = TrialCause::kFellPlanned;  ///< of the TRIP-RTD run
   bool nominal_recovered = false;  ///< only simulated for the sampled k_h
   std::string failure;           ///< of the TRIP-RTD run, if it did not recover
 };
@@ -75,7 +94,7 @@ struct KhResult {
   int ipopt_missed = 0;          ///< Ipopt infeasible where the exact set is not (no deadline)
   int ipopt_deadlines = 0;
   std::vector<Trial> trials;
-  bool unsound = false;          ///< feasible, and some simulated k_h did not recover
+  bool unsound = false;          ///< feasible, and some k_h fell with the planned knee applied on time
   bool oracle_feasible = false;  ///< some grid k_p recovers every sampled k_h
 };
 
@@ -90,6 +109,11 @@ struct ExperimentResult {
 /// k_h_model (the middle of K̄h). `in`'s fit and gait must outlive the returned spec.
 stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p);
 
+/// TripRtdStumble simulated in this process (the knee applied exactly): recovered, or fell
+/// with the planned knee.
+TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
+                        double k_h_model, const stumble::StumbleRunSettings& run);
+
 /// Where the protocol's two online parts run. Empty members mean in this process: the 10
 /// subproblems one after another (exact, and Ipopt beside it if settings.ipopt), and the
 /// trials' knee tracked by tracking::KneeTracker. The DDS deployment (services/simulator)
@@ -98,10 +122,8 @@ struct ExperimentBackends {
   /// Fills r.feasible, k_p_index, k_p, margin, exact_status, exact_us and exact_total_us for
   /// r.step / r.k_h (and the Ipopt fields, if it solves with Ipopt too).
   std::function<void(const StepLengthInputs& in, const biped::Vec5& q0, KhResult* r)> plan;
-  /// One TRIP-RTD trial: recovered or not, and why not.
-  std::function<bool(const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model,
-                     std::string* failure)>
-      trial;
+  /// One TRIP-RTD trial with the plan k_p: how it ended, and why.
+  std::function<TrialRun(const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model)> trial;
   std::string where = "in process";  ///< for the report's title
 };
 
