@@ -277,6 +277,7 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
   RealTimeOutcome out;
   const std::uint32_t trial_id = next_trial_id_++;
   const std::uint64_t request_id = next_request_id_++;
+  out.request_id = request_id;
   Round round;  // the tracker follows request_id once the plan applies; 0 = nominal knee
   round.request_id = 0;
   current_ = &round;

@@ -50,6 +50,7 @@ class DdsExperimentLink {
   /// state, the knee is nominal until the KneeCommand has arrived and `added_latency` more has
   /// passed, then it follows the plan.
   struct RealTimeOutcome {
+    std::uint64_t request_id = 0;
     bool recovered = false;
     std::string failure;
     bool command_received = false;

@@ -16,6 +16,7 @@ DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::Exp
     ++s.rounds;
     if (!round.command) {
       ++s.missing_commands;
+      s.requests_without_command.push_back(round.request_id);
       continue;
     }
     latency.push_back(round.event_to_command_us);
@@ -108,6 +109,7 @@ nlohmann::json ToJson(const DeploymentSummary& s) {
   return {{"where", s.where},
           {"rounds", s.rounds},
           {"missing_commands", s.missing_commands},
+          {"requests_without_command", s.requests_without_command},
           {"fallbacks", s.fallbacks},
           {"missing_plan_results", s.missing_results},
           {"event_to_command", stats(s.event_to_command_us)},

@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
                    "| added latency [ms] | recovered | fell: planned / nominal / transport | with a recovery plan | without a KneeCommand | ticks without the plan asked for | plan applied after the catch, median [ms] | max [ms] |\n|---|---|---|---|---|---|---|---|\n";
     for (int latency : latencies) {
       int ok = 0, planned = 0, without = 0, lagging_ticks = 0;
+      std::vector<std::uint64_t> without_ids;
       std::map<experiment::TrialCause, int> causes;
       std::vector<double> applied;
       for (const Stumble& x : k_hs) {
@@ -143,6 +144,7 @@ int main(int argc, char** argv) {
         ok += o.recovered;
         planned += o.recovery_command;
         without += !o.command_received;
+        if (!o.command_received) without_ids.push_back(o.request_id);
         lagging_ticks += o.ticks_plan_not_applied;
         ++causes[o.cause];
         if (o.plan_applied_after_ms >= 0) applied.push_back(o.plan_applied_after_ms);
@@ -160,6 +162,7 @@ int main(int argc, char** argv) {
       for (const TrialCause c : experiment::kTrialCauses) by_cause[std::string(experiment::ToString(c))] = causes[c];
       real_time_json.push_back({{"added_latency_ms", latency}, {"trials", k_hs.size()}, {"recovered", ok},
                                 {"causes", by_cause}, {"ticks_plan_not_applied", lagging_ticks},
+                                {"requests_without_command", without_ids},
                                 {"recovery_plans", planned}, {"without_command", without}, {"plan_applied_median_ms", median}, {"plan_applied_max_ms", max},
                                 {"nominal_knee_recovered", nominal_ok}});
       std::printf("simulator: real time, +%d ms: %d / %zu recovered\n", latency, ok, k_hs.size());

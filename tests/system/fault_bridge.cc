@@ -484,6 +484,7 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     return in;
   };
   int lost_in_restart = 0, unplanned_in_restart = 0;
+  nlohmann::json lost_in_restart_ids = nlohmann::json::array(), unplanned_in_restart_ids = nlohmann::json::array();
   nlohmann::json lost_elsewhere = nlohmann::json::array(), unplanned_elsewhere = nlohmann::json::array();
   nlohmann::json unplanned_after_ms = nlohmann::json::array();
   for (const auto& [id, when] : stumbles_) {
@@ -493,11 +494,13 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
       unplanned_after_ms.push_back(std::round(std::chrono::duration<double, std::milli>(a->second - when).count()));
       if (window) {
         ++unplanned_in_restart;
+        unplanned_in_restart_ids.push_back(id);
       } else {
         unplanned_elsewhere.push_back(id);
       }
     } else if (window) {
       ++lost_in_restart;
+      lost_in_restart_ids.push_back(id);
     } else {
       lost_elsewhere.push_back(id);
     }
@@ -515,6 +518,8 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
           {"rounds_total", order_.size()},
           {"stumbles_seen", stumbles_.size()},
           {"stumbles_lost_in_restart", lost_in_restart},
+          {"stumbles_lost_in_restart_ids", lost_in_restart_ids},
+          {"stumbles_answered_unplanned_in_restart_ids", unplanned_in_restart_ids},
           {"rounds_killed_undecided", killed_undecided},
           {"stumbles_lost_elsewhere", lost_elsewhere},
           {"stumbles_answered_unplanned_in_restart", unplanned_in_restart},

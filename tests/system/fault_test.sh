@@ -147,10 +147,23 @@ lost=$(jq .stumbles_lost_in_restart "$f")
 unplanned=$(jq .stumbles_answered_unplanned_in_restart "$f")
 [ $((started + lost + unplanned)) -eq "$stumbles" ] \
   || fail "$started rounds + $lost stumbles lost + $unplanned answered without a round != the $stumbles stumbles"
+# One account, by request id, not two counters: every request the simulator logged without a
+# KneeCommand is one the bridge logged in a restart, and every one the bridge saw get no
+# command at all (lost in a restart, or its round killed undecided) the simulator logged so.
+# A stumble answered without a round may have come after the simulator stopped waiting: either.
+jq -n --slurpfile f "$f" --slurpfile r "$r" '
+  ($r[0].deployment | [.requests_without_command[]] + [.real_time[].requests_without_command[]]) as $sim
+  | ($f[0] | .stumbles_lost_in_restart_ids + [.rounds[] | select(.verdict == "killed_undecided") | .request_id]) as $none
+  | ($none + $f[0].stumbles_answered_unplanned_in_restart_ids) as $excused
+  | {simulator_without_command: $sim, unexcused: ($sim - $excused), unnoticed: ($none - $sim)}' >"$work/accounting.json"
+jq -e '.unexcused == [] and .unnoticed == []' "$work/accounting.json" >/dev/null || {
+  show_logs
+  fail "requests without a KneeCommand, simulator against bridge: $(jq -c . "$work/accounting.json")"
+}
 killed=$(jq .rounds_killed_undecided "$f")
-missing=$(jq '.deployment.missing_commands + ([.deployment.real_time[].without_command] | add)' "$r")
-[ "$missing" -ge $((lost + killed)) ] && [ "$missing" -le $((lost + killed + unplanned)) ] \
-  || fail "the simulator counts $missing rounds without a KneeCommand; the bridge $lost stumbles lost in restarts, $killed rounds whose arbiter was killed undecided and $unplanned answered in restarts without a round"
+# Every trial of the experiment has a cause, and they add up.
+jq -e '([.trial_causes[]] | add) == (.trials + .audit_trials)' "$r" >/dev/null \
+  || fail "the trial causes do not add up: $(jq -c .trial_causes "$r")"
 
 # Nothing left behind.
 for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
@@ -161,6 +174,7 @@ leaked=$(shm_leaked "$work/shm_before")
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 
 echo "[ measured ] $(jq -c '{rounds_total, stumbles_seen, stumbles_lost_in_restart, stumbles_answered_unplanned_in_restart, unplanned_answer_after_ms, restart_windows, by_fault, workers_killed, arbiter_starts, arbiter_exits, results_sent, late_results_forwarded, stale_after_restart}' "$f")"
-echo "[ measured ] simulator: $(jq -c '.deployment | {rounds, missing_commands, fallbacks, real_time: [.real_time[] | {added_latency_ms, recovered, trials, recovery_plans, without_command}]}' "$r")"
+echo "[ measured ] accounting by request id: $(jq -c '{simulator_without_command: (.simulator_without_command | length), unexcused, unnoticed}' "$work/accounting.json"), $killed rounds killed undecided"
+echo "[ measured ] simulator: $(jq -c '{trial_causes} + (.deployment | {rounds, missing_commands, fallbacks, real_time: [.real_time[] | {added_latency_ms, recovered, trials, recovery_plans, without_command, causes}]})' "$r")"
 grep -h "arbiter: .*rounds:" "$work/logs/fault_bridge_0.log" | sed 's/^/[ arbiter summary ] /' || true
 echo "PASS: system faults"
