@@ -485,6 +485,7 @@ int main(int argc, char** argv) {
   if (target == "knee_tracker" && !envelope.empty()) Envelope(c, health, envelope, torque_max);
   if (target == "human_prediction") Prediction(c, health);
   if (target == "recorder") Recorder(c);
-  std::printf("bad_input %s: %d failed\n", target.c_str(), failures);
+  std::printf("bad_input %s: %d failed; stopping\n", target.c_str(), failures);
+  std::fflush(stdout);  // a crash while the participants go must not swallow the verdict
   return failures == 0 ? 0 : 1;
 }

@@ -88,11 +88,25 @@ run_target() {  # <target> <ready line pattern> <summary line pattern> <binary> 
   for _ in $(seq 100); do grep -q "$ready" "$log" && break; sleep 0.1; done
   grep -q "$ready" "$log" || { kill -9 "$pid"; fail "$target did not get ready: $(cat "$log")"; }
   local rc=0
-  "$injector" --target "$target" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$config" \
-    "${injector_args[@]}" >"$work/inject_$target.txt" 2>&1 || rc=$?
+  # In the scratch folder (deploy/ linked in: the config's paths are relative to the source
+  # root), with core dumps on: an injector that crashes (seen once in 340 runs, at teardown
+  # after its checks had passed) leaves its core there, not in the source tree, for the
+  # backtrace below.
+  [ -e "$work/deploy" ] || ln -s "$src/deploy" "$work/deploy"
+  (cd "$work" && ulimit -c unlimited && exec "$injector" --target "$target" --domain "$domain" \
+    --bundle "$bundle_dir/bundle" --config "$config" "${injector_args[@]}") >"$work/inject_$target.txt" 2>&1 || rc=$?
   cat "$work/inject_$target.txt"
   kill -0 "$pid" 2>/dev/null || { cat "$log"; fail "$target died under bad input"; }
-  [[ $rc -eq 0 ]] || { tail -n 60 "$log"; fail "$target: the injector's checks failed"; }
+  if [[ $rc -gt 128 ]]; then
+    echo "the injector itself died by signal $((rc - 128)) (its last line above says how far it got)"
+    core=$(ls "$work"/core* 2>/dev/null | head -n 1 || true)
+    if [ -n "$core" ] && command -v gdb >/dev/null; then
+      gdb -batch -ex "thread apply all bt 25" "$injector" "$core" 2>/dev/null | grep -E "^(#|Thread)" | head -n 150
+    else
+      echo "no core to read (core_pattern: $(cat /proc/sys/kernel/core_pattern 2>/dev/null))"
+    fi
+  fi
+  [[ $rc -eq 0 ]] || { tail -n 60 "$log"; fail "$target: the injector's checks failed (exit $rc)"; }
   kill -TERM "$pid"
   rc=0
   wait "$pid" || rc=$?

@@ -109,10 +109,10 @@ struct Settings {
   std::string report;
 };
 
-// A stumble or round that waits this long past its deadline without an answer is lost: the
-// arbiter drops an unjoined StumbleEvent after 3 s (arbiter_service.h: pending_timeout_s), and
-// decides a round by its deadline.
-constexpr double kDecisionHorizon = 0.05;
+// How long an arbiter may still answer what it holds: a round by its deadline plus this slack
+// (the oracle's decision_slack_s), an unjoined StumbleEvent within its 3 s join wait
+// (arbiter_service.h: pending_timeout_s) plus a deadline. Past that, no answer is a loss.
+constexpr double kDecisionSlackS = 0.05;
 constexpr double kJoinHorizonS = 3.0 + 0.25;
 
 struct Held {
@@ -372,7 +372,7 @@ class Bridge {
       // The kill is meant for the trials after a command; if the simulator was quicker and the
       // next round is already open, that round dies with its arbiter.
       for (auto& [id, r] : rounds_) {
-        if (!r.record.command && Since(r) <= s_.deadline_s + kDecisionHorizon) r.record.arbiter_killed_undecided = true;
+        if (!r.record.command && Since(r) <= s_.deadline_s + kDecisionSlackS) r.record.arbiter_killed_undecided = true;
       }
     }
     // Not while stopping: the launcher's SIGTERM reaches the arbiter too (same process group).
@@ -487,8 +487,14 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   nlohmann::json lost_in_restart_ids = nlohmann::json::array(), unplanned_in_restart_ids = nlohmann::json::array();
   nlohmann::json lost_elsewhere = nlohmann::json::array(), unplanned_elsewhere = nlohmann::json::array();
   nlohmann::json unplanned_after_ms = nlohmann::json::array();
+  nlohmann::json started_in_restart_ids = nlohmann::json::array();
   for (const auto& [id, when] : stumbles_) {
-    if (rounds_.contains(id)) continue;
+    if (rounds_.contains(id)) {
+      // Its round started (and was judged above), but a new arbiter may have joined it late:
+      // the command can come after the simulator stopped waiting.
+      if (in_window(when)) started_in_restart_ids.push_back(id);
+      continue;
+    }
     const bool window = in_window(when);
     if (const auto a = answered_unplanned_.find(id); a != answered_unplanned_.end()) {
       unplanned_after_ms.push_back(std::round(std::chrono::duration<double, std::milli>(a->second - when).count()));
@@ -520,6 +526,7 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
           {"stumbles_lost_in_restart", lost_in_restart},
           {"stumbles_lost_in_restart_ids", lost_in_restart_ids},
           {"stumbles_answered_unplanned_in_restart_ids", unplanned_in_restart_ids},
+          {"rounds_started_in_restart_ids", started_in_restart_ids},
           {"rounds_killed_undecided", killed_undecided},
           {"stumbles_lost_elsewhere", lost_elsewhere},
           {"stumbles_answered_unplanned_in_restart", unplanned_in_restart},

@@ -150,11 +150,12 @@ unplanned=$(jq .stumbles_answered_unplanned_in_restart "$f")
 # One account, by request id, not two counters: every request the simulator logged without a
 # KneeCommand is one the bridge logged in a restart, and every one the bridge saw get no
 # command at all (lost in a restart, or its round killed undecided) the simulator logged so.
-# A stumble answered without a round may have come after the simulator stopped waiting: either.
+# A stumble of a restart window that was answered — without a round, or by a round the new
+# arbiter started late — may have been answered after the simulator stopped waiting: either.
 jq -n --slurpfile f "$f" --slurpfile r "$r" '
   ($r[0].deployment | [.requests_without_command[]] + [.real_time[].requests_without_command[]]) as $sim
   | ($f[0] | .stumbles_lost_in_restart_ids + [.rounds[] | select(.verdict == "killed_undecided") | .request_id]) as $none
-  | ($none + $f[0].stumbles_answered_unplanned_in_restart_ids) as $excused
+  | ($none + $f[0].stumbles_answered_unplanned_in_restart_ids + $f[0].rounds_started_in_restart_ids) as $excused
   | {simulator_without_command: $sim, unexcused: ($sim - $excused), unnoticed: ($none - $sim)}' >"$work/accounting.json"
 jq -e '.unexcused == [] and .unnoticed == []' "$work/accounting.json" >/dev/null || {
   show_logs
