@@ -122,7 +122,12 @@ std::vector<std::uint8_t> Serialize(const T& sample) {
 // before it left (a payload larger than the type's bound never reaches the wire).
 template <typename T>
 int SendGarbage(const transport::Participant& raw, const std::string& topic, const T& valid, std::mt19937& rng) {
-  auto writer = transport::RawWriter::Create(raw, topic, std::string(transport::kReliableKeepLast));
+  // The topic's own QoS (a transient-local reader does not match a volatile writer).
+  std::string profile;
+  for (const transport::TopicInfo& t : transport::KnownTopics()) {
+    if (t.topic == topic) profile = std::string(t.qos_profile);
+  }
+  auto writer = transport::RawWriter::Create(raw, topic, profile);
   if (!writer) {
     Check(false, "raw writer on " + topic, writer.error().message);
     return 0;

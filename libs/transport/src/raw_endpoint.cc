@@ -41,7 +41,8 @@ TopicInfo InfoOf(std::string_view type_name) {
   const std::string_view qos = TopicTraits<T>::kQosProfile;
   return TopicInfo{TopicTraits<T>::kTopic, type_name, qos,
                    qos == kBestEffortSensor ? kRecordBestEffort : kRecordReliable,
-                   qos == kHealthQos ? kReplayTransientLocal : kReplayVolatile, T::isKeyDefined()};
+                   qos == kHealthQos || qos == kReliableTransientLocal ? kReplayTransientLocal : kReplayVolatile,
+                   T::isKeyDefined()};
 }
 
 const TopicInfo kTopics[] = {

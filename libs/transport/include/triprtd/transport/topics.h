@@ -47,7 +47,10 @@ TRIPRTD_TOPIC(TrialOutcome, kReliableKeepLast);
 TRIPRTD_TOPIC(HumanPrediction, kReliableKeepLast);
 TRIPRTD_TOPIC(PlanRequest, kReliableKeepLast);
 TRIPRTD_TOPIC(PlanResult, kReliableKeepLast);
-TRIPRTD_TOPIC(KneeCommand, kReliableKeepLast);
+// Transient local: a tracker whose reader the arbiter's writer matches late (seen under load:
+// the tracker's reader had matched the writer, not yet the writer the reader) still gets the
+// commands written before; a volatile reader lost them for good and the knee went nominal.
+TRIPRTD_TOPIC(KneeCommand, kReliableTransientLocal);
 TRIPRTD_TOPIC(KneeTorque, kReliableStream);  // lockstep: the simulator waits for every torque
 TRIPRTD_TOPIC(Health, kHealthQos);
 
