@@ -38,7 +38,7 @@ find_package(fastrtps REQUIRED)
 add_subdirectory(idl)   # DDS wire types (generated at build time), before their users
 add_subdirectory(libs)
 add_subdirectory(tools)
-add_subdirectory(services)  # the DDS services (need tools/offline's config support)
+add_subdirectory(services)  # the DDS services
 
 if(TRIPRTD_BUILD_TESTS)
   enable_testing()

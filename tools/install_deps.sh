@@ -30,6 +30,8 @@ packages=(
   # fuzzing (tools/fuzz.sh, ctest fuzz.smoke): clang 16 with libFuzzer and the sanitizer
   # runtimes; Debian 12's default clang 14 cannot compile libstdc++ 12's <expected>
   clang-16 libclang-rt-16-dev libfuzzer-16-dev
+  # lint gates (ctest -L lint): the formatter and the static checks, pinned to one version
+  clang-format-16 clang-tidy-16
 )
 
 missing=()

@@ -20,6 +20,29 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
 
+# A step that fails is named at once and in the final summary, and the job exits 1; the steps
+# after it still run (what they report does not depend on it), except where it is an input.
+failed=()
+step() {
+  local name=$1 rc=0
+  shift
+  "$@" || rc=$?
+  if ((rc != 0)); then
+    echo "main job: FAILED (exit $rc): $name"
+    failed+=("$name")
+  fi
+  return 0
+}
+# Runs a command, printing only the lines of its standard output that match PATTERN (its
+# errors go to standard error unfiltered); its exit status is the command's.
+filtered() {
+  local pattern=$1
+  shift
+  "$@" | { grep -E --line-buffered "$pattern" || true; }
+  return "${PIPESTATUS[0]}"
+}
+quiet() { "$@" > /dev/null; }
+
 echo "== 1/8 dependencies"
 bash tools/install_deps.sh
 echo "== 2/8 build"
@@ -28,11 +51,11 @@ echo "== 3/8 offline artifacts: gaits, stumbles, fits, target sets, reachable se
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
-done
+done  # every later step needs the bundle: a failure here ends the job (set -e)
 echo "offline stages: $(( $(date +%s) - start )) s wall"
 echo "== 4/8 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
-./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
-  --bundle "$out/bundle" --out "$out/report" | grep -v "^- "
+step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experiment/triprtd_experiment --in-process \
+  --config deploy/config/offline.yaml --bundle "$out/bundle" --out "$out/report"
 # The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own
 # chain, and the scenarios side by side in the report.
 scenario_specs=(--scenario "$(sed -n 's/^  scenario: *\([a-z_]*\).*/\1/p' deploy/config/offline.yaml)=$out/bundle:$out/report")
@@ -42,38 +65,40 @@ for scenario in weak_hold paper_physics; do
     cp "$out/bundle/gaits.json" "$out/bundle/manifest.json" "$out/bundle_$scenario/"  # the same gaits
   fi
   for stage in stumbles fits targetsets reach; do
-    ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml \
-      --bundle "$out/bundle_$scenario" --scenario "$scenario" --no-plots | grep -E "^[a-z]+:" || true
+    step "offline $stage ($scenario)" filtered '^[a-z]+:' ./build/tools/offline/triprtd_offline "$stage" \
+      --config deploy/config/offline.yaml --bundle "$out/bundle_$scenario" --scenario "$scenario" --no-plots
   done
-  ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
-    --scenario "$scenario" --bundle "$out/bundle_$scenario" --out "$out/report_$scenario" \
-    --no-plots --no-ipopt | sed -n '/^| feasible/p;/^| \*\*unsound/p' || true
+  step "the experiment in process ($scenario)" filtered '^\| (feasible|\*\*unsound)' \
+    ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
+    --scenario "$scenario" --bundle "$out/bundle_$scenario" --out "$out/report_$scenario" --no-plots --no-ipopt
   scenario_specs+=(--scenario "$scenario=$out/bundle_$scenario:$out/report_$scenario")
 done
-./build/tools/experiment/triprtd_scenarios --config deploy/config/offline.yaml "${scenario_specs[@]}" \
-  --out "$out/report/scenarios.md" && cat "$out/report/scenarios.md"
+step "the scenarios side by side" ./build/tools/experiment/triprtd_scenarios --config deploy/config/offline.yaml \
+  "${scenario_specs[@]}" --out "$out/report/scenarios.md"
+cat "$out/report/scenarios.md" 2>/dev/null || true
 echo "== 5/8 the paper's experiment through the DDS deployment (15 processes on loopback, recorded)"
 export TRIPRTD_OUT="$out"
 mkdir -p "$out/logs"
-./build/tools/launch/triprtd_launch deploy/system/loopback.yaml --bundle "$out/bundle" \
-  --status-file "$out/launch_status.json" --log-dir "$out/logs"
+step "the experiment through the DDS deployment" ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml \
+  --bundle "$out/bundle" --status-file "$out/launch_status.json" --log-dir "$out/logs"
 echo "== 6/8 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead"
-bash tools/replay/record_replay_report.sh "$out"
+step "record and replay" bash tools/replay/record_replay_report.sh "$out"
 echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command), with DDS Security, and the soak"
-./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml --bundle "$out/bundle" \
-  --status-file "$out/launch_status_bench.json" --log-dir "$out/logs" || echo "latency bench: rounds lost (see $out/logs)"
+step "the latency benchmark (logs: $out/logs)" ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml \
+  --bundle "$out/bundle" --status-file "$out/launch_status_bench.json" --log-dir "$out/logs"
 # The messaging floor: the same deployment with workers that plan nothing (--messaging-only).
-./build/tools/launch/triprtd_launch deploy/system/latency_floor.yaml --bundle "$out/bundle" \
-  --status-file "$out/launch_status_floor.json" --log-dir "$out/logs" || echo "latency floor: rounds lost (see $out/logs)"
+step "the latency floor (logs: $out/logs)" ./build/tools/launch/triprtd_launch deploy/system/latency_floor.yaml \
+  --bundle "$out/bundle" --status-file "$out/launch_status_floor.json" --log-dir "$out/logs"
 # The same with DDS Security (authentication, access control, encryption): its latency cost.
-deploy/security/make_security.sh --out "$out/security" >/dev/null
-TRIPRTD_SECURITY="$out/security" ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
-  --bundle "$out/bundle" --status-file "$out/launch_status_bench_secure.json" --log-dir "$out/logs" \
-  || echo "secure latency bench: rounds lost (see $out/logs)"
+step "the security material" quiet deploy/security/make_security.sh --out "$out/security"
+step "the latency benchmark with DDS Security (logs: $out/logs)" env TRIPRTD_SECURITY="$out/security" \
+  ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
+  --bundle "$out/bundle" --status-file "$out/launch_status_bench_secure.json" --log-dir "$out/logs"
 # The soak: 10 000 rounds; RSS growth ≤ 5 %, p99 of the last 1 000 against the first, /dev/shm.
-tools/soak.sh --out "$out" || echo "soak: a limit was broken (see $out/report_soak/latency.md)"
+step "the soak (limits: $out/report_soak/latency.md)" tools/soak.sh --out "$out"
 echo "== 8/8 simulate the nominal model under joint PD"
-./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml --out "$out/simulate"
+step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
+  --out "$out/simulate"
 
 echo
 echo "== report: $out/bundle/gaits.md"
@@ -113,3 +138,10 @@ main job done:
   round trip, throughput, CPU overhead).
 - the soak: $out/report_soak/latency.md/json (10 000 rounds: p99 per 1 000, every process's RSS).
 TXT
+if ((${#failed[@]} > 0)); then
+  echo
+  echo "main job: ${#failed[@]} step(s) FAILED:"
+  for name in "${failed[@]}"; do echo "- $name"; done
+  exit 1
+fi
+echo "main job: every step passed"

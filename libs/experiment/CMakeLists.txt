@@ -1,4 +1,3 @@
 triprtd_cc_library(NAME experiment
   SRCS src/experiment.cc
-  DEPS triprtd::common triprtd::planner triprtd::reach triprtd::stumble triprtd::targetset triprtd::tracking
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS triprtd::common triprtd::planner triprtd::reach triprtd::stumble triprtd::targetset triprtd::tracking)

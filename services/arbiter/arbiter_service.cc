@@ -64,31 +64,10 @@ ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events, transport
       requests_(std::move(requests)),
       commands_(std::move(commands)),
       health_(health),
-      settings_(std::move(settings)) {}
+      settings_(std::move(settings)),
+      joiner_({settings_.pending_timeout_s, settings_.max_pending, kSeenKept}) {}
 
 // ---- bookkeeping ----
-
-bool ArbiterService::Seen(std::uint64_t id) const {
-  return std::find(seen_.begin(), seen_.end(), id) != seen_.end();
-}
-
-void ArbiterService::MarkSeen(std::uint64_t id) {
-  seen_.push_back(id);
-  if (seen_.size() > kSeenKept) seen_.pop_front();
-}
-
-ArbiterService::Pending& ArbiterService::PendingFor(std::uint64_t id, double now_s) {
-  if (auto it = pending_.find(id); it != pending_.end()) return it->second;
-  if (pending_.size() >= settings_.max_pending) {
-    auto oldest = std::min_element(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) {
-      return a.second.first_seen_s < b.second.first_seen_s;
-    });
-    Drop(oldest, "before " + std::to_string(settings_.max_pending) + " later rounds were waiting");
-  }
-  Pending& p = pending_[id];
-  p.first_seen_s = now_s;
-  return p;
-}
 
 void ArbiterService::BadInput(const std::string& message) {
   ++stats_.bad_input;
@@ -116,82 +95,53 @@ void ArbiterService::WriteCommand(const KneeCommand& command) {
   }
 }
 
-void ArbiterService::FallBack(std::uint64_t id, std::uint32_t trial, std::int32_t step, double kh_model,
-                              const std::string& reason) {
-  spdlog::info("arbiter: request {} trial {}: FALLBACK ({})", id, trial, reason);
-  WriteCommand(arbiter::FallbackCommand(id, trial, step, kh_model, reason));
-  if (id != 0) MarkSeen(id);
+void ArbiterService::Handle(std::vector<online::JoinNotice>& notices) {
+  for (const online::JoinNotice& n : notices) {
+    if (n.kind == online::JoinNotice::kFallback) {
+      // The simulator waits for this round's command: answer it.
+      spdlog::info("arbiter: request {} trial {}: FALLBACK ({})", n.request_id, n.trial_id, n.reason);
+      WriteCommand(arbiter::FallbackCommand(n.request_id, n.trial_id, n.step_length_index, n.kh_model, n.reason));
+    } else {
+      spdlog::warn("arbiter: {}", n.reason);
+      if (health_ != nullptr) health_->ReportError("HumanPrediction for request " + std::to_string(n.request_id) + " unjoined");
+    }
+  }
+  notices.clear();
+  stats_.expired = joiner_.stats().expired;
+  stats_.ignored = joiner_.stats().repeats;
 }
 
-void ArbiterService::Drop(std::map<std::uint64_t, Pending>::iterator it, const std::string& why) {
-  ++stats_.expired;
-  const std::uint64_t id = it->first;
-  const Pending p = it->second;
-  pending_.erase(it);
-  if (p.event) {
-    // The simulator waits for this round's command: answer it.
-    FallBack(id, p.event->trial_id(), p.event->step_length_index(), 0.0, "no HumanPrediction " + why);
-  } else {
-    spdlog::warn("arbiter: HumanPrediction for request {} without a StumbleEvent {}", id, why);
-    if (health_ != nullptr) health_->ReportError("HumanPrediction for request " + std::to_string(id) + " unjoined");
-    // Not marked seen: should its event still come, it waits (and falls back) on its own.
+void ArbiterService::Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t id, std::uint32_t trial) {
+  if (offer.taken == online::JoinOffer::kRepeat) {
+    spdlog::debug("arbiter: {} for request {} again: ignored", what, id);
+  } else if (offer.taken == online::JoinOffer::kMalformed) {
+    BadInput(what + " request " + std::to_string(id) + " (trial " + std::to_string(trial) + ") is malformed: " +
+             offer.malformation);
   }
 }
 
 // ---- inputs ----
 
-void ArbiterService::OnEvent(const StumbleEvent& e, double now_s) {
-  const std::uint64_t id = e.request_id();
-  if (id != 0 && (Seen(id) || (pending_.contains(id) && pending_[id].event))) {
-    ++stats_.ignored;
-    spdlog::debug("arbiter: StumbleEvent for request {} again: ignored", id);
-    return;
-  }
-  if (const std::string bad = arbiter::Malformation(e); !bad.empty()) {
-    BadInput("StumbleEvent request " + std::to_string(id) + " (trial " + std::to_string(e.trial_id()) +
-             ") is malformed: " + bad);
-    double kh_model = 0.0;
-    if (auto it = pending_.find(id); it != pending_.end()) {
-      if (it->second.prediction) kh_model = 0.5 * (it->second.prediction->kh_lo() + it->second.prediction->kh_hi());
-      pending_.erase(it);
-    }
-    FallBack(id, e.trial_id(), e.step_length_index(), kh_model, "bad StumbleEvent: " + bad);
-    return;
-  }
-  spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", id, e.trial_id(), e.step_length_index());
-  PendingFor(id, now_s).event = e;
-}
-
-void ArbiterService::OnPrediction(const HumanPrediction& p, double now_s) {
-  const std::uint64_t id = p.request_id();
-  if (id != 0 && (Seen(id) || (pending_.contains(id) && pending_[id].prediction))) {
-    ++stats_.ignored;
-    spdlog::debug("arbiter: HumanPrediction for request {} again: ignored", id);
-    return;
-  }
-  const auto it = pending_.find(id);
-  const StumbleEvent* event = it != pending_.end() && it->second.event ? &*it->second.event : nullptr;
-  std::string bad = arbiter::Malformation(p);
-  if (bad.empty() && event != nullptr && event->trial_id() != p.trial_id()) {
-    bad = "trial_id: " + std::to_string(p.trial_id()) + ", the StumbleEvent's is " + std::to_string(event->trial_id());
-  }
-  if (!bad.empty()) {
-    BadInput("HumanPrediction request " + std::to_string(id) + " (trial " + std::to_string(p.trial_id()) +
-             ") is malformed: " + bad);
-    const std::uint32_t trial = event != nullptr ? event->trial_id() : p.trial_id();
-    const std::int32_t step = event != nullptr ? event->step_length_index() : -1;
-    if (it != pending_.end()) pending_.erase(it);
-    FallBack(id, trial, step, 0.0, "bad HumanPrediction: " + bad);
-    return;
-  }
-  spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", id, p.kh_lo(), p.kh_hi(),
-                p.predictor().to_string());
-  PendingFor(id, now_s).prediction = p;
-}
-
 void ArbiterService::TakeInputs(double now_s) {
-  for (const StumbleEvent& e : events_.Take()) OnEvent(e, now_s);
-  for (const HumanPrediction& p : predictions_.Take()) OnPrediction(p, now_s);
+  std::vector<online::JoinNotice> notices;
+  for (const StumbleEvent& e : events_.Take()) {
+    const online::JoinOffer offer = joiner_.OfferEvent(e, arbiter::Malformation(e), now_s, &notices);
+    if (offer.taken == online::JoinOffer::kHeld) {
+      spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", e.request_id(), e.trial_id(),
+                    e.step_length_index());
+    }
+    Handle(offer, "StumbleEvent", e.request_id(), e.trial_id());
+    Handle(notices);
+  }
+  for (const HumanPrediction& p : predictions_.Take()) {
+    const online::JoinOffer offer = joiner_.OfferPrediction(p, arbiter::Malformation(p), now_s, &notices);
+    if (offer.taken == online::JoinOffer::kHeld) {
+      spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", p.request_id(), p.kh_lo(), p.kh_hi(),
+                    p.predictor().to_string());
+    }
+    Handle(offer, "HumanPrediction", p.request_id(), p.trial_id());
+    Handle(notices);
+  }
 }
 
 void ArbiterService::TakeResults() {
@@ -219,33 +169,13 @@ void ArbiterService::TakeResults() {
   }
 }
 
-void ArbiterService::Expire(double now_s) {
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    auto next = std::next(it);
-    if (now_s - it->second.first_seen_s > settings_.pending_timeout_s) {
-      std::ostringstream why;
-      why << "within " << settings_.pending_timeout_s << " s";
-      Drop(it, why.str());
-    }
-    it = next;
-  }
-}
-
 // ---- rounds ----
 
 void ArbiterService::StartNextRound() {
-  auto next = pending_.end();
-  for (auto it = pending_.begin(); it != pending_.end(); ++it) {
-    if (it->second.event && it->second.prediction &&
-        (next == pending_.end() || it->second.first_seen_s < next->second.first_seen_s)) {
-      next = it;
-    }
-  }
-  if (next == pending_.end()) return;
-  Round round{*next->second.event, *next->second.prediction, 0.0, {}};
-  pending_.erase(next);
+  std::optional<Joiner::Joined> joined = joiner_.NextRound();
+  if (!joined) return;
+  Round round{std::move(joined->event), std::move(joined->prediction), 0.0, {}};
   const std::uint64_t id = round.event.request_id();
-  MarkSeen(id);
   const PlanRequest request = arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
   Result<void> ok = requests_.Write(request);
   // The deadline runs from the write. Begin after it is safe: answers wait in the reader
@@ -311,10 +241,7 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
     results_.WaitFor(std::clamp(left, std::chrono::nanoseconds(0), timeout));
   } else {
     // Wait for what the oldest unjoined round lacks; the StumbleEvent usually comes first.
-    const bool needs_prediction = std::any_of(pending_.begin(), pending_.end(), [](const auto& p) {
-      return p.second.event && !p.second.prediction;
-    });
-    if (needs_prediction) {
+    if (joiner_.NeedsPrediction()) {
       predictions_.WaitFor(timeout);
     } else {
       events_.WaitFor(timeout);
@@ -326,7 +253,9 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
   // Settled: the decision cannot change any more (with the zero cost, as soon as the first
   // feasible K̄p in order is in); results after it are counted as stale.
   if (round_ && (core_.Settled() || now_s >= core_.deadline_at_s())) FinishRound(now_s);
-  Expire(now_s);
+  std::vector<online::JoinNotice> notices;
+  joiner_.Expire(now_s, &notices);
+  Handle(notices);
   if (!round_) StartNextRound();
 }
 

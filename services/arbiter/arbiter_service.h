@@ -22,6 +22,7 @@
 
 #include "service_support.h"
 #include "triprtd/online/arbiter_core.h"
+#include "triprtd/online/round_joiner.h"
 #include "triprtd/transport/endpoint.h"
 #include "wire.h"
 
@@ -70,7 +71,7 @@ class ArbiterService {
   void FinishOpenRound();
 
   bool round_open() const { return round_.has_value(); }
-  std::size_t pending() const { return pending_.size(); }
+  std::size_t pending() const { return joiner_.pending(); }
   const online::ArbiterCore& core() const { return core_; }
   const Stats& stats() const { return stats_; }
   const Settings& settings() const { return settings_; }
@@ -83,11 +84,7 @@ class ArbiterService {
   std::string Summary() const;
 
  private:
-  struct Pending {
-    std::optional<StumbleEvent> event;
-    std::optional<HumanPrediction> prediction;
-    double first_seen_s = 0;
-  };
+  using Joiner = online::RoundJoiner<StumbleEvent, HumanPrediction>;
   struct Round {
     StumbleEvent event;
     HumanPrediction prediction;
@@ -101,22 +98,13 @@ class ArbiterService {
 
   void TakeInputs(double now_s);
   void TakeResults();
-  void OnEvent(const StumbleEvent& event, double now_s);
-  void OnPrediction(const HumanPrediction& prediction, double now_s);
-  void Expire(double now_s);
+  // Logs a malformed input, then does what the joiner's notices say.
+  void Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t request_id, std::uint32_t trial_id);
+  void Handle(std::vector<online::JoinNotice>& notices);
   void StartNextRound();
   void FinishRound(double now_s);
-  // Writes a fallback for a round that never started and marks it done.
-  void FallBack(std::uint64_t request_id, std::uint32_t trial_id, std::int32_t step, double kh_model,
-                const std::string& reason);
   void WriteCommand(const KneeCommand& command);
   void BadInput(const std::string& message);
-  bool Seen(std::uint64_t request_id) const;  // started or answered already
-  void MarkSeen(std::uint64_t request_id);
-  Pending& PendingFor(std::uint64_t request_id, double now_s);
-  // Removes the unjoined round `it`, answering its event with the fallback "no
-  // HumanPrediction " + `why`.
-  void Drop(std::map<std::uint64_t, Pending>::iterator it, const std::string& why);
 
   online::ArbiterCore core_;
   transport::Reader<StumbleEvent> events_;
@@ -127,9 +115,8 @@ class ArbiterService {
   transport::HealthPublisher* health_;
   Settings settings_;
   Stats stats_;
+  Joiner joiner_;
   std::optional<Round> round_;
-  std::map<std::uint64_t, Pending> pending_;
-  std::deque<std::uint64_t> seen_;  ///< the last kSeenKept round ids started or answered
   bool degraded_ = false;
   LogLimiter warn_limit_;
 };

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "triprtd/config/biped_params.h"
 #include "triprtd/bundle/manifest.h"
 #include "triprtd/gait/gait_io.h"
 
@@ -58,10 +59,10 @@ const gait::Gait& Bundle::GaitOf(int step) const {
 
 Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals) {
   Bundle b;
-  Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(options.config);
+  Result<config::OfflineConfig> config = config::LoadOfflineConfig(options.config);
   if (!config) return std::unexpected(config.error());
   b.config = *config;
-  Result<biped::BipedParams> params = biped::LoadBipedParams(b.config.params_file, b.config.parameter_set);
+  Result<biped::BipedParams> params = config::LoadBipedParams(b.config.params_file, b.config.parameter_set);
   if (!params) return std::unexpected(params.error());
   Result<online::PlanningContext> planning = online::PlanningContext::Load(options.bundle, *params, subintervals);
   if (!planning) return std::unexpected(planning.error());

@@ -15,7 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "offline_config.h"
+#include "triprtd/config/offline_config.h"
 #include "triprtd/common/result.h"
 #include "triprtd/gait/gait.h"
 #include "triprtd/online/planning_context.h"
@@ -54,7 +54,7 @@ Result<ServiceRuntime> StartService(const ServiceOptions& options, const std::st
 
 /// The offline bundle as services need it.
 struct Bundle {
-  offline::OfflineConfig config;
+  config::OfflineConfig config;
   std::unique_ptr<online::PlanningContext> planning;  ///< model, fits, target sets, reach
   std::vector<gait::Gait> gaits;                      ///< indexed by fit.gait_index
   const gait::Gait& GaitOf(int step) const;

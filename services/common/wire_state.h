@@ -61,11 +61,4 @@ inline StumbleEvent ToStumbleEvent(const biped::BipedState& x, unsigned trial_id
   return e;
 }
 
-inline bool AllFinite(const SensorState& s) {
-  for (int i = 0; i < 5; ++i) {
-    if (!std::isfinite(s.q_rad()[i]) || !std::isfinite(s.qd_rad_s()[i])) return false;
-  }
-  return std::isfinite(s.t_s());
-}
-
 }  // namespace triprtd::services

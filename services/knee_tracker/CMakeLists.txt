@@ -1,4 +1,4 @@
-add_library(triprtd_knee_tracker_service STATIC knee_tracker_core.cc knee_tracker_service.cc)
+add_library(triprtd_knee_tracker_service STATIC knee_wire.cc knee_tracker_service.cc)
 target_include_directories(triprtd_knee_tracker_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_knee_tracker_service PUBLIC triprtd_service_support)
 triprtd_apply_warnings(triprtd_knee_tracker_service)

@@ -23,12 +23,12 @@ Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bun
 KneeTrackerService::KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands,
                                        transport::Reader<SensorState> states, transport::Writer<KneeTorque> torques,
                                        transport::HealthPublisher* health, Settings settings)
-    : core_(bundle, settings.envelope), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
+    : core_(knee_wire::StepsOf(bundle), settings.envelope), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
       health_(health), settings_(settings) {}
 
 void KneeTrackerService::TakeCommands() {
   for (const KneeCommand& c : commands_.Take()) {
-    if (Result<void> ok = core_.Accept(c); !ok) {
+    if (Result<void> ok = core_.Accept(knee_wire::FromWire(c)); !ok) {
       spdlog::warn("knee_tracker: {}", ok.error().message);
       if (health_) health_->ReportError(ok.error().message);
     } else {
@@ -60,8 +60,8 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
         if (health_) health_->ReportError(m);
       }
     }
-    KneeTrackerCore::Source source;
-    const KneeTorque torque = core_.Torque(s, &source);
+    const online::KneeTorqueData t = core_.Torque(knee_wire::FromWire(s));
+    const KneeTorque torque = knee_wire::ToWire(t);
     // Clamped to the torque limit: once per trial on Health (every tick would flood it at 1 kHz).
     if (torque.saturated() && (!saturation_reported_ || torque.trial_id() != saturated_trial_)) {
       saturation_reported_ = true;
@@ -71,7 +71,7 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
       spdlog::warn("knee_tracker: {}", m);
       if (health_) health_->ReportError(m);
     }
-    if (source == KneeTrackerCore::Source::kBadState && health_) {
+    if (t.source == online::TorqueSource::kBadState && health_) {
       health_->ReportError("SensorState tick " + std::to_string(s.tick()) + " has non-finite fields: passive knee");
     }
     if (Result<void> ok = torques_.Write(torque); !ok) {
@@ -91,7 +91,7 @@ void KneeTrackerService::Run(transport::StopSignal& stop) {
     if (gate.Opens()) AnnounceReady(health_, "serving");
     Poll(std::chrono::milliseconds(50));
   }
-  const KneeTrackerCore::Stats& s = core_.stats();
+  const online::KneeTrackerCore::Stats& s = core_.stats();
   spdlog::info("knee_tracker: {} commands ({} rejected), {} ticks: {} recovery, {} nominal, {} stale, {} unknown "
                "request, {} bad states, {} saturated",
                s.commands, s.rejected, s.ticks, s.recovery_ticks, s.nominal_ticks, s.stale_ticks,

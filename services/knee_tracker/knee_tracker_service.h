@@ -10,7 +10,7 @@
 #include <memory>
 #include <optional>
 
-#include "knee_tracker_core.h"
+#include "knee_wire.h"
 #include "triprtd/transport/endpoint.h"
 
 namespace triprtd::services {
@@ -27,14 +27,14 @@ class KneeTrackerService {
   void Run(transport::StopSignal& stop);
   /// Handles what has arrived, waiting up to `timeout` for a SensorState; false if none came.
   bool Poll(std::chrono::nanoseconds timeout);
-  const KneeTrackerCore& core() const { return core_; }
+  const online::KneeTrackerCore& core() const { return core_; }
 
  private:
   KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands, transport::Reader<SensorState> states,
                      transport::Writer<KneeTorque> torques, transport::HealthPublisher* health, Settings settings);
   void TakeCommands();
 
-  KneeTrackerCore core_;
+  online::KneeTrackerCore core_;
   transport::Reader<KneeCommand> commands_;
   transport::Reader<SensorState> states_;
   transport::Writer<KneeTorque> torques_;

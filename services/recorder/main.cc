@@ -60,113 +60,127 @@ std::map<std::string, std::string> RecordingMetadata(const services::ServiceOpti
   return m;
 }
 
+struct RecorderOptions {
+  services::ServiceOptions service;
+  std::string out;
+  std::vector<std::string> patterns{".*"};
+  std::uint64_t split_bytes = 0;
+  double split_seconds = 0, duration_s = 0;
+  std::uint64_t chunk_bytes = 1u << 20;
+  int zstd_level = 3, batch_ms = 5;
+  bool no_compression = false, overwrite = false;
+  std::string stats_file, await_writers;
+};
+
+void AddOptions(CLI::App& app, RecorderOptions* o) {
+  services::AddServiceOptions(app, &o->service, /*bundle_options=*/true);
+  app.add_option("--out", o->out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
+  app.add_option("--topics", o->patterns, "topic names or regexes (full match), any number")->capture_default_str();
+  app.add_option("--split-bytes", o->split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
+      ->capture_default_str();
+  app.add_option("--split-seconds", o->split_seconds, "start a new file past this much recorded time [s]; 0: never")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", o->duration_s, "stop after this long [s]; 0: at SIGINT/SIGTERM")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--chunk-bytes", o->chunk_bytes, "uncompressed bytes per MCAP chunk")->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30));
+  app.add_option("--zstd-level", o->zstd_level, "zstd compression level of the chunks")->capture_default_str()
+      ->check(CLI::Range(1, 19));
+  app.add_flag("--no-compression", o->no_compression, "write uncompressed chunks");
+  app.add_option("--batch-ms", o->batch_ms, "take what the readers hold every this many ms")->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--await-writers", o->await_writers,
+                 "Say HEALTH_OK only once these topics have writers: TOPIC[*count],... (e.g. StumbleEvent,PlanResult*10; "
+                 "a driver that waits for the recorder's Health then loses no first sample; default: OK at once)");
+  app.add_flag("--overwrite", o->overwrite, "replace an existing recording of that name (else refuse to start)");
+  app.add_option("--stats-file", o->stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
+}
+
+services::RecordingOptions RecordingOptionsOf(const RecorderOptions& o) {
+  services::RecordingOptions r;
+  r.out = o.out;
+  r.split_bytes = o.split_bytes;
+  r.split_seconds = o.split_seconds;
+  r.mcap.chunk_size = o.chunk_bytes;
+  r.mcap.compress = !o.no_compression;
+  r.mcap.zstd_level = o.zstd_level;
+  r.metadata = RecordingMetadata(o.service, o.patterns);
+  return r;
+}
+
+// Records until stopped (or --duration), then logs and writes the statistics.
+Result<void> Record(services::RecorderService& service, services::ServiceRuntime& rt, const RecorderOptions& o) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = CpuSeconds();
+  Result<void> ran = service.Run(*rt.stop, std::chrono::duration<double>(o.duration_s),
+                                 std::chrono::milliseconds(o.batch_ms));
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double cpu_s = CpuSeconds() - cpu_start;
+  const services::Recording& rec = service.recording();
+  std::uint64_t total = 0;
+  nlohmann::json counts = nlohmann::json::object();
+  nlohmann::json per_topic = nlohmann::json::object();
+  for (const auto& [topic, t] : rec.totals()) {
+    counts[topic] = t.messages;
+    per_topic[topic] = {{"messages", t.messages}, {"bytes", t.bytes}, {"first_ns", t.first_log_time_ns},
+                        {"last_ns", t.last_log_time_ns}};
+    total += t.messages;
+  }
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& f : rec.files()) files.push_back(f.string());
+  spdlog::info("recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), {:.2f} s CPU in "
+               "{:.1f} s", total, service.received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
+  if (!o.stats_file.empty()) {
+    nlohmann::json stats{{"counts", counts},           {"recorded", total},   {"received", service.received()},
+                         {"payload_bytes", rec.bytes()}, {"files", files},      {"cpu_s", cpu_s},
+                         {"wall_s", wall_s},             {"ok", ran.has_value()},
+                         {"log_span_s", rec.log_span_s()}, {"topics", per_topic}};
+    std::ofstream(o.stats_file) << stats.dump(2) << "\n";
+  }
+  return ran;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string name = "recorder";
   CLI::App app{"TRIP-RTD recorder: records DDS topics (serialized payloads, verbatim) into MCAP files"};
-  services::ServiceOptions options;
-  services::AddServiceOptions(app, &options, /*bundle_options=*/true);
-  std::string out;
-  std::vector<std::string> patterns{".*"};
-  std::uint64_t split_bytes = 0;
-  double split_seconds = 0;
-  double duration_s = 0;
-  std::uint64_t chunk_bytes = 1u << 20;
-  int zstd_level = 3;
-  bool no_compression = false;
-  std::string stats_file;
-  bool overwrite = false;
-  int batch_ms = 5;
-  std::string await_writers;
-  app.add_option("--out", out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
-  app.add_option("--topics", patterns, "topic names or regexes (full match), any number")->capture_default_str();
-  app.add_option("--split-bytes", split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
-      ->capture_default_str();
-  app.add_option("--split-seconds", split_seconds, "start a new file past this much recorded time [s]; 0: never")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--duration", duration_s, "stop after this long [s]; 0: at SIGINT/SIGTERM")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--chunk-bytes", chunk_bytes, "uncompressed bytes per MCAP chunk")->capture_default_str()
-      ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30));
-  app.add_option("--zstd-level", zstd_level, "zstd compression level of the chunks")->capture_default_str()
-      ->check(CLI::Range(1, 19));
-  app.add_flag("--no-compression", no_compression, "write uncompressed chunks");
-  app.add_option("--batch-ms", batch_ms, "take what the readers hold every this many ms")->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--await-writers", await_writers,
-                 "Say HEALTH_OK only once these topics have writers: TOPIC[*count],... (e.g. StumbleEvent,PlanResult*10; "
-                 "a driver that waits for the recorder's Health then loses no first sample; default: OK at once)");
-  app.add_flag("--overwrite", overwrite, "replace an existing recording of that name (else refuse to start)");
-  app.add_option("--stats-file", stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
+  RecorderOptions o;
+  AddOptions(app, &o);
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
 
   const std::filesystem::path first_file =
-      split_bytes > 0 || split_seconds > 0 ? services::SplitFileName(out, 0) : std::filesystem::path(out);
-  if (!overwrite && std::filesystem::exists(first_file)) {
+      o.split_bytes > 0 || o.split_seconds > 0 ? services::SplitFileName(o.out, 0) : std::filesystem::path(o.out);
+  if (!o.overwrite && std::filesystem::exists(first_file)) {
     return services::Refuse(name, "--out: " + first_file.string() + " exists (--overwrite replaces it)");
   }
-  auto topics = services::SelectTopics(patterns);
+  auto topics = services::SelectTopics(o.patterns);
   if (!topics) return services::Refuse(name, topics.error().message);
   std::vector<services::AwaitedWriters> await;
-  if (!await_writers.empty()) {
-    auto parsed = services::ParseAwaitedWriters(await_writers, *topics);
+  if (!o.await_writers.empty()) {
+    auto parsed = services::ParseAwaitedWriters(o.await_writers, *topics);
     if (!parsed) return services::Refuse(name, "--await-writers: " + parsed.error().message);
     await = std::move(*parsed);
   }
-  services::RecordingOptions recording_options;
-  recording_options.out = out;
-  recording_options.split_bytes = split_bytes;
-  recording_options.split_seconds = split_seconds;
-  recording_options.mcap.chunk_size = chunk_bytes;
-  recording_options.mcap.compress = !no_compression;
-  recording_options.mcap.zstd_level = zstd_level;
-  recording_options.metadata = RecordingMetadata(options, patterns);
   try {
-    Result<services::ServiceRuntime> rt = services::StartService(options, name);
+    Result<services::ServiceRuntime> rt = services::StartService(o.service, name);
     if (!rt) return services::Refuse(name, rt.error().message);
-    auto recording = services::Recording::Open(recording_options);
+    auto recording = services::Recording::Open(RecordingOptionsOf(o));
     if (!recording) return services::Refuse(name, recording.error().message);
     // The raw readers on a participant of their own: the Health publisher's typed Health
     // endpoint and a raw Health reader cannot share one (one TopicDataType per type name).
-    auto raw = rt->factory->Create(options.profile, options.domain);
+    auto raw = rt->factory->Create(o.service.profile, o.service.domain);
     if (!raw) return services::Refuse(name, raw.error().message);
     auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording), rt->health.get(),
                                                     std::move(await));
     if (!service) return services::Refuse(name, service.error().message);
     std::string names;
     for (const auto* t : *topics) names.append(" ").append(t->topic);
-    spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", options.domain, options.profile, names, out);
-    const auto wall_start = std::chrono::steady_clock::now();
-    const double cpu_start = CpuSeconds();
-    Result<void> ran = (*service)->Run(*rt->stop, std::chrono::duration<double>(duration_s),
-                                     std::chrono::milliseconds(batch_ms));
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    const double cpu_s = CpuSeconds() - cpu_start;
-    const services::Recording& rec = (*service)->recording();
-    std::uint64_t total = 0;
-    nlohmann::json counts = nlohmann::json::object();
-    nlohmann::json per_topic = nlohmann::json::object();
-    for (const auto& [topic, t] : rec.totals()) {
-      counts[topic] = t.messages;
-      per_topic[topic] = {{"messages", t.messages}, {"bytes", t.bytes}, {"first_ns", t.first_log_time_ns},
-                          {"last_ns", t.last_log_time_ns}};
-      total += t.messages;
-    }
-    nlohmann::json files = nlohmann::json::array();
-    for (const auto& f : rec.files()) files.push_back(f.string());
-    spdlog::info("recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), {:.2f} s CPU in "
-                 "{:.1f} s", total, (*service)->received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
-    if (!stats_file.empty()) {
-      nlohmann::json stats{{"counts", counts},           {"recorded", total},   {"received", (*service)->received()},
-                           {"payload_bytes", rec.bytes()}, {"files", files},      {"cpu_s", cpu_s},
-                           {"wall_s", wall_s},             {"ok", ran.has_value()},
-                           {"log_span_s", rec.log_span_s()}, {"topics", per_topic}};
-      std::ofstream(stats_file) << stats.dump(2) << "\n";
-    }
-    if (!ran) {
+    spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", o.service.domain, o.service.profile,
+                 names, o.out);
+    if (Result<void> ran = Record(**service, *rt, o); !ran) {
       spdlog::critical("recorder: {}", ran.error().message);
       return 1;
     }

@@ -1,6 +1,7 @@
-add_library(triprtd_simulator_service STATIC dds_link.cc deployment_report.cc soak_monitor.cc)
+# The simulator's DDS side (the plant in lockstep, the planning rounds, the real-time study, the
+# deployment's summary); its driver, triprtd_simulator, is built in tools/experiment, beside
+# the report it writes.
+add_library(triprtd_simulator_service STATIC dds_link.cc deployment_report.cc real_time_study.cc soak_monitor.cc)
 target_include_directories(triprtd_simulator_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_simulator_service PUBLIC triprtd_service_support triprtd::experiment nlohmann_json::nlohmann_json)
 triprtd_apply_warnings(triprtd_simulator_service)
-triprtd_cc_binary(NAME triprtd_simulator SRCS main.cc DEPS triprtd_simulator_service)
-triprtd_cc_binary(NAME triprtd_latency_bench SRCS latency_bench.cc DEPS triprtd_simulator_service)

@@ -1,5 +1,5 @@
 #pragma once
-/// What the deployment adds to the experiment's report: latencies measured over DDS, and the
+/// What the deployment adds to the experiment's report (tools/experiment/dds_report.h writes it): latencies measured over DDS, and the
 /// comparison of its decisions with the in-process planner (DESIGN.md §5: in deterministic
 /// mode the deployment must decide exactly what the in-process run decides).
 
@@ -7,8 +7,6 @@
 #include <map>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "dds_link.h"
 
@@ -42,7 +40,5 @@ DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::Exp
 void CompareWithInProcess(const biped::BipedModel& model, const std::vector<experiment::StepLengthInputs>& steps,
                           const experiment::ExperimentSettings& settings, const DdsExperimentLink& link,
                           const experiment::ExperimentResult& result, DeploymentSummary* summary);
-nlohmann::json ToJson(const DeploymentSummary& s);
-std::string ToMarkdown(const DeploymentSummary& s);
 
 }  // namespace triprtd::services

@@ -26,10 +26,10 @@ triprtd_fuzz_target(NAME mcap_reader SRCS mcap_reader_fuzz.cc DEPS triprtd::mcap
 
 # YAML configs: the loader of each tool's config file.
 set(config_loaders offline simulate system biped_params)
-set(config_deps_offline triprtd_offline_support)
+set(config_deps_offline triprtd::config)
 set(config_deps_simulate triprtd_simulate_support)
-set(config_deps_system triprtd::common)  # the launcher's loader is part of its binary
-set(config_deps_biped_params triprtd::biped)
+set(config_deps_system triprtd::config)  # the launcher's loader is part of its binary
+set(config_deps_biped_params triprtd::config)
 set(config_seeds_offline ${PROJECT_SOURCE_DIR}/deploy/config/offline.yaml)
 set(config_seeds_simulate ${PROJECT_SOURCE_DIR}/deploy/config/simulate_demo.yaml
     ${PROJECT_SOURCE_DIR}/tests/fixtures/simulate_typo.yaml

@@ -8,13 +8,13 @@
 #include "fuzz_support.h"
 
 #if TRIPRTD_FUZZ_CONFIG == 1
-#include "offline_config.h"
+#include "triprtd/config/offline_config.h"
 #elif TRIPRTD_FUZZ_CONFIG == 2
 #include "simulate_config.h"
 #elif TRIPRTD_FUZZ_CONFIG == 3
 #include "system_config.h"
 #elif TRIPRTD_FUZZ_CONFIG == 4
-#include "triprtd/biped/params.h"
+#include "triprtd/config/biped_params.h"
 #else
 #error "TRIPRTD_FUZZ_CONFIG must name a loader (1..4)"
 #endif
@@ -22,14 +22,14 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path file = triprtd::fuzz::WriteInput(data, size, "config.yaml");
 #if TRIPRTD_FUZZ_CONFIG == 1
-  (void)triprtd::offline::LoadOfflineConfig(file);
+  (void)triprtd::config::LoadOfflineConfig(file);
 #elif TRIPRTD_FUZZ_CONFIG == 2
   (void)triprtd::simulate::LoadSimulateConfig(file);
 #elif TRIPRTD_FUZZ_CONFIG == 3
   // No binary directories: binaries resolve through $PATH or fail, which is what is checked.
   (void)triprtd::launch::LoadSystemConfig(file, triprtd::launch::LoadOptions{});
 #elif TRIPRTD_FUZZ_CONFIG == 4
-  (void)triprtd::biped::LoadBipedParams(file, "rabbit");
+  (void)triprtd::config::LoadBipedParams(file, "rabbit");
 #endif
   return 0;
 }

@@ -23,7 +23,7 @@
 #include "fuzz_support.h"
 #include "fuzz_topics.h"
 #include "human_prediction/wire.h"
-#include "knee_tracker/knee_tracker_core.h"
+#include "knee_tracker/knee_wire.h"
 #include "planner_worker/wire.h"
 #include "triprtd/gait/gait_io.h"
 #include "triprtd/online/arbiter_core.h"
@@ -81,7 +81,7 @@ const services::Bundle& FixtureBundle() {
   static const services::Bundle* bundle = [] {
     auto* b = new services::Bundle;
     const std::filesystem::path src = SourceDir();
-    Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(src / "deploy/config/offline.yaml");
+    Result<config::OfflineConfig> config = config::LoadOfflineConfig(src / "deploy/config/offline.yaml");
     Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(src / "tests/fixtures/fits_rabbit.json");
     Result<std::vector<targetset::TargetSet>> sets = targetset::LoadTargetSets(src / "tests/fixtures/targetsets_rabbit.json");
     Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(src / "tests/fixtures/gait_0439.json");
@@ -122,8 +122,8 @@ const services::Bundle& FixtureBundle() {
   return core.Handle(request);
 }
 
-[[maybe_unused]] services::KneeTrackerCore& Tracker() {
-  static services::KneeTrackerCore* core = new services::KneeTrackerCore(FixtureBundle());
+[[maybe_unused]] online::KneeTrackerCore& Tracker() {
+  static online::KneeTrackerCore* core = new online::KneeTrackerCore(services::knee_wire::StepsOf(FixtureBundle()));
   return *core;
 }
 
@@ -151,8 +151,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   SensorState s;
   if (!DecodeChecked(data, size, &s)) return 0;
   (void)services::ToBipedState(s);
-  (void)services::AllFinite(s);
-  (void)Tracker().Torque(s);
+  (void)services::knee_wire::ToWire(Tracker().Torque(services::knee_wire::FromWire(s)));
 #elif TRIPRTD_FUZZ_TOPIC == 2  // StumbleEvent: arbiter (starts a round), human prediction
   StumbleEvent e;
   if (!DecodeChecked(data, size, &e)) return 0;
@@ -196,12 +195,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif TRIPRTD_FUZZ_TOPIC == 7  // KneeCommand: knee tracker
   KneeCommand c;
   if (!DecodeChecked(data, size, &c)) return 0;
-  (void)Tracker().Accept(c);
+  (void)Tracker().Accept(services::knee_wire::FromWire(c));
   SensorState s = services::ToSensorState(biped::BipedState{}, c.trial_id(), c.valid_from_tick(), 0.01, c.request_id());
   const StumbleEvent e = FixtureEvent();
   s.q_rad(e.q0_rad());
   s.qd_rad_s(e.qd0_rad_s());
-  (void)Tracker().Torque(s);
+  (void)services::knee_wire::ToWire(Tracker().Torque(services::knee_wire::FromWire(s)));
 #elif TRIPRTD_FUZZ_TOPIC == 8  // KneeTorque: simulator
   KneeTorque t;
   (void)DecodeChecked(data, size, &t);

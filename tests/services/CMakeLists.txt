@@ -19,7 +19,7 @@ triprtd_cc_test(NAME services_readiness_test
   SRCS common/readiness_test.cc
   DEPS triprtd_service_support)
 triprtd_cc_test(NAME services_knee_tracker_test
-  SRCS knee_tracker/knee_tracker_core_test.cc knee_tracker/knee_tracker_service_test.cc
+  SRCS knee_tracker/knee_wire_test.cc knee_tracker/knee_tracker_service_test.cc
   DEPS triprtd_knee_tracker_service)
 triprtd_cc_test(NAME services_soak_monitor_test
   SRCS simulator/soak_monitor_test.cc

@@ -18,8 +18,9 @@ replay="$8"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-# A domain of its own (1..232), away from the in-process tests' pid-derived ones by chance only.
-domain=$(( 1 + ($$ * 7 + 101) % 232 ))
+# A domain of its own, from the tests' allocator.
+source "$(dirname "$0")/../support/dds_domain.sh"
+triprtd_allocate_domains 1
 
 expect_help() {  # <binary>
   "$1" --help >"$work/help" 2>&1 || fail "$1 --help exited $?"

@@ -1,11 +1,14 @@
 #pragma once
-/// Shared helpers for DDS tests: the project's profile files, a per-process domain id (ctest
-/// runs every test case as its own process, in parallel), template filling, /dev/shm scans.
+/// Shared helpers for DDS tests: the project's profile files, a per-process domain id from the
+/// tests' allocator (ctest runs every test case as its own process, in parallel), template filling, /dev/shm scans.
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -26,10 +29,30 @@ inline std::filesystem::path SourceDir() {
 
 inline std::filesystem::path ProfilesFile() { return SourceDir() / "deploy" / "dds" / "profiles.xml"; }
 
-/// 1..232 from the process id: parallel test processes do not discover each other (domain
-/// 0 is left to real deployments).
+/// This test process's domain id in 1..232, from the allocator every test shares
+/// (tests/support/dds_domain.sh): the id's lock file under $TRIPRTD_DOMAIN_LOCKS (default
+/// /tmp/triprtd_dds_domains) is held with flock until the process exits, so test processes
+/// that ctest runs side by side never share a domain. The search starts at a pid-dependent id.
+/// Domain 0 is left to real deployments.
 inline std::uint32_t TestDomainId() {
-  return 1 + static_cast<std::uint32_t>(getpid()) % transport::kMaxDomainId;
+  static const std::uint32_t id = [] {
+    const char* env = std::getenv("TRIPRTD_DOMAIN_LOCKS");
+    const std::filesystem::path dir = env != nullptr && *env != '\0' ? env : "/tmp/triprtd_dds_domains";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const std::uint32_t n = transport::kMaxDomainId;
+    for (std::uint32_t tries = 0; tries < n; ++tries) {
+      const std::uint32_t candidate = 1 + (static_cast<std::uint32_t>(getpid()) + tries) % n;
+      const std::string file = (dir / (std::to_string(candidate) + ".lock")).string();
+      const int fd = open(file.c_str(), O_CREAT | O_WRONLY | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (flock(fd, LOCK_EX | LOCK_NB) == 0) return candidate;  // held (fd kept) until exit
+      close(fd);
+    }
+    ADD_FAILURE() << "no free DDS domain id in 1.." << n << " (locks in " << dir << ")";
+    std::abort();
+  }();
+  return id;
 }
 
 inline constexpr std::chrono::seconds kTimeout{10};

@@ -19,14 +19,15 @@ bundle_dir="$2"
 cd "$src"
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 config="$bundle_dir/offline.yaml"
-domain=$((1 + ($$ * 13 + 57) % 232))
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 10  # one per target below (run_target moves on to the next)
 worker="$build/services/planner_worker/triprtd_planner_worker"
 arbiter="$build/services/arbiter/triprtd_arbiter"
 prediction="$build/services/human_prediction/triprtd_human_prediction"
 tracker="$build/services/knee_tracker/triprtd_knee_tracker"
 recorder="$build/services/recorder/triprtd_recorder"
-simulator="$build/services/simulator/triprtd_simulator"
-bench="$build/services/simulator/triprtd_latency_bench"
+simulator="$build/tools/experiment/triprtd_simulator"
+bench="$build/tools/bench/triprtd_latency_bench"
 injector="$build/tests/system/triprtd_bad_input"
 replay="$build/tools/replay/triprtd_replay"
 
@@ -118,7 +119,7 @@ run_target() {  # <target> <ready line pattern> <summary line pattern> <binary> 
     fail "$target printed a crash"
   fi
   echo "[ summary ] $(grep "$summary" "$log" | tail -n 1)"
-  domain=$((domain % 232 + 1))
+  domain=$((domain + 1))
 }
 run_target planner_worker serving stopping "$worker" --worker-id 0 --subintervals 10 --bundle "$bundle_dir/bundle" --config "$config"
 run_target arbiter serving stopping "$arbiter" --workers 1 --deadline-ms 300 --startup-wait-ms 0

@@ -15,7 +15,8 @@ build="$1"
 bundle_dir="$2"
 delay_ms="${3:-500}"
 cd "$src"
-domain=$((130 + $$ % 60))  # the tracker is on domain + 1
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 2  # the tracker is on domain + 1
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 bridge="$build/tests/system/triprtd_command_delay_bridge"
 launch="$build/tools/launch/triprtd_launch"

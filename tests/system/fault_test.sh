@@ -25,7 +25,8 @@ stumbles=120  # 2 step lengths x 10 K_h x (deterministic + 5 real-time latencies
 cd "$src"
 # TRIPRTD_KEEP=DIR keeps the scratch folder (logs, status, the bridge's per-round report) there.
 if [ -n "${TRIPRTD_KEEP:-}" ]; then trap 'rm -rf "$TRIPRTD_KEEP"; cp -r "$work" "$TRIPRTD_KEEP"; rm -rf "$work"' EXIT; fi
-domain=$((100 + $$ % 100))  # the workers are on domain + 1
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 2  # the workers are on domain + 1
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 bridge="$build/tests/system/triprtd_fault_bridge"
 launch="$build/tools/launch/triprtd_launch"

@@ -27,7 +27,8 @@ launch="$build/tools/launch/triprtd_launch"
 replay="$build/tools/replay/triprtd_replay"
 compare="$build/tests/system/compare_decisions"
 fixture="$src/tests/fixtures/replay_stumble.mcap"
-domain=$((20 + $$ % 80))
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1
 mkdir -p "$work/logs"
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 

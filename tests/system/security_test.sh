@@ -46,7 +46,8 @@ replay="$build/tools/replay/triprtd_replay"
 tracker_bin="$build/services/knee_tracker/triprtd_knee_tracker"
 fixture="$src/tests/fixtures/replay_stumble.mcap"
 profiles="$src/deploy/dds/profiles.xml"
-domain=$((20 + ($$ + 37) % 80))  # replay_test.sh uses 20 + $$ % 80: shifted, and both lock system_cpu
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1
 command -v openssl >/dev/null || { echo "SKIP: openssl not installed (deploy/security/make_security.sh needs it)"; exit 77; }
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 source "$src/tests/support/dds_shm.sh"

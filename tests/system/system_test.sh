@@ -17,7 +17,8 @@ bundle_dir="$2"
 case_name="$3"
 cd "$src"
 PATH="$PATH:/usr/sbin:/sbin"
-domain=$((100 + $$ % 100))
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1
 export TRIPRTD_OUT="$work"  # the system file's recorder writes below it
 [ -s "$bundle_dir/bundle/manifest.json" ] || fail "no small bundle in $bundle_dir (the system.bundle test makes it)"
 

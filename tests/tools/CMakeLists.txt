@@ -12,5 +12,6 @@ add_test(NAME tools.offline_stumbles
           $<TARGET_FILE:triprtd_experiment_cli>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.offline_stumbles PROPERTIES TIMEOUT 600)
+add_subdirectory(experiment)
 add_subdirectory(launch)
 add_subdirectory(replay)

@@ -4,7 +4,7 @@
 
 #include <cstdio>
 #include <exception>
-#include <fstream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
@@ -12,136 +12,150 @@
 #define TRIPRTD_PLOT_DIR "tools/plot"
 #endif
 
-#include "offline_config.h"
+#include "report.h"
 #include "report_plots.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/bundle/manifest.h"
 #include "triprtd/common/file_io.h"
+#include "triprtd/config/biped_params.h"
+#include "triprtd/config/offline_config.h"
 #include "triprtd/experiment/experiment.h"
 #include "triprtd/gait/gait_io.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set_io.h"
 
+namespace triprtd {
+namespace {
+
+struct Options {
+  std::string config_file = "deploy/config/offline.yaml", bundle_dir = "out/bundle", out_dir = "out/report";
+  std::string scenario, plot_dir = TRIPRTD_PLOT_DIR;
+  bool in_process = false, no_ipopt = false, no_plots = false;
+  experiment::ExperimentSettings settings;
+};
+
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_flag("--in-process", o->in_process, "Solve the planner subproblems in this process (no DDS)")->required();
+  app.add_option("--config", o->config_file, "Offline pipeline config (YAML): the toe-catch settings")->capture_default_str();
+  app.add_option("--bundle", o->bundle_dir, "Artifact bundle directory")->capture_default_str();
+  app.add_option("--out", o->out_dir, "Folder for report.json and report.md")->capture_default_str();
+  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
+  app.add_option("--oracle-grid", o->settings.oracle_grid, "k_p values of the oracle per K_h (0: none)")->capture_default_str();
+  app.add_option("--deadline", o->settings.ipopt_settings.deadline, "Ipopt deadline per subproblem [s]")->capture_default_str();
+  app.add_option("--seed", o->settings.seed, "Seed of the sampled k_h")->capture_default_str();
+  app.add_flag("--no-ipopt", o->no_ipopt, "Skip the Ipopt comparison");
+  app.add_flag("--no-plots", o->no_plots, "Skip Fig. 2b and Fig. 3");
+  app.add_option("--plot-dir", o->plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
+  app.add_option("--scenario", o->scenario,
+                 "The stumbles scenario the bundle was built on, if not the config's (see triprtd_offline --scenario)");
+}
+
+// What the experiment runs on: the config (with the chosen scenario), the model and the
+// bundle's gaits, fits and target sets (each checked against the manifest), per step length.
+struct Inputs {
+  config::OfflineConfig config;
+  std::unique_ptr<biped::BipedModel> model;
+  std::vector<gait::Gait> gaits;
+  std::vector<stumble::StepLengthFit> fits;
+  std::vector<targetset::TargetSet> targets;
+  std::vector<experiment::StepLengthInputs> steps;  // point into the above
+};
+
+Result<std::unique_ptr<Inputs>> LoadInputs(const Options& o) {
+  auto in = std::make_unique<Inputs>();
+  Result<config::OfflineConfig> c = config::LoadOfflineConfig(o.config_file);
+  if (!c) return std::unexpected(c.error());
+  if (!o.scenario.empty()) {
+    c = config::WithScenario(*c, o.scenario);
+    if (!c) return Fail("--scenario: " + c.error().message);
+  }
+  in->config = std::move(*c);
+  Result<bundle::Manifest> manifest = bundle::ReadManifest(o.bundle_dir);
+  if (!manifest) return Fail(manifest.error().message + " (run tools/main_job.sh or the offline stages first)");
+  for (const auto& [name, version] : {std::pair{gait::kGaitFileName, gait::kGaitFileFormatVersion},
+                                      std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
+                                      std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
+    if (Result<void> ok = bundle::VerifyFile(o.bundle_dir, *manifest, name, version); !ok) return std::unexpected(ok.error());
+  }
+  const std::filesystem::path dir(o.bundle_dir);
+  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(dir / gait::kGaitFileName);
+  if (!gaits) return std::unexpected(gaits.error());
+  Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(dir / stumble::kFitFileName);
+  if (!fits) return std::unexpected(fits.error());
+  Result<std::vector<targetset::TargetSet>> targets = targetset::LoadTargetSets(dir / targetset::kTargetSetFileName);
+  if (!targets) return std::unexpected(targets.error());
+  if (fits->size() != targets->size()) {
+    return Fail(o.bundle_dir + ": " + std::to_string(fits->size()) + " step lengths but " +
+                std::to_string(targets->size()) + " target sets");
+  }
+  Result<biped::BipedParams> params = config::LoadBipedParams(in->config.params_file, in->config.parameter_set);
+  if (!params) return std::unexpected(params.error());
+  in->model = std::make_unique<biped::BipedModel>(*params);
+  in->gaits = std::move(*gaits);
+  in->fits = std::move(*fits);
+  in->targets = std::move(*targets);
+  for (std::size_t s = 0; s < in->fits.size(); ++s) {
+    const int g = in->fits[s].gait_index;
+    if (g < 0 || g >= static_cast<int>(in->gaits.size())) {
+      return Fail("fits.json step " + std::to_string(s) + " names gait " + std::to_string(g) + ", not in gaits.json");
+    }
+    const double length = in->fits[s].step_length;
+    in->steps.push_back({&in->gaits[g], &in->fits[s], &in->targets[s], config::ToeCatchFor(in->config, length),
+                         config::KneeTrackingFor(in->config, length)});
+  }
+  return in;
+}
+
+int Refuse(const std::string& message, int code) {
+  std::fprintf(stderr, "triprtd_experiment: %s\n", message.c_str());
+  return code;
+}
+
+}  // namespace
+}  // namespace triprtd
+
 int main(int argc, char** argv) {
   using namespace triprtd;
   CLI::App app{"TRIP-RTD experiment: plan and simulate the paper's stumble trials on the bundle."};
-  std::string config_file = "deploy/config/offline.yaml", bundle_dir = "out/bundle", out_dir = "out/report";
-  bool in_process = false;
-  experiment::ExperimentSettings settings;
-  app.add_flag("--in-process", in_process, "Solve the planner subproblems in this process (no DDS)")->required();
-  app.add_option("--config", config_file, "Offline pipeline config (YAML): the toe-catch settings")->capture_default_str();
-  app.add_option("--bundle", bundle_dir, "Artifact bundle directory")->capture_default_str();
-  app.add_option("--out", out_dir, "Folder for report.json and report.md")->capture_default_str();
-  app.add_option("--sampled", settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--audit", settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
-  app.add_option("--oracle-grid", settings.oracle_grid, "k_p values of the oracle per K_h (0: none)")->capture_default_str();
-  app.add_option("--deadline", settings.ipopt_settings.deadline, "Ipopt deadline per subproblem [s]")->capture_default_str();
-  app.add_option("--seed", settings.seed, "Seed of the sampled k_h")->capture_default_str();
-  bool no_ipopt = false, no_plots = false;
-  std::string plot_dir = TRIPRTD_PLOT_DIR;
-  app.add_flag("--no-ipopt", no_ipopt, "Skip the Ipopt comparison");
-  app.add_flag("--no-plots", no_plots, "Skip Fig. 2b and Fig. 3");
-  app.add_option("--plot-dir", plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
-  std::string scenario;
-  app.add_option("--scenario", scenario,
-                 "The stumbles scenario the bundle was built on, if not the config's (see triprtd_offline --scenario)");
+  Options o;
+  AddOptions(app, &o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == 0) return app.exit(error);
-    std::fprintf(stderr, "triprtd_experiment: %s (see --help)\n", error.what());
-    return 2;
+    return Refuse(std::string(error.what()) + " (see --help)", 2);
   }
-  settings.ipopt = !no_ipopt;
+  o.settings.ipopt = !o.no_ipopt;
   try {
-    Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(config_file);
-    if (!config) {
-      std::fprintf(stderr, "triprtd_experiment: %s\n", config.error().message.c_str());
-      return 2;
-    }
-    if (!scenario.empty()) {
-      Result<offline::OfflineConfig> chosen = offline::WithScenario(*config, scenario);
-      if (!chosen) {
-        std::fprintf(stderr, "triprtd_experiment: --scenario: %s\n", chosen.error().message.c_str());
-        return 2;
-      }
-      config = std::move(chosen);
-    }
+    Result<std::unique_ptr<Inputs>> in = LoadInputs(o);
+    if (!in) return Refuse(in.error().message, 2);
     // Trials are judged at the full μ, under the scenario's contact physics.
-    settings.trial.strict_contact = config->stumble_run.strict_contact;
-    Result<bundle::Manifest> manifest = bundle::ReadManifest(bundle_dir);
-    if (!manifest) {
-      std::fprintf(stderr, "triprtd_experiment: %s (run tools/main_job.sh or the offline stages first)\n",
-                   manifest.error().message.c_str());
-      return 2;
-    }
-    for (const auto& [name, version] : {std::pair{gait::kGaitFileName, gait::kGaitFileFormatVersion},
-                                        std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
-                                        std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
-      if (Result<void> ok = bundle::VerifyFile(bundle_dir, *manifest, name, version); !ok) {
-        std::fprintf(stderr, "triprtd_experiment: %s\n", ok.error().message.c_str());
-        return 2;
-      }
-    }
-    Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(std::filesystem::path(bundle_dir) / gait::kGaitFileName);
-    Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(std::filesystem::path(bundle_dir) / stumble::kFitFileName);
-    Result<std::vector<targetset::TargetSet>> targets =
-        targetset::LoadTargetSets(std::filesystem::path(bundle_dir) / targetset::kTargetSetFileName);
-    for (const Error* e : {gaits ? nullptr : &gaits.error(), fits ? nullptr : &fits.error(), targets ? nullptr : &targets.error()}) {
-      if (e) {
-        std::fprintf(stderr, "triprtd_experiment: %s\n", e->message.c_str());
-        return 2;
-      }
-    }
-    if (fits->size() != targets->size()) {
-      std::fprintf(stderr, "triprtd_experiment: %s: %zu step lengths but %zu target sets\n", bundle_dir.c_str(),
-                   fits->size(), targets->size());
-      return 2;
-    }
-    Result<biped::BipedParams> params = biped::LoadBipedParams(config->params_file, config->parameter_set);
-    if (!params) {
-      std::fprintf(stderr, "triprtd_experiment: %s\n", params.error().message.c_str());
-      return 2;
-    }
-    const biped::BipedModel model(*params);
-    std::vector<experiment::StepLengthInputs> steps;
-    for (size_t s = 0; s < fits->size(); ++s) {
-      const int g = (*fits)[s].gait_index;
-      if (g < 0 || g >= static_cast<int>(gaits->size())) {
-        std::fprintf(stderr, "triprtd_experiment: fits.json step %zu names gait %d, not in gaits.json\n", s, g);
-        return 2;
-      }
-      steps.push_back({&(*gaits)[g], &(*fits)[s], &(*targets)[s], offline::ToeCatchFor(*config, (*fits)[s].step_length),
-                       offline::KneeTrackingFor(*config, (*fits)[s].step_length)});
-    }
+    o.settings.trial.strict_contact = (*in)->config.stumble_run.strict_contact;
+    const experiment::ExperimentSettings& settings = o.settings;
     std::printf("experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d audit k_h, oracle over %d k_p\n",
-                steps.size(), settings.subintervals, settings.subintervals, settings.ipopt ? " and Ipopt" : "",
+                (*in)->steps.size(), settings.subintervals, settings.subintervals, settings.ipopt ? " and Ipopt" : "",
                 settings.sampled_k_h, settings.audit_k_h, settings.oracle_grid);
-    const experiment::ExperimentResult result = experiment::RunExperiment(
-        model, steps, settings, [](int done, int total) {
+    const experiment::ExperimentResult result =
+        experiment::RunExperiment(*(*in)->model, (*in)->steps, settings, [](int done, int total) {
           if (done % 10 == 0 || done == total) {
             std::printf("  %d/%d K_h done\n", done, total);
             std::fflush(stdout);
           }
         });
-    std::filesystem::create_directories(out_dir);
-    const std::filesystem::path json = std::filesystem::path(out_dir) / "report.json";
-    const std::filesystem::path md = std::filesystem::path(out_dir) / "report.md";
-    if (Result<void> ok = WriteFileAtomically(json, experiment::ReportJson(result, settings)); !ok) {
-      std::fprintf(stderr, "triprtd_experiment: %s\n", ok.error().message.c_str());
-      return 1;
+    std::filesystem::create_directories(o.out_dir);
+    const std::filesystem::path json = std::filesystem::path(o.out_dir) / "report.json";
+    const std::filesystem::path md = std::filesystem::path(o.out_dir) / "report.md";
+    if (Result<void> ok = WriteFileAtomically(json, experiment::ReportJson(result, settings).dump(1) + "\n"); !ok) {
+      return Refuse(ok.error().message, 1);
     }
     const std::string report = experiment::ReportMarkdown(result, settings);
-    if (Result<void> ok = WriteFileAtomically(md, report); !ok) {
-      std::fprintf(stderr, "triprtd_experiment: %s\n", ok.error().message.c_str());
-      return 1;
-    }
-    if (!no_plots) experiment::MakeReportPlots(model, steps, result, settings, out_dir, plot_dir);
+    if (Result<void> ok = WriteFileAtomically(md, report); !ok) return Refuse(ok.error().message, 1);
+    if (!o.no_plots) experiment::MakeReportPlots(*(*in)->model, (*in)->steps, result, settings, o.out_dir, o.plot_dir);
     std::printf("%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
-                no_plots ? "" : (", plots in " + (std::filesystem::path(out_dir) / "plots").string()).c_str());
+                o.no_plots ? "" : (", plots in " + (std::filesystem::path(o.out_dir) / "plots").string()).c_str());
     return 0;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "triprtd_experiment: %s\n", error.what());
-    return 1;
+    return Refuse(error.what(), 1);
   }
 }

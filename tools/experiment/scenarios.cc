@@ -14,7 +14,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "offline_config.h"
+#include "triprtd/config/biped_params.h"
+#include "triprtd/config/offline_config.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/stumble/stumble_io.h"
 
@@ -41,7 +42,7 @@ double Median(std::vector<double> v) {
 }
 
 // Reads one "name=bundle_dir:report_dir" spec into a row; returns an error line or "".
-std::string Measure(const offline::OfflineConfig& config, const biped::BipedModel& model,
+std::string Measure(const config::OfflineConfig& config, const biped::BipedModel& model,
                     const std::string& spec, Row* row) {
   const size_t eq = spec.find('='), colon = spec.find(':', eq);
   if (eq == std::string::npos || colon == std::string::npos) {
@@ -117,12 +118,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "triprtd_scenarios: %s (see --help)\n", error.what());
     return 2;
   }
-  Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(config_file);
+  Result<config::OfflineConfig> config = config::LoadOfflineConfig(config_file);
   if (!config) {
     std::fprintf(stderr, "triprtd_scenarios: %s\n", config.error().message.c_str());
     return 2;
   }
-  Result<biped::BipedParams> params = biped::LoadBipedParams(config->params_file, config->parameter_set);
+  Result<biped::BipedParams> params = config::LoadBipedParams(config->params_file, config->parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_scenarios: %s\n", params.error().message.c_str());
     return 2;

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "Offline config for every service (replaces the file's)");
   app.add_option("--bin-dir", bin_dirs,
                  "Folder searched for service binaries before $PATH (repeatable; default: every "
-                 "folder of " TRIPRTD_BUILD_DIR "/services)");
+                 "folder of " TRIPRTD_BUILD_DIR "/services and " TRIPRTD_BUILD_DIR "/tools)");
   app.add_option("--on-failure", on_failure, "When a service exits unexpectedly: stop everything, or keep the rest")
       ->check(CLI::IsMember({"stop", "keep"}))->capture_default_str();
   app.add_option("--settle-ms", settle_ms, "Wait after the services before starting the driver [ms]")

@@ -8,25 +8,17 @@
 #include <set>
 #include <sstream>
 
-#include "triprtd/common/config.h"
+#include "triprtd/config/config_node.h"
 
 namespace triprtd::launch {
 namespace {
 
 namespace fs = std::filesystem;
+using config::ConfigError;
+using config::ConfigNode;
 
 constexpr std::uint32_t kMaxDomainId = 232;  // RTPS ports 7400 + 250·domain + … fit 16 bits
 constexpr const char* kNetnsDir = "/run/netns";  // where `ip netns add` puts its names
-
-// ConfigNode has no accessor for sequence entries. YAML::Node has reference semantics, so
-// the entry is aliased under the key "services[i]" of the (already key-checked) root: Child()
-// then gives a ConfigNode whose errors read "file:line: services[i].key: …".
-ConfigNode Entry(const ConfigNode& root, const ConfigNode& list, std::size_t i) {
-  const std::string key = "services[" + std::to_string(i) + "]";
-  YAML::Node alias = root.yaml();
-  alias[key] = list.yaml()[i];
-  return root.Child(key);
-}
 
 // "${VAR}" and "${VAR:-default}" from the environment, so one file serves runs whose
 // namespace names or output folders differ (tests suffix them with their pid).
@@ -65,17 +57,8 @@ std::string String(const ConfigNode& node, std::string_view key, std::string fal
 }
 
 std::vector<std::string> Strings(const ConfigNode& node, std::string_view key) {
-  std::vector<std::string> out;
-  if (!node.Has(key)) return out;
-  const YAML::Node list = node.yaml()[std::string(key)];
-  if (list.IsNull()) return out;
-  if (!list.IsSequence()) node.Throw(key, "expected a list of strings");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (!list[i].IsScalar()) {
-      node.Throw(key, "entry " + std::to_string(i) + ": expected a string (quote \"{i}\": unquoted braces are a YAML mapping)");
-    }
-    out.push_back(ExpandEnv(node, key, list[i].Scalar()));
-  }
+  std::vector<std::string> out = node.GetStringsOr(key, "quote \"{i}\": unquoted braces are a YAML mapping");
+  for (std::string& s : out) s = ExpandEnv(node, key, s);
   return out;
 }
 
@@ -226,10 +209,10 @@ ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool 
 Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& options) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);
   if (!root) return std::unexpected(root.error());
-  return ParseConfig([&]() -> SystemConfig {
+  return config::ParseConfig([&]() -> SystemConfig {
     SystemConfig c;
     c.file = file;
-    if (!root->yaml().IsMap()) throw ConfigError(file.string() + ": expected a mapping with a services list");
+    if (!root->IsMap()) throw ConfigError(file.string() + ": expected a mapping with a services list");
     root->RejectUnknownKeys({"domain", "profiles", "profile", "bundle", "config", "services", "driver"});
     if (options.domain) {
       c.domain = *options.domain;
@@ -252,17 +235,17 @@ Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& o
                             options.config ? *options.config : String(*root, "config", "deploy/config/offline.yaml"));
 
     const ConfigNode list = root->Child("services");
-    if (!list.yaml().IsSequence() || list.yaml().size() == 0) list.Throw("", "expected a non-empty list");
+    if (list.Size() == 0) list.Throw("", "expected a non-empty list");
     std::set<std::string> names;
-    for (std::size_t i = 0; i < list.yaml().size(); ++i) {
-      const ConfigNode entry = Entry(*root, list, i);
-      if (!entry.yaml().IsMap()) entry.Throw("", "expected a mapping with name and binary");
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      const ConfigNode entry = list.Entry(i);
+      if (!entry.IsMap()) entry.Throw("", "expected a mapping with name and binary");
       ServiceSpec s = ParseService(entry, c, options, false);
       if (!names.insert(s.name).second) entry.Throw("name", "duplicate service name '" + s.name + "'");
       c.services.push_back(std::move(s));
     }
     if (std::optional<ConfigNode> driver = root->OptionalChild("driver")) {
-      if (!driver->yaml().IsMap()) driver->Throw("", "expected a mapping with name and binary");
+      if (!driver->IsMap()) driver->Throw("", "expected a mapping with name and binary");
       ServiceSpec s = ParseService(*driver, c, options, true);
       if (names.contains(s.name)) driver->Throw("name", "duplicate name '" + s.name + "' (also a service)");
       c.driver = std::move(s);
@@ -283,8 +266,12 @@ std::vector<ProcessSpec> ExpandProcesses(const SystemConfig& config) {
 std::vector<fs::path> DefaultBinDirs(const fs::path& build_dir) {
   std::vector<fs::path> dirs;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(build_dir / "services", ec)) {
-    if (entry.is_directory(ec) && entry.path().filename() != "CMakeFiles") dirs.push_back(entry.path());
+  // The services, and the drivers built beside the tools they belong to (tools/experiment's
+  // triprtd_simulator).
+  for (const char* tree : {"services", "tools"}) {
+    for (const auto& entry : fs::directory_iterator(build_dir / tree, ec)) {
+      if (entry.is_directory(ec) && entry.path().filename() != "CMakeFiles") dirs.push_back(entry.path());
+    }
   }
   std::sort(dirs.begin(), dirs.end());
   return dirs;

@@ -66,7 +66,8 @@ struct ProcessSpec {
 std::vector<ProcessSpec> ExpandProcesses(const SystemConfig& config);
 
 /// Directories searched for service binaries when --bin-dir is not given: every folder of
-/// the build tree's services/ (where the CMake targets put them).
+/// the build tree's services/ and tools/ (where the CMake targets put them; the simulator's
+/// driver is built in tools/experiment).
 std::vector<std::filesystem::path> DefaultBinDirs(const std::filesystem::path& build_dir);
 
 }  // namespace triprtd::launch

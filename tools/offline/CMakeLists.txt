@@ -1,8 +1,9 @@
-# The offline config and what every bundle stage shares: also used by triprtd_experiment.
-add_library(triprtd_offline_support STATIC offline_config.cc stage_support.cc)
+# What every bundle stage shares: also used by triprtd_experiment.
+add_library(triprtd_offline_support STATIC stage_support.cc)
 target_include_directories(triprtd_offline_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_offline_support
-  PUBLIC triprtd::gait triprtd::stumble triprtd::targetset triprtd::bundle triprtd_simulate_support)
+  PUBLIC triprtd::config triprtd::gait triprtd::stumble triprtd::targetset triprtd::bundle
+         triprtd_simulate_support)
 triprtd_apply_warnings(triprtd_offline_support)
 
 triprtd_cc_binary(NAME triprtd_offline

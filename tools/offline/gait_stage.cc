@@ -8,6 +8,7 @@
 #include "plot.h"
 #include "simulate_config.h"
 #include "trajectory_writer.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/biped/phase.h"
@@ -151,7 +152,7 @@ int RunGaitStage(const OfflineConfig& config, const StageOptions& options) {
                 (options.bundle_dir / gait::kGaitFileName).c_str(), config.file.c_str());
     return 0;
   }
-  Result<biped::BipedParams> params = biped::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_offline: %s\n", params.error().message.c_str());
     return 2;

@@ -4,9 +4,14 @@
 
 #include <filesystem>
 
-#include "offline_config.h"
+#include "triprtd/config/offline_config.h"
 
 namespace triprtd::offline {
+
+using config::OfflineConfig;
+using config::StumbleScenario;
+using config::ToeCatchFor;
+using config::KneeTrackingFor;
 
 struct StageOptions {
   std::filesystem::path bundle_dir = "out/bundle";

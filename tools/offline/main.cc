@@ -12,7 +12,7 @@
 #include "reach_stage.h"
 #include "severity_study.h"
 #include "stumble_stages.h"
-#include "offline_config.h"
+#include "triprtd/config/offline_config.h"
 #include "triprtd/common/log.h"
 
 #ifndef TRIPRTD_PLOT_DIR
@@ -58,14 +58,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    triprtd::Result<triprtd::offline::OfflineConfig> config =
-        triprtd::offline::LoadOfflineConfig(config_file);
+    triprtd::Result<triprtd::config::OfflineConfig> config =
+        triprtd::config::LoadOfflineConfig(config_file);
     if (!config) {
       std::fprintf(stderr, "triprtd_offline: %s\n", config.error().message.c_str());
       return 2;
     }
     if (!scenario.empty()) {
-      triprtd::Result<triprtd::offline::OfflineConfig> chosen = triprtd::offline::WithScenario(*config, scenario);
+      triprtd::Result<triprtd::config::OfflineConfig> chosen = triprtd::config::WithScenario(*config, scenario);
       if (!chosen) {
         std::fprintf(stderr, "triprtd_offline: --scenario: %s\n", chosen.error().message.c_str());
         return 2;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "stage_support.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/gait/gait_io.h"
 #include "triprtd/stumble/recovery_library.h"
 
@@ -21,7 +22,7 @@ int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, c
     std::fprintf(stderr, "triprtd_offline: severity: %s\n", gaits.error().message.c_str());
     return 2;
   }
-  Result<biped::BipedParams> params = biped::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_offline: severity: %s\n", params.error().message.c_str());
     return 2;

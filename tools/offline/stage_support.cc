@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/stumble/stumble_io.h"
 
@@ -33,7 +34,7 @@ Result<Inputs> OpenInputs(const OfflineConfig& config, const StageOptions& optio
     all += "\n" + name + " " + in.manifest.files.at(name).sha256;
   }
   in.hash = bundle::Sha256Hex(all);
-  Result<biped::BipedParams> params = biped::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) return std::unexpected(params.error());
   in.model = std::make_unique<biped::BipedModel>(*params);
   return in;

@@ -3,8 +3,8 @@
 add_library(triprtd_simulate_support STATIC plot.cc simulate_config.cc trajectory_writer.cc)
 target_include_directories(triprtd_simulate_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_simulate_support
-  PUBLIC triprtd::biped triprtd::common
-  PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
+  PUBLIC triprtd::biped triprtd::common triprtd::config
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 triprtd_apply_warnings(triprtd_simulate_support)
 
 triprtd_cc_binary(NAME triprtd_simulate

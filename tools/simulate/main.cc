@@ -22,6 +22,7 @@
 #include "plot.h"
 #include "simulate_config.h"
 #include "trajectory_writer.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/joint_pd_controller.h"
 #include "triprtd/biped/params.h"
@@ -158,7 +159,7 @@ int Run(const Options& options) {
   if (options.max_steps) config.simulation.max_steps = *options.max_steps;
   if (options.max_time) config.simulation.max_time = *options.max_time;
 
-  Result<biped::BipedParams> params = biped::LoadBipedParams(config.params_file,
+  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file,
                                                              config.parameter_set);
   if (!params) return PrintError(params.error().message, kExitBadConfig);
   const biped::BipedModel model(*params);

@@ -10,10 +10,14 @@
 #include <vector>
 
 #include "triprtd/common/check.h"
-#include "triprtd/common/config.h"
+#include "triprtd/config/config_node.h"
 
 namespace triprtd::simulate {
 namespace {
+
+using config::ConfigNode;
+using config::ParseConfig;
+using config::ResolveConfigPath;
 
 using biped::Vec4;
 using biped::Vec5;
@@ -100,16 +104,6 @@ void ParseSimulation(const ConfigNode& node, biped::SimulatorConfig* out) {
 }
 
 }  // namespace
-
-std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
-                                        const std::filesystem::path& config_file) {
-  if (path.is_absolute()) return path;
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) return path;
-  const std::filesystem::path beside = config_file.parent_path() / path;
-  if (std::filesystem::exists(beside, ec)) return beside;
-  return path;
-}
 
 Result<SimulateConfig> LoadSimulateConfig(const std::filesystem::path& file) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);

@@ -37,11 +37,6 @@ struct SimulateConfig {
   biped::SimulatorConfig simulation;
 };
 
-/// A path from a config file: as given if it exists (paths are written from the repository
-/// root), else relative to the config file's folder.
-std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
-                                        const std::filesystem::path& config_file);
-
 /// Loads and checks the config file. The error names the file, line and key.
 Result<SimulateConfig> LoadSimulateConfig(const std::filesystem::path& file);
 

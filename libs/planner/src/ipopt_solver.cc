@@ -5,108 +5,21 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
 
+#include "plan_nlp_internal.h"
 #include "triprtd/common/check.h"
 #include "triprtd/planner/planner.h"
 
 namespace triprtd::planner {
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
+using internal::PlanNlp;
 
 // Ipopt 3.11.9 with MUMPS crashes when two threads solve at once (DESIGN.md §8).
 std::mutex& IpoptMutex() {
   static std::mutex mutex;
   return mutex;
 }
-
-class PlanNlp final : public Ipopt::TNLP {
- public:
-  PlanNlp(const Constraint& constraint, const Cost& cost, double start, double margin)
-      : constraint_(constraint), cost_(cost), start_(start), margin_(margin) {}
-
-  double solution() const { return solution_; }
-
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = 1;
-    m = constraint_.rows();
-    nnz_jac_g = m;
-    nnz_h_lag = 1;
-    index_style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
-    x_l[0] = constraint_.k_p().lo;
-    x_u[0] = constraint_.k_p().hi;
-    for (Index i = 0; i < m; ++i) {
-      g_l[i] = -2e19;  // no lower bound
-      g_u[i] = -margin_;
-    }
-    return true;
-  }
-  bool get_starting_point(Index, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
-    if (init_x) x[0] = start_;
-    return true;
-  }
-  bool eval_f(Index, const Number* x, bool, Number& f) override {
-    f = cost_(x[0]);
-    return true;
-  }
-  bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
-    g[0] = 2 * cost_.q2 * x[0] + cost_.q1;
-    return true;
-  }
-  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
-    const Eigen::VectorXd c = constraint_.Values(Clamp(x[0]));
-    for (Index i = 0; i < m; ++i) g[i] = c[i];
-    return true;
-  }
-  bool eval_jac_g(Index, const Number* x, bool, Index m, Index, Index* rows, Index* cols,
-                  Number* values) override {
-    if (values == nullptr) {
-      for (Index i = 0; i < m; ++i) {
-        rows[i] = i;
-        cols[i] = 0;
-      }
-      return true;
-    }
-    Eigen::VectorXd gradient;
-    constraint_.Values(Clamp(x[0]), &gradient);
-    for (Index i = 0; i < m; ++i) values[i] = gradient[i];
-    return true;
-  }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index m, const Number* lambda, bool,
-              Index, Index* rows, Index* cols, Number* values) override {
-    if (values == nullptr) {
-      rows[0] = 0;
-      cols[0] = 0;
-      return true;
-    }
-    const Eigen::VectorXd second = constraint_.SecondDerivatives(Clamp(x[0]));
-    double h = obj_factor * 2 * cost_.q2;
-    for (Index i = 0; i < m; ++i) h += lambda[i] * second[i];
-    values[0] = h;
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*, const Number*,
-                         Index, const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
-    solution_ = x[0];
-  }
-
- private:
-  // Ipopt may probe a hair outside the bounds (bound_relax_factor); the sets are defined on K̄p.
-  double Clamp(double k) const { return std::clamp(k, constraint_.k_p().lo, constraint_.k_p().hi); }
-
-  const Constraint& constraint_;
-  const Cost& cost_;
-  double start_, margin_;
-  double solution_ = 0.0;
-};
 
 }  // namespace
 

@@ -1,3 +1,3 @@
 triprtd_cc_test(NAME experiment_test
-  SRCS report_test.cc
-  DEPS triprtd::experiment nlohmann_json::nlohmann_json)
+  SRCS summary_test.cc
+  DEPS triprtd::experiment)

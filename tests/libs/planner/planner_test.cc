@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_nlp_internal.h"
+
 #include "support/biped_fixtures.h"
 #include "triprtd/common/check.h"
 #include "triprtd/common/rng.h"
@@ -162,27 +164,101 @@ TEST_F(PlannerTest, IpoptAgreesWithTheExactSet) {
 
 TEST_F(PlannerTest, CostsChooseWhatTheySay) {
   const ExactSolver exact;
-  for (int s : {2, 7}) {
-    for (int ih = 1; ih < 9; ++ih) {
-      for (int ip = 0; ip < 10; ++ip) {
-        const reach::HeelStrikeSet set = Set(s, ih, ip);
-        const Constraint c(set, PontryaginDifference((*targets_)[s].target, set.buffer));
-        const auto intervals = FeasibleIntervals(c);
-        if (intervals.empty()) continue;
-        // Preferred: no feasible grid point is closer to the preferred k_p than the answer.
-        const double preferred = set.k_p.hi;  // at the edge, so the constraint decides
-        const PlanResult p = exact.Solve(c, Cost::Preferred(preferred));
-        ASSERT_TRUE(p.feasible());
-        for (int g = 0; g <= 200; ++g) {
-          const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 200;
-          if (c.Margin(k) > 0.0) {
-            EXPECT_GE(std::abs(k - preferred), std::abs(p.k_p - preferred) - 1e-8);
+  // The first subproblem with a feasible set is checked; finding none checks nothing.
+  const auto check_first_feasible = [&]() -> bool {
+    for (int s : {2, 7}) {
+      for (int ih = 1; ih < 9; ++ih) {
+        for (int ip = 0; ip < 10; ++ip) {
+          const reach::HeelStrikeSet set = Set(s, ih, ip);
+          const Constraint c(set, PontryaginDifference((*targets_)[s].target, set.buffer));
+          const auto intervals = FeasibleIntervals(c);
+          if (intervals.empty()) continue;
+          // Preferred: no feasible grid point is closer to the preferred k_p than the answer.
+          const double preferred = set.k_p.hi;  // at the edge, so the constraint decides
+          const PlanResult p = exact.Solve(c, Cost::Preferred(preferred));
+          EXPECT_TRUE(p.feasible());
+          if (!p.feasible()) return true;
+          for (int g = 0; g <= 200; ++g) {
+            const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 200;
+            if (c.Margin(k) > 0.0) {
+              EXPECT_GE(std::abs(k - preferred), std::abs(p.k_p - preferred) - 1e-8);
+            }
           }
+          return true;
         }
-        return;  // one subproblem with a feasible set is enough per cost
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(check_first_feasible()) << "no subproblem of steps 2 and 7 has a feasible set";
+}
+
+// What Ipopt consumes (libs/planner/src/plan_nlp_internal.h): the objective's gradient, the
+// constraints' Jacobian and the Lagrangian's Hessian against central finite differences of the
+// TNLP's own eval_f / eval_g / eval_jac_g, at interior points of every K̄p of two step lengths.
+TEST_F(PlannerTest, IpoptsDerivativesMatchFiniteDifferences) {
+  using internal::Index;
+  using internal::Number;
+  int points = 0;
+  double worst_gradient = 0.0, worst_jacobian = 0.0, worst_hessian = 0.0;
+  Rng rng = MakeRng(20261221, 3);
+  for (int s : {2, 7}) {
+    for (int ip = 0; ip < 10; ++ip) {
+      const reach::HeelStrikeSet set = Set(s, 5, ip);
+      const Constraint c(set, PontryaginDifference((*targets_)[s].target, set.buffer));
+      const Cost cost = Cost::KneeWork((*fits_)[s].joints[biped::kStanceKnee]);
+      internal::PlanNlp nlp(c, cost, set.k_p.lo, 1e-4);
+      const Index m = c.rows();
+      std::vector<Number> lambda(m);
+      for (Number& l : lambda) l = UniformScalar(&rng, 0.0, 2.0);
+      const double width = set.k_p.hi - set.k_p.lo;
+      const double h = 1e-5 * width;
+      const auto f = [&](double k) {
+        Number v = 0;
+        EXPECT_TRUE(nlp.eval_f(1, &k, true, v));
+        return v;
+      };
+      const auto g = [&](double k) {
+        std::vector<Number> v(m);
+        EXPECT_TRUE(nlp.eval_g(1, &k, true, m, v.data()));
+        return v;
+      };
+      const auto jac = [&](double k) {
+        std::vector<Number> v(m);
+        EXPECT_TRUE(nlp.eval_jac_g(1, &k, true, m, m, nullptr, nullptr, v.data()));
+        return v;
+      };
+      for (double u : {0.2, 0.5, 0.8}) {
+        const double k = set.k_p.lo + u * width;
+        Number grad = 0;
+        ASSERT_TRUE(nlp.eval_grad_f(1, &k, true, &grad));
+        const double fd_grad = (f(k + h) - f(k - h)) / (2 * h);
+        worst_gradient = std::max(worst_gradient, std::abs(grad - fd_grad) / std::max(1.0, std::abs(fd_grad)));
+        const std::vector<Number> j = jac(k), g_plus = g(k + h), g_minus = g(k - h);
+        const std::vector<Number> j_plus = jac(k + h), j_minus = jac(k - h);
+        double fd_hessian = 2 * cost.q2 * 0.7;  // obj_factor 0.7: the cost's part is exact
+        for (Index i = 0; i < m; ++i) {
+          const double fd_j = (g_plus[i] - g_minus[i]) / (2 * h);
+          worst_jacobian = std::max(worst_jacobian, std::abs(j[i] - fd_j) / std::max(1.0, std::abs(fd_j)));
+          fd_hessian += lambda[i] * (j_plus[i] - j_minus[i]) / (2 * h);
+        }
+        Number hessian = 0;
+        ASSERT_TRUE(nlp.eval_h(1, &k, true, 0.7, m, lambda.data(), true, 1, nullptr, nullptr, &hessian));
+        worst_hessian = std::max(worst_hessian, std::abs(hessian - fd_hessian) / std::max(1.0, std::abs(fd_hessian)));
+        ++points;
       }
     }
   }
+  testing::ReportMeasured("points checked", points);
+  testing::ReportMeasured("worst relative gradient error", worst_gradient);
+  testing::ReportMeasured("worst relative Jacobian error", worst_jacobian);
+  testing::ReportMeasured("worst relative Hessian error", worst_hessian);
+  EXPECT_EQ(points, 60);
+  // Central differences of smooth polynomials: truncation O(h²) and rounding O(ε/h) both far
+  // below 1e-5; a wrong factor (a missing 2, a sign) is O(1).
+  EXPECT_LT(worst_gradient, 1e-6);
+  EXPECT_LT(worst_jacobian, 1e-6);
+  EXPECT_LT(worst_hessian, 1e-5);
 }
 
 TEST_F(PlannerTest, KneeWorkIsTheIntegralOfTheSquaredKneeVelocity) {

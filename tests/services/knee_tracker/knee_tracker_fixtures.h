@@ -17,7 +17,7 @@ inline constexpr int kStep = 5;  // 0.439 m, the step length of the fixture gait
 // for step length 5 and only used by it here.
 inline Bundle FixtureBundle() {
   Bundle b;
-  Result<offline::OfflineConfig> config = offline::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
+  Result<config::OfflineConfig> config = config::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
   EXPECT_TRUE(config) << config.error().message;
   b.config = *config;
   b.planning = std::make_unique<online::PlanningContext>(online::PlanningContext::FromParts(

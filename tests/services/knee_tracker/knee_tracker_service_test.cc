@@ -67,15 +67,14 @@ class KneeTrackerServiceTest : public testing::services::OneServiceTest {
 
 TEST_F(KneeTrackerServiceTest, AMissingCommandIsWaitedForOnceThenTheKneeGoesOnNominal) {
   constexpr int kTicks = 10;
-  KneeTrackerCore nominal(bundle_);
+  online::KneeTrackerCore nominal(knee_wire::StepsOf(bundle_));
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < kTicks; ++i) {
     const std::optional<KneeTorque> got = Tick(static_cast<std::uint64_t>(i));
     ASSERT_TRUE(got) << "no torque for tick " << i;
-    KneeTrackerCore::Source source;
-    const KneeTorque want = nominal.Torque(State(static_cast<std::uint64_t>(i)), &source);
-    EXPECT_EQ(source, KneeTrackerCore::Source::kNominalNoCommand);
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(got->torque_nm()), std::bit_cast<std::uint64_t>(want.torque_nm())) << i;
+    const online::KneeTorqueData want = nominal.Torque(knee_wire::FromWire(State(static_cast<std::uint64_t>(i))));
+    EXPECT_EQ(want.source, online::TorqueSource::kNominalNoCommand);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got->torque_nm()), std::bit_cast<std::uint64_t>(want.torque_nm)) << i;
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // One wait, one error: waiting on every tick would take kTicks × 0.3 s = 3 s and count 10.
@@ -87,23 +86,23 @@ TEST_F(KneeTrackerServiceTest, AMissingCommandIsWaitedForOnceThenTheKneeGoesOnNo
 
   // The command comes late: it applies from then on.
   ASSERT_TRUE(commands_->Write(Recovery(kRequest, 0.5, 0.45)));
-  KneeTrackerCore with_command(bundle_);
-  ASSERT_TRUE(with_command.Accept(Recovery(kRequest, 0.5, 0.45)));
-  const auto bits = [](const KneeTorque& t) { return std::bit_cast<std::uint64_t>(t.torque_nm()); };
+  online::KneeTrackerCore with_command(knee_wire::StepsOf(bundle_));
+  ASSERT_TRUE(with_command.Accept(knee_wire::FromWire(Recovery(kRequest, 0.5, 0.45))));
+  const auto bits = [](double torque_nm) { return std::bit_cast<std::uint64_t>(torque_nm); };
   // The command and the next states travel on different writers: tick until it has arrived,
   // each tick nominal until then.
   bool applied = false;
   for (std::uint64_t tick = kTicks; tick < kTicks + 200 && !applied; ++tick) {
     const std::optional<KneeTorque> got = Tick(tick);
     ASSERT_TRUE(got) << "no torque for tick " << tick;
-    KneeTrackerCore::Source source;
-    const KneeTorque recovery = with_command.Torque(State(tick), &source);
-    ASSERT_EQ(source, KneeTrackerCore::Source::kRecovery);
-    const KneeTorque nominal_now = nominal.Torque(State(tick));
-    ASSERT_NE(bits(recovery), bits(nominal_now)) << "recovery and nominal torque agree: nothing to tell apart";
-    applied = bits(*got) == bits(recovery);
+    const online::KneeTorqueData recovery = with_command.Torque(knee_wire::FromWire(State(tick)));
+    ASSERT_EQ(recovery.source, online::TorqueSource::kRecovery);
+    const online::KneeTorqueData nominal_now = nominal.Torque(knee_wire::FromWire(State(tick)));
+    ASSERT_NE(bits(recovery.torque_nm), bits(nominal_now.torque_nm))
+        << "recovery and nominal torque agree: nothing to tell apart";
+    applied = bits(got->torque_nm()) == bits(recovery.torque_nm);
     if (!applied) {
-      EXPECT_EQ(bits(*got), bits(nominal_now)) << tick;
+      EXPECT_EQ(bits(got->torque_nm()), bits(nominal_now.torque_nm)) << tick;
     }
   }
   EXPECT_TRUE(applied) << "the late command never applied";

@@ -4,7 +4,8 @@
 source "$(dirname "$0")/../../support/cli_test_prelude.sh"
 ping_bin="$2"
 case_name="$3"
-domain=$((1 + $$ % 232))  # parallel cases do not discover each other's participants
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1  # parallel cases do not discover each other's participants
 touch "$work/offline.yaml"
 
 # A system file with the common keys and the given services/driver YAML appended.

@@ -27,7 +27,8 @@ cleanup() {
 }
 trap cleanup EXIT
 "$netns" up "$TRIPRTD_NETNS_DIR"
-domain=$((1 + $$ % 232))
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1
 
 wait_for() {  # <file> <text> <seconds>
   local deadline=$((SECONDS + $3))

@@ -10,7 +10,8 @@ name="$(basename "$bin")"
 fixture="$src/tests/fixtures/replay_stumble.mcap"
 size=$(stat -c %s "$fixture")
 # A domain of its own (1..232), away from services.cli's and the in-process tests' by chance only.
-domain=$(( 1 + ($$ * 11 + 57) % 232 ))
+source "$src/tests/support/dds_domain.sh"
+triprtd_allocate_domains 1
 topics=(StumbleEvent HumanPrediction PlanRequest PlanResult KneeCommand SensorState KneeTorque TrialOutcome)
 counts=(1 1 1 10 1 1176 1176 3)
 

@@ -37,8 +37,9 @@ struct BipedParams {
 /// RABBIT (Chevallereau et al. 2003), the paper's model; prosthetic shank = intact tibia.
 BipedParams RabbitParams();
 
-/// Loads parameter set `set_name` from `file` (see deploy/config/biped_params.yaml).
-/// Errors name the file, line and key; an unknown set lists the ones that exist.
-Result<BipedParams> LoadBipedParams(const std::filesystem::path& file, std::string_view set_name);
+/// Relative tolerance on femur = tibia length: the phase formula is exact only when equal.
+inline constexpr double kLengthMatchTolerance = 1e-9;
+/// Two link lengths equal within kLengthMatchTolerance.
+bool LengthsMatch(double a, double b);
 
 }  // namespace triprtd::biped

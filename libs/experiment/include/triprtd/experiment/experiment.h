@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -146,8 +147,20 @@ struct Stats {
 };
 Stats StatsOf(std::vector<double> values);
 
-/// report.json and report.md (the paper's numbers beside ours).
-std::string ReportJson(const ExperimentResult& result, const ExperimentSettings& settings);
-std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSettings& settings);
+/// What the reports print, summed over the K̄h of a result (tools/experiment/report.h writes
+/// it beside the paper's numbers).
+struct ExperimentSummary {
+  int k_h = 0, feasible = 0, oracle = 0, certified_and_oracle = 0;
+  int trials = 0, rtd = 0, nominal = 0;   ///< sampled k_h: trials, TRIP-RTD and nominal successes
+  int audits = 0, audit_ok = 0;           ///< audit k_h: trials, successes
+  int unsound = 0;                        ///< feasible K̄h with a fall with the planned knee
+  int ipopt_outside = 0, ipopt_missed = 0, deadlines = 0;
+  std::map<TrialCause, int> causes;       ///< every TRIP-RTD trial, sampled and audit
+  Stats exact_sub, ipopt_sub, exact_kh, ipopt_kh;  ///< planning time [µs]
+  int Count(TrialCause cause) const;
+  /// Certified K̄h among the oracle-feasible ones (0 without any).
+  double CertifiedOverOracle() const;
+};
+ExperimentSummary Summarise(const ExperimentResult& result);
 
 }  // namespace triprtd::experiment

@@ -3,10 +3,13 @@
 ///
 /// Loaders are written in a direct style against ConfigNode, which throws ConfigError for a
 /// missing key, a wrong type or a value out of range; `ParseConfig` converts that into a
-/// `Result` at the loader's public boundary, so callers see errors as values.
+/// `Result` at the loader's public boundary, so callers see errors as values. yaml-cpp stays
+/// inside this library: nothing that includes this header sees it.
 
 #include <filesystem>
+#include <cstddef>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -14,11 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "triprtd/common/result.h"
 
-namespace triprtd {
+namespace triprtd::config {
 
 /// A configuration error; its message already names the source and key.
 class ConfigError : public std::runtime_error {
@@ -36,7 +37,14 @@ class ConfigNode {
 
   const std::string& source() const { return source_; }
   const std::string& path() const { return path_; }
-  const YAML::Node& yaml() const { return node_; }
+  bool IsMap() const;
+  bool IsSequence() const;
+  /// The number of entries of a sequence (0 for anything else).
+  std::size_t Size() const;
+  /// Entry `i` of a sequence; its errors read "source:line: path[i].key: …".
+  ConfigNode Entry(std::size_t i) const;
+  /// The node re-emitted as YAML (comments and layout dropped): stable text to hash.
+  std::string Dump() const;
 
   bool Has(std::string_view key) const;
   /// Required child mapping or sequence.
@@ -58,6 +66,9 @@ class ConfigNode {
   std::string GetStringOr(std::string_view key, std::string fallback) const;
   /// Required sequence of numbers; `expected_size` < 0 accepts any length.
   std::vector<double> GetDoubles(std::string_view key, int expected_size = -1) const;
+  /// Optional sequence of scalars as strings (absent or null: empty). `hint` is added to the
+  /// error for an entry that is not a scalar.
+  std::vector<std::string> GetStringsOr(std::string_view key, std::string_view hint = {}) const;
 
   /// Fails if the mapping has a key outside `allowed` (catches typos such as "mas:").
   void RejectUnknownKeys(std::initializer_list<std::string_view> allowed) const;
@@ -66,16 +77,22 @@ class ConfigNode {
   [[noreturn]] void Throw(std::string_view key, std::string_view message) const;
 
  private:
-  ConfigNode(YAML::Node node, std::string source, std::string path)
+  struct Node;  // a YAML::Node (reference semantics: shared, never written)
+  ConfigNode(std::shared_ptr<const Node> node, std::string source, std::string path)
       : node_(std::move(node)), source_(std::move(source)), path_(std::move(path)) {}
   std::string KeyPath(std::string_view key) const;
-  YAML::Node Required(std::string_view key) const;
-  std::string Location(const YAML::Node& at) const;
+  ConfigNode Required(std::string_view key) const;
+  std::string Location(const Node& at) const;
 
-  YAML::Node node_;
+  std::shared_ptr<const Node> node_;
   std::string source_;
   std::string path_;
 };
+
+/// A path from a config file: as given if it exists (paths are written from the repository
+/// root), else relative to the config file's folder.
+std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
+                                        const std::filesystem::path& config_file);
 
 /// Runs `parse()` (which may throw ConfigError) and returns its value or the error.
 template <typename Fn>
@@ -87,4 +104,4 @@ auto ParseConfig(Fn&& parse) -> Result<decltype(parse())> {
   }
 }
 
-}  // namespace triprtd
+}  // namespace triprtd::config

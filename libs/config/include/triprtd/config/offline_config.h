@@ -1,5 +1,6 @@
 #pragma once
-/// Configuration of the offline pipeline (deploy/config/offline.yaml documents every key).
+/// Configuration of the offline pipeline (deploy/config/offline.yaml documents every key), and
+/// what the services and tools derive from it per step length.
 
 #include <filesystem>
 #include <map>
@@ -13,7 +14,7 @@
 #include "triprtd/targetset/target_set.h"
 #include "triprtd/tracking/knee_tracker.h"
 
-namespace triprtd::offline {
+namespace triprtd::config {
 
 /// One way of catching the toe (stumbles.scenarios.<name>): the catch model, the human's
 /// recovery and the contact physics it is judged under.
@@ -76,5 +77,4 @@ tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, doub
 /// Loads and checks the file; errors name the file, line and key.
 Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file);
 
-
-}  // namespace triprtd::offline
+}  // namespace triprtd::config

@@ -1,10 +1,17 @@
-#include "triprtd/common/config.h"
+#include "triprtd/config/config_node.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-namespace triprtd {
+#include <yaml-cpp/yaml.h>
+
+namespace triprtd::config {
+
+struct ConfigNode::Node {
+  YAML::Node yaml;
+};
+
 namespace {
 
 std::string Describe(double value) {
@@ -21,20 +28,17 @@ Result<ConfigNode> ConfigNode::LoadFile(const std::filesystem::path& path) {
     return Fail(path.string() + ": config file not found");
   }
   try {
-    return ConfigNode(YAML::LoadFile(path.string()), path.string(), "");
+    return ConfigNode(std::make_shared<const Node>(Node{YAML::LoadFile(path.string())}), path.string(), "");
   } catch (const YAML::Exception& error) {
-    return Fail(path.string() + ":" + std::to_string(error.mark.line + 1) +
-                ": not valid YAML: " + error.msg);
+    return Fail(path.string() + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " + error.msg);
   }
 }
 
 Result<ConfigNode> ConfigNode::LoadString(std::string_view text, std::string source_name) {
   try {
-    YAML::Node node = YAML::Load(std::string(text));
-    return ConfigNode(std::move(node), source_name, "");
+    return ConfigNode(std::make_shared<const Node>(Node{YAML::Load(std::string(text))}), source_name, "");
   } catch (const YAML::Exception& error) {
-    return Fail(source_name + ":" + std::to_string(error.mark.line + 1) +
-                ": not valid YAML: " + error.msg);
+    return Fail(source_name + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " + error.msg);
   }
 }
 
@@ -44,35 +48,45 @@ std::string ConfigNode::KeyPath(std::string_view key) const {
   return path_ + "." + std::string(key);
 }
 
-std::string ConfigNode::Location(const YAML::Node& at) const {
-  const YAML::Mark mark = at.Mark();
+std::string ConfigNode::Location(const Node& at) const {
+  const YAML::Mark mark = at.yaml.Mark();
   if (mark.is_null()) return source_;
   return source_ + ":" + std::to_string(mark.line + 1);
 }
 
 void ConfigNode::Throw(std::string_view key, std::string_view message) const {
-  // YAML::Node has reference semantics: operator= would overwrite node_'s content, so
-  // rebind with reset() instead.
-  YAML::Node at;
-  at.reset(node_);
-  if (!key.empty() && node_.IsMap() && node_[std::string(key)]) at.reset(node_[std::string(key)]);
+  const YAML::Node& self = node_->yaml;
+  // The key's own line when it is there, else this node's.
+  Node at{self};
+  if (!key.empty() && self.IsMap() && self[std::string(key)]) at.yaml.reset(self[std::string(key)]);
   throw ConfigError(Location(at) + ": " + KeyPath(key) + ": " + std::string(message));
 }
 
+bool ConfigNode::IsMap() const { return node_->yaml.IsMap(); }
+bool ConfigNode::IsSequence() const { return node_->yaml.IsSequence(); }
+std::size_t ConfigNode::Size() const { return IsSequence() ? node_->yaml.size() : 0; }
+std::string ConfigNode::Dump() const { return YAML::Dump(node_->yaml); }
+
+ConfigNode ConfigNode::Entry(std::size_t i) const {
+  if (i >= Size()) Throw("", "has no entry " + std::to_string(i));
+  const YAML::Node& self = node_->yaml;
+  return ConfigNode(std::make_shared<const Node>(Node{self[i]}), source_, path_ + "[" + std::to_string(i) + "]");
+}
+
 bool ConfigNode::Has(std::string_view key) const {
-  return node_.IsMap() && static_cast<bool>(node_[std::string(key)]);
+  const YAML::Node& self = node_->yaml;
+  return self.IsMap() && static_cast<bool>(self[std::string(key)]);
 }
 
-YAML::Node ConfigNode::Required(std::string_view key) const {
-  if (!node_.IsMap()) Throw("", "expected a mapping");
-  YAML::Node child = node_[std::string(key)];
+ConfigNode ConfigNode::Required(std::string_view key) const {
+  const YAML::Node& self = node_->yaml;
+  if (!self.IsMap()) Throw("", "expected a mapping");
+  YAML::Node child = self[std::string(key)];
   if (!child || child.IsNull()) Throw(key, "missing (required)");
-  return child;
+  return ConfigNode(std::make_shared<const Node>(Node{child}), source_, KeyPath(key));
 }
 
-ConfigNode ConfigNode::Child(std::string_view key) const {
-  return ConfigNode(Required(key), source_, KeyPath(key));
-}
+ConfigNode ConfigNode::Child(std::string_view key) const { return Required(key); }
 
 std::optional<ConfigNode> ConfigNode::OptionalChild(std::string_view key) const {
   if (!Has(key)) return std::nullopt;
@@ -81,13 +95,14 @@ std::optional<ConfigNode> ConfigNode::OptionalChild(std::string_view key) const 
 
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
-  if (!node_.IsMap()) return keys;
-  for (const auto& entry : node_) {
+  const YAML::Node& self = node_->yaml;
+  if (!self.IsMap()) return keys;
+  for (const auto& entry : self) {
     // `{[1, 2]: x}` is valid YAML but names no key; as<std::string>() would throw
     // YAML::TypedBadConversion, which ParseConfig does not turn into an error value (found by
     // tests/fuzz/config_fuzz.cc).
     if (entry.first.IsSequence() || entry.first.IsMap()) {
-      throw ConfigError(Location(entry.first) + ": " + (path_.empty() ? "" : path_ + ": ") +
+      throw ConfigError(Location(Node{entry.first}) + ": " + (path_.empty() ? "" : path_ + ": ") +
                         "a key must be a name, not a sequence or mapping");
     }
     keys.push_back(entry.first.as<std::string>());
@@ -96,7 +111,7 @@ std::vector<std::string> ConfigNode::Keys() const {
 }
 
 double ConfigNode::GetDouble(std::string_view key) const {
-  const YAML::Node child = Required(key);
+  const YAML::Node child = Required(key).node_->yaml;
   double value = 0.0;
   try {
     if (!child.IsScalar()) Throw(key, "expected a number");
@@ -127,7 +142,7 @@ double ConfigNode::GetPositive(std::string_view key) const {
 }
 
 int ConfigNode::GetInt(std::string_view key) const {
-  const YAML::Node child = Required(key);
+  const YAML::Node child = Required(key).node_->yaml;
   try {
     if (!child.IsScalar()) Throw(key, "expected an integer");
     return child.as<int>();
@@ -142,7 +157,7 @@ int ConfigNode::GetIntOr(std::string_view key, int fallback) const {
 
 bool ConfigNode::GetBoolOr(std::string_view key, bool fallback) const {
   if (!Has(key)) return fallback;
-  const YAML::Node child = Required(key);
+  const YAML::Node child = Required(key).node_->yaml;
   try {
     if (!child.IsScalar()) Throw(key, "expected true or false");
     return child.as<bool>();
@@ -152,7 +167,7 @@ bool ConfigNode::GetBoolOr(std::string_view key, bool fallback) const {
 }
 
 std::string ConfigNode::GetString(std::string_view key) const {
-  const YAML::Node child = Required(key);
+  const YAML::Node child = Required(key).node_->yaml;
   if (!child.IsScalar()) Throw(key, "expected a string");
   return child.Scalar();
 }
@@ -162,11 +177,10 @@ std::string ConfigNode::GetStringOr(std::string_view key, std::string fallback) 
 }
 
 std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_size) const {
-  const YAML::Node child = Required(key);
+  const YAML::Node child = Required(key).node_->yaml;
   if (!child.IsSequence()) Throw(key, "expected a list of numbers");
   if (expected_size >= 0 && static_cast<int>(child.size()) != expected_size) {
-    Throw(key, "expected " + std::to_string(expected_size) + " numbers, got " +
-                   std::to_string(child.size()));
+    Throw(key, "expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(child.size()));
   }
   std::vector<double> values;
   values.reserve(child.size());
@@ -175,8 +189,7 @@ std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_si
     try {
       value = child[i].as<double>();
     } catch (const YAML::BadConversion&) {
-      Throw(key, "entry " + std::to_string(i) + ": expected a number, got '" + child[i].Scalar() +
-                     "'");
+      Throw(key, "entry " + std::to_string(i) + ": expected a number, got '" + child[i].Scalar() + "'");
     }
     if (!std::isfinite(value)) {
       Throw(key, "entry " + std::to_string(i) + ": must be finite, got " + Describe(value));
@@ -184,6 +197,22 @@ std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_si
     values.push_back(value);
   }
   return values;
+}
+
+std::vector<std::string> ConfigNode::GetStringsOr(std::string_view key, std::string_view hint) const {
+  std::vector<std::string> out;
+  if (!Has(key)) return out;
+  const YAML::Node list = node_->yaml[std::string(key)];
+  if (list.IsNull()) return out;
+  if (!list.IsSequence()) Throw(key, "expected a list of strings");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].IsScalar()) {
+      Throw(key, "entry " + std::to_string(i) + ": expected a string" +
+                     (hint.empty() ? "" : " (" + std::string(hint) + ")"));
+    }
+    out.push_back(list[i].Scalar());
+  }
+  return out;
 }
 
 void ConfigNode::RejectUnknownKeys(std::initializer_list<std::string_view> allowed) const {
@@ -196,4 +225,13 @@ void ConfigNode::RejectUnknownKeys(std::initializer_list<std::string_view> allow
   }
 }
 
-}  // namespace triprtd
+std::filesystem::path ResolveConfigPath(const std::filesystem::path& path, const std::filesystem::path& config_file) {
+  if (path.is_absolute()) return path;
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return path;
+  const std::filesystem::path beside = config_file.parent_path() / path;
+  if (std::filesystem::exists(beside, ec)) return beside;
+  return path;
+}
+
+}  // namespace triprtd::config

@@ -1,8 +1,8 @@
-#include "triprtd/common/config.h"
+#include "triprtd/config/config_node.h"
 
 #include <gtest/gtest.h>
 
-namespace triprtd {
+namespace triprtd::config {
 namespace {
 
 ConfigNode Load(const char* text) {
@@ -85,5 +85,22 @@ TEST(ConfigTest, LoadFileFailuresNameTheFile) {
   EXPECT_NE(bad.error().message.find("broken.yaml"), std::string::npos);
 }
 
+TEST(ConfigNodeTest, SequenceEntriesNameTheirIndexAndDumpIsStable) {
+  const ConfigNode root = Load("services:\n  - {name: a}\n  - {name: b, args: [x, {i}]}\n");
+  const ConfigNode list = root.Child("services");
+  ASSERT_TRUE(list.IsSequence());
+  ASSERT_EQ(list.Size(), 2u);
+  EXPECT_TRUE(list.Entry(1).IsMap());
+  EXPECT_EQ(list.Entry(1).GetString("name"), "b");
+  const std::string error = ErrorOf(list.Entry(1), [](const ConfigNode& n) { (void)n.GetStringsOr("args", "quote it"); });
+  EXPECT_NE(error.find("test.yaml:3: services[1].args: entry 1: expected a string (quote it)"), std::string::npos)
+      << error;
+  EXPECT_EQ(list.Entry(0).GetStringsOr("args"), std::vector<std::string>{}) << "absent: empty";
+  EXPECT_NE(ErrorOf(list, [](const ConfigNode& n) { (void)n.Entry(2); }).find("services: has no entry 2"),
+            std::string::npos);
+  EXPECT_EQ(root.Child("services").Dump(), list.Dump()) << "the same node emits the same text";
+  EXPECT_EQ(Load("a: 1\n").Dump(), "a: 1");
+}
+
 }  // namespace
-}  // namespace triprtd
+}  // namespace triprtd::config

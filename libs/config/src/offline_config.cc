@@ -1,16 +1,13 @@
-#include "offline_config.h"
+#include "triprtd/config/offline_config.h"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
-#include "simulate_config.h"
 #include "triprtd/common/check.h"
-#include "triprtd/common/config.h"
+#include "triprtd/config/config_node.h"
 
-namespace triprtd::offline {
-
-using simulate::ResolveConfigPath;
+namespace triprtd::config {
 
 namespace {
 
@@ -18,7 +15,7 @@ namespace {
 std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, double lo, double hi) {
   // Child() names a missing key; indexing the YAML node directly would throw YAML's own
   // InvalidNode out of the loader (found by tests/fuzz/config_fuzz.cc).
-  if (const std::optional<ConfigNode> given = node.OptionalChild(key); given && given->yaml().IsMap()) {
+  if (const std::optional<ConfigNode> given = node.OptionalChild(key); given && given->IsMap()) {
     const ConfigNode& ends = *given;
     ends.RejectUnknownKeys({"shortest", "longest"});
     return {ends.GetDoubleIn("shortest", lo, hi), ends.GetDoubleIn("longest", lo, hi)};
@@ -112,7 +109,7 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.text = text.str();
     root->RejectUnknownKeys({"model", "gaits", "stumbles", "targetsets"});
     for (const std::string& key : root->Keys()) {
-      c.section_text[key] = YAML::Dump(root->Child(key).yaml());
+      c.section_text[key] = root->Child(key).Dump();
     }
     const ConfigNode model = root->Child("model");
     model.RejectUnknownKeys({"params_file", "parameter_set"});
@@ -262,4 +259,4 @@ tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, doub
   return tracking::KneeTrackingSettings::FromToeCatch(ToeCatchFor(config, step_length), config.knee_tick);
 }
 
-}  // namespace triprtd::offline
+}  // namespace triprtd::config

@@ -1,0 +1,9 @@
+# Gates on the source tree itself (label lint; `ctest -L lint`).
+add_test(NAME lint.include_graph
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME lint.include_graph_self_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.sh --self-test)
+set_tests_properties(lint.include_graph lint.include_graph_self_test PROPERTIES LABELS lint TIMEOUT 120)
+add_test(NAME lint.format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME lint.format_self_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh --self-test)
+set_tests_properties(lint.format lint.format_self_test PROPERTIES LABELS lint TIMEOUT 300 SKIP_RETURN_CODE 77)

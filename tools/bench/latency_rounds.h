@@ -1,0 +1,70 @@
+#pragma once
+/// The latency benchmark's measurements (tools/bench/README.md): planning rounds
+/// through a running deployment (stumble event → knee command), the bare DDS round trip between
+/// two processes, and the sequential in-process planner on the same rounds.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "service_support.h"
+#include "soak_monitor.h"
+#include "triprtd/transport/endpoint.h"
+
+namespace triprtd::bench {
+
+/// One series of planning rounds: end-to-end times and, with the breakdown, the bench's view of
+/// each hop [µs from the StumbleEvent's write].
+struct RoundSeries {
+  std::vector<double> e2e, to_request, to_first_result, to_last_result, to_prediction;
+  /// What the workers say of themselves (PlanResult): the reachable set's composition, and
+  /// taken from the reader → handed to the writer.
+  std::vector<double> worker_reach_us, worker_total_us;
+  int fallbacks = 0, lost = 0;
+};
+
+/// The bench's endpoints on the deployment: it writes StumbleEvents and reads KneeCommands;
+/// with `breakdown` it also watches each round's HumanPrediction, PlanRequest and PlanResults
+/// (its polling adds load).
+class RoundClient {
+ public:
+  static Result<RoundClient> Create(const transport::Participant& participant, bool breakdown);
+  /// Waits until the arbiter and the prediction have matched and every planning service says
+  /// it serves (readiness.h).
+  Result<void> AwaitDeployment(const transport::Participant& participant, int workers, transport::StopSignal* stop);
+
+  struct Series {
+    const char* what;
+    int count = 0, warmup = 0;
+    std::chrono::milliseconds gap{0};  ///< between a round's KneeCommand and the next StumbleEvent
+    int workers = 10;
+    services::SoakMonitor* monitor = nullptr;  ///< sampled every `window` measured rounds
+    int window = 1000;
+  };
+  /// Round i uses step length i mod steps and K̄h (i / steps) mod workers; a round waits up to
+  /// 2 s for its command (else it is lost).
+  RoundSeries Run(const services::Bundle& bundle, const Series& series);
+
+ private:
+  RoundClient() = default;
+  std::optional<transport::Writer<StumbleEvent>> events_;
+  std::optional<transport::Reader<KneeCommand>> commands_;
+  std::optional<transport::Reader<HumanPrediction>> predictions_seen_;
+  std::optional<transport::Reader<PlanRequest>> requests_seen_;
+  std::optional<transport::Reader<PlanResult>> results_seen_;
+  std::uint64_t next_id_ = 0;
+};
+
+/// The echo side of the bare round trip: sends every ping straight back until stopped.
+int RunEcho(const services::ServiceOptions& options);
+/// `pings` bare round trips to an echo process this starts (argv0 --echo …) on the same
+/// profile and domain [µs]; the first 50 are a warm-up.
+std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt, const services::ServiceOptions& options,
+                                   const char* argv0, int pings);
+/// The same rounds' subproblems planned one after another in this process [µs].
+std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers);
+
+}  // namespace triprtd::bench
