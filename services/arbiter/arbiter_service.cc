@@ -23,19 +23,23 @@ std::string Millis(double seconds) {
 
 }  // namespace
 
-Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(const transport::Participant& participant,
-                                                               transport::HealthPublisher* health, Settings s) {
+Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(
+    const transport::Participant& participant, transport::HealthPublisher* health, Settings s) {
   if (s.workers < 1 || s.workers > kMaxWorkers) {
-    return Fail("--workers: " + std::to_string(s.workers) + " is not in [1, " + std::to_string(kMaxWorkers) + "]");
+    return Fail("--workers: " + std::to_string(s.workers) + " is not in [1, " +
+                std::to_string(kMaxWorkers) + "]");
   }
   if (!std::isfinite(s.request.deadline_s) || !(s.request.deadline_s > 0.0)) {
-    return Fail("--deadline-ms: must be finite and > 0, got " + std::to_string(1e3 * s.request.deadline_s));
+    return Fail("--deadline-ms: must be finite and > 0, got " +
+                std::to_string(1e3 * s.request.deadline_s));
   }
-  if (!std::isfinite(s.request.preferred_kp) || s.request.preferred_kp < 0.0 || s.request.preferred_kp > 1.0) {
+  if (!std::isfinite(s.request.preferred_kp) || s.request.preferred_kp < 0.0 ||
+      s.request.preferred_kp > 1.0) {
     return Fail("--preferred-kp: must be in [0, 1], got " + std::to_string(s.request.preferred_kp));
   }
   if (!std::isfinite(s.pending_timeout_s) || !(s.pending_timeout_s > 0.0)) {
-    return Fail("pending timeout must be finite and > 0 s, got " + std::to_string(s.pending_timeout_s));
+    return Fail("pending timeout must be finite and > 0 s, got " +
+                std::to_string(s.pending_timeout_s));
   }
   if (s.max_pending < 1) return Fail("max_pending must be >= 1");
   auto events = transport::Reader<StumbleEvent>::Create(participant, s.events);
@@ -48,15 +52,17 @@ Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(const transport::
   if (!requests) return std::unexpected(requests.error());
   auto commands = transport::Writer<KneeCommand>::Create(participant, s.commands);
   if (!commands) return std::unexpected(commands.error());
-  return std::unique_ptr<ArbiterService>(new ArbiterService(std::move(*events), std::move(*predictions),
-                                                            std::move(*results), std::move(*requests),
-                                                            std::move(*commands), health, std::move(s)));
+  return std::unique_ptr<ArbiterService>(
+      new ArbiterService(std::move(*events), std::move(*predictions), std::move(*results),
+                         std::move(*requests), std::move(*commands), health, std::move(s)));
 }
 
-ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events, transport::Reader<HumanPrediction> predictions,
-                               transport::Reader<PlanResult> results, transport::Writer<PlanRequest> requests,
-                               transport::Writer<KneeCommand> commands, transport::HealthPublisher* health,
-                               Settings settings)
+ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events,
+                               transport::Reader<HumanPrediction> predictions,
+                               transport::Reader<PlanResult> results,
+                               transport::Writer<PlanRequest> requests,
+                               transport::Writer<KneeCommand> commands,
+                               transport::HealthPublisher* health, Settings settings)
     : core_(settings.workers, settings.request.deadline_s),
       events_(std::move(events)),
       predictions_(std::move(predictions)),
@@ -99,11 +105,15 @@ void ArbiterService::Handle(std::vector<online::JoinNotice>& notices) {
   for (const online::JoinNotice& n : notices) {
     if (n.kind == online::JoinNotice::kFallback) {
       // The simulator waits for this round's command: answer it.
-      spdlog::info("arbiter: request {} trial {}: FALLBACK ({})", n.request_id, n.trial_id, n.reason);
-      WriteCommand(arbiter::FallbackCommand(n.request_id, n.trial_id, n.step_length_index, n.kh_model, n.reason));
+      spdlog::info("arbiter: request {} trial {}: FALLBACK ({})", n.request_id, n.trial_id,
+                   n.reason);
+      WriteCommand(arbiter::FallbackCommand(n.request_id, n.trial_id, n.step_length_index,
+                                            n.kh_model, n.reason));
     } else {
       spdlog::warn("arbiter: {}", n.reason);
-      if (health_ != nullptr) health_->ReportError("HumanPrediction for request " + std::to_string(n.request_id) + " unjoined");
+      if (health_ != nullptr)
+        health_->ReportError("HumanPrediction for request " + std::to_string(n.request_id) +
+                             " unjoined");
     }
   }
   notices.clear();
@@ -111,12 +121,13 @@ void ArbiterService::Handle(std::vector<online::JoinNotice>& notices) {
   stats_.ignored = joiner_.stats().repeats;
 }
 
-void ArbiterService::Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t id, std::uint32_t trial) {
+void ArbiterService::Handle(const online::JoinOffer& offer, const std::string& what,
+                            std::uint64_t id, std::uint32_t trial) {
   if (offer.taken == online::JoinOffer::kRepeat) {
     spdlog::debug("arbiter: {} for request {} again: ignored", what, id);
   } else if (offer.taken == online::JoinOffer::kMalformed) {
-    BadInput(what + " request " + std::to_string(id) + " (trial " + std::to_string(trial) + ") is malformed: " +
-             offer.malformation);
+    BadInput(what + " request " + std::to_string(id) + " (trial " + std::to_string(trial) +
+             ") is malformed: " + offer.malformation);
   }
 }
 
@@ -125,19 +136,21 @@ void ArbiterService::Handle(const online::JoinOffer& offer, const std::string& w
 void ArbiterService::TakeInputs(double now_s) {
   std::vector<online::JoinNotice> notices;
   for (const StumbleEvent& e : events_.Take()) {
-    const online::JoinOffer offer = joiner_.OfferEvent(e, arbiter::Malformation(e), now_s, &notices);
+    const online::JoinOffer offer =
+        joiner_.OfferEvent(e, arbiter::Malformation(e), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
-      spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", e.request_id(), e.trial_id(),
-                    e.step_length_index());
+      spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", e.request_id(),
+                    e.trial_id(), e.step_length_index());
     }
     Handle(offer, "StumbleEvent", e.request_id(), e.trial_id());
     Handle(notices);
   }
   for (const HumanPrediction& p : predictions_.Take()) {
-    const online::JoinOffer offer = joiner_.OfferPrediction(p, arbiter::Malformation(p), now_s, &notices);
+    const online::JoinOffer offer =
+        joiner_.OfferPrediction(p, arbiter::Malformation(p), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
-      spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", p.request_id(), p.kh_lo(), p.kh_hi(),
-                    p.predictor().to_string());
+      spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", p.request_id(),
+                    p.kh_lo(), p.kh_hi(), p.predictor().to_string());
     }
     Handle(offer, "HumanPrediction", p.request_id(), p.trial_id());
     Handle(notices);
@@ -149,22 +162,22 @@ void ArbiterService::TakeResults() {
     const online::PlanResultData r = arbiter::FromWire(w);
     const online::AcceptResult a = core_.Offer(r, SteadySeconds());
     if (a.accepted()) {
-      spdlog::debug("arbiter: request {} worker {} K_p {}: {}", r.request_id, r.worker_id, a.kp_index,
-                    planner::ToString(r.status));
+      spdlog::debug("arbiter: request {} worker {} K_p {}: {}", r.request_id, r.worker_id,
+                    a.kp_index, planner::ToString(r.status));
       if (round_ && r.status == planner::PlanStatus::kBadInput && round_->bad_result.empty()) {
         round_->bad_result = "worker " + std::to_string(r.worker_id) + ": " + r.detail;
       }
     } else if (a.outcome == online::OfferOutcome::kMalformed) {
-      BadInput("PlanResult request " + std::to_string(r.request_id) + " worker " + std::to_string(w.worker_id()) +
-               " is malformed: " + a.reason);
+      BadInput("PlanResult request " + std::to_string(r.request_id) + " worker " +
+               std::to_string(w.worker_id()) + " is malformed: " + a.reason);
     } else {
       // ArbiterCore calls a result for a decided round stale; for the summary, one for the
       // round just decided is a late one.
       if (a.outcome == online::OfferOutcome::kStale && r.request_id == core_.current_request_id()) {
         ++stats_.after_decision;
       }
-      spdlog::debug("arbiter: PlanResult request {} worker {}: {} ({})", r.request_id, w.worker_id(),
-                    online::ToString(a.outcome), a.reason);
+      spdlog::debug("arbiter: PlanResult request {} worker {}: {} ({})", r.request_id,
+                    w.worker_id(), online::ToString(a.outcome), a.reason);
     }
   }
 }
@@ -176,7 +189,8 @@ void ArbiterService::StartNextRound() {
   if (!joined) return;
   Round round{std::move(joined->event), std::move(joined->prediction), 0.0, {}};
   const std::uint64_t id = round.event.request_id();
-  const PlanRequest request = arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
+  const PlanRequest request =
+      arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
   Result<void> ok = requests_.Write(request);
   // The deadline runs from the write. Begin after it is safe: answers wait in the reader
   // until this thread takes them, after Begin.
@@ -189,12 +203,14 @@ void ArbiterService::StartNextRound() {
     spdlog::error("arbiter: request {}: {}", id, ok.error().message);
     if (health_ != nullptr) health_->ReportError(ok.error().message);
     const online::Decision d = core_.Decide(SteadySeconds());
-    WriteCommand(arbiter::CommandFor(d, round_->event, round_->prediction, "PlanRequest not sent: " + ok.error().message));
+    WriteCommand(arbiter::CommandFor(d, round_->event, round_->prediction,
+                                     "PlanRequest not sent: " + ok.error().message));
     round_.reset();
     return;
   }
-  spdlog::debug("arbiter: request {} trial {}: PlanRequest to {} workers, K_h [{}, {}]", id, round_->event.trial_id(),
-                settings_.workers, round_->prediction.kh_lo(), round_->prediction.kh_hi());
+  spdlog::debug("arbiter: request {} trial {}: PlanRequest to {} workers, K_h [{}, {}]", id,
+                round_->event.trial_id(), settings_.workers, round_->prediction.kh_lo(),
+                round_->prediction.kh_hi());
 }
 
 void ArbiterService::FinishRound(double now_s) {
@@ -208,23 +224,27 @@ void ArbiterService::FinishRound(double now_s) {
   WriteCommand(arbiter::CommandFor(d, r.event, r.prediction, reason));
   const double elapsed_s = now_s - r.written_s;
   if (d.recovery()) {
-    spdlog::info("arbiter: request {} trial {}: RECOVERY k_p* {:.6g} (K_p {}, margin {:.4g} m, cost {:.4g}), "
-                 "{}/{} results, {} feasible, {}",
-                 d.request_id, d.trial_id, d.kp_star, d.kp_index, d.margin, d.cost, d.received, settings_.workers,
-                 d.feasible, Millis(elapsed_s));
+    spdlog::info(
+        "arbiter: request {} trial {}: RECOVERY k_p* {:.6g} (K_p {}, margin {:.4g} m, cost "
+        "{:.4g}), "
+        "{}/{} results, {} feasible, {}",
+        d.request_id, d.trial_id, d.kp_star, d.kp_index, d.margin, d.cost, d.received,
+        settings_.workers, d.feasible, Millis(elapsed_s));
   } else {
-    spdlog::info("arbiter: request {} trial {}: FALLBACK ({}), {}/{} results, {}", d.request_id, d.trial_id, reason,
-                 d.received, settings_.workers, Millis(elapsed_s));
+    spdlog::info("arbiter: request {} trial {}: FALLBACK ({}), {}/{} results, {}", d.request_id,
+                 d.trial_id, reason, d.received, settings_.workers, Millis(elapsed_s));
   }
   if (health_ != nullptr) {
     if (d.missing > 0) {
       degraded_ = true;
       health_->SetState(HEALTH_DEGRADED, "request " + std::to_string(d.request_id) + ": " +
-                                             std::to_string(d.received) + "/" + std::to_string(settings_.workers) +
+                                             std::to_string(d.received) + "/" +
+                                             std::to_string(settings_.workers) +
                                              " results by the deadline");
     } else if (degraded_) {
       degraded_ = false;
-      health_->SetState(HEALTH_OK, "all " + std::to_string(settings_.workers) + " workers answered");
+      health_->SetState(HEALTH_OK,
+                        "all " + std::to_string(settings_.workers) + " workers answered");
     }
   }
   round_.reset();
@@ -237,7 +257,8 @@ void ArbiterService::FinishOpenRound() {
 void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
   if (round_) {
     const double left_s = core_.deadline_at_s() - SteadySeconds();
-    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(left_s));
+    const auto left =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(left_s));
     results_.WaitFor(std::clamp(left, std::chrono::nanoseconds(0), timeout));
   } else {
     // Wait for what the oldest unjoined round lacks; the StumbleEvent usually comes first.
@@ -261,10 +282,12 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
 
 void ArbiterService::SetReady() {
   std::ostringstream m;
-  m << "serving " << settings_.workers << " workers, deadline " << Millis(settings_.request.deadline_s) << ", solver "
+  m << "serving " << settings_.workers << " workers, deadline "
+    << Millis(settings_.request.deadline_s) << ", solver "
     << (settings_.request.solver == SOLVER_IPOPT ? "ipopt" : "exact") << ", cost "
-    << (settings_.request.cost == COST_PREFERRED ? "preferred" : settings_.request.cost == COST_KNEE_WORK ? "knee_work"
-                                                                                                      : "zero");
+    << (settings_.request.cost == COST_PREFERRED   ? "preferred"
+        : settings_.request.cost == COST_KNEE_WORK ? "knee_work"
+                                                   : "zero");
   AnnounceReady(health_, m.str());
   spdlog::info("arbiter: {}", m.str());
 }
@@ -272,11 +295,12 @@ void ArbiterService::SetReady() {
 std::string ArbiterService::Summary() const {
   const online::ArbiterStats& c = core_.stats();
   std::ostringstream s;
-  s << stats_.rounds << " rounds: " << stats_.recoveries << " recoveries, " << stats_.fallbacks << " fallbacks; "
-    << stats_.bad_input << " bad inputs, " << stats_.expired << " unjoined, " << stats_.ignored << " repeated; results: "
-    << c.accepted << " accepted, " << c.late << " late, " << c.stale << " stale (" << stats_.after_decision
-    << " of them for a round already decided), " << c.duplicate << " duplicate, "
-    << c.malformed << " malformed; " << stats_.write_failures << " write failures";
+  s << stats_.rounds << " rounds: " << stats_.recoveries << " recoveries, " << stats_.fallbacks
+    << " fallbacks; " << stats_.bad_input << " bad inputs, " << stats_.expired << " unjoined, "
+    << stats_.ignored << " repeated; results: " << c.accepted << " accepted, " << c.late
+    << " late, " << c.stale << " stale (" << stats_.after_decision
+    << " of them for a round already decided), " << c.duplicate << " duplicate, " << c.malformed
+    << " malformed; " << stats_.write_failures << " write failures";
   return s.str();
 }
 
@@ -288,8 +312,10 @@ void ArbiterService::WaitForWorkers(transport::StopSignal& stop) {
     (void)requests_.WaitForMatched(n, std::chrono::milliseconds(100));
   }
   if (requests_.matched() < n || results_.matched() < n) {
-    spdlog::warn("arbiter: after {} ms, {} of {} workers read PlanRequest and {} write PlanResult; serving anyway",
-                 settings_.startup_wait.count(), requests_.matched(), n, results_.matched());
+    spdlog::warn(
+        "arbiter: after {} ms, {} of {} workers read PlanRequest and {} write PlanResult; serving "
+        "anyway",
+        settings_.startup_wait.count(), requests_.matched(), n, results_.matched());
   }
 }
 

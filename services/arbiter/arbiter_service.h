@@ -31,10 +31,11 @@ namespace triprtd::services {
 class ArbiterService {
  public:
   struct Settings {
-    int workers = 10;             ///< N: worker i owns K̄p = [i/N, (i+1)/N]; 1..32
-    arbiter::RequestSettings request;  ///< cost, preferred k_p, deadline (also the solver budget), solver
-    double pending_timeout_s = 3.0;    ///< an unjoined event/prediction is dropped after this [s]
-    std::size_t max_pending = 64;      ///< unjoined rounds kept at most (the oldest goes first)
+    int workers = 10;  ///< N: worker i owns K̄p = [i/N, (i+1)/N]; 1..32
+    arbiter::RequestSettings
+        request;  ///< cost, preferred k_p, deadline (also the solver budget), solver
+    double pending_timeout_s = 3.0;  ///< an unjoined event/prediction is dropped after this [s]
+    std::size_t max_pending = 64;    ///< unjoined rounds kept at most (the oldest goes first)
     /// Run waits this long at start for every worker's PlanRequest reader and PlanResult writer
     /// to be matched (a volatile PlanRequest written before would never reach that worker).
     std::chrono::milliseconds startup_wait{10000};
@@ -43,12 +44,12 @@ class ArbiterService {
     transport::EndpointOptions commands{"", std::string(transport::kReliableTransientLocal)};
   };
   struct Stats {
-    std::uint64_t rounds = 0;       ///< PlanRequests written
-    std::uint64_t recoveries = 0;   ///< KNEE_RECOVERY commands
-    std::uint64_t fallbacks = 0;    ///< KNEE_FALLBACK commands (all causes)
-    std::uint64_t bad_input = 0;    ///< malformed StumbleEvents / HumanPredictions
-    std::uint64_t expired = 0;      ///< unjoined inputs dropped (timeout or map full)
-    std::uint64_t ignored = 0;      ///< repeated inputs for a round already started or pending
+    std::uint64_t rounds = 0;          ///< PlanRequests written
+    std::uint64_t recoveries = 0;      ///< KNEE_RECOVERY commands
+    std::uint64_t fallbacks = 0;       ///< KNEE_FALLBACK commands (all causes)
+    std::uint64_t bad_input = 0;       ///< malformed StumbleEvents / HumanPredictions
+    std::uint64_t expired = 0;         ///< unjoined inputs dropped (timeout or map full)
+    std::uint64_t ignored = 0;         ///< repeated inputs for a round already started or pending
     std::uint64_t after_decision = 0;  ///< results for the last round that came after its decision
     std::uint64_t write_failures = 0;
   };
@@ -56,7 +57,8 @@ class ArbiterService {
   /// `health` (may be null) must outlive the service. Fails for settings out of range or an
   /// endpoint that cannot be created.
   static Result<std::unique_ptr<ArbiterService>> Create(const transport::Participant& participant,
-                                                         transport::HealthPublisher* health, Settings settings);
+                                                        transport::HealthPublisher* health,
+                                                        Settings settings);
 
   /// Waits (up to settings.startup_wait) until every worker is matched both ways, sets Health
   /// OK, then serves until `stop` is requested; decides a round still open (so
@@ -92,14 +94,17 @@ class ArbiterService {
     std::string bad_result;  ///< the first accepted PLAN_BAD_INPUT detail, for the reason
   };
 
-  ArbiterService(transport::Reader<StumbleEvent> events, transport::Reader<HumanPrediction> predictions,
+  ArbiterService(transport::Reader<StumbleEvent> events,
+                 transport::Reader<HumanPrediction> predictions,
                  transport::Reader<PlanResult> results, transport::Writer<PlanRequest> requests,
-                 transport::Writer<KneeCommand> commands, transport::HealthPublisher* health, Settings settings);
+                 transport::Writer<KneeCommand> commands, transport::HealthPublisher* health,
+                 Settings settings);
 
   void TakeInputs(double now_s);
   void TakeResults();
   // Logs a malformed input, then does what the joiner's notices say.
-  void Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t request_id, std::uint32_t trial_id);
+  void Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t request_id,
+              std::uint32_t trial_id);
   void Handle(std::vector<online::JoinNotice>& notices);
   void StartNextRound();
   void FinishRound(double now_s);

@@ -4,8 +4,8 @@
 #include <map>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "arbiter_service.h"
 #include "service_support.h"
@@ -13,7 +13,9 @@
 int main(int argc, char** argv) {
   using namespace triprtd;
   const std::string name = "arbiter";
-  CLI::App app{"TRIP-RTD arbiter: one PlanRequest per stumble, picks k_p* from the workers' results or falls back"};
+  CLI::App app{
+      "TRIP-RTD arbiter: one PlanRequest per stumble, picks k_p* from the workers' results or "
+      "falls back"};
   services::ServiceOptions options;
   services::AddServiceOptions(app, &options, /*bundle_options=*/false);
   services::ArbiterService::Settings settings;
@@ -25,18 +27,23 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 32));
   app.add_option("--deadline-ms", deadline_ms,
-                 "Results are accepted until this long after the PlanRequest is written; also the solver budget [ms]")
+                 "Results are accepted until this long after the PlanRequest is written; also the "
+                 "solver budget [ms]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--solver", solver, "Solver the workers run")->capture_default_str()->check(CLI::IsMember({"exact", "ipopt"}));
+  app.add_option("--solver", solver, "Solver the workers run")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"exact", "ipopt"}));
   app.add_option("--cost", cost, "Cost phi(k_p) the workers minimise")
       ->capture_default_str()
       ->check(CLI::IsMember({"zero", "preferred", "knee_work"}));
-  app.add_option("--preferred-kp", settings.request.preferred_kp, "k_p the preferred cost pulls toward, in [0, 1]")
+  app.add_option("--preferred-kp", settings.request.preferred_kp,
+                 "k_p the preferred cost pulls toward, in [0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--pending-timeout-s", pending_timeout_s,
-                 "A StumbleEvent whose HumanPrediction has not come after this long is answered KNEE_FALLBACK [s]")
+                 "A StumbleEvent whose HumanPrediction has not come after this long is answered "
+                 "KNEE_FALLBACK [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   int startup_wait_ms = 10000;
@@ -47,7 +54,9 @@ int main(int argc, char** argv) {
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
   settings.request.deadline_s = 1e-3 * deadline_ms;
   settings.request.solver = solver == "ipopt" ? SOLVER_IPOPT : SOLVER_EXACT;
-  settings.request.cost = cost == "preferred" ? COST_PREFERRED : cost == "knee_work" ? COST_KNEE_WORK : COST_ZERO;
+  settings.request.cost = cost == "preferred"   ? COST_PREFERRED
+                          : cost == "knee_work" ? COST_KNEE_WORK
+                                                : COST_ZERO;
   settings.pending_timeout_s = pending_timeout_s;
   settings.startup_wait = std::chrono::milliseconds(startup_wait_ms);
   try {

@@ -22,15 +22,18 @@ std::string Number(double v) {
 std::string Malformation(const StumbleEvent& e) {
   if (e.request_id() == 0) return "request_id: 0 names no planning round";
   for (std::size_t j = 0; j < e.q0_rad().size(); ++j) {
-    if (!std::isfinite(e.q0_rad()[j])) return "q0_rad[" + std::to_string(j) + "]: not finite (" + Number(e.q0_rad()[j]) + ")";
+    if (!std::isfinite(e.q0_rad()[j]))
+      return "q0_rad[" + std::to_string(j) + "]: not finite (" + Number(e.q0_rad()[j]) + ")";
   }
   for (std::size_t j = 0; j < e.qd0_rad_s().size(); ++j) {
     if (!std::isfinite(e.qd0_rad_s()[j])) {
       return "qd0_rad_s[" + std::to_string(j) + "]: not finite (" + Number(e.qd0_rad_s()[j]) + ")";
     }
   }
-  if (e.step_length_index() < 0) return "step_length_index: " + std::to_string(e.step_length_index()) + " < 0";
-  if (!std::isfinite(e.onset_time_s())) return "onset_time_s: not finite (" + Number(e.onset_time_s()) + ")";
+  if (e.step_length_index() < 0)
+    return "step_length_index: " + std::to_string(e.step_length_index()) + " < 0";
+  if (!std::isfinite(e.onset_time_s()))
+    return "onset_time_s: not finite (" + Number(e.onset_time_s()) + ")";
   return {};
 }
 
@@ -38,13 +41,16 @@ std::string Malformation(const HumanPrediction& p) {
   if (p.request_id() == 0) return "request_id: 0 names no planning round";
   for (const auto& [value, name] : {std::pair{p.kh_lo(), "kh_lo"}, std::pair{p.kh_hi(), "kh_hi"}}) {
     if (!std::isfinite(value)) return std::string(name) + ": not finite (" + Number(value) + ")";
-    if (value < 0.0 || value > 1.0) return std::string(name) + ": " + Number(value) + " is outside [0, 1]";
+    if (value < 0.0 || value > 1.0)
+      return std::string(name) + ": " + Number(value) + " is outside [0, 1]";
   }
-  if (p.kh_lo() > p.kh_hi()) return "kh_lo > kh_hi: [" + Number(p.kh_lo()) + ", " + Number(p.kh_hi()) + "]";
+  if (p.kh_lo() > p.kh_hi())
+    return "kh_lo > kh_hi: [" + Number(p.kh_lo()) + ", " + Number(p.kh_hi()) + "]";
   return {};
 }
 
-PlanRequest MakePlanRequest(const StumbleEvent& e, const HumanPrediction& p, const RequestSettings& s) {
+PlanRequest MakePlanRequest(const StumbleEvent& e, const HumanPrediction& p,
+                            const RequestSettings& s) {
   PlanRequest r;
   r.request_id(e.request_id());
   r.trial_id(e.trial_id());
@@ -81,8 +87,9 @@ online::PlanResultData FromWire(const PlanResult& w) {
   return r;
 }
 
-KneeCommand FallbackCommand(std::uint64_t request_id, std::uint32_t trial_id, std::int32_t step_length_index,
-                            double kh_model, std::string_view reason) {
+KneeCommand FallbackCommand(std::uint64_t request_id, std::uint32_t trial_id,
+                            std::int32_t step_length_index, double kh_model,
+                            std::string_view reason) {
   KneeCommand c;
   c.request_id(request_id);
   c.trial_id(trial_id);

@@ -50,7 +50,8 @@ KneeCommand CommandFor(const online::Decision& decision, const StumbleEvent& eve
                        const HumanPrediction& prediction, std::string_view fallback_reason = {});
 
 /// An explicit KNEE_FALLBACK that says why (cut to kMaxReasonBytes on a UTF-8 boundary).
-KneeCommand FallbackCommand(std::uint64_t request_id, std::uint32_t trial_id, std::int32_t step_length_index,
-                            double kh_model, std::string_view reason);
+KneeCommand FallbackCommand(std::uint64_t request_id, std::uint32_t trial_id,
+                            std::int32_t step_length_index, double kh_model,
+                            std::string_view reason);
 
 }  // namespace triprtd::services::arbiter

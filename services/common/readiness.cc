@@ -29,8 +29,10 @@ std::string Joined(const std::vector<InputGate::Input>& inputs, bool only_unmatc
     const int matched = in.matched_writers();
     if (only_unmatched && matched >= in.writers) continue;
     out += (out.empty() ? "" : ", ") + in.topic;
-    if (in.writers > 1) out += only_unmatched ? " (" + std::to_string(matched) + " of " + std::to_string(in.writers) + ")"
-                                              : " (" + std::to_string(in.writers) + " writers)";
+    if (in.writers > 1)
+      out += only_unmatched
+                 ? " (" + std::to_string(matched) + " of " + std::to_string(in.writers) + ")"
+                 : " (" + std::to_string(in.writers) + " writers)";
   }
   return out;
 }
@@ -38,10 +40,12 @@ std::string Joined(const std::vector<InputGate::Input>& inputs, bool only_unmatc
 
 InputGate::InputGate(std::string service, std::vector<Input> inputs, std::chrono::milliseconds wait,
                      const std::string& serving)
-    : service_(std::move(service)), inputs_(std::move(inputs)), wait_(wait),
+    : service_(std::move(service)),
+      inputs_(std::move(inputs)),
+      wait_(wait),
       until_(std::chrono::steady_clock::now() + wait) {
-  spdlog::info("{}: {}; Health says OK once {} {} a writer", service_, serving, Joined(inputs_, false),
-               inputs_.size() == 1 ? "has" : "have");
+  spdlog::info("{}: {}; Health says OK once {} {} a writer", service_, serving,
+               Joined(inputs_, false), inputs_.size() == 1 ? "has" : "have");
 }
 
 bool InputGate::Opens() {
@@ -50,7 +54,8 @@ bool InputGate::Opens() {
   if (!missing.empty() && std::chrono::steady_clock::now() < until_) return false;
   open_ = true;
   if (!missing.empty()) {
-    spdlog::warn("{}: no writer of {} after {} ms; Health says OK anyway", service_, missing, wait_.count());
+    spdlog::warn("{}: no writer of {} after {} ms; Health says OK anyway", service_, missing,
+                 wait_.count());
   }
   return true;
 }
@@ -82,7 +87,8 @@ Result<std::vector<HealthyNeed>> ParseHealthyNeeds(const std::string& text) {
   return out;
 }
 
-Result<void> WaitForHealthy(const transport::Participant& participant, const std::vector<HealthyNeed>& needs,
+Result<void> WaitForHealthy(const transport::Participant& participant,
+                            const std::vector<HealthyNeed>& needs,
                             std::chrono::milliseconds timeout, const transport::StopSignal* stop) {
   if (needs.empty()) return {};
   auto reader = transport::Reader<Health>::Create(participant);
@@ -99,11 +105,13 @@ Result<void> WaitForHealthy(const transport::Participant& participant, const std
   };
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    for (const Health& h : reader->Take()) latest[{h.service().to_string(), h.instance().to_string()}] = h.state();
+    for (const Health& h : reader->Take())
+      latest[{h.service().to_string(), h.instance().to_string()}] = h.state();
     bool all = true;
     for (const HealthyNeed& need : needs) all = all && met(need);
     if (all) return {};
-    if (std::chrono::steady_clock::now() >= deadline || (stop != nullptr && stop->stop_requested())) break;
+    if (std::chrono::steady_clock::now() >= deadline || (stop != nullptr && stop->stop_requested()))
+      break;
     reader->WaitFor(std::chrono::milliseconds(20));
   }
   std::string why;
@@ -114,8 +122,8 @@ Result<void> WaitForHealthy(const transport::Participant& participant, const std
       if (key.first != need.service) continue;
       seen += (seen.empty() ? "" : ", ") + key.second + " " + StateName(state);
     }
-    why += (why.empty() ? "" : "; ") + need.service + " (need " + std::to_string(need.count) + " serving, seen: " +
-           (seen.empty() ? "none" : seen) + ")";
+    why += (why.empty() ? "" : "; ") + need.service + " (need " + std::to_string(need.count) +
+           " serving, seen: " + (seen.empty() ? "none" : seen) + ")";
   }
   return Fail("not ready after " + std::to_string(timeout.count()) + " ms: " + why);
 }

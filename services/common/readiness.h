@@ -66,7 +66,9 @@ Result<std::vector<HealthyNeed>> ParseHealthyNeeds(const std::string& text);
 
 /// Waits until Health shows every need met, or `timeout`, or a stop request. The error names
 /// each service short of its count, with the states seen.
-Result<void> WaitForHealthy(const transport::Participant& participant, const std::vector<HealthyNeed>& needs,
-                            std::chrono::milliseconds timeout, const transport::StopSignal* stop = nullptr);
+Result<void> WaitForHealthy(const transport::Participant& participant,
+                            const std::vector<HealthyNeed>& needs,
+                            std::chrono::milliseconds timeout,
+                            const transport::StopSignal* stop = nullptr);
 
 }  // namespace triprtd::services

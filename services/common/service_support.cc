@@ -4,17 +4,22 @@
 
 #include <spdlog/spdlog.h>
 
-#include "triprtd/config/biped_params.h"
 #include "triprtd/bundle/manifest.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/gait/gait_io.h"
 
 namespace triprtd::services {
 
 void AddServiceOptions(CLI::App& app, ServiceOptions* o, bool bundle_options) {
-  app.add_option("--profiles", o->profiles, "Fast DDS XML profiles file (default: deploy/dds/profiles.xml or $TRIPRTD_DDS_PROFILES)");
-  app.add_option("--extra-profiles", o->extra_profiles, "More XML profile files, loaded after --profiles");
+  app.add_option(
+      "--profiles", o->profiles,
+      "Fast DDS XML profiles file (default: deploy/dds/profiles.xml or $TRIPRTD_DDS_PROFILES)");
+  app.add_option("--extra-profiles", o->extra_profiles,
+                 "More XML profile files, loaded after --profiles");
   app.add_option("--profile", o->profile, "Participant profile")->capture_default_str();
-  app.add_option("--domain", o->domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0u, transport::kMaxDomainId));
+  app.add_option("--domain", o->domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, transport::kMaxDomainId));
   if (bundle_options) {
     app.add_option("--bundle", o->bundle, "Artifact bundle directory")->capture_default_str();
     app.add_option("--config", o->config, "Offline pipeline config (YAML)")->capture_default_str();
@@ -35,8 +40,9 @@ Result<ServiceRuntime> StartService(const ServiceOptions& options, const std::st
   Result<std::unique_ptr<transport::StopSignal>> stop = transport::StopSignal::Install();
   if (!stop) return std::unexpected(stop.error());
   rt.stop = std::move(*stop);
-  std::vector<std::filesystem::path> files{options.profiles.empty() ? transport::DefaultProfilesFile()
-                                                                    : std::filesystem::path(options.profiles)};
+  std::vector<std::filesystem::path> files{options.profiles.empty()
+                                               ? transport::DefaultProfilesFile()
+                                               : std::filesystem::path(options.profiles)};
   for (const std::string& f : options.extra_profiles) files.emplace_back(f);
   Result<transport::ParticipantFactory> factory = transport::ParticipantFactory::Load(files);
   if (!factory) return std::unexpected(factory.error());
@@ -47,7 +53,8 @@ Result<ServiceRuntime> StartService(const ServiceOptions& options, const std::st
   transport::HealthOptions health;
   health.service = service;
   health.instance = options.instance.empty() ? service : options.instance;
-  Result<std::unique_ptr<transport::HealthPublisher>> h = transport::HealthPublisher::Create(*rt.participant, health);
+  Result<std::unique_ptr<transport::HealthPublisher>> h =
+      transport::HealthPublisher::Create(*rt.participant, health);
   if (!h) return std::unexpected(h.error());
   rt.health = std::move(*h);
   return rt;
@@ -62,22 +69,28 @@ Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals) {
   Result<config::OfflineConfig> config = config::LoadOfflineConfig(options.config);
   if (!config) return std::unexpected(config.error());
   b.config = *config;
-  Result<biped::BipedParams> params = config::LoadBipedParams(b.config.params_file, b.config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(b.config.params_file, b.config.parameter_set);
   if (!params) return std::unexpected(params.error());
-  Result<online::PlanningContext> planning = online::PlanningContext::Load(options.bundle, *params, subintervals);
+  Result<online::PlanningContext> planning =
+      online::PlanningContext::Load(options.bundle, *params, subintervals);
   if (!planning) return std::unexpected(planning.error());
   b.planning = std::make_unique<online::PlanningContext>(std::move(*planning));
   Result<bundle::Manifest> manifest = bundle::ReadManifest(options.bundle);
   if (!manifest) return std::unexpected(manifest.error());
-  if (Result<void> ok = bundle::VerifyFile(options.bundle, *manifest, gait::kGaitFileName, gait::kGaitFileFormatVersion); !ok) {
+  if (Result<void> ok = bundle::VerifyFile(options.bundle, *manifest, gait::kGaitFileName,
+                                           gait::kGaitFileFormatVersion);
+      !ok) {
     return std::unexpected(ok.error());
   }
-  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(std::filesystem::path(options.bundle) / gait::kGaitFileName);
+  Result<std::vector<gait::Gait>> gaits =
+      gait::LoadGaitLibrary(std::filesystem::path(options.bundle) / gait::kGaitFileName);
   if (!gaits) return std::unexpected(gaits.error());
   b.gaits = std::move(*gaits);
   for (const stumble::StepLengthFit& f : b.planning->fits()) {
     if (f.gait_index < 0 || f.gait_index >= static_cast<int>(b.gaits.size())) {
-      return Fail(options.bundle + ": fits.json names gait " + std::to_string(f.gait_index) + ", not in gaits.json");
+      return Fail(options.bundle + ": fits.json names gait " + std::to_string(f.gait_index) +
+                  ", not in gaits.json");
     }
   }
   return b;
@@ -88,7 +101,8 @@ int Refuse(const std::string& service, const std::string& message) {
   return 2;
 }
 
-std::optional<int> ParseArguments(CLI::App& app, int argc, char** argv, const std::string& service) {
+std::optional<int> ParseArguments(CLI::App& app, int argc, char** argv,
+                                  const std::string& service) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -15,8 +15,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "triprtd/config/offline_config.h"
 #include "triprtd/common/result.h"
+#include "triprtd/config/offline_config.h"
 #include "triprtd/gait/gait.h"
 #include "triprtd/online/planning_context.h"
 #include "triprtd/transport/health_publisher.h"
@@ -26,14 +26,14 @@
 namespace triprtd::services {
 
 struct ServiceOptions {
-  std::string profiles;                 ///< XML profile files, comma-free; empty = the default
+  std::string profiles;                     ///< XML profile files, comma-free; empty = the default
   std::vector<std::string> extra_profiles;  ///< loaded after `profiles` (site files)
   std::string profile = transport::kLoopbackUdpProfile;
   std::uint32_t domain = 0;
   std::string bundle = online::kDefaultBundleDir;
   std::string config = "deploy/config/offline.yaml";
-  std::string instance;                 ///< Health instance name; default: the service's name
-  std::string log_level = "info";       ///< spdlog level: trace, debug, info, warn, error, off
+  std::string instance;            ///< Health instance name; default: the service's name
+  std::string log_level = "info";  ///< spdlog level: trace, debug, info, warn, error, off
 };
 
 /// Adds --profiles, --extra-profiles, --profile, --domain, --instance, --log-level and, if
@@ -42,7 +42,8 @@ void AddServiceOptions(CLI::App& app, ServiceOptions* options, bool bundle_optio
 
 /// A running service's DDS side. Destroy in reverse order of creation (members are).
 struct ServiceRuntime {
-  std::optional<transport::ParticipantFactory> factory;  ///< the loaded profiles, for more participants
+  std::optional<transport::ParticipantFactory>
+      factory;  ///< the loaded profiles, for more participants
   std::unique_ptr<transport::StopSignal> stop;
   std::optional<transport::Participant> participant;
   std::unique_ptr<transport::HealthPublisher> health;
@@ -81,7 +82,8 @@ double SteadySeconds();
 /// `window`; TakeSuppressed() counts the others (for "… N more").
 class LogLimiter {
  public:
-  explicit LogLimiter(int burst = 10, std::chrono::steady_clock::duration window = std::chrono::seconds(1))
+  explicit LogLimiter(int burst = 10,
+                      std::chrono::steady_clock::duration window = std::chrono::seconds(1))
       : burst_(burst), window_(window) {}
   bool Allow();
   /// Calls refused since the previous TakeSuppressed(), and resets the count.

@@ -20,8 +20,8 @@ inline biped::BipedState ToBipedState(const SensorState& s) {
   return x;
 }
 
-inline SensorState ToSensorState(const biped::BipedState& x, unsigned trial_id, unsigned long long tick, double t,
-                                 unsigned long long request_id) {
+inline SensorState ToSensorState(const biped::BipedState& x, unsigned trial_id,
+                                 unsigned long long tick, double t, unsigned long long request_id) {
   SensorState s;
   s.trial_id(trial_id);
   s.tick(tick);
@@ -41,8 +41,9 @@ inline SensorState ToSensorState(const biped::BipedState& x, unsigned trial_id, 
 
 /// The StumbleEvent that starts a planning round at state x (q0, q̇0), with the simulation's
 /// ground truth (the trial's K̄h = [kh_lo, kh_hi] and its k_h) for the predictors.
-inline StumbleEvent ToStumbleEvent(const biped::BipedState& x, unsigned trial_id, unsigned long long request_id,
-                                   int step_length_index, double onset_time, double kh_lo, double kh_hi, double k_h) {
+inline StumbleEvent ToStumbleEvent(const biped::BipedState& x, unsigned trial_id,
+                                   unsigned long long request_id, int step_length_index,
+                                   double onset_time, double kh_lo, double kh_hi, double k_h) {
   StumbleEvent e;
   e.trial_id(trial_id);
   e.request_id(request_id);

@@ -18,8 +18,8 @@ Result<std::unique_ptr<HumanPredictionService>> HumanPredictionService::Create(
   if (!events) return std::unexpected(events.error());
   auto predictions = transport::Writer<HumanPrediction>::Create(participant, settings.predictions);
   if (!predictions) return std::unexpected(predictions.error());
-  return std::unique_ptr<HumanPredictionService>(
-      new HumanPredictionService(std::move(predictor), std::move(*events), std::move(*predictions), health));
+  return std::unique_ptr<HumanPredictionService>(new HumanPredictionService(
+      std::move(predictor), std::move(*events), std::move(*predictions), health));
 }
 
 HumanPredictionService::HumanPredictionService(std::unique_ptr<online::HumanPredictor> predictor,
@@ -33,12 +33,13 @@ HumanPredictionService::HumanPredictionService(std::unique_ptr<online::HumanPred
 
 void HumanPredictionService::Handle(const StumbleEvent& event) {
   ++stats_.events;
-  Result<online::HumanPredictionData> prediction =
-      predictor_->Predict(event.request_id(), event.trial_id(), human_prediction::TruthFromWire(event));
+  Result<online::HumanPredictionData> prediction = predictor_->Predict(
+      event.request_id(), event.trial_id(), human_prediction::TruthFromWire(event));
   if (!prediction) {
     ++stats_.bad_input;
-    const std::string message = "StumbleEvent request " + std::to_string(event.request_id()) + " (trial " +
-                                std::to_string(event.trial_id()) + "): no prediction: " + prediction.error().message;
+    const std::string message = "StumbleEvent request " + std::to_string(event.request_id()) +
+                                " (trial " + std::to_string(event.trial_id()) +
+                                "): no prediction: " + prediction.error().message;
     if (warn_limit_.Allow()) {
       const std::uint64_t more = warn_limit_.TakeSuppressed();
       if (more > 0) {
@@ -57,8 +58,9 @@ void HumanPredictionService::Handle(const StumbleEvent& event) {
     return;
   }
   ++stats_.predictions;
-  spdlog::debug("human_prediction: request {} trial {}: K_h [{}, {}] ({}), truth k_h {}", prediction->request_id,
-                prediction->trial_id, prediction->kh_lo, prediction->kh_hi, prediction->predictor, event.truth_kh());
+  spdlog::debug("human_prediction: request {} trial {}: K_h [{}, {}] ({}), truth k_h {}",
+                prediction->request_id, prediction->trial_id, prediction->kh_lo, prediction->kh_hi,
+                prediction->predictor, event.truth_kh());
 }
 
 bool HumanPredictionService::Poll(std::chrono::nanoseconds timeout) {
@@ -78,13 +80,15 @@ void HumanPredictionService::SetReady() {
 }
 
 void HumanPredictionService::Run(transport::StopSignal& stop) {
-  InputGate gate("human_prediction", {{"StumbleEvent", [this] { return events_.matched(); }}}, kInputWait);
+  InputGate gate("human_prediction", {{"StumbleEvent", [this] { return events_.matched(); }}},
+                 kInputWait);
   while (!stop.stop_requested()) {
     if (gate.Opens()) SetReady();
     Poll(std::chrono::milliseconds(50));
   }
-  spdlog::info("human_prediction: stopping: {} events, {} predictions, {} bad input, {} write failures",
-               stats_.events, stats_.predictions, stats_.bad_input, stats_.write_failures);
+  spdlog::info(
+      "human_prediction: stopping: {} events, {} predictions, {} bad input, {} write failures",
+      stats_.events, stats_.predictions, stats_.bad_input, stats_.write_failures);
 }
 
 }  // namespace triprtd::services

@@ -28,10 +28,9 @@ class HumanPredictionService {
   };
 
   /// `health` (may be null) must outlive the service.
-  static Result<std::unique_ptr<HumanPredictionService>> Create(std::unique_ptr<online::HumanPredictor> predictor,
-                                                                 const transport::Participant& participant,
-                                                                 transport::HealthPublisher* health,
-                                                                 Settings settings = {});
+  static Result<std::unique_ptr<HumanPredictionService>> Create(
+      std::unique_ptr<online::HumanPredictor> predictor, const transport::Participant& participant,
+      transport::HealthPublisher* health, Settings settings = {});
 
   /// Sets Health OK, then serves until `stop` is requested; logs a summary at the end.
   void Run(transport::StopSignal& stop);
@@ -45,8 +44,10 @@ class HumanPredictionService {
   const transport::Writer<HumanPrediction>& predictions() const { return predictions_; }
 
  private:
-  HumanPredictionService(std::unique_ptr<online::HumanPredictor> predictor, transport::Reader<StumbleEvent> events,
-                         transport::Writer<HumanPrediction> predictions, transport::HealthPublisher* health);
+  HumanPredictionService(std::unique_ptr<online::HumanPredictor> predictor,
+                         transport::Reader<StumbleEvent> events,
+                         transport::Writer<HumanPrediction> predictions,
+                         transport::HealthPublisher* health);
   void Handle(const StumbleEvent& event);
 
   std::unique_ptr<online::HumanPredictor> predictor_;

@@ -6,10 +6,9 @@
 
 namespace triprtd::services {
 
-Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bundle& bundle,
-                                                                       const transport::Participant& p,
-                                                                       transport::HealthPublisher* health,
-                                                                       Settings settings) {
+Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(
+    const Bundle& bundle, const transport::Participant& p, transport::HealthPublisher* health,
+    Settings settings) {
   auto commands = transport::Reader<KneeCommand>::Create(p);
   if (!commands) return std::unexpected(commands.error());
   auto states = transport::Reader<SensorState>::Create(p);
@@ -20,11 +19,17 @@ Result<std::unique_ptr<KneeTrackerService>> KneeTrackerService::Create(const Bun
       bundle, std::move(*commands), std::move(*states), std::move(*torques), health, settings));
 }
 
-KneeTrackerService::KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands,
-                                       transport::Reader<SensorState> states, transport::Writer<KneeTorque> torques,
+KneeTrackerService::KneeTrackerService(const Bundle& bundle,
+                                       transport::Reader<KneeCommand> commands,
+                                       transport::Reader<SensorState> states,
+                                       transport::Writer<KneeTorque> torques,
                                        transport::HealthPublisher* health, Settings settings)
-    : core_(knee_wire::StepsOf(bundle), settings.envelope), commands_(std::move(commands)), states_(std::move(states)), torques_(std::move(torques)),
-      health_(health), settings_(settings) {}
+    : core_(knee_wire::StepsOf(bundle), settings.envelope),
+      commands_(std::move(commands)),
+      states_(std::move(states)),
+      torques_(std::move(torques)),
+      health_(health),
+      settings_(settings) {}
 
 void KneeTrackerService::TakeCommands() {
   for (const KneeCommand& c : commands_.Take()) {
@@ -32,8 +37,8 @@ void KneeTrackerService::TakeCommands() {
       spdlog::warn("knee_tracker: {}", ok.error().message);
       if (health_) health_->ReportError(ok.error().message);
     } else {
-      spdlog::debug("knee_tracker: request {} trial {} mode {} k_p* {}", c.request_id(), c.trial_id(),
-                    static_cast<int>(c.mode()), c.kp_star());
+      spdlog::debug("knee_tracker: request {} trial {} mode {} k_p* {}", c.request_id(),
+                    c.trial_id(), static_cast<int>(c.mode()), c.kp_star());
     }
   }
 }
@@ -53,8 +58,9 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
       }
       if (!core_.Knows(s.request_id())) {
         waited_in_vain_ = s.request_id();
-        const std::string m = "no KneeCommand for request " + std::to_string(s.request_id()) + " (trial " +
-                              std::to_string(s.trial_id()) + ") within " + std::to_string(settings_.command_wait.count()) +
+        const std::string m = "no KneeCommand for request " + std::to_string(s.request_id()) +
+                              " (trial " + std::to_string(s.trial_id()) + ") within " +
+                              std::to_string(settings_.command_wait.count()) +
                               " ms: nominal knee until one comes";
         spdlog::warn("knee_tracker: {}", m);
         if (health_) health_->ReportError(m);
@@ -66,13 +72,15 @@ bool KneeTrackerService::Poll(std::chrono::nanoseconds timeout) {
     if (torque.saturated() && (!saturation_reported_ || torque.trial_id() != saturated_trial_)) {
       saturation_reported_ = true;
       saturated_trial_ = torque.trial_id();
-      const std::string m = "torque clamped to the envelope's limit at tick " + std::to_string(s.tick()) + " (trial " +
-                            std::to_string(s.trial_id()) + ", request " + std::to_string(s.request_id()) + ")";
+      const std::string m = "torque clamped to the envelope's limit at tick " +
+                            std::to_string(s.tick()) + " (trial " + std::to_string(s.trial_id()) +
+                            ", request " + std::to_string(s.request_id()) + ")";
       spdlog::warn("knee_tracker: {}", m);
       if (health_) health_->ReportError(m);
     }
     if (t.source == online::TorqueSource::kBadState && health_) {
-      health_->ReportError("SensorState tick " + std::to_string(s.tick()) + " has non-finite fields: passive knee");
+      health_->ReportError("SensorState tick " + std::to_string(s.tick()) +
+                           " has non-finite fields: passive knee");
     }
     if (Result<void> ok = torques_.Write(torque); !ok) {
       spdlog::error("knee_tracker: {}", ok.error().message);
@@ -92,10 +100,12 @@ void KneeTrackerService::Run(transport::StopSignal& stop) {
     Poll(std::chrono::milliseconds(50));
   }
   const online::KneeTrackerCore::Stats& s = core_.stats();
-  spdlog::info("knee_tracker: {} commands ({} rejected), {} ticks: {} recovery, {} nominal, {} stale, {} unknown "
-               "request, {} bad states, {} saturated",
-               s.commands, s.rejected, s.ticks, s.recovery_ticks, s.nominal_ticks, s.stale_ticks,
-               s.unknown_request_ticks, s.bad_states, s.saturated);
+  spdlog::info(
+      "knee_tracker: {} commands ({} rejected), {} ticks: {} recovery, {} nominal, {} stale, {} "
+      "unknown "
+      "request, {} bad states, {} saturated",
+      s.commands, s.rejected, s.ticks, s.recovery_ticks, s.nominal_ticks, s.stale_ticks,
+      s.unknown_request_ticks, s.bad_states, s.saturated);
 }
 
 }  // namespace triprtd::services

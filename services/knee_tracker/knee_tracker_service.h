@@ -19,10 +19,13 @@ class KneeTrackerService {
  public:
   struct Settings {
     std::chrono::milliseconds command_wait{200};
-    std::optional<tracking::KneeEnvelope> envelope;  ///< the actuator's limits; default: the bundle's
+    std::optional<tracking::KneeEnvelope>
+        envelope;  ///< the actuator's limits; default: the bundle's
   };
-  static Result<std::unique_ptr<KneeTrackerService>> Create(const Bundle& bundle, const transport::Participant& p,
-                                                             transport::HealthPublisher* health, Settings settings);
+  static Result<std::unique_ptr<KneeTrackerService>> Create(const Bundle& bundle,
+                                                            const transport::Participant& p,
+                                                            transport::HealthPublisher* health,
+                                                            Settings settings);
   /// Serves until `stop` is requested.
   void Run(transport::StopSignal& stop);
   /// Handles what has arrived, waiting up to `timeout` for a SensorState; false if none came.
@@ -30,8 +33,9 @@ class KneeTrackerService {
   const online::KneeTrackerCore& core() const { return core_; }
 
  private:
-  KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands, transport::Reader<SensorState> states,
-                     transport::Writer<KneeTorque> torques, transport::HealthPublisher* health, Settings settings);
+  KneeTrackerService(const Bundle& bundle, transport::Reader<KneeCommand> commands,
+                     transport::Reader<SensorState> states, transport::Writer<KneeTorque> torques,
+                     transport::HealthPublisher* health, Settings settings);
   void TakeCommands();
 
   online::KneeTrackerCore core_;

@@ -54,7 +54,8 @@ std::vector<online::KneeStep> StepsOf(const Bundle& bundle) {
   std::vector<online::KneeStep> steps;
   const auto& fits = bundle.planning->fits();
   for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
-    steps.push_back({&bundle.GaitOf(s), &fits[s], config::KneeTrackingFor(bundle.config, fits[s].step_length),
+    steps.push_back({&bundle.GaitOf(s), &fits[s],
+                     config::KneeTrackingFor(bundle.config, fits[s].step_length),
                      bundle.config.toe_catch.nominal});
   }
   return steps;

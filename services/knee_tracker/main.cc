@@ -1,7 +1,7 @@
 // triprtd_knee_tracker: the prosthetic knee's tracking controller as a DDS service
 // (README.md). Lockstep with the simulator: one KneeTorque per SensorState tick.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "knee_tracker_service.h"
 #include "service_support.h"
@@ -9,24 +9,33 @@
 
 int main(int argc, char** argv) {
   using namespace triprtd;
-  CLI::App app{"TRIP-RTD knee tracker: tracks the commanded stance-knee trajectory (eq. 8) inside a safety envelope"};
+  CLI::App app{
+      "TRIP-RTD knee tracker: tracks the commanded stance-knee trajectory (eq. 8) inside a safety "
+      "envelope"};
   services::ServiceOptions options;
   services::AddServiceOptions(app, &options);
   int command_wait_ms = 200;
   app.add_option("--command-wait-ms", command_wait_ms,
-                 "How long the first tick of a request waits for its KneeCommand before the nominal knee [ms] "
+                 "How long the first tick of a request waits for its KneeCommand before the "
+                 "nominal knee [ms] "
                  "(once per request; its later ticks do not wait)")
-      ->capture_default_str()->check(CLI::Range(0, 10000));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
   // The actuator's limits: a site sets its own prosthesis's (defaults: tracking::KneeEnvelope).
   tracking::KneeEnvelope envelope;
   std::vector<CLI::Option*> limits;
-  limits.push_back(app.add_option("--q-min", envelope.q_min, "Safety envelope: lowest knee angle (flexion) [rad]")->capture_default_str());
-  limits.push_back(app.add_option("--q-max", envelope.q_max, "Safety envelope: highest knee angle (hyperextension stop) [rad]")
-      ->capture_default_str());
-  limits.push_back(app.add_option("--rate-max", envelope.rate_max, "Safety envelope: largest |knee reference rate| [rad/s]")
-      ->capture_default_str());
-  limits.push_back(app.add_option("--torque-max", envelope.torque_max, "Safety envelope: torque limit, clamped to ±this [N·m]")
-      ->capture_default_str());
+  limits.push_back(app.add_option("--q-min", envelope.q_min,
+                                  "Safety envelope: lowest knee angle (flexion) [rad]")
+                       ->capture_default_str());
+  limits.push_back(app.add_option("--q-max", envelope.q_max,
+                                  "Safety envelope: highest knee angle (hyperextension stop) [rad]")
+                       ->capture_default_str());
+  limits.push_back(app.add_option("--rate-max", envelope.rate_max,
+                                  "Safety envelope: largest |knee reference rate| [rad/s]")
+                       ->capture_default_str());
+  limits.push_back(app.add_option("--torque-max", envelope.torque_max,
+                                  "Safety envelope: torque limit, clamped to ±this [N·m]")
+                       ->capture_default_str());
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "knee_tracker")) return *rc;
   std::optional<tracking::KneeEnvelope> override;  // only when a limit was given
   for (const CLI::Option* o : limits) {
@@ -41,11 +50,12 @@ int main(int argc, char** argv) {
   if (!bundle) return services::Refuse("knee_tracker", bundle.error().message);
   Result<services::ServiceRuntime> rt = services::StartService(options, "knee_tracker");
   if (!rt) return services::Refuse("knee_tracker", rt.error().message);
-  auto service = services::KneeTrackerService::Create(*bundle, *rt->participant, rt->health.get(),
-                                                      {std::chrono::milliseconds(command_wait_ms), override});
+  auto service =
+      services::KneeTrackerService::Create(*bundle, *rt->participant, rt->health.get(),
+                                           {std::chrono::milliseconds(command_wait_ms), override});
   if (!service) return services::Refuse("knee_tracker", service.error().message);
-  spdlog::info("knee_tracker: domain {}, profile {}, {} step lengths", options.domain, options.profile,
-               bundle->planning->step_lengths());
+  spdlog::info("knee_tracker: domain {}, profile {}, {} step lengths", options.domain,
+               options.profile, bundle->planning->step_lengths());
   (*service)->Run(*rt->stop);
   return 0;
 }

@@ -11,10 +11,9 @@
 
 namespace triprtd::services {
 
-Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(const online::PlanningContext& context,
-                                                                           const transport::Participant& participant,
-                                                                           transport::HealthPublisher* health,
-                                                                           Settings settings) {
+Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(
+    const online::PlanningContext& context, const transport::Participant& participant,
+    transport::HealthPublisher* health, Settings settings) {
   if (settings.subintervals < 1) {
     return Fail("--subintervals: must be >= 1, got " + std::to_string(settings.subintervals));
   }
@@ -26,21 +25,23 @@ Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(const
   if (!requests) return std::unexpected(requests.error());
   auto results = transport::Writer<PlanResult>::Create(participant, settings.results);
   if (!results) return std::unexpected(results.error());
-  return std::unique_ptr<PlannerWorkerService>(
-      new PlannerWorkerService(context, std::move(*requests), std::move(*results), health, settings));
+  return std::unique_ptr<PlannerWorkerService>(new PlannerWorkerService(
+      context, std::move(*requests), std::move(*results), health, settings));
 }
 
 PlannerWorkerService::PlannerWorkerService(const online::PlanningContext& context,
                                            transport::Reader<PlanRequest> requests,
-                                           transport::Writer<PlanResult> results, transport::HealthPublisher* health,
-                                           Settings settings)
-    : core_(context, settings.worker_id, reach::UniformSubinterval(settings.worker_id, settings.subintervals)),
+                                           transport::Writer<PlanResult> results,
+                                           transport::HealthPublisher* health, Settings settings)
+    : core_(context, settings.worker_id,
+            reach::UniformSubinterval(settings.worker_id, settings.subintervals)),
       requests_(std::move(requests)),
       results_(std::move(results)),
       health_(health),
       settings_(settings) {}
 
-void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::steady_clock::time_point taken) {
+void PlannerWorkerService::Handle(const PlanRequest& request,
+                                  std::chrono::steady_clock::time_point taken) {
   const online::PlanRequestData data = planner_worker::FromWire(request);
   online::PlanResultData result;
   try {
@@ -52,7 +53,8 @@ void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::stead
       result.status = planner::PlanStatus::kDeadline;
       result.detail = "not planned: --messaging-only (the latency floor benchmark)";
     } else {
-      result = core_.Handle(data);  // never throws for wire input; anything else must not end the worker
+      result =
+          core_.Handle(data);  // never throws for wire input; anything else must not end the worker
     }
   } catch (const std::exception& error) {
     result = online::PlanResultData{};
@@ -69,7 +71,8 @@ void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::stead
     ++stats_.bad_input;
     const std::string message = "worker " + std::to_string(core_.worker_id()) + ": PlanRequest " +
                                 std::to_string(request.request_id()) + " (trial " +
-                                std::to_string(request.trial_id()) + ") is bad input: " + result.detail;
+                                std::to_string(request.trial_id()) +
+                                ") is bad input: " + result.detail;
     if (warn_limit_.Allow()) {
       const std::uint64_t more = warn_limit_.TakeSuppressed();
       if (more > 0) {
@@ -81,7 +84,8 @@ void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::stead
     if (health_ != nullptr) health_->ReportError(message);
   }
   // total_us: taken from the reader → handed to the writer (WorkerCore timed only its part).
-  result.total_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - taken).count();
+  result.total_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - taken).count();
   const PlanResult wire = planner_worker::ToWire(result, data.solver);
   if (Result<void> ok = results_.Write(wire); !ok) {
     ++stats_.write_failures;
@@ -90,8 +94,8 @@ void PlannerWorkerService::Handle(const PlanRequest& request, std::chrono::stead
     return;
   }
   spdlog::debug("planner_worker: worker {} request {} trial {}: {} k_p* {} margin {} m, {:.0f} us",
-                core_.worker_id(), request.request_id(), request.trial_id(), planner::ToString(result.status),
-                result.kp_star, result.margin, result.total_us);
+                core_.worker_id(), request.request_id(), request.trial_id(),
+                planner::ToString(result.status), result.kp_star, result.margin, result.total_us);
 }
 
 bool PlannerWorkerService::Poll(std::chrono::nanoseconds timeout) {
@@ -120,14 +124,16 @@ void PlannerWorkerService::SetReady() {
 }
 
 void PlannerWorkerService::Run(transport::StopSignal& stop) {
-  InputGate gate("planner_worker", {{"PlanRequest", [this] { return requests_.matched(); }}}, kInputWait,
-                 ServingMessage());
+  InputGate gate("planner_worker", {{"PlanRequest", [this] { return requests_.matched(); }}},
+                 kInputWait, ServingMessage());
   while (!stop.stop_requested()) {
     if (gate.Opens()) SetReady();
     Poll(std::chrono::milliseconds(50));
   }
-  spdlog::info("planner_worker: worker {} stopping: {} requests ({} feasible, {} bad input), {} write failures",
-               core_.worker_id(), stats_.requests, stats_.feasible, stats_.bad_input, stats_.write_failures);
+  spdlog::info(
+      "planner_worker: worker {} stopping: {} requests ({} feasible, {} bad input), {} write "
+      "failures",
+      core_.worker_id(), stats_.requests, stats_.feasible, stats_.bad_input, stats_.write_failures);
 }
 
 }  // namespace triprtd::services

@@ -16,8 +16,8 @@ namespace triprtd::services {
 class PlannerWorkerService {
  public:
   struct Settings {
-    int worker_id = 0;     ///< I, in [0, subintervals)
-    int subintervals = 10; ///< N: this worker owns K̄p = reach::UniformSubinterval(I, N)
+    int worker_id = 0;      ///< I, in [0, subintervals)
+    int subintervals = 10;  ///< N: this worker owns K̄p = reach::UniformSubinterval(I, N)
     transport::EndpointOptions requests;  ///< PlanRequest reader (defaults: topics.h)
     transport::EndpointOptions results;   ///< PlanResult writer
     /// Benchmark only: answer each request at once with PLAN_DEADLINE and plan nothing, so
@@ -26,7 +26,7 @@ class PlannerWorkerService {
     bool messaging_only = false;
   };
   struct Stats {
-    std::uint64_t requests = 0;   ///< handled
+    std::uint64_t requests = 0;  ///< handled
     std::uint64_t feasible = 0;
     std::uint64_t bad_input = 0;  ///< answered PLAN_BAD_INPUT
     std::uint64_t write_failures = 0;
@@ -34,9 +34,9 @@ class PlannerWorkerService {
 
   /// `context` and `health` (may be null) must outlive the service. Fails for a worker id
   /// outside [0, subintervals) or an endpoint that cannot be created.
-  static Result<std::unique_ptr<PlannerWorkerService>> Create(const online::PlanningContext& context,
-                                                               const transport::Participant& participant,
-                                                               transport::HealthPublisher* health, Settings settings);
+  static Result<std::unique_ptr<PlannerWorkerService>> Create(
+      const online::PlanningContext& context, const transport::Participant& participant,
+      transport::HealthPublisher* health, Settings settings);
 
   /// Sets Health OK, then serves until `stop` is requested; logs a summary at the end.
   void Run(transport::StopSignal& stop);
@@ -54,8 +54,10 @@ class PlannerWorkerService {
   const transport::Writer<PlanResult>& results() const { return results_; }
 
  private:
-  PlannerWorkerService(const online::PlanningContext& context, transport::Reader<PlanRequest> requests,
-                       transport::Writer<PlanResult> results, transport::HealthPublisher* health, Settings settings);
+  PlannerWorkerService(const online::PlanningContext& context,
+                       transport::Reader<PlanRequest> requests,
+                       transport::Writer<PlanResult> results, transport::HealthPublisher* health,
+                       Settings settings);
   void Handle(const PlanRequest& request, std::chrono::steady_clock::time_point taken);
 
   online::WorkerCore core_;

@@ -26,7 +26,9 @@ online::PlanRequestData FromWire(const PlanRequest& r) {
   switch (r.solver()) {
     case SOLVER_EXACT: d.solver = online::PlanRequestData::kExact; break;
     case SOLVER_IPOPT: d.solver = online::PlanRequestData::kIpopt; break;
-    default: d.solver = static_cast<online::PlanRequestData::SolverKind>(static_cast<int>(r.solver())); break;
+    default:
+      d.solver = static_cast<online::PlanRequestData::SolverKind>(static_cast<int>(r.solver()));
+      break;
   }
   return d;
 }

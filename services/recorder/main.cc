@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "recorder_service.h"
 #include "service_support.h"
@@ -43,7 +43,8 @@ std::map<std::string, std::string> RecordingMetadata(const services::ServiceOpti
   auto config_hash = bundle::Sha256OfFile(options.config);
   m["config_file"] = options.config;
   m["config_hash"] = config_hash ? *config_hash : "none (" + config_hash.error().message + ")";
-  const std::filesystem::path manifest = std::filesystem::path(options.bundle) / bundle::kManifestName;
+  const std::filesystem::path manifest =
+      std::filesystem::path(options.bundle) / bundle::kManifestName;
   auto bundle_id = bundle::Sha256OfFile(manifest);
   m["bundle_dir"] = options.bundle;
   m["bundle_id"] = bundle_id ? *bundle_id : "none (" + bundle_id.error().message + ")";
@@ -74,28 +75,39 @@ struct RecorderOptions {
 
 void AddOptions(CLI::App& app, RecorderOptions* o) {
   services::AddServiceOptions(app, &o->service, /*bundle_options=*/true);
-  app.add_option("--out", o->out, "MCAP file to write (written as FILE.part, renamed on close)")->required();
-  app.add_option("--topics", o->patterns, "topic names or regexes (full match), any number")->capture_default_str();
-  app.add_option("--split-bytes", o->split_bytes, "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
+  app.add_option("--out", o->out, "MCAP file to write (written as FILE.part, renamed on close)")
+      ->required();
+  app.add_option("--topics", o->patterns, "topic names or regexes (full match), any number")
       ->capture_default_str();
-  app.add_option("--split-seconds", o->split_seconds, "start a new file past this much recorded time [s]; 0: never")
+  app.add_option("--split-bytes", o->split_bytes,
+                 "start a new file (FILE_000.mcap, ...) past this many bytes; 0: never")
+      ->capture_default_str();
+  app.add_option("--split-seconds", o->split_seconds,
+                 "start a new file past this much recorded time [s]; 0: never")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--duration", o->duration_s, "stop after this long [s]; 0: at SIGINT/SIGTERM")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--chunk-bytes", o->chunk_bytes, "uncompressed bytes per MCAP chunk")->capture_default_str()
+  app.add_option("--chunk-bytes", o->chunk_bytes, "uncompressed bytes per MCAP chunk")
+      ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30));
-  app.add_option("--zstd-level", o->zstd_level, "zstd compression level of the chunks")->capture_default_str()
+  app.add_option("--zstd-level", o->zstd_level, "zstd compression level of the chunks")
+      ->capture_default_str()
       ->check(CLI::Range(1, 19));
   app.add_flag("--no-compression", o->no_compression, "write uncompressed chunks");
-  app.add_option("--batch-ms", o->batch_ms, "take what the readers hold every this many ms")->capture_default_str()
+  app.add_option("--batch-ms", o->batch_ms, "take what the readers hold every this many ms")
+      ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--await-writers", o->await_writers,
-                 "Say HEALTH_OK only once these topics have writers: TOPIC[*count],... (e.g. StumbleEvent,PlanResult*10; "
-                 "a driver that waits for the recorder's Health then loses no first sample; default: OK at once)");
-  app.add_flag("--overwrite", o->overwrite, "replace an existing recording of that name (else refuse to start)");
-  app.add_option("--stats-file", o->stats_file, "write per-topic counts, files and CPU time here (JSON) on exit");
+                 "Say HEALTH_OK only once these topics have writers: TOPIC[*count],... (e.g. "
+                 "StumbleEvent,PlanResult*10; "
+                 "a driver that waits for the recorder's Health then loses no first sample; "
+                 "default: OK at once)");
+  app.add_flag("--overwrite", o->overwrite,
+               "replace an existing recording of that name (else refuse to start)");
+  app.add_option("--stats-file", o->stats_file,
+                 "write per-topic counts, files and CPU time here (JSON) on exit");
 }
 
 services::RecordingOptions RecordingOptionsOf(const RecorderOptions& o) {
@@ -111,12 +123,14 @@ services::RecordingOptions RecordingOptionsOf(const RecorderOptions& o) {
 }
 
 // Records until stopped (or --duration), then logs and writes the statistics.
-Result<void> Record(services::RecorderService& service, services::ServiceRuntime& rt, const RecorderOptions& o) {
+Result<void> Record(services::RecorderService& service, services::ServiceRuntime& rt,
+                    const RecorderOptions& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
   Result<void> ran = service.Run(*rt.stop, std::chrono::duration<double>(o.duration_s),
                                  std::chrono::milliseconds(o.batch_ms));
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu_s = CpuSeconds() - cpu_start;
   const services::Recording& rec = service.recording();
   std::uint64_t total = 0;
@@ -124,19 +138,30 @@ Result<void> Record(services::RecorderService& service, services::ServiceRuntime
   nlohmann::json per_topic = nlohmann::json::object();
   for (const auto& [topic, t] : rec.totals()) {
     counts[topic] = t.messages;
-    per_topic[topic] = {{"messages", t.messages}, {"bytes", t.bytes}, {"first_ns", t.first_log_time_ns},
+    per_topic[topic] = {{"messages", t.messages},
+                        {"bytes", t.bytes},
+                        {"first_ns", t.first_log_time_ns},
                         {"last_ns", t.last_log_time_ns}};
     total += t.messages;
   }
   nlohmann::json files = nlohmann::json::array();
   for (const auto& f : rec.files()) files.push_back(f.string());
-  spdlog::info("recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), {:.2f} s CPU in "
-               "{:.1f} s", total, service.received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
+  spdlog::info(
+      "recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), "
+      "{:.2f} s CPU in "
+      "{:.1f} s",
+      total, service.received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
   if (!o.stats_file.empty()) {
-    nlohmann::json stats{{"counts", counts},           {"recorded", total},   {"received", service.received()},
-                         {"payload_bytes", rec.bytes()}, {"files", files},      {"cpu_s", cpu_s},
-                         {"wall_s", wall_s},             {"ok", ran.has_value()},
-                         {"log_span_s", rec.log_span_s()}, {"topics", per_topic}};
+    nlohmann::json stats{{"counts", counts},
+                         {"recorded", total},
+                         {"received", service.received()},
+                         {"payload_bytes", rec.bytes()},
+                         {"files", files},
+                         {"cpu_s", cpu_s},
+                         {"wall_s", wall_s},
+                         {"ok", ran.has_value()},
+                         {"log_span_s", rec.log_span_s()},
+                         {"topics", per_topic}};
     std::ofstream(o.stats_file) << stats.dump(2) << "\n";
   }
   return ran;
@@ -146,15 +171,18 @@ Result<void> Record(services::RecorderService& service, services::ServiceRuntime
 
 int main(int argc, char** argv) {
   const std::string name = "recorder";
-  CLI::App app{"TRIP-RTD recorder: records DDS topics (serialized payloads, verbatim) into MCAP files"};
+  CLI::App app{
+      "TRIP-RTD recorder: records DDS topics (serialized payloads, verbatim) into MCAP files"};
   RecorderOptions o;
   AddOptions(app, &o);
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
 
-  const std::filesystem::path first_file =
-      o.split_bytes > 0 || o.split_seconds > 0 ? services::SplitFileName(o.out, 0) : std::filesystem::path(o.out);
+  const std::filesystem::path first_file = o.split_bytes > 0 || o.split_seconds > 0
+                                               ? services::SplitFileName(o.out, 0)
+                                               : std::filesystem::path(o.out);
   if (!o.overwrite && std::filesystem::exists(first_file)) {
-    return services::Refuse(name, "--out: " + first_file.string() + " exists (--overwrite replaces it)");
+    return services::Refuse(name,
+                            "--out: " + first_file.string() + " exists (--overwrite replaces it)");
   }
   auto topics = services::SelectTopics(o.patterns);
   if (!topics) return services::Refuse(name, topics.error().message);
@@ -173,13 +201,13 @@ int main(int argc, char** argv) {
     // endpoint and a raw Health reader cannot share one (one TopicDataType per type name).
     auto raw = rt->factory->Create(o.service.profile, o.service.domain);
     if (!raw) return services::Refuse(name, raw.error().message);
-    auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording), rt->health.get(),
-                                                    std::move(await));
+    auto service = services::RecorderService::Create(*raw, *topics, std::move(*recording),
+                                                     rt->health.get(), std::move(await));
     if (!service) return services::Refuse(name, service.error().message);
     std::string names;
     for (const auto* t : *topics) names.append(" ").append(t->topic);
-    spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", o.service.domain, o.service.profile,
-                 names, o.out);
+    spdlog::info("recorder: serving: domain {}, profile {}, recording{} into {}", o.service.domain,
+                 o.service.profile, names, o.out);
     if (Result<void> ran = Record(**service, *rt, o); !ran) {
       spdlog::critical("recorder: {}", ran.error().message);
       return 1;

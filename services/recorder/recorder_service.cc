@@ -25,7 +25,8 @@ struct Received {
 
 }  // namespace
 
-Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<std::string>& patterns) {
+Result<std::vector<const transport::TopicInfo*>> SelectTopics(
+    const std::vector<std::string>& patterns) {
   std::vector<const transport::TopicInfo*> selected;
   for (const std::string& pattern : patterns) {
     std::regex re;
@@ -42,22 +43,25 @@ Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<
     }
     if (!any) {
       std::string names;
-      for (const transport::TopicInfo& t : transport::KnownTopics()) names.append(" ").append(t.topic);
+      for (const transport::TopicInfo& t : transport::KnownTopics())
+        names.append(" ").append(t.topic);
       return Fail("--topics '" + pattern + "' matches none of the system's topics:" + names);
     }
   }
   return selected;
 }
 
-Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(const std::string& text,
-                                                        const std::vector<const transport::TopicInfo*>& topics) {
+Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(
+    const std::string& text, const std::vector<const transport::TopicInfo*>& topics) {
   Result<std::vector<HealthyNeed>> parsed = ParseHealthyNeeds(text);
   if (!parsed) return std::unexpected(parsed.error());
   std::vector<AwaitedWriters> out;
   for (const HealthyNeed& need : *parsed) {
-    const bool recorded = std::any_of(topics.begin(), topics.end(),
-                                      [&](const transport::TopicInfo* t) { return t->topic == need.service; });
-    if (!recorded) return Fail("'" + need.service + "' is not one of the recorded topics (--topics)");
+    const bool recorded =
+        std::any_of(topics.begin(), topics.end(),
+                    [&](const transport::TopicInfo* t) { return t->topic == need.service; });
+    if (!recorded)
+      return Fail("'" + need.service + "' is not one of the recorded topics (--topics)");
     out.push_back({need.service, need.count});
   }
   return out;
@@ -88,13 +92,15 @@ struct RecorderService::State {
       readers[i].TakeAll(&taken);
       for (transport::RawSample& sample : taken) {
         const std::int64_t received_ns = sample.reception_timestamp_ns;
-        const std::uint64_t t = received_ns > 0 ? static_cast<std::uint64_t>(received_ns) : UnixNanoseconds();
+        const std::uint64_t t =
+            received_ns > 0 ? static_cast<std::uint64_t>(received_ns) : UnixNanoseconds();
         last_log_time[i] = std::max(last_log_time[i], t);
         batch->push_back({i, std::move(sample), last_log_time[i]});
       }
     }
-    std::stable_sort(batch->begin(), batch->end(),
-                     [](const Received& a, const Received& b) { return a.log_time_ns < b.log_time_ns; });
+    std::stable_sort(batch->begin(), batch->end(), [](const Received& a, const Received& b) {
+      return a.log_time_ns < b.log_time_ns;
+    });
     received += batch->size();
   }
 };
@@ -106,11 +112,9 @@ RecorderService::~RecorderService() {
   if (state_) state_->readers.clear();
 }
 
-Result<std::unique_ptr<RecorderService>> RecorderService::Create(const transport::Participant& participant,
-                                                                 std::vector<const transport::TopicInfo*> topics,
-                                                                 Recording recording,
-                                                                 transport::HealthPublisher* health,
-                                                                 std::vector<AwaitedWriters> await) {
+Result<std::unique_ptr<RecorderService>> RecorderService::Create(
+    const transport::Participant& participant, std::vector<const transport::TopicInfo*> topics,
+    Recording recording, transport::HealthPublisher* health, std::vector<AwaitedWriters> await) {
   auto state = std::make_unique<State>();
   state->topics = std::move(topics);
   state->await = std::move(await);
@@ -119,7 +123,8 @@ Result<std::unique_ptr<RecorderService>> RecorderService::Create(const transport
   state->readers.reserve(state->topics.size());
   for (std::size_t i = 0; i < state->topics.size(); ++i) {
     const transport::TopicInfo& t = *state->topics[i];
-    state->recorded.push_back({std::string(t.topic), std::string(t.type_name), std::string(t.qos_profile), t.keyed});
+    state->recorded.push_back(
+        {std::string(t.topic), std::string(t.type_name), std::string(t.qos_profile), t.keyed});
     auto reader = transport::RawReader::Create(participant, t.topic);
     if (!reader) return std::unexpected(reader.error());
     state->readers.push_back(std::move(*reader));
@@ -127,7 +132,8 @@ Result<std::unique_ptr<RecorderService>> RecorderService::Create(const transport
   return std::unique_ptr<RecorderService>(new RecorderService(std::move(state)));
 }
 
-Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::duration<double> duration,
+Result<void> RecorderService::Run(transport::StopSignal& stop,
+                                  std::chrono::duration<double> duration,
                                   std::chrono::milliseconds batch_period) {
   State& s = *state_;
   const auto start = std::chrono::steady_clock::now();
@@ -137,8 +143,9 @@ Result<void> RecorderService::Run(transport::StopSignal& stop, std::chrono::dura
   auto write_all = [&](std::vector<Received>& batch) -> Result<void> {
     for (Received& r : batch) {
       const RecordedTopic& topic = s.recorded[r.topic];
-      if (Result<void> ok = s.recording->Write(topic, r.sample.payload, r.log_time_ns,
-                                               static_cast<std::uint64_t>(r.sample.source_timestamp_ns));
+      if (Result<void> ok =
+              s.recording->Write(topic, r.sample.payload, r.log_time_ns,
+                                 static_cast<std::uint64_t>(r.sample.source_timestamp_ns));
           !ok) {
         return ok;
       }

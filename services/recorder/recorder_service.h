@@ -24,7 +24,8 @@ namespace triprtd::services {
 /// The known topics (transport::KnownTopics) whose names fully match any of `patterns`
 /// (ECMAScript regex; a plain name matches itself). Fails naming a pattern that is not a valid
 /// regex or that matches no topic.
-Result<std::vector<const transport::TopicInfo*>> SelectTopics(const std::vector<std::string>& patterns);
+Result<std::vector<const transport::TopicInfo*>> SelectTopics(
+    const std::vector<std::string>& patterns);
 
 /// A recorded topic whose reader must have matched `writers` writers before the recorder says
 /// HEALTH_OK: a driver that waits for that (readiness.h) loses no first sample to it.
@@ -35,17 +36,17 @@ struct AwaitedWriters {
 
 /// Parses "StumbleEvent,PlanResult*10" (`*N`: N writers); every topic must be one of `topics`.
 /// Errors name the entry.
-Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(const std::string& text,
-                                                        const std::vector<const transport::TopicInfo*>& topics);
+Result<std::vector<AwaitedWriters>> ParseAwaitedWriters(
+    const std::string& text, const std::vector<const transport::TopicInfo*>& topics);
 
 class RecorderService {
  public:
   /// Health says OK once every `await` topic has its writers (or after kInputWait), at once
   /// without any.
-  static Result<std::unique_ptr<RecorderService>> Create(const transport::Participant& participant,
-                                                          std::vector<const transport::TopicInfo*> topics,
-                                                          Recording recording, transport::HealthPublisher* health,
-                                                          std::vector<AwaitedWriters> await = {});
+  static Result<std::unique_ptr<RecorderService>> Create(
+      const transport::Participant& participant, std::vector<const transport::TopicInfo*> topics,
+      Recording recording, transport::HealthPublisher* health,
+      std::vector<AwaitedWriters> await = {});
   ~RecorderService();
 
   /// Records until `stop` is requested, or `duration` has passed (if > 0), taking what the

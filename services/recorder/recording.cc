@@ -25,7 +25,9 @@ struct Recording::State {
   std::uint32_t sequence = 0;
 
   bool splitting() const { return options.split_bytes > 0 || options.split_seconds > 0; }
-  fs::path CurrentPath() const { return splitting() ? SplitFileName(options.out, file_index) : options.out; }
+  fs::path CurrentPath() const {
+    return splitting() ? SplitFileName(options.out, file_index) : options.out;
+  }
 
   Result<void> OpenFile() {
     auto opened = mcap::Writer::Open(CurrentPath(), options.mcap);
@@ -85,12 +87,13 @@ Recording::~Recording() {
 
 Result<Recording> Recording::Open(RecordingOptions options) {
   if (options.out.empty()) return Fail("recording: --out: no file name given");
-  const fs::path dir = options.out.parent_path().empty() ? fs::path(".") : options.out.parent_path();
+  const fs::path dir =
+      options.out.parent_path().empty() ? fs::path(".") : options.out.parent_path();
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) {
-    return Fail("recording: --out " + options.out.string() + ": cannot create the directory " + dir.string() +
-                (ec ? " (" + ec.message() + ")" : ""));
+    return Fail("recording: --out " + options.out.string() + ": cannot create the directory " +
+                dir.string() + (ec ? " (" + ec.message() + ")" : ""));
   }
   if (options.split_seconds < 0) return Fail("recording: --split-seconds must be >= 0");
   auto state = std::make_unique<State>();
@@ -135,7 +138,9 @@ Result<void> Recording::Write(const RecordedTopic& topic, std::span<const std::u
 
 Result<void> Recording::Close() { return state_->CloseFile(); }
 const std::vector<fs::path>& Recording::files() const { return state_->files; }
-const std::map<std::string, Recording::TopicTotals>& Recording::totals() const { return state_->totals; }
+const std::map<std::string, Recording::TopicTotals>& Recording::totals() const {
+  return state_->totals;
+}
 std::map<std::string, std::uint64_t> Recording::counts() const {
   std::map<std::string, std::uint64_t> out;
   for (const auto& [topic, t] : state_->totals) out[topic] = t.messages;

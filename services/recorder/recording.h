@@ -4,8 +4,9 @@
 ///
 /// Every file is self-describing: a Schema per type (`omgidl`, the type's self-contained IDL
 /// text embedded at build time, idl/schema.h) and a Channel per topic (`cdr`, with the DDS type
-/// name, whether it is keyed and the QoS profile as channel metadata), written before the topic's first message in that
-/// file, and a Metadata record "triprtd" (software version, config hash, bundle id, ...).
+/// name, whether it is keyed and the QoS profile as channel metadata), written before the topic's
+/// first message in that file, and a Metadata record "triprtd" (software version, config hash,
+/// bundle id, ...).
 
 #include <cstdint>
 #include <filesystem>
@@ -23,8 +24,8 @@ namespace triprtd::services {
 struct RecordingOptions {
   /// The file, or with splitting the pattern: out.mcap → out_000.mcap, out_001.mcap, ...
   std::filesystem::path out;
-  std::uint64_t split_bytes = 0;   ///< start a new file past this size (0: never)
-  double split_seconds = 0;        ///< ... or past this much log time (0: never)
+  std::uint64_t split_bytes = 0;  ///< start a new file past this size (0: never)
+  double split_seconds = 0;       ///< ... or past this much log time (0: never)
   mcap::WriterOptions mcap;
   std::map<std::string, std::string> metadata;  ///< the "triprtd" Metadata record of every file
 };

@@ -47,15 +47,15 @@ experiment::TrialCause RealTimeCause(const DdsExperimentLink::RealTimeOutcome& o
   using experiment::TrialCause;
   if (o.recovered) return TrialCause::kRecovered;
   if (o.command_received && !o.recovery_command) return TrialCause::kFellNominal;
-  if (o.recovery_command && o.plan_from_catch && o.ticks_plan_not_applied == 0) return TrialCause::kFellPlanned;
+  if (o.recovery_command && o.plan_from_catch && o.ticks_plan_not_applied == 0)
+    return TrialCause::kFellPlanned;
   return TrialCause::kTransport;
 }
 
 }  // namespace
 
-Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(const transport::Participant& p,
-                                                                     const biped::BipedModel& model,
-                                                                     Settings settings) {
+Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(
+    const transport::Participant& p, const biped::BipedModel& model, Settings settings) {
   auto events = transport::Writer<StumbleEvent>::Create(p);
   if (!events) return std::unexpected(events.error());
   auto states = transport::Writer<SensorState>::Create(p);
@@ -64,23 +64,32 @@ Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(const trans
   if (!outcomes) return std::unexpected(outcomes.error());
   // Transient local: after an arbiter restart, its first commands may precede this reader's
   // match of the new writer; the writer's history brings them (profiles.xml).
-  auto commands = transport::Reader<KneeCommand>::Create(p, {"", std::string(transport::kReliableTransientLocal)});
+  auto commands = transport::Reader<KneeCommand>::Create(
+      p, {"", std::string(transport::kReliableTransientLocal)});
   if (!commands) return std::unexpected(commands.error());
   auto results = transport::Reader<PlanResult>::Create(p);
   if (!results) return std::unexpected(results.error());
   auto torques = transport::Reader<KneeTorque>::Create(p);
   if (!torques) return std::unexpected(torques.error());
   return std::unique_ptr<DdsExperimentLink>(new DdsExperimentLink(
-      model, settings, std::move(*events), std::move(*states), std::move(*outcomes), std::move(*commands),
-      std::move(*results), std::move(*torques)));
+      model, settings, std::move(*events), std::move(*states), std::move(*outcomes),
+      std::move(*commands), std::move(*results), std::move(*torques)));
 }
 
 DdsExperimentLink::DdsExperimentLink(const biped::BipedModel& model, Settings settings,
-                                     transport::Writer<StumbleEvent> events, transport::Writer<SensorState> states,
-                                     transport::Writer<TrialOutcome> outcomes, transport::Reader<KneeCommand> commands,
-                                     transport::Reader<PlanResult> results, transport::Reader<KneeTorque> torques)
-    : model_(model), settings_(settings), events_(std::move(events)), states_(std::move(states)),
-      outcomes_(std::move(outcomes)), commands_(std::move(commands)), results_(std::move(results)),
+                                     transport::Writer<StumbleEvent> events,
+                                     transport::Writer<SensorState> states,
+                                     transport::Writer<TrialOutcome> outcomes,
+                                     transport::Reader<KneeCommand> commands,
+                                     transport::Reader<PlanResult> results,
+                                     transport::Reader<KneeTorque> torques)
+    : model_(model),
+      settings_(settings),
+      events_(std::move(events)),
+      states_(std::move(states)),
+      outcomes_(std::move(outcomes)),
+      commands_(std::move(commands)),
+      results_(std::move(results)),
       torques_(std::move(torques)) {
   // Request ids keep increasing across runs (an arbiter that outlives one simulator must not
   // take a new round for a stale one): seconds since the epoch in the high bits.
@@ -95,7 +104,8 @@ Result<void> DdsExperimentLink::WaitForSystem() {
   };
   const int r = settings_.recorders;
   const Need needs[] = {
-      {"StumbleEvent readers (arbiter, human_prediction, recorders)", events_.WaitForMatched(2 + r, t)},
+      {"StumbleEvent readers (arbiter, human_prediction, recorders)",
+       events_.WaitForMatched(2 + r, t)},
       {"SensorState reader (knee_tracker, recorders)", states_.WaitForMatched(1 + r, t)},
       {"TrialOutcome readers (recorders)", outcomes_.WaitForMatched(r, t)},
       {"KneeCommand writer (arbiter)", commands_.WaitForMatched(1, t)},
@@ -104,14 +114,16 @@ Result<void> DdsExperimentLink::WaitForSystem() {
   };
   for (const Need& n : needs) {
     if (!n.ok) {
-      return Fail(std::string("deployment incomplete after ") + std::to_string(t.count()) + " ms: no " + n.what +
+      return Fail(std::string("deployment incomplete after ") + std::to_string(t.count()) +
+                  " ms: no " + n.what +
                   " matched (is the stack running on this domain and profile?)");
     }
   }
   return {};
 }
 
-void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r) {
+void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0,
+                             experiment::KhResult* r) {
   Round& round = rounds_[{r->step, r->k_h_index}];
   round = Round{};
   round.request_id = next_request_id_++;
@@ -119,8 +131,8 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   current_ = &round;
   biped::BipedState onset = in.fit->onset_state;
   onset.q = q0;
-  const StumbleEvent e = ToStumbleEvent(onset, next_trial_id_, round.request_id, r->step, 0.0, r->k_h.lo, r->k_h.hi,
-                                        r->k_h.mid());
+  const StumbleEvent e = ToStumbleEvent(onset, next_trial_id_, round.request_id, r->step, 0.0,
+                                        r->k_h.lo, r->k_h.hi, r->k_h.mid());
   const auto t0 = Clock::now();
   if (Result<void> ok = events_.Write(e); !ok) spdlog::error("simulator: {}", ok.error().message);
 
@@ -142,7 +154,8 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   round.event_to_command_us = MicrosSince(t0);
   const auto grace = Clock::now() + settings_.results_grace;
   const auto all_in = [&] {
-    for (const auto& x : round.results) if (!x) return false;
+    for (const auto& x : round.results)
+      if (!x) return false;
     return true;
   };
   while (!all_in() && Clock::now() < grace) {
@@ -153,7 +166,8 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   r->exact_total_us = round.event_to_command_us;
   for (int i = 0; i < settings_.workers; ++i) {
     const std::optional<PlanResult>& pr = round.results[i];
-    r->exact_status.push_back(pr ? PlanStatusFromWire(pr->status()) : planner::PlanStatus::kDeadline);
+    r->exact_status.push_back(pr ? PlanStatusFromWire(pr->status())
+                                 : planner::PlanStatus::kDeadline);
     r->exact_us.push_back(pr ? pr->reach_us() + pr->constraint_us() + pr->solve_us() : 0.0);
   }
   if (!round.command) {
@@ -169,19 +183,22 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
   }
 }
 
-double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t, const biped::BipedState& x,
-                                   std::uint64_t request_id, bool lockstep, TickRecord* record) {
+double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, double t,
+                                   const biped::BipedState& x, std::uint64_t request_id,
+                                   bool lockstep, TickRecord* record) {
   const auto t0 = Clock::now();
   const SensorState state = ToSensorState(x, trial_id, tick, t, request_id);
   const auto send = [&] {
-    if (Result<void> ok = states_.Write(state); !ok) throw TransportFailure("SensorState not written: " + ok.error().message);
+    if (Result<void> ok = states_.Write(state); !ok)
+      throw TransportFailure("SensorState not written: " + ok.error().message);
   };
   send();
   const auto deadline = t0 + settings_.tick_timeout;
   std::optional<KneeTorque> last;  // the latest answer for this tick
   int resent = 0;
   while (Clock::now() < deadline) {
-    if (!torques_.WaitFor(std::chrono::milliseconds(lockstep && last ? kResendPeriod.count() : 50))) {
+    if (!torques_.WaitFor(
+            std::chrono::milliseconds(lockstep && last ? kResendPeriod.count() : 50))) {
       if (lockstep && last) send(), ++resent;
       continue;
     }
@@ -190,8 +207,8 @@ double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, d
       // The tracker clamps to its envelope, so a non-finite torque is a broken tracker (or
       // writer); integrating it would only turn the trial into NaNs.
       if (!std::isfinite(k.torque_nm())) {
-        throw TransportFailure("KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
-                               ": torque_nm is not finite");
+        throw TransportFailure("KneeTorque for trial " + std::to_string(trial_id) + " tick " +
+                               std::to_string(tick) + ": torque_nm is not finite");
       }
       last = k;
     }
@@ -210,23 +227,27 @@ double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, d
       return last->torque_nm();
     }
     if (last->source() != TORQUE_NOMINAL_NO_COMMAND) {  // it has the command and did not apply it
-      throw TransportFailure("trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) + ": the tracker answered " +
-                             SourceName(last->source()) + " for request " + std::to_string(request_id));
+      throw TransportFailure("trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+                             ": the tracker answered " + SourceName(last->source()) +
+                             " for request " + std::to_string(request_id));
     }
   }
   if (last && lockstep) {
-    throw TransportFailure("trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
-                           ": the tracker had no KneeCommand for request " + std::to_string(request_id) + " within " +
-                           std::to_string(settings_.tick_timeout.count()) + " ms (asked " + std::to_string(resent + 1) +
-                           " times; it answered " + SourceName(last->source()) + ")");
+    throw TransportFailure(
+        "trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
+        ": the tracker had no KneeCommand for request " + std::to_string(request_id) + " within " +
+        std::to_string(settings_.tick_timeout.count()) + " ms (asked " +
+        std::to_string(resent + 1) + " times; it answered " + SourceName(last->source()) + ")");
   }
-  throw TransportFailure("no KneeTorque for trial " + std::to_string(trial_id) + " tick " + std::to_string(tick) +
-                         " within " + std::to_string(settings_.tick_timeout.count()) + " ms");
+  throw TransportFailure("no KneeTorque for trial " + std::to_string(trial_id) + " tick " +
+                         std::to_string(tick) + " within " +
+                         std::to_string(settings_.tick_timeout.count()) + " ms");
 }
 
 // k_h_model is the experiment's (the middle of K̄h); the tracker follows the command's, which
 // equals it with the oracle predictor and is the prediction's middle otherwise.
-experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h, double k_p) {
+experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h,
+                                              double k_p) {
   experiment::TrialRun run;
   if (!current_ || !current_->command || current_->command->mode() != KNEE_RECOVERY ||
       current_->command->kp_star() != k_p) {
@@ -248,9 +269,11 @@ experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs
       },
       in.knee.tick);
   try {
-    const stumble::StumbleOutcome o = stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, settings_.trial);
+    const stumble::StumbleOutcome o =
+        stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, settings_.trial);
     // Every tick applied the plan (the lockstep saw to it): a fall is the plan's.
-    run.cause = o.recovered ? experiment::TrialCause::kRecovered : experiment::TrialCause::kFellPlanned;
+    run.cause =
+        o.recovered ? experiment::TrialCause::kRecovered : experiment::TrialCause::kFellPlanned;
     run.failure = o.failure;
   } catch (const TransportFailure& e) {
     run.cause = experiment::TrialCause::kTransport;
@@ -258,8 +281,9 @@ experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs
     spdlog::error("simulator: trial {}: {}", trial_id, run.failure);
   }
   if (resent_ticks > 0) {
-    spdlog::warn("simulator: trial {} (request {}): {} tick(s) waited for the tracker's KneeCommand", trial_id, request_id,
-                 resent_ticks);
+    spdlog::warn(
+        "simulator: trial {} (request {}): {} tick(s) waited for the tracker's KneeCommand",
+        trial_id, request_id, resent_ticks);
   }
   waited_ticks_ += resent_ticks;
   TrialOutcome out;
@@ -267,13 +291,14 @@ experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs
   out.success(run.recovered());
   out.reason(run.failure.substr(0, 255));
   out.steps(static_cast<int>(settings_.trial.steps_after));
-  if (Result<void> ok = outcomes_.Write(out); !ok) spdlog::warn("simulator: {}", ok.error().message);
+  if (Result<void> ok = outcomes_.Write(out); !ok)
+    spdlog::warn("simulator: {}", ok.error().message);
   return run;
 }
 
-DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experiment::StepLengthInputs& in, int step,
-                                                                    const reach::Subinterval& k_h_interval, double k_h,
-                                                                    std::chrono::milliseconds added_latency) {
+DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(
+    const experiment::StepLengthInputs& in, int step, const reach::Subinterval& k_h_interval,
+    double k_h, std::chrono::milliseconds added_latency) {
   RealTimeOutcome out;
   const std::uint32_t trial_id = next_trial_id_++;
   const std::uint64_t request_id = next_request_id_++;
@@ -305,12 +330,14 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
     }
     if (round.request_id == 0 && out.command_received && Clock::now() >= applies_at) {
       round.request_id = request_id;
-      out.plan_applied_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_onset).count();
+      out.plan_applied_after_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - wall_onset).count();
     }
     // Real time does not wait: a tick the tracker answered without the plan asked for goes on
     // with what it applied, and is counted.
     TickRecord record;
-    const double u = TorqueAt(trial_id, tick++, t, x, round.request_id, /*lockstep=*/false, &record);
+    const double u =
+        TorqueAt(trial_id, tick++, t, x, round.request_id, /*lockstep=*/false, &record);
     if (!record.applied) ++out.ticks_plan_not_applied;
     if (record.source == TORQUE_RECOVERY) {
       if (!out.plan_applied && tick == 1) out.plan_from_catch = true;  // tick 0 (tick counts on)
@@ -320,7 +347,8 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
   };
   try {
     const stumble::StumbleOutcome o = stumble::SimulateStumble(
-        model_, *in.gait, in.toe_catch, stumble::StumbleSpec::Sampled(k_h, torque, in.knee.tick), settings_.trial);
+        model_, *in.gait, in.toe_catch, stumble::StumbleSpec::Sampled(k_h, torque, in.knee.tick),
+        settings_.trial);
     out.recovered = o.recovered;
     out.failure = o.failure;
     out.cause = RealTimeCause(out);
@@ -335,12 +363,10 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(const experi
 
 experiment::ExperimentBackends DdsExperimentLink::Backends() {
   experiment::ExperimentBackends b;
-  b.plan = [this](const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r) {
-    Plan(in, q0, r);
-  };
-  b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p, double /*k_h_model*/) {
-    return Trial(in, k_h, k_p);
-  };
+  b.plan = [this](const experiment::StepLengthInputs& in, const biped::Vec5& q0,
+                  experiment::KhResult* r) { Plan(in, q0, r); };
+  b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p,
+                   double /*k_h_model*/) { return Trial(in, k_h, k_p); };
   b.where = "DDS deployment, " + std::to_string(settings_.workers) + " planner workers";
   return b;
 }
@@ -350,16 +376,19 @@ experiment::ExperimentBackends DdsExperimentLink::Backends() {
 namespace triprtd::services {
 
 std::map<std::string, std::uint64_t> DdsExperimentLink::written() const {
-  return {{events_.topic(), events_.written()}, {states_.topic(), states_.written()},
+  return {{events_.topic(), events_.written()},
+          {states_.topic(), states_.written()},
           {outcomes_.topic(), outcomes_.written()}};
 }
 
-std::vector<std::string> DdsExperimentLink::WaitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+std::vector<std::string> DdsExperimentLink::WaitForAcknowledgments(
+    std::chrono::nanoseconds timeout) const {
   // One deadline for the three writers, not `timeout` each.
   const auto until = std::chrono::steady_clock::now() + timeout;
   auto left = [&] {
-    return std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                     until - std::chrono::steady_clock::now()));
+    return std::max(std::chrono::nanoseconds(0),
+                    std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        until - std::chrono::steady_clock::now()));
   };
   std::vector<std::string> unacknowledged;
   if (!events_.WaitForAcknowledgments(left())) unacknowledged.push_back(events_.topic());
@@ -369,7 +398,8 @@ std::vector<std::string> DdsExperimentLink::WaitForAcknowledgments(std::chrono::
 }
 
 std::map<std::string, std::uint64_t> DdsExperimentLink::taken() const {
-  return {{commands_.topic(), commands_.taken()}, {results_.topic(), results_.taken()},
+  return {{commands_.topic(), commands_.taken()},
+          {results_.topic(), results_.taken()},
           {torques_.topic(), torques_.taken()}};
 }
 

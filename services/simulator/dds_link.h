@@ -28,9 +28,9 @@ class DdsExperimentLink {
  public:
   struct Settings {
     int workers = 10;
-    std::chrono::milliseconds plan_timeout{5000};     ///< no KneeCommand by then: an explicit failure
-    std::chrono::milliseconds results_grace{200};     ///< after the command, for late PlanResults
-    std::chrono::milliseconds tick_timeout{2000};     ///< no KneeTorque by then: the trial fails
+    std::chrono::milliseconds plan_timeout{5000};  ///< no KneeCommand by then: an explicit failure
+    std::chrono::milliseconds results_grace{200};  ///< after the command, for late PlanResults
+    std::chrono::milliseconds tick_timeout{2000};  ///< no KneeTorque by then: the trial fails
     std::chrono::milliseconds discovery_timeout{20000};
     /// Readers beyond the deployment's own on every topic the simulator writes (a recorder):
     /// waited for too, or the first samples could go out before they are matched (volatile).
@@ -54,20 +54,21 @@ class DdsExperimentLink {
     bool recovered = false;
     std::string failure;
     bool command_received = false;
-    bool recovery_command = false;    ///< KNEE_RECOVERY (else a fallback, or none)
+    bool recovery_command = false;      ///< KNEE_RECOVERY (else a fallback, or none)
     double plan_applied_after_ms = -1;  ///< from the catch to the simulator asking for the plan
-    bool plan_applied = false;          ///< some tick's torque followed the plan (KneeTorque.source)
-    bool plan_from_catch = false;       ///< the very first tick's did
-    int ticks_plan_not_applied = 0;     ///< ticks whose torque followed another request than asked
+    bool plan_applied = false;       ///< some tick's torque followed the plan (KneeTorque.source)
+    bool plan_from_catch = false;    ///< the very first tick's did
+    int ticks_plan_not_applied = 0;  ///< ticks whose torque followed another request than asked
     /// Recovered; fell with a fallback command (nominal knee); fell with the plan applied from
     /// the catch (planned); else transport — the plan came late (as real time does) or not at all.
     experiment::TrialCause cause = experiment::TrialCause::kTransport;
   };
-  RealTimeOutcome RealTimeTrial(const experiment::StepLengthInputs& in, int step, const reach::Subinterval& k_h_interval,
-                                double k_h, std::chrono::milliseconds added_latency);
+  RealTimeOutcome RealTimeTrial(const experiment::StepLengthInputs& in, int step,
+                                const reach::Subinterval& k_h_interval, double k_h,
+                                std::chrono::milliseconds added_latency);
 
-  static Result<std::unique_ptr<DdsExperimentLink>> Create(const transport::Participant& participant,
-                                                            const biped::BipedModel& model, Settings settings);
+  static Result<std::unique_ptr<DdsExperimentLink>> Create(
+      const transport::Participant& participant, const biped::BipedModel& model, Settings settings);
   /// Waits until the arbiter, the predictor, the tracker and every worker are matched.
   Result<void> WaitForSystem();
   experiment::ExperimentBackends Backends();
@@ -88,8 +89,9 @@ class DdsExperimentLink {
   int waited_ticks() const { return waited_ticks_; }
 
  private:
-  DdsExperimentLink(const biped::BipedModel& model, Settings settings, transport::Writer<StumbleEvent> events,
-                    transport::Writer<SensorState> states, transport::Writer<TrialOutcome> outcomes,
+  DdsExperimentLink(const biped::BipedModel& model, Settings settings,
+                    transport::Writer<StumbleEvent> events, transport::Writer<SensorState> states,
+                    transport::Writer<TrialOutcome> outcomes,
                     transport::Reader<KneeCommand> commands, transport::Reader<PlanResult> results,
                     transport::Reader<KneeTorque> torques);
   /// What one tick's KneeTorque said.

@@ -8,7 +8,8 @@
 
 namespace triprtd::services {
 
-DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::ExperimentResult& result) {
+DeploymentSummary Summarise(const DdsExperimentLink& link,
+                            const experiment::ExperimentResult& result) {
   DeploymentSummary s;
   s.where = result.where;
   std::vector<double> latency;
@@ -32,9 +33,11 @@ DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::Exp
   return s;
 }
 
-void CompareWithInProcess(const biped::BipedModel& model, const std::vector<experiment::StepLengthInputs>& steps,
-                          const experiment::ExperimentSettings& settings, const DdsExperimentLink& link,
-                          const experiment::ExperimentResult& result, DeploymentSummary* summary) {
+void CompareWithInProcess(const biped::BipedModel& model,
+                          const std::vector<experiment::StepLengthInputs>& steps,
+                          const experiment::ExperimentSettings& settings,
+                          const DdsExperimentLink& link, const experiment::ExperimentResult& result,
+                          DeploymentSummary* summary) {
   std::vector<stumble::StepLengthFit> fits;
   for (const auto& in : steps) fits.push_back(*in.fit);
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
@@ -53,25 +56,30 @@ void CompareWithInProcess(const biped::BipedModel& model, const std::vector<expe
     ++summary->decisions_compared;
     const double dk = d.feasible && p.feasible ? std::abs(d.k_p - p.k_p) : 0.0;
     summary->max_kp_difference = std::max(summary->max_kp_difference, dk);
-    const bool equal = d.feasible == p.feasible && (!d.feasible || (d.k_p_index == p.k_p_index && dk <= 1e-9));
+    const bool equal =
+        d.feasible == p.feasible && (!d.feasible || (d.k_p_index == p.k_p_index && dk <= 1e-9));
     summary->decisions_equal += equal;
     std::ostringstream where;
     where << "step " << d.step << " K_h " << d.k_h_index;
     if (!equal) {
       std::ostringstream m;
-      m << where.str() << ": deployment " << (d.feasible ? "feasible" : "infeasible") << " (K_p " << d.k_p_index
-        << ", k_p " << d.k_p << "), in process " << (p.feasible ? "feasible" : "infeasible") << " (K_p "
-        << p.k_p_index << ", k_p " << p.k_p << ")";
+      m << where.str() << ": deployment " << (d.feasible ? "feasible" : "infeasible") << " (K_p "
+        << d.k_p_index << ", k_p " << d.k_p << "), in process "
+        << (p.feasible ? "feasible" : "infeasible") << " (K_p " << p.k_p_index << ", k_p " << p.k_p
+        << ")";
       note(m.str());
     }
     // The same trials in process: a deterministic deployment must simulate what they do.
-    for (const experiment::Trial& t : equal && d.feasible ? d.trials : std::vector<experiment::Trial>{}) {
-      const experiment::TrialRun here = experiment::TrialInProcess(model, in, t.k_h, d.k_p, d.k_h.mid(), settings.trial);
+    for (const experiment::Trial& t :
+         equal&& d.feasible ? d.trials : std::vector<experiment::Trial>{}) {
+      const experiment::TrialRun here =
+          experiment::TrialInProcess(model, in, t.k_h, d.k_p, d.k_h.mid(), settings.trial);
       ++summary->trials_compared;
       summary->trial_outcomes_equal += here.cause == t.cause;
       if (here.cause != t.cause) {
-        note(where.str() + " k_h " + std::to_string(t.k_h) + ": deployment " + std::string(experiment::ToString(t.cause)) +
-             " (" + t.failure + "), in process " + std::string(experiment::ToString(here.cause)) +
+        note(where.str() + " k_h " + std::to_string(t.k_h) + ": deployment " +
+             std::string(experiment::ToString(t.cause)) + " (" + t.failure + "), in process " +
+             std::string(experiment::ToString(here.cause)) +
              (here.failure.empty() ? "" : " (" + here.failure + ")"));
       }
     }
@@ -79,10 +87,12 @@ void CompareWithInProcess(const biped::BipedModel& model, const std::vector<expe
     for (int i = 0; i < settings.subintervals; ++i) {
       ++summary->subproblems_compared;
       const std::optional<PlanResult>* wire =
-          rit == link.rounds().end() || i >= static_cast<int>(rit->second.results.size()) ? nullptr
-                                                                                          : &rit->second.results[i];
-      const reach::HeelStrikeSet set = *reach.Compose(d.step, in.fit->onset_state.q, d.k_h,
-                                                      reach::UniformSubinterval(i, settings.subintervals));
+          rit == link.rounds().end() || i >= static_cast<int>(rit->second.results.size())
+              ? nullptr
+              : &rit->second.results[i];
+      const reach::HeelStrikeSet set =
+          *reach.Compose(d.step, in.fit->onset_state.q, d.k_h,
+                         reach::UniformSubinterval(i, settings.subintervals));
       std::vector<std::pair<double, double>> exact;
       planner::ConstraintPolytope xc = planner::PontryaginDifference(in.target->target, set.buffer);
       if (!xc.empty()) exact = planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));
@@ -97,7 +107,8 @@ void CompareWithInProcess(const biped::BipedModel& model, const std::vector<expe
         }
       }
       summary->feasible_sets_equal += same;
-      if (!same) note(where.str() + " K_p " + std::to_string(i) + ": status or feasible set differs");
+      if (!same)
+        note(where.str() + " K_p " + std::to_string(i) + ": status or feasible set differs");
     }
   }
 }

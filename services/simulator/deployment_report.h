@@ -1,7 +1,8 @@
 #pragma once
-/// What the deployment adds to the experiment's report (tools/experiment/dds_report.h writes it): latencies measured over DDS, and the
-/// comparison of its decisions with the in-process planner (DESIGN.md §5: in deterministic
-/// mode the deployment must decide exactly what the in-process run decides).
+/// What the deployment adds to the experiment's report (tools/experiment/dds_report.h writes it):
+/// latencies measured over DDS, and the comparison of its decisions with the in-process planner
+/// (DESIGN.md §5: in deterministic mode the deployment must decide exactly what the in-process run
+/// decides).
 
 #include <cstdint>
 #include <map>
@@ -33,12 +34,15 @@ struct DeploymentSummary {
   std::vector<std::string> mismatches;  ///< the first few, described
 };
 
-DeploymentSummary Summarise(const DdsExperimentLink& link, const experiment::ExperimentResult& result);
+DeploymentSummary Summarise(const DdsExperimentLink& link,
+                            const experiment::ExperimentResult& result);
 /// Plans every K̄h again in this process (experiment::PlanInProcess, exact path) and compares:
 /// per K̄h the feasibility, the chosen subinterval and k_p* (within 1e-9); per subproblem the
 /// status and the exact feasible set (interval ends within 1e-9).
-void CompareWithInProcess(const biped::BipedModel& model, const std::vector<experiment::StepLengthInputs>& steps,
-                          const experiment::ExperimentSettings& settings, const DdsExperimentLink& link,
-                          const experiment::ExperimentResult& result, DeploymentSummary* summary);
+void CompareWithInProcess(const biped::BipedModel& model,
+                          const std::vector<experiment::StepLengthInputs>& steps,
+                          const experiment::ExperimentSettings& settings,
+                          const DdsExperimentLink& link, const experiment::ExperimentResult& result,
+                          DeploymentSummary* summary);
 
 }  // namespace triprtd::services

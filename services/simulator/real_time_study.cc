@@ -11,10 +11,11 @@ int RealTimeRow::Count(experiment::TrialCause cause) const {
   return it == causes.end() ? 0 : it->second;
 }
 
-RealTimeStudy RunRealTimeStudy(DdsExperimentLink& link, const biped::BipedModel& model,
-                               const std::vector<experiment::StepLengthInputs>& steps,
-                               const experiment::ExperimentSettings& settings, const std::vector<int>& latencies_ms,
-                               const std::function<void(const RealTimeRow&, int stumbles)>& progress) {
+RealTimeStudy RunRealTimeStudy(
+    DdsExperimentLink& link, const biped::BipedModel& model,
+    const std::vector<experiment::StepLengthInputs>& steps,
+    const experiment::ExperimentSettings& settings, const std::vector<int>& latencies_ms,
+    const std::function<void(const RealTimeRow&, int stumbles)>& progress) {
   struct Stumble {
     int s, ih;
     double k_h;
@@ -23,7 +24,8 @@ RealTimeStudy RunRealTimeStudy(DdsExperimentLink& link, const biped::BipedModel&
   std::vector<Stumble> stumbles;  // the same stumbles at every latency
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
     if (!settings.only_steps.empty() &&
-        std::find(settings.only_steps.begin(), settings.only_steps.end(), s) == settings.only_steps.end()) {
+        std::find(settings.only_steps.begin(), settings.only_steps.end(), s) ==
+            settings.only_steps.end()) {
       continue;
     }
     for (int ih = 0; ih < settings.subintervals; ++ih) {
@@ -34,18 +36,19 @@ RealTimeStudy RunRealTimeStudy(DdsExperimentLink& link, const biped::BipedModel&
   RealTimeStudy study;
   study.stumbles = static_cast<int>(stumbles.size());
   for (const Stumble& x : stumbles) {
-    study.nominal_recovered += stumble::SimulateStumble(model, *steps[x.s].gait, steps[x.s].toe_catch,
-                                                        stumble::StumbleSpec::Nominal(x.k_h), settings.trial)
-                                   .recovered;
+    study.nominal_recovered +=
+        stumble::SimulateStumble(model, *steps[x.s].gait, steps[x.s].toe_catch,
+                                 stumble::StumbleSpec::Nominal(x.k_h), settings.trial)
+            .recovered;
   }
   for (int latency : latencies_ms) {
     RealTimeRow row;
     row.added_latency_ms = latency;
     std::vector<double> applied;
     for (const Stumble& x : stumbles) {
-      const DdsExperimentLink::RealTimeOutcome o =
-          link.RealTimeTrial(steps[x.s], x.s, reach::UniformSubinterval(x.ih, settings.subintervals), x.k_h,
-                             std::chrono::milliseconds(latency));
+      const DdsExperimentLink::RealTimeOutcome o = link.RealTimeTrial(
+          steps[x.s], x.s, reach::UniformSubinterval(x.ih, settings.subintervals), x.k_h,
+          std::chrono::milliseconds(latency));
       row.recovered += o.recovered;
       row.recovery_plans += o.recovery_command;
       row.without_command += !o.command_received;

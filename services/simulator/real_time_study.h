@@ -27,16 +27,17 @@ struct RealTimeRow {
 };
 
 struct RealTimeStudy {
-  int stumbles = 0;           ///< per latency
-  int nominal_recovered = 0;  ///< of those, with the nominal knee throughout
+  int stumbles = 0;               ///< per latency
+  int nominal_recovered = 0;      ///< of those, with the nominal knee throughout
   std::vector<RealTimeRow> rows;  ///< per added latency, in the order asked
 };
 
-/// `progress(row, stumbles)` after each latency. Only the step lengths of settings.only_steps (all if
-/// empty); k_h drawn from settings.seed's stream 7.
-RealTimeStudy RunRealTimeStudy(DdsExperimentLink& link, const biped::BipedModel& model,
-                               const std::vector<experiment::StepLengthInputs>& steps,
-                               const experiment::ExperimentSettings& settings, const std::vector<int>& latencies_ms,
-                               const std::function<void(const RealTimeRow&, int stumbles)>& progress = {});
+/// `progress(row, stumbles)` after each latency. Only the step lengths of settings.only_steps (all
+/// if empty); k_h drawn from settings.seed's stream 7.
+RealTimeStudy RunRealTimeStudy(
+    DdsExperimentLink& link, const biped::BipedModel& model,
+    const std::vector<experiment::StepLengthInputs>& steps,
+    const experiment::ExperimentSettings& settings, const std::vector<int>& latencies_ms,
+    const std::function<void(const RealTimeRow&, int stumbles)>& progress = {});
 
 }  // namespace triprtd::services

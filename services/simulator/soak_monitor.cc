@@ -54,8 +54,10 @@ nlohmann::json SoakMonitor::Json(const std::vector<double>& e2e_us, int window) 
   nlohmann::json windows = nlohmann::json::array();
   for (std::size_t at = 0; at < e2e_us.size(); at += static_cast<std::size_t>(window)) {
     const auto end = std::min(e2e_us.size(), at + static_cast<std::size_t>(window));
-    const experiment::Stats s = experiment::StatsOf(std::vector<double>(e2e_us.begin() + at, e2e_us.begin() + end));
-    windows.push_back({{"count", s.count}, {"median_us", s.median}, {"p99_us", s.p99}, {"max_us", s.max}});
+    const experiment::Stats s =
+        experiment::StatsOf(std::vector<double>(e2e_us.begin() + at, e2e_us.begin() + end));
+    windows.push_back(
+        {{"count", s.count}, {"median_us", s.median}, {"p99_us", s.p99}, {"max_us", s.max}});
   }
   nlohmann::json j = {{"window", window}, {"windows", windows}};
   if (!windows.empty()) {
@@ -64,16 +66,19 @@ nlohmann::json SoakMonitor::Json(const std::vector<double>& e2e_us, int window) 
     j["p99_last_us"] = last;
     j["p99_last_over_first"] = first > 0 ? last / first : 0.0;
   }
-  nlohmann::json rss = nlohmann::json::object(), growth = nlohmann::json::object(), start = nlohmann::json::object();
+  nlohmann::json rss = nlohmann::json::object(), growth = nlohmann::json::object(),
+                 start = nlohmann::json::object();
   nlohmann::json gone = nlohmann::json::array();
   double worst = 0;
   std::string worst_instance;
   for (const Watched& w : watched_) {
     rss[w.instance] = w.rss_kb;
     start[w.instance] = w.start_kb;
-    if (w.rss_kb.size() >= 2 && w.rss_kb.front() > 0 && w.rss_kb.back() <= 0) gone.push_back(w.instance);
+    if (w.rss_kb.size() >= 2 && w.rss_kb.front() > 0 && w.rss_kb.back() <= 0)
+      gone.push_back(w.instance);
     if (w.rss_kb.size() < 2 || w.rss_kb.front() <= 0 || w.rss_kb.back() <= 0) continue;
-    const double pct = 100.0 * static_cast<double>(w.rss_kb.back() - w.rss_kb.front()) / static_cast<double>(w.rss_kb.front());
+    const double pct = 100.0 * static_cast<double>(w.rss_kb.back() - w.rss_kb.front()) /
+                       static_cast<double>(w.rss_kb.front());
     growth[w.instance] = pct;
     if (worst_instance.empty() || pct > worst) worst = pct, worst_instance = w.instance;
   }
@@ -91,13 +96,15 @@ std::string SoakMonitor::Markdown(const nlohmann::json& soak) {
   std::ostringstream md;
   char line[256];
   md << "\n## Soak\n\nEnd to end per window of " << soak["window"].get<int>()
-     << " requests, and the resident memory of every process of the deployment at each window's end.\n\n"
+     << " requests, and the resident memory of every process of the deployment at each window's "
+        "end.\n\n"
         "| requests | median [µs] | p99 [µs] | max [µs] |\n|---|---|---|---|\n";
   int from = 0;
   for (const auto& w : soak["windows"]) {
     const int n = w["count"].get<int>();
-    std::snprintf(line, sizeof line, "| %d–%d | %.0f | %.0f | %.0f |\n", from + 1, from + n, w["median_us"].get<double>(),
-                  w["p99_us"].get<double>(), w["max_us"].get<double>());
+    std::snprintf(line, sizeof line, "| %d–%d | %.0f | %.0f | %.0f |\n", from + 1, from + n,
+                  w["median_us"].get<double>(), w["p99_us"].get<double>(),
+                  w["max_us"].get<double>());
     md << line;
     from += n;
   }
@@ -106,22 +113,26 @@ std::string SoakMonitor::Markdown(const nlohmann::json& soak) {
                   soak["p99_last_over_first"].get<double>());
     md << line;
   }
-  md << "\n| process | RSS before the first round [kB] | after the first window [kB] | at the end [kB] | growth "
+  md << "\n| process | RSS before the first round [kB] | after the first window [kB] | at the end "
+        "[kB] | growth "
         "[%] |\n|---|---|---|---|---|\n";
   const nlohmann::json no_start = nlohmann::json::object();
   const nlohmann::json& start = soak.contains("rss_start_kb") ? soak["rss_start_kb"] : no_start;
   for (const auto& [instance, samples] : soak["rss_kb"].items()) {
     if (samples.size() < 2) continue;
     const double pct = soak["rss_growth_pct"].value(instance, 0.0);
-    std::snprintf(line, sizeof line, "| %s | %ld | %ld | %ld | %+.2f |\n", instance.c_str(), start.value(instance, 0L),
-                  samples.front().get<long>(), samples.back().get<long>(), pct);
+    std::snprintf(line, sizeof line, "| %s | %ld | %ld | %ld | %+.2f |\n", instance.c_str(),
+                  start.value(instance, 0L), samples.front().get<long>(),
+                  samples.back().get<long>(), pct);
     md << line;
   }
   std::snprintf(line, sizeof line, "\nLargest growth: %+.2f %% (%s), over %zu processes.\n",
-                soak["rss_growth_max_pct"].get<double>(), soak["rss_growth_max_instance"].get<std::string>().c_str(),
+                soak["rss_growth_max_pct"].get<double>(),
+                soak["rss_growth_max_instance"].get<std::string>().c_str(),
                 soak["processes_watched"].get<std::size_t>());
   md << line;
-  if (soak.contains("gone") && !soak["gone"].empty()) md << "Gone before the end: " << soak["gone"].dump() << ".\n";
+  if (soak.contains("gone") && !soak["gone"].empty())
+    md << "Gone before the end: " << soak["gone"].dump() << ".\n";
   return md.str();
 }
 

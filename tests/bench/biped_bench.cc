@@ -121,23 +121,41 @@ void BM_SimulateOneStep(benchmark::State& state) {
   state.counters["accepted_steps"] =
       benchmark::Counter(static_cast<double>(steps) / static_cast<double>(state.iterations()));
   state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.counters["rhs_evals_per_step"] =
-      benchmark::Counter(static_cast<double>(evaluations) / static_cast<double>(state.iterations()));
+  state.counters["rhs_evals_per_step"] = benchmark::Counter(
+      static_cast<double>(evaluations) / static_cast<double>(state.iterations()));
 }
 
-BENCHMARK(BM_DynamicsTerms)->Repetitions(30)->ComputeStatistics("p99", Percentile99)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_ForwardDynamics)->Repetitions(30)->ComputeStatistics("p99", Percentile99)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_SpdSolve<true>)->Name("BM_SpdSolve_EigenLlt")->Repetitions(30)
-    ->ComputeStatistics("p99", Percentile99)->ReportAggregatesOnly(true);
-BENCHMARK(BM_SpdSolve<false>)->Name("BM_SpdSolve_Unrolled")->Repetitions(30)
-    ->ComputeStatistics("p99", Percentile99)->ReportAggregatesOnly(true);
-BENCHMARK(BM_ImpactMap)->Repetitions(30)->ComputeStatistics("p99", Percentile99)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_SimulateOneStep)->Arg(0)->Arg(8)->Arg(9)->Arg(10)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_DynamicsTerms)
     ->Repetitions(30)
-    ->ComputeStatistics("p99", Percentile99)->ReportAggregatesOnly(true);
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ForwardDynamics)
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_SpdSolve<true>)
+    ->Name("BM_SpdSolve_EigenLlt")
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_SpdSolve<false>)
+    ->Name("BM_SpdSolve_Unrolled")
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ImpactMap)
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_SimulateOneStep)
+    ->Arg(0)
+    ->Arg(8)
+    ->Arg(9)
+    ->Arg(10)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", Percentile99)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace triprtd::biped

@@ -52,10 +52,13 @@ void BM_Subproblem(benchmark::State& state) {
   for (auto _ : state) {
     const int s = i % 10, kh = (i / 10) % 10, kp = (i / 100) % 10;
     const auto start = std::chrono::steady_clock::now();
-    const reach::HeelStrikeSet set = *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
-                                                       reach::UniformSubinterval(kp, 10));
+    const reach::HeelStrikeSet set =
+        *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                          reach::UniformSubinterval(kp, 10));
     const PlanResult plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver);
-    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
     feasible += plan.feasible();
     benchmark::DoNotOptimize(plan);
     ++i;
@@ -63,8 +66,14 @@ void BM_Subproblem(benchmark::State& state) {
   Percentiles(state, micros);
   state.counters["feasible_fraction"] = static_cast<double>(feasible) / i;
 }
-BENCHMARK(BM_Subproblem<false>)->Name("BM_Subproblem_Exact")->Unit(benchmark::kMicrosecond)->MinTime(2.0);
-BENCHMARK(BM_Subproblem<true>)->Name("BM_Subproblem_Ipopt")->Unit(benchmark::kMillisecond)->Iterations(300);
+BENCHMARK(BM_Subproblem<false>)
+    ->Name("BM_Subproblem_Exact")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_Subproblem<true>)
+    ->Name("BM_Subproblem_Ipopt")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(300);
 
 // The paper's way: for one K̄h, the 10 K̄p subproblems one after another.
 template <bool kIpopt>
@@ -80,18 +89,27 @@ void BM_SequentialSweep(benchmark::State& state) {
     const auto start = std::chrono::steady_clock::now();
     int feasible = 0;
     for (int kp = 0; kp < 10; ++kp) {
-      const reach::HeelStrikeSet set = *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
-                                                         reach::UniformSubinterval(kp, 10));
+      const reach::HeelStrikeSet set =
+          *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                            reach::UniformSubinterval(kp, 10));
       feasible += PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver).feasible();
     }
-    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
     benchmark::DoNotOptimize(feasible);
     ++i;
   }
   Percentiles(state, micros);
 }
-BENCHMARK(BM_SequentialSweep<false>)->Name("BM_SequentialSweep_Exact")->Unit(benchmark::kMicrosecond)->MinTime(2.0);
-BENCHMARK(BM_SequentialSweep<true>)->Name("BM_SequentialSweep_Ipopt")->Unit(benchmark::kMillisecond)->Iterations(30);
+BENCHMARK(BM_SequentialSweep<false>)
+    ->Name("BM_SequentialSweep_Exact")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_SequentialSweep<true>)
+    ->Name("BM_SequentialSweep_Ipopt")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(30);
 
 }  // namespace
 }  // namespace triprtd::planner

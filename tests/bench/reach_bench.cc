@@ -39,9 +39,11 @@ void BM_ComposeHeelStrikeSet(benchmark::State& state) {
   for (auto _ : state) {
     const int s = i % reach.step_lengths(), pair = (i / reach.step_lengths()) % 100;
     const auto start = std::chrono::steady_clock::now();
-    Result<HeelStrikeSet> set = reach.Compose(s, q0[i % q0.size()], UniformSubinterval(pair / 10, 10),
-                                              UniformSubinterval(pair % 10, 10));
-    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    Result<HeelStrikeSet> set = reach.Compose(
+        s, q0[i % q0.size()], UniformSubinterval(pair / 10, 10), UniformSubinterval(pair % 10, 10));
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
     benchmark::DoNotOptimize(set);
     dependent += set->xr.dependent();
     independent += set->xr.independent();
@@ -65,7 +67,8 @@ BENCHMARK(BM_ComposeHeelStrikeSet)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 void BM_JointSets(benchmark::State& state) {
   const stumble::StepLengthFit& fit = Fits()[5];
   for (auto _ : state) {
-    benchmark::DoNotOptimize(JointSetsFor(fit, UniformSubinterval(3, 10), UniformSubinterval(6, 10)));
+    benchmark::DoNotOptimize(
+        JointSetsFor(fit, UniformSubinterval(3, 10), UniformSubinterval(6, 10)));
   }
 }
 BENCHMARK(BM_JointSets)->Unit(benchmark::kMicrosecond);

@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)triprtd::stumble::LoadFits(fuzz::WriteInput(data, size, "fits.json"), &inputs_hash);
 #elif TRIPRTD_FUZZ_BUNDLE == 3
   std::string inputs_hash;
-  (void)triprtd::stumble::LoadRecoveries(fuzz::WriteInput(data, size, "stumbles.json"), &inputs_hash);
+  (void)triprtd::stumble::LoadRecoveries(fuzz::WriteInput(data, size, "stumbles.json"),
+                                         &inputs_hash);
 #elif TRIPRTD_FUZZ_BUNDLE == 4
   (void)triprtd::targetset::LoadTargetSets(fuzz::WriteInput(data, size, "targetsets.json"));
 #elif TRIPRTD_FUZZ_BUNDLE == 5

@@ -170,7 +170,9 @@ bool WriteRecordings(const fs::path& dir) {
     const char* file;
     mcap::WriterOptions options;
     int messages;
-  } kFiles[] = {{"zstd.mcap", zstd, 12}, {"raw.mcap", raw, 12}, {"no_summary.mcap", no_summary, 6},
+  } kFiles[] = {{"zstd.mcap", zstd, 12},
+                {"raw.mcap", raw, 12},
+                {"no_summary.mcap", no_summary, 6},
                 {"no_messages.mcap", zstd, 0}};
   for (const auto& f : kFiles) {
     if (auto ok = mcap::testing::WriteSample(dir / f.file, f.options, f.messages, 7); !ok) {

@@ -33,7 +33,8 @@ inline const std::filesystem::path& ScratchDir() {
 }
 
 /// Writes the input to ScratchDir()/`name` (replacing it) and returns the path.
-inline std::filesystem::path WriteInput(const std::uint8_t* data, std::size_t size, const std::string& name) {
+inline std::filesystem::path WriteInput(const std::uint8_t* data, std::size_t size,
+                                        const std::string& name) {
   std::filesystem::path file = ScratchDir() / name;
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

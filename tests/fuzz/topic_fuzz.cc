@@ -39,7 +39,8 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 // Encodes `sample`; false if the type refuses it.
 template <typename T>
-bool Encode(eprosima::fastdds::dds::TopicDataType& type, T& sample, std::vector<std::uint8_t>* bytes) {
+bool Encode(eprosima::fastdds::dds::TopicDataType& type, T& sample,
+            std::vector<std::uint8_t>* bytes) {
   SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
   if (!type.serialize(&sample, &payload)) return false;
   bytes->assign(payload.data, payload.data + payload.length);
@@ -48,7 +49,8 @@ bool Encode(eprosima::fastdds::dds::TopicDataType& type, T& sample, std::vector<
 
 // Decodes `bytes` as the DataReader would; false for a refused sample.
 template <typename T>
-bool Decode(eprosima::fastdds::dds::TopicDataType& type, const std::uint8_t* data, std::size_t size, T* sample) {
+bool Decode(eprosima::fastdds::dds::TopicDataType& type, const std::uint8_t* data, std::size_t size,
+            T* sample) {
   SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
@@ -68,7 +70,8 @@ bool DecodeChecked(const std::uint8_t* data, std::size_t size, T* sample) {
   std::vector<std::uint8_t> once, twice;
   if (!Encode(*type, *sample, &once)) __builtin_trap();  // a decoded sample must encode
   T again;
-  if (!Decode(*type, once.data(), once.size(), &again) || !Encode(*type, again, &twice) || once != twice) {
+  if (!Decode(*type, once.data(), once.size(), &again) || !Encode(*type, again, &twice) ||
+      once != twice) {
     __builtin_trap();
   }
   return true;
@@ -81,12 +84,17 @@ const services::Bundle& FixtureBundle() {
   static const services::Bundle* bundle = [] {
     auto* b = new services::Bundle;
     const std::filesystem::path src = SourceDir();
-    Result<config::OfflineConfig> config = config::LoadOfflineConfig(src / "deploy/config/offline.yaml");
-    Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(src / "tests/fixtures/fits_rabbit.json");
-    Result<std::vector<targetset::TargetSet>> sets = targetset::LoadTargetSets(src / "tests/fixtures/targetsets_rabbit.json");
-    Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(src / "tests/fixtures/gait_0439.json");
+    Result<config::OfflineConfig> config =
+        config::LoadOfflineConfig(src / "deploy/config/offline.yaml");
+    Result<std::vector<stumble::StepLengthFit>> fits =
+        stumble::LoadFits(src / "tests/fixtures/fits_rabbit.json");
+    Result<std::vector<targetset::TargetSet>> sets =
+        targetset::LoadTargetSets(src / "tests/fixtures/targetsets_rabbit.json");
+    Result<std::vector<gait::Gait>> gaits =
+        gait::LoadGaitLibrary(src / "tests/fixtures/gait_0439.json");
     if (!config || !fits || !sets || !gaits) {
-      std::fprintf(stderr, "topic fuzz: fixtures not readable under %s (set TRIPRTD_SOURCE_DIR)\n", src.c_str());
+      std::fprintf(stderr, "topic fuzz: fixtures not readable under %s (set TRIPRTD_SOURCE_DIR)\n",
+                   src.c_str());
       std::abort();
     }
     b->config = *config;
@@ -118,12 +126,14 @@ const services::Bundle& FixtureBundle() {
 }
 
 [[maybe_unused]] online::PlanResultData Plan(const online::PlanRequestData& request, int worker) {
-  const online::WorkerCore core(*FixtureBundle().planning, worker, reach::UniformSubinterval(worker, 10));
+  const online::WorkerCore core(*FixtureBundle().planning, worker,
+                                reach::UniformSubinterval(worker, 10));
   return core.Handle(request);
 }
 
 [[maybe_unused]] online::KneeTrackerCore& Tracker() {
-  static online::KneeTrackerCore* core = new online::KneeTrackerCore(services::knee_wire::StepsOf(FixtureBundle()));
+  static online::KneeTrackerCore* core =
+      new online::KneeTrackerCore(services::knee_wire::StepsOf(FixtureBundle()));
   return *core;
 }
 
@@ -158,8 +168,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const online::TrialTruth truth = services::human_prediction::TruthFromWire(e);
   const online::OraclePredictor oracle;
   const online::NoisyPredictor noisy(0.2, 0.1, 42);
-  for (const online::HumanPredictor* predictor : {static_cast<const online::HumanPredictor*>(&oracle),
-                                                  static_cast<const online::HumanPredictor*>(&noisy)}) {
+  for (const online::HumanPredictor* predictor :
+       {static_cast<const online::HumanPredictor*>(&oracle),
+        static_cast<const online::HumanPredictor*>(&noisy)}) {
     if (auto p = predictor->Predict(e.request_id(), e.trial_id(), truth)) {
       (void)services::human_prediction::ToWire(*p);
     }
@@ -196,7 +207,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   KneeCommand c;
   if (!DecodeChecked(data, size, &c)) return 0;
   (void)Tracker().Accept(services::knee_wire::FromWire(c));
-  SensorState s = services::ToSensorState(biped::BipedState{}, c.trial_id(), c.valid_from_tick(), 0.01, c.request_id());
+  SensorState s = services::ToSensorState(biped::BipedState{}, c.trial_id(), c.valid_from_tick(),
+                                          0.01, c.request_id());
   const StumbleEvent e = FixtureEvent();
   s.q_rad(e.q0_rad());
   s.qd_rad_s(e.qd0_rad_s());

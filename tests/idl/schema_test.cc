@@ -15,8 +15,8 @@ std::size_t Count(std::string_view text, std::string_view part) {
 }
 
 TEST(IdlSchemaTest, EveryTopicTypeHasSelfContainedText) {
-  for (const char* type : {"SensorState", "StumbleEvent", "TrialOutcome", "HumanPrediction", "PlanRequest",
-                           "PlanResult", "KneeCommand", "KneeTorque", "Health"}) {
+  for (const char* type : {"SensorState", "StumbleEvent", "TrialOutcome", "HumanPrediction",
+                           "PlanRequest", "PlanResult", "KneeCommand", "KneeTorque", "Health"}) {
     const std::string_view text = SchemaText(std::string("triprtd::") + type);
     ASSERT_FALSE(text.empty()) << type;
     EXPECT_EQ(Count(text, std::string("struct ") + type + " {"), 1u) << type;

@@ -72,7 +72,8 @@ class PollThread {
 
 /// The first sample that satisfies `match` within `timeout` (others are taken and dropped).
 template <typename T>
-std::optional<T> TakeMatching(transport::Reader<T>& reader, const std::function<bool(const T&)>& match,
+std::optional<T> TakeMatching(transport::Reader<T>& reader,
+                              const std::function<bool(const T&)>& match,
                               std::chrono::nanoseconds timeout = dds::kTimeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   for (;;) {
@@ -95,7 +96,8 @@ inline double Quantile(std::vector<double> values, double q) {
 
 /// A StumbleEvent at the onset state of step length `step` of the fixtures, whose truth is
 /// K̄h subinterval `ih` of 10 with k_h at its middle.
-inline StumbleEvent FixtureEvent(std::uint64_t request_id, std::uint32_t trial_id, int step, int ih) {
+inline StumbleEvent FixtureEvent(std::uint64_t request_id, std::uint32_t trial_id, int step,
+                                 int ih) {
   const online::PlanningContext& context = FixtureContext();
   StumbleEvent e;
   e.request_id(request_id);
@@ -128,7 +130,8 @@ inline HumanPrediction FixturePrediction(std::uint64_t request_id, std::uint32_t
 }
 
 /// A zero-cost exact PlanRequest for FixtureEvent(request_id, trial_id, step, ih).
-inline PlanRequest FixtureRequest(std::uint64_t request_id, std::uint32_t trial_id, int step, int ih) {
+inline PlanRequest FixtureRequest(std::uint64_t request_id, std::uint32_t trial_id, int step,
+                                  int ih) {
   const StumbleEvent e = FixtureEvent(request_id, trial_id, step, ih);
   PlanRequest r;
   r.request_id(request_id);

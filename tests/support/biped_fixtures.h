@@ -65,7 +65,8 @@ inline biped::Vec5 TextbookImpactConfiguration() {
 }
 
 /// Post-impact state of the textbook pose hit while rotating forward at `rate` [rad/s].
-inline biped::BipedState TextbookPostImpactState(const biped::BipedModel& model, double rate = -1.3);
+inline biped::BipedState TextbookPostImpactState(const biped::BipedModel& model,
+                                                 double rate = -1.3);
 
 /// PD references affine in θ that make a crude forward step: the stance hip keeps the torso
 /// upright (q_h2 ≈ −θ), the swing femur mirrors the stance leg (q_h3 ≈ θ) and the swing knee

@@ -1,6 +1,7 @@
 #pragma once
 /// Shared helpers for DDS tests: the project's profile files, a per-process domain id from the
-/// tests' allocator (ctest runs every test case as its own process, in parallel), template filling, /dev/shm scans.
+/// tests' allocator (ctest runs every test case as its own process, in parallel), template filling,
+/// /dev/shm scans.
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -24,10 +25,13 @@ namespace triprtd::testing::dds {
 
 inline std::filesystem::path SourceDir() {
   const char* dir = std::getenv("TRIPRTD_SOURCE_DIR");
-  return dir != nullptr ? std::filesystem::path(dir) : std::filesystem::path(TRIPRTD_TEST_SOURCE_DIR);
+  return dir != nullptr ? std::filesystem::path(dir)
+                        : std::filesystem::path(TRIPRTD_TEST_SOURCE_DIR);
 }
 
-inline std::filesystem::path ProfilesFile() { return SourceDir() / "deploy" / "dds" / "profiles.xml"; }
+inline std::filesystem::path ProfilesFile() {
+  return SourceDir() / "deploy" / "dds" / "profiles.xml";
+}
 
 /// This test process's domain id in 1..232, from the allocator every test shares
 /// (tests/support/dds_domain.sh): the id's lock file under $TRIPRTD_DOMAIN_LOCKS (default
@@ -37,7 +41,8 @@ inline std::filesystem::path ProfilesFile() { return SourceDir() / "deploy" / "d
 inline std::uint32_t TestDomainId() {
   static const std::uint32_t id = [] {
     const char* env = std::getenv("TRIPRTD_DOMAIN_LOCKS");
-    const std::filesystem::path dir = env != nullptr && *env != '\0' ? env : "/tmp/triprtd_dds_domains";
+    const std::filesystem::path dir =
+        env != nullptr && *env != '\0' ? env : "/tmp/triprtd_dds_domains";
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     const std::uint32_t n = transport::kMaxDomainId;
@@ -67,8 +72,9 @@ inline transport::ParticipantFactory LoadProfiles() {
   return *factory;
 }
 
-inline transport::Participant MakeParticipant(const transport::ParticipantFactory& factory,
-                                              const std::string& profile = transport::kLoopbackUdpProfile) {
+inline transport::Participant MakeParticipant(
+    const transport::ParticipantFactory& factory,
+    const std::string& profile = transport::kLoopbackUdpProfile) {
   auto participant = factory.Create(profile, TestDomainId());
   if (!participant) {
     ADD_FAILURE() << participant.error().message;
@@ -85,7 +91,8 @@ inline std::string Slurp(const std::filesystem::path& file) {
 }
 
 inline std::string ReplaceAll(std::string text, const std::string& from, const std::string& to) {
-  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
     text.replace(at, from.size(), to);
   }
   return text;
@@ -118,7 +125,8 @@ inline std::set<std::string> ShmMappedBySelf() {
     const auto at = line.find("/dev/shm/");
     if (at == std::string::npos) continue;
     std::string name = line.substr(at + 9);
-    if (const auto deleted = name.find(" (deleted)"); deleted != std::string::npos) name.resize(deleted);
+    if (const auto deleted = name.find(" (deleted)"); deleted != std::string::npos)
+      name.resize(deleted);
     out.insert(name);
   }
   return out;
@@ -140,13 +148,15 @@ inline std::set<std::string> OwnUdpSocketAddresses() {
   while (std::getline(udp, line)) {
     std::istringstream fields(line);
     std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout, inode;
-    fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >> timeout >> inode;
+    fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >>
+        timeout >> inode;
     if (!inodes.contains(inode)) continue;
     // "0100007F:2F70": the IPv4 address as a host-order (little-endian) hex word, port in hex.
     const unsigned long ip = std::stoul(local.substr(0, 8), nullptr, 16);
     const unsigned long port = std::stoul(local.substr(9), nullptr, 16);
     out.insert(std::to_string(ip & 0xff) + "." + std::to_string((ip >> 8) & 0xff) + "." +
-               std::to_string((ip >> 16) & 0xff) + "." + std::to_string(ip >> 24) + ":" + std::to_string(port));
+               std::to_string((ip >> 16) & 0xff) + "." + std::to_string(ip >> 24) + ":" +
+               std::to_string(port));
   }
   return out;
 }

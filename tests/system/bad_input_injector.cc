@@ -20,9 +20,9 @@
 
 #include "readiness.h"
 #include "service_support.h"
-#include "wire_state.h"
 #include "triprtd/transport/endpoint.h"
 #include "triprtd/transport/raw_endpoint.h"
+#include "wire_state.h"
 
 namespace {
 
@@ -34,7 +34,8 @@ constexpr auto kAnswerWait = std::chrono::seconds(3);
 
 int failures = 0;
 void Check(bool ok, const std::string& what, const std::string& detail = {}) {
-  std::printf("%s %s%s%s\n", ok ? "ok" : "FAIL", what.c_str(), detail.empty() ? "" : ": ", detail.c_str());
+  std::printf("%s %s%s%s\n", ok ? "ok" : "FAIL", what.c_str(), detail.empty() ? "" : ": ",
+              detail.c_str());
   std::fflush(stdout);
   failures += !ok;
 }
@@ -48,7 +49,8 @@ struct Spoiled {
 
 // The first sample `pred` accepts within `timeout`; others are discarded.
 template <typename T, typename Pred>
-std::optional<T> Await(transport::Reader<T>& reader, Pred pred, std::chrono::nanoseconds timeout = kAnswerWait) {
+std::optional<T> Await(transport::Reader<T>& reader, Pred pred,
+                       std::chrono::nanoseconds timeout = kAnswerWait) {
   const auto until = Clock::now() + timeout;
   while (Clock::now() < until) {
     reader.WaitFor(std::chrono::milliseconds(20));
@@ -62,10 +64,12 @@ std::optional<T> Await(transport::Reader<T>& reader, Pred pred, std::chrono::nan
 // The service's Health error count, from its latest Health sample.
 class HealthWatch {
  public:
-  HealthWatch(transport::Reader<Health> reader, std::string service) : reader_(std::move(reader)), service_(std::move(service)) {}
+  HealthWatch(transport::Reader<Health> reader, std::string service)
+      : reader_(std::move(reader)), service_(std::move(service)) {}
   std::uint64_t Errors() {
     for (const Health& h : reader_.Take()) {
-      if (h.service().to_string() == service_) errors_ = std::max(errors_, h.errors()), message_ = h.message().to_string();
+      if (h.service().to_string() == service_)
+        errors_ = std::max(errors_, h.errors()), message_ = h.message().to_string();
     }
     return errors_;
   }
@@ -89,11 +93,13 @@ class HealthWatch {
 
 // Payloads that are not valid CDR for `topic`: cut short, a length field of 2^31 where a
 // sequence or string starts (found by scanning: every 4-byte-aligned offset), random bytes.
-std::vector<std::vector<std::uint8_t>> Garbage(const std::vector<std::uint8_t>& valid, std::mt19937& rng) {
+std::vector<std::vector<std::uint8_t>> Garbage(const std::vector<std::uint8_t>& valid,
+                                               std::mt19937& rng) {
   std::vector<std::vector<std::uint8_t>> out;
-  out.push_back({0x00, 0x01, 0x00, 0x00});                                     // header only
-  out.push_back(std::vector<std::uint8_t>(valid.begin(), valid.begin() + valid.size() / 2));  // cut in half
-  out.push_back({0x00, 0x01, 0x00, 0x00, 0xff, 0xff});                         // a partial field
+  out.push_back({0x00, 0x01, 0x00, 0x00});  // header only
+  out.push_back(
+      std::vector<std::uint8_t>(valid.begin(), valid.begin() + valid.size() / 2));  // cut in half
+  out.push_back({0x00, 0x01, 0x00, 0x00, 0xff, 0xff});  // a partial field
   for (std::size_t at = 4; at + 4 <= valid.size(); at += 4) {
     std::vector<std::uint8_t> v = valid;
     v[at] = 0x00, v[at + 1] = 0x00, v[at + 2] = 0x00, v[at + 3] = 0x80;  // 2^31, little endian
@@ -113,7 +119,8 @@ std::vector<std::vector<std::uint8_t>> Garbage(const std::vector<std::uint8_t>& 
 template <typename T>
 std::vector<std::uint8_t> Serialize(const T& sample) {
   typename transport::TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&sample))());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      type.getSerializedSizeProvider(const_cast<T*>(&sample))());
   type.serialize(const_cast<T*>(&sample), &payload);
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
 }
@@ -121,7 +128,8 @@ std::vector<std::uint8_t> Serialize(const T& sample) {
 // Writes every garbage payload on `topic` from a raw participant; counts what was refused
 // before it left (a payload larger than the type's bound never reaches the wire).
 template <typename T>
-int SendGarbage(const transport::Participant& raw, const std::string& topic, const T& valid, std::mt19937& rng) {
+int SendGarbage(const transport::Participant& raw, const std::string& topic, const T& valid,
+                std::mt19937& rng) {
   // The topic's own QoS (a transient-local reader does not match a volatile writer).
   std::string profile;
   for (const transport::TopicInfo& t : transport::KnownTopics()) {
@@ -151,7 +159,8 @@ struct Context {
 // matched the writer, and the reader drops the sample for good (readiness.h): wait for the
 // service's HEALTH_OK, which it gives once its readers have a writer.
 void AwaitServing(Context& c, const std::string& service) {
-  Result<void> ok = services::WaitForHealthy(*c.rt->participant, {{service, 1}}, std::chrono::seconds(10));
+  Result<void> ok =
+      services::WaitForHealthy(*c.rt->participant, {{service, 1}}, std::chrono::seconds(10));
   Check(ok.has_value(), service + " says OK: its readers have matched this program's writers",
         ok ? "" : ok.error().message);
 }
@@ -200,19 +209,38 @@ void Worker(Context& c) {
   auto requests = transport::Writer<PlanRequest>::Create(*c.rt->participant);
   auto results = transport::Reader<PlanResult>::Create(*c.rt->participant);
   if (!requests || !results) return Check(false, "endpoints");
-  Check(requests->WaitForMatched(1, std::chrono::seconds(10)), "a worker's PlanRequest reader matched");
+  Check(requests->WaitForMatched(1, std::chrono::seconds(10)),
+        "a worker's PlanRequest reader matched");
   AwaitServing(c, "planner_worker");
   const std::vector<Spoiled<PlanRequest>> cases{
-      {"q0[1]", [](PlanRequest& q) { auto a = q.q0_rad(); a[1] = kNaN; q.q0_rad(a); }},
-      {"q0[3]", [](PlanRequest& q) { auto a = q.q0_rad(); a[3] = kInf; q.q0_rad(a); }},
+      {"q0[1]",
+       [](PlanRequest& q) {
+         auto a = q.q0_rad();
+         a[1] = kNaN;
+         q.q0_rad(a);
+       }},
+      {"q0[3]",
+       [](PlanRequest& q) {
+         auto a = q.q0_rad();
+         a[3] = kInf;
+         q.q0_rad(a);
+       }},
       {"kh_hi", [](PlanRequest& q) { q.kh_hi(kInf); }},
       {"kh_lo", [](PlanRequest& q) { q.kh_lo(-0.5); }},
-      {"kh_lo", [](PlanRequest& q) { q.kh_lo(0.8); q.kh_hi(0.2); }},
+      {"kh_lo",
+       [](PlanRequest& q) {
+         q.kh_lo(0.8);
+         q.kh_hi(0.2);
+       }},
       {"step_length_index", [](PlanRequest& q) { q.step_length_index(99); }},
       {"step_length_index", [](PlanRequest& q) { q.step_length_index(-1); }},
       {"deadline_s", [](PlanRequest& q) { q.deadline_s(kNaN); }},
       {"deadline_s", [](PlanRequest& q) { q.deadline_s(-1.0); }},
-      {"preferred_kp", [](PlanRequest& q) { q.cost(COST_PREFERRED); q.preferred_kp(7.0); }},
+      {"preferred_kp",
+       [](PlanRequest& q) {
+         q.cost(COST_PREFERRED);
+         q.preferred_kp(7.0);
+       }},
       {"cost", [](PlanRequest& q) { q.cost(static_cast<CostKind>(42)); }},
       {"solver", [](PlanRequest& q) { q.solver(static_cast<SolverKind>(9)); }},
       {"request_id", [](PlanRequest& q) { q.request_id(0); }},
@@ -221,17 +249,22 @@ void Worker(Context& c) {
     PlanRequest q = GoodRequest(c, ++c.next_id);
     k.spoil(q);
     (void)requests->Write(q);
-    const auto r = Await(*results, [&](const PlanResult& p) { return p.request_id() == q.request_id(); });
-    Check(r && r->status() == PLAN_BAD_INPUT && r->detail().to_string().find(k.field) != std::string::npos,
+    const auto r =
+        Await(*results, [&](const PlanResult& p) { return p.request_id() == q.request_id(); });
+    Check(r && r->status() == PLAN_BAD_INPUT &&
+              r->detail().to_string().find(k.field) != std::string::npos,
           "worker: bad " + k.field + " answered PLAN_BAD_INPUT naming it",
-          r ? "status " + std::to_string(r->status()) + ", detail '" + r->detail().to_string() + "'" : "no answer");
+          r ? "status " + std::to_string(r->status()) + ", detail '" + r->detail().to_string() + "'"
+            : "no answer");
   }
   const int sent = SendGarbage(*c.raw, "PlanRequest", GoodRequest(c, ++c.next_id), c.rng);
   Check(sent > 0, "worker: " + std::to_string(sent) + " malformed PlanRequest payloads sent");
   const PlanRequest good = GoodRequest(c, ++c.next_id);
   (void)requests->Write(good);
-  const auto r = Await(*results, [&](const PlanResult& p) { return p.request_id() == good.request_id(); });
-  Check(r && r->status() != PLAN_BAD_INPUT, "worker: still answers a good request after the garbage",
+  const auto r =
+      Await(*results, [&](const PlanResult& p) { return p.request_id() == good.request_id(); });
+  Check(r && r->status() != PLAN_BAD_INPUT,
+        "worker: still answers a good request after the garbage",
         r ? "status " + std::to_string(r->status()) : "no answer");
 }
 
@@ -243,8 +276,10 @@ void Arbiter(Context& c) {
   auto results = transport::Writer<PlanResult>::Create(*c.rt->participant);
   auto requests = transport::Reader<PlanRequest>::Create(*c.rt->participant);
   auto commands = transport::Reader<KneeCommand>::Create(*c.rt->participant);
-  if (!events || !predictions || !results || !requests || !commands) return Check(false, "endpoints");
-  Check(events->WaitForMatched(1, std::chrono::seconds(10)) && commands->WaitForMatched(1, std::chrono::seconds(10)),
+  if (!events || !predictions || !results || !requests || !commands)
+    return Check(false, "endpoints");
+  Check(events->WaitForMatched(1, std::chrono::seconds(10)) &&
+            commands->WaitForMatched(1, std::chrono::seconds(10)),
         "the arbiter matched");
   AwaitServing(c, "arbiter");
   const auto prediction_for = [](const StumbleEvent& e) {
@@ -256,15 +291,28 @@ void Arbiter(Context& c) {
     p.predictor("bad_input");
     return p;
   };
-  const auto fallback_naming = [&](std::uint64_t id, const std::string& field, const std::string& what) {
+  const auto fallback_naming = [&](std::uint64_t id, const std::string& field,
+                                   const std::string& what) {
     const auto k = Await(*commands, [&](const KneeCommand& x) { return x.request_id() == id; });
-    Check(k && k->mode() == KNEE_FALLBACK && k->reason().to_string().find(field) != std::string::npos,
-          "arbiter: " + what + " → KNEE_FALLBACK naming " + field,
-          k ? "mode " + std::to_string(k->mode()) + ", reason '" + k->reason().to_string() + "'" : "no KneeCommand");
+    Check(
+        k && k->mode() == KNEE_FALLBACK && k->reason().to_string().find(field) != std::string::npos,
+        "arbiter: " + what + " → KNEE_FALLBACK naming " + field,
+        k ? "mode " + std::to_string(k->mode()) + ", reason '" + k->reason().to_string() + "'"
+          : "no KneeCommand");
   };
   for (const Spoiled<StumbleEvent>& k : std::vector<Spoiled<StumbleEvent>>{
-           {"q0_rad", [](StumbleEvent& e) { auto a = e.q0_rad(); a[0] = kNaN; e.q0_rad(a); }},
-           {"qd0_rad_s", [](StumbleEvent& e) { auto a = e.qd0_rad_s(); a[2] = -kInf; e.qd0_rad_s(a); }},
+           {"q0_rad",
+            [](StumbleEvent& e) {
+              auto a = e.q0_rad();
+              a[0] = kNaN;
+              e.q0_rad(a);
+            }},
+           {"qd0_rad_s",
+            [](StumbleEvent& e) {
+              auto a = e.qd0_rad_s();
+              a[2] = -kInf;
+              e.qd0_rad_s(a);
+            }},
            {"onset_time_s", [](StumbleEvent& e) { e.onset_time_s(kNaN); }},
            {"step_length_index", [](StumbleEvent& e) { e.step_length_index(-3); }},
        }) {
@@ -277,7 +325,11 @@ void Arbiter(Context& c) {
   for (const Spoiled<HumanPrediction>& k : std::vector<Spoiled<HumanPrediction>>{
            {"kh_lo", [](HumanPrediction& p) { p.kh_lo(kNaN); }},
            {"kh_hi", [](HumanPrediction& p) { p.kh_hi(1.5); }},
-           {"kh_lo", [](HumanPrediction& p) { p.kh_lo(0.9); p.kh_hi(0.1); }},
+           {"kh_lo",
+            [](HumanPrediction& p) {
+              p.kh_lo(0.9);
+              p.kh_hi(0.1);
+            }},
            {"trial_id", [](HumanPrediction& p) { p.trial_id(p.trial_id() + 5); }},
        }) {
     const StumbleEvent e = GoodEvent(c, ++c.next_id);
@@ -300,53 +352,67 @@ void Arbiter(Context& c) {
   int sent = SendGarbage(*c.raw, "StumbleEvent", GoodEvent(c, ++c.next_id), c.rng);
   sent += SendGarbage(*c.raw, "HumanPrediction", prediction_for(GoodEvent(c, c.next_id)), c.rng);
   sent += SendGarbage(*c.raw, "PlanResult", stray, c.rng);
-  Check(sent > 0, "arbiter: " + std::to_string(sent) + " malformed payloads sent on its three inputs");
+  Check(sent > 0,
+        "arbiter: " + std::to_string(sent) + " malformed payloads sent on its three inputs");
   // A good round: a malformed answer first (k_p* NaN, then outside its K̄p, then worker 7 of
   // 1), then the good one, which is the one applied.
   const StumbleEvent e = GoodEvent(c, ++c.next_id);
   (void)events->Write(e);
   (void)predictions->Write(prediction_for(e));
-  const auto q = Await(*requests, [&](const PlanRequest& x) { return x.request_id() == e.request_id(); });
+  const auto q =
+      Await(*requests, [&](const PlanRequest& x) { return x.request_id() == e.request_id(); });
   Check(q.has_value(), "arbiter: still sends a PlanRequest for a good round");
   PlanResult answer = stray;
   answer.request_id(e.request_id());
   for (const auto& spoil : std::vector<std::function<void(PlanResult&)>>{
            [](PlanResult& p) { p.kp_star(kNaN); }, [](PlanResult& p) { p.kp_star(1.5); },
-           [](PlanResult& p) { p.worker_id(7); }, [](PlanResult& p) { p.status(static_cast<PlanStatus>(77)); }}) {
+           [](PlanResult& p) { p.worker_id(7); },
+           [](PlanResult& p) { p.status(static_cast<PlanStatus>(77)); }}) {
     PlanResult bad = answer;
     spoil(bad);
     (void)results->Write(bad);
   }
   answer.kp_star(0.375);
   (void)results->Write(answer);
-  const auto k = Await(*commands, [&](const KneeCommand& x) { return x.request_id() == e.request_id(); });
+  const auto k =
+      Await(*commands, [&](const KneeCommand& x) { return x.request_id() == e.request_id(); });
   Check(k && k->mode() == KNEE_RECOVERY && k->kp_star() == 0.375,
         "arbiter: the good result, not a malformed one, is applied",
-        k ? "mode " + std::to_string(k->mode()) + " k_p* " + std::to_string(k->kp_star()) + " '" + k->reason().to_string() + "'"
+        k ? "mode " + std::to_string(k->mode()) + " k_p* " + std::to_string(k->kp_star()) + " '" +
+                k->reason().to_string() + "'"
           : "no KneeCommand");
 }
 
 // ---- knee_tracker: KneeCommand and SensorState in; KneeTorque out ----
 void Tracker(Context& c, HealthWatch& health) {
   auto commands = transport::Writer<KneeCommand>::Create(*c.rt->participant);
-  auto states = transport::Writer<SensorState>::Create(*c.rt->participant, {"SensorState", std::string(transport::kReliableStream)});
-  auto torques = transport::Reader<KneeTorque>::Create(*c.rt->participant, {"KneeTorque", std::string(transport::kReliableStream)});
+  auto states = transport::Writer<SensorState>::Create(
+      *c.rt->participant, {"SensorState", std::string(transport::kReliableStream)});
+  auto torques = transport::Reader<KneeTorque>::Create(
+      *c.rt->participant, {"KneeTorque", std::string(transport::kReliableStream)});
   if (!commands || !states || !torques) return Check(false, "endpoints");
-  Check(commands->WaitForMatched(1, std::chrono::seconds(10)) && states->WaitForMatched(1, std::chrono::seconds(10)),
+  Check(commands->WaitForMatched(1, std::chrono::seconds(10)) &&
+            states->WaitForMatched(1, std::chrono::seconds(10)),
         "the tracker matched");
   AwaitServing(c, "knee_tracker");
   const auto& fit = c.bundle->planning->fits().front();
   std::uint64_t tick = 0;
   const auto torque_for = [&](const SensorState& s) {
     (void)states->Write(s);
-    return Await(*torques, [&](const KneeTorque& k) { return k.tick() == s.tick() && k.trial_id() == s.trial_id(); });
+    return Await(*torques, [&](const KneeTorque& k) {
+      return k.tick() == s.tick() && k.trial_id() == s.trial_id();
+    });
   };
   for (const Spoiled<KneeCommand>& k : std::vector<Spoiled<KneeCommand>>{
            {"kp_star", [](KneeCommand& x) { x.kp_star(kNaN); }},
            {"kp_star", [](KneeCommand& x) { x.kp_star(3.0); }},
            {"kh_model", [](KneeCommand& x) { x.kh_model(-kInf); }},
            {"step_length_index", [](KneeCommand& x) { x.step_length_index(1000); }},
-           {"valid_from_tick", [](KneeCommand& x) { x.valid_from_tick(9); x.valid_until_tick(3); }},
+           {"valid_from_tick",
+            [](KneeCommand& x) {
+              x.valid_from_tick(9);
+              x.valid_until_tick(3);
+            }},
            {"mode", [](KneeCommand& x) { x.mode(static_cast<KneeMode>(11)); }},
        }) {
     KneeCommand x = GoodCommand(c, 2);
@@ -355,10 +421,14 @@ void Tracker(Context& c, HealthWatch& health) {
     (void)commands->Write(x);
     const bool reported = health.RoseAbove(before);
     // The knee then follows the nominal controller for that request id, not the command.
-    const auto t = torque_for(services::ToSensorState(fit.onset_state, 2, ++tick, 0.0, x.request_id()));
+    const auto t =
+        torque_for(services::ToSensorState(fit.onset_state, 2, ++tick, 0.0, x.request_id()));
     Check(reported && t && std::isfinite(t->torque_nm()),
-          "tracker: bad KneeCommand " + k.field + " rejected with a Health error, the knee stays nominal",
-          !reported ? "no Health error" : !t ? "no KneeTorque" : health.message());
+          "tracker: bad KneeCommand " + k.field +
+              " rejected with a Health error, the knee stays nominal",
+          !reported ? "no Health error"
+          : !t      ? "no KneeTorque"
+                    : health.message());
   }
   {  // A SensorState that is not finite: a passive knee (0 N·m) and a Health error.
     SensorState s = services::ToSensorState(fit.onset_state, 2, ++tick, 0.0, 0);
@@ -367,14 +437,18 @@ void Tracker(Context& c, HealthWatch& health) {
     s.q_rad(q);
     const std::uint64_t before = health.Errors();
     const auto t = torque_for(s);
-    Check(t && t->torque_nm() == 0.0 && health.RoseAbove(before), "tracker: NaN SensorState → passive knee and Health error",
+    Check(t && t->torque_nm() == 0.0 && health.RoseAbove(before),
+          "tracker: NaN SensorState → passive knee and Health error",
           t ? std::to_string(t->torque_nm()) : "no KneeTorque");
   }
   int sent = SendGarbage(*c.raw, "KneeCommand", KneeCommand{}, c.rng);
-  sent += SendGarbage(*c.raw, "SensorState", services::ToSensorState(fit.onset_state, 2, 1, 0.0, 0), c.rng);
-  Check(sent > 0, "tracker: " + std::to_string(sent) + " malformed payloads sent on its two inputs");
+  sent += SendGarbage(*c.raw, "SensorState", services::ToSensorState(fit.onset_state, 2, 1, 0.0, 0),
+                      c.rng);
+  Check(sent > 0,
+        "tracker: " + std::to_string(sent) + " malformed payloads sent on its two inputs");
   const auto t = torque_for(services::ToSensorState(fit.onset_state, 2, ++tick, 0.0, 0));
-  Check(t && std::isfinite(t->torque_nm()), "tracker: still answers a good SensorState after the garbage");
+  Check(t && std::isfinite(t->torque_nm()),
+        "tracker: still answers a good SensorState after the garbage");
 }
 
 // ---- knee_tracker started with a tight safety envelope (bad_input_test.sh): a plannable
@@ -382,10 +456,13 @@ void Tracker(Context& c, HealthWatch& health) {
 // limit and flagged (torque); each with a Health error.
 void Envelope(Context& c, HealthWatch& health, const std::string& limit, double torque_max) {
   auto commands = transport::Writer<KneeCommand>::Create(*c.rt->participant);
-  auto states = transport::Writer<SensorState>::Create(*c.rt->participant, {"SensorState", std::string(transport::kReliableStream)});
-  auto torques = transport::Reader<KneeTorque>::Create(*c.rt->participant, {"KneeTorque", std::string(transport::kReliableStream)});
+  auto states = transport::Writer<SensorState>::Create(
+      *c.rt->participant, {"SensorState", std::string(transport::kReliableStream)});
+  auto torques = transport::Reader<KneeTorque>::Create(
+      *c.rt->participant, {"KneeTorque", std::string(transport::kReliableStream)});
   if (!commands || !states || !torques) return Check(false, "endpoints");
-  Check(commands->WaitForMatched(1, std::chrono::seconds(10)) && states->WaitForMatched(1, std::chrono::seconds(10)),
+  Check(commands->WaitForMatched(1, std::chrono::seconds(10)) &&
+            states->WaitForMatched(1, std::chrono::seconds(10)),
         "the tracker matched");
   AwaitServing(c, "knee_tracker");
   const KneeCommand x = GoodCommand(c, 3);
@@ -395,23 +472,29 @@ void Envelope(Context& c, HealthWatch& health, const std::string& limit, double 
   int saturated = 0;
   double largest = 0.0;
   for (std::uint64_t tick = 1; tick <= 20; ++tick) {
-    (void)states->Write(services::ToSensorState(fit.onset_state, 3, tick, 0.001 * static_cast<double>(tick), x.request_id()));
-    const auto t = Await(*torques, [&](const KneeTorque& k) { return k.tick() == tick && k.trial_id() == 3; });
-    if (!t) return Check(false, "envelope " + limit + ": no KneeTorque for tick " + std::to_string(tick));
+    (void)states->Write(services::ToSensorState(fit.onset_state, 3, tick,
+                                                0.001 * static_cast<double>(tick), x.request_id()));
+    const auto t =
+        Await(*torques, [&](const KneeTorque& k) { return k.tick() == tick && k.trial_id() == 3; });
+    if (!t)
+      return Check(false, "envelope " + limit + ": no KneeTorque for tick " + std::to_string(tick));
     saturated += t->saturated();
     largest = std::max(largest, std::abs(t->torque_nm()));
   }
   const bool reported = health.RoseAbove(before);
   if (limit == "torque") {
-    Check(reported && saturated > 0 && largest <= torque_max && health.message().find("clamped") != std::string::npos,
-          "envelope torque: the recovery's torque clamped to ±" + std::to_string(torque_max) + " N·m, flagged, on Health",
-          std::to_string(saturated) + " of 20 ticks saturated, largest |τ| " + std::to_string(largest) + ", Health '" +
-              health.message() + "'");
+    Check(reported && saturated > 0 && largest <= torque_max &&
+              health.message().find("clamped") != std::string::npos,
+          "envelope torque: the recovery's torque clamped to ±" + std::to_string(torque_max) +
+              " N·m, flagged, on Health",
+          std::to_string(saturated) + " of 20 ticks saturated, largest |τ| " +
+              std::to_string(largest) + ", Health '" + health.message() + "'");
   } else {
     const std::string name = limit == "angle" ? "knee angle" : "knee rate";
     Check(reported && health.message().find("outside the safety envelope") != std::string::npos &&
               health.message().find(name) != std::string::npos && saturated == 0,
-          "envelope " + limit + ": the recovery command refused naming the " + name + " on Health; the knee stays nominal",
+          "envelope " + limit + ": the recovery command refused naming the " + name +
+              " on Health; the knee stays nominal",
           "Health '" + health.message() + "'");
   }
 }
@@ -423,25 +506,34 @@ void Prediction(Context& c, HealthWatch& health) {
   if (!events || !predictions) return Check(false, "endpoints");
   Check(events->WaitForMatched(1, std::chrono::seconds(10)), "the predictor matched");
   AwaitServing(c, "human_prediction");
-  for (const auto& [what, spoil] : std::vector<std::pair<std::string, std::function<void(StumbleEvent&)>>>{
+  for (const auto& [what, spoil] :
+       std::vector<std::pair<std::string, std::function<void(StumbleEvent&)>>>{
            {"truth_kh NaN", [](StumbleEvent& e) { e.truth_kh(kNaN); }},
            {"truth_kh_hi 4", [](StumbleEvent& e) { e.truth_kh_hi(4.0); }},
-           {"truth_kh_lo > truth_kh_hi", [](StumbleEvent& e) { e.truth_kh_lo(0.9); e.truth_kh_hi(0.1); }},
+           {"truth_kh_lo > truth_kh_hi",
+            [](StumbleEvent& e) {
+              e.truth_kh_lo(0.9);
+              e.truth_kh_hi(0.1);
+            }},
        }) {
     StumbleEvent e = GoodEvent(c, ++c.next_id);
     spoil(e);
     const std::uint64_t before = health.Errors();
     (void)events->Write(e);
     const bool reported = health.RoseAbove(before);
-    const auto p = Await(*predictions, [&](const HumanPrediction& x) { return x.request_id() == e.request_id(); },
-                         std::chrono::milliseconds(300));
-    Check(reported && !p, "prediction: StumbleEvent with " + what + " reported on Health, not predicted", health.message());
+    const auto p = Await(
+        *predictions, [&](const HumanPrediction& x) { return x.request_id() == e.request_id(); },
+        std::chrono::milliseconds(300));
+    Check(reported && !p,
+          "prediction: StumbleEvent with " + what + " reported on Health, not predicted",
+          health.message());
   }
   const int sent = SendGarbage(*c.raw, "StumbleEvent", GoodEvent(c, ++c.next_id), c.rng);
   Check(sent > 0, "prediction: " + std::to_string(sent) + " malformed StumbleEvent payloads sent");
   const StumbleEvent e = GoodEvent(c, ++c.next_id);
   (void)events->Write(e);
-  const auto p = Await(*predictions, [&](const HumanPrediction& x) { return x.request_id() == e.request_id(); });
+  const auto p = Await(*predictions,
+                       [&](const HumanPrediction& x) { return x.request_id() == e.request_id(); });
   Check(p.has_value(), "prediction: still predicts a good StumbleEvent after the garbage");
 }
 
@@ -451,27 +543,38 @@ void Recorder(Context& c) {
   int sent = 0;
   for (const transport::TopicInfo& t : transport::KnownTopics()) {
     PlanResult keyed;
-    if (t.topic == "PlanResult") sent += SendGarbage(*c.raw, "PlanResult", keyed, c.rng);
-    else if (t.topic == "Health") sent += SendGarbage(*c.raw, "Health", Health{}, c.rng);
-    else if (t.topic == "StumbleEvent") sent += SendGarbage(*c.raw, "StumbleEvent", GoodEvent(c, 1), c.rng);
-    else if (t.topic == "KneeCommand") sent += SendGarbage(*c.raw, "KneeCommand", KneeCommand{}, c.rng);
+    if (t.topic == "PlanResult")
+      sent += SendGarbage(*c.raw, "PlanResult", keyed, c.rng);
+    else if (t.topic == "Health")
+      sent += SendGarbage(*c.raw, "Health", Health{}, c.rng);
+    else if (t.topic == "StumbleEvent")
+      sent += SendGarbage(*c.raw, "StumbleEvent", GoodEvent(c, 1), c.rng);
+    else if (t.topic == "KneeCommand")
+      sent += SendGarbage(*c.raw, "KneeCommand", KneeCommand{}, c.rng);
   }
-  Check(sent > 0, "recorder: " + std::to_string(sent) + " malformed payloads sent (keyed and unkeyed topics)");
+  Check(sent > 0, "recorder: " + std::to_string(sent) +
+                      " malformed payloads sent (keyed and unkeyed topics)");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"TRIP-RTD bad-input injector: feeds one running service bad messages and checks its answers"};
+  CLI::App app{
+      "TRIP-RTD bad-input injector: feeds one running service bad messages and checks its answers"};
   services::ServiceOptions options;
   services::AddServiceOptions(app, &options);
   std::string target, envelope;
   double torque_max = 0.0;
-  app.add_option("--target", target, "planner_worker | arbiter | knee_tracker | human_prediction | recorder")
-      ->required()->check(CLI::IsMember({"planner_worker", "arbiter", "knee_tracker", "human_prediction", "recorder"}));
-  app.add_option("--envelope", envelope, "knee_tracker only: it runs with a tight angle, rate or torque limit; check that")
+  app.add_option("--target", target,
+                 "planner_worker | arbiter | knee_tracker | human_prediction | recorder")
+      ->required()
+      ->check(CLI::IsMember(
+          {"planner_worker", "arbiter", "knee_tracker", "human_prediction", "recorder"}));
+  app.add_option("--envelope", envelope,
+                 "knee_tracker only: it runs with a tight angle, rate or torque limit; check that")
       ->check(CLI::IsMember({"angle", "rate", "torque"}));
-  app.add_option("--torque-max", torque_max, "The tracker's --torque-max (with --envelope torque) [N·m]");
+  app.add_option("--torque-max", torque_max,
+                 "The tracker's --torque-max (with --envelope torque) [N·m]");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "bad_input")) return *rc;
   auto bundle = services::LoadBundle(options);
   if (!bundle) return services::Refuse("bad_input", bundle.error().message);

@@ -24,10 +24,11 @@ template <typename T>
 bool Decode(const std::vector<std::uint8_t>& payload, T* out) {
   if (payload.size() < 4) return false;
   // Skip the 4-byte encapsulation header; its second byte says the endianness.
-  eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(const_cast<std::uint8_t*>(payload.data())) + 4,
-                                       payload.size() - 4);
-  eprosima::fastcdr::Cdr cdr(buffer, payload[1] == 1 ? eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS
-                                                     : eprosima::fastcdr::Cdr::BIG_ENDIANNESS,
+  eprosima::fastcdr::FastBuffer buffer(
+      reinterpret_cast<char*>(const_cast<std::uint8_t*>(payload.data())) + 4, payload.size() - 4);
+  eprosima::fastcdr::Cdr cdr(buffer,
+                             payload[1] == 1 ? eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS
+                                             : eprosima::fastcdr::Cdr::BIG_ENDIANNESS,
                              eprosima::fastcdr::Cdr::DDS_CDR);
   try {
     out->deserialize(cdr);
@@ -44,10 +45,11 @@ std::map<std::string, std::vector<std::vector<std::uint8_t>>> Payloads(const cha
     std::fprintf(stderr, "%s\n", reader.error().message.c_str());
     std::exit(2);
   }
-  auto ok = reader->ForEachMessage([&](const mcap::Channel& c, const mcap::Schema*, const mcap::Message& m) {
-    out[c.topic].push_back(m.data);
-    return true;
-  });
+  auto ok = reader->ForEachMessage(
+      [&](const mcap::Channel& c, const mcap::Schema*, const mcap::Message& m) {
+        out[c.topic].push_back(m.data);
+        return true;
+      });
   if (!ok) {
     std::fprintf(stderr, "%s\n", ok.error().message.c_str());
     std::exit(2);
@@ -62,14 +64,16 @@ std::string Describe(const PlanResult& r) {
     std::snprintf(line, sizeof line, "[%.17g, %.17g]", i.lo(), i.hi());
     feasible += line;
   }
-  std::snprintf(line, sizeof line, "worker %u status %d solver %d kp* %.17g cost %.17g margin %.17g K_p [%g,%g] %s",
-                r.worker_id(), static_cast<int>(r.status()), static_cast<int>(r.solver()), r.kp_star(), r.cost(),
-                r.margin_m(), r.kp_lo(), r.kp_hi(), feasible.c_str());
+  std::snprintf(line, sizeof line,
+                "worker %u status %d solver %d kp* %.17g cost %.17g margin %.17g K_p [%g,%g] %s",
+                r.worker_id(), static_cast<int>(r.status()), static_cast<int>(r.solver()),
+                r.kp_star(), r.cost(), r.margin_m(), r.kp_lo(), r.kp_hi(), feasible.c_str());
   return line;
 }
 
 // (request, worker) → the decision part of the result.
-std::map<std::pair<std::uint64_t, std::uint32_t>, std::string> Results(const std::vector<std::vector<std::uint8_t>>& ps) {
+std::map<std::pair<std::uint64_t, std::uint32_t>, std::string> Results(
+    const std::vector<std::vector<std::uint8_t>>& ps) {
   std::map<std::pair<std::uint64_t, std::uint32_t>, std::string> out;
   for (const auto& p : ps) {
     PlanResult r;
@@ -94,8 +98,8 @@ std::vector<T> All(const std::vector<std::vector<std::uint8_t>>& ps) {
 
 // Every field, in order; all payloads must decode.
 template <typename T>
-bool SameSequence(const std::vector<T>& e, const std::vector<T>& g, std::size_t e_payloads, std::size_t g_payloads,
-                  int* equal, int* compared) {
+bool SameSequence(const std::vector<T>& e, const std::vector<T>& g, std::size_t e_payloads,
+                  std::size_t g_payloads, int* equal, int* compared) {
   for (std::size_t i = 0; i < std::min(e.size(), g.size()); ++i) {
     ++*compared;
     if (e[i] == g[i]) {
@@ -104,7 +108,8 @@ bool SameSequence(const std::vector<T>& e, const std::vector<T>& g, std::size_t 
       std::printf("  message %zu differs\n", i);
     }
   }
-  return *equal == *compared && e.size() == g.size() && e.size() == e_payloads && g.size() == g_payloads;
+  return *equal == *compared && e.size() == g.size() && e.size() == e_payloads &&
+         g.size() == g_payloads;
 }
 
 }  // namespace
@@ -142,15 +147,17 @@ int main(int argc, char** argv) {
       }
       same &= equal == compared && rg.size() == re.size();
     } else if (topic == "KneeCommand") {
-      same &= SameSequence(All<KneeCommand>(e), All<KneeCommand>(g), e.size(), g.size(), &equal, &compared);
+      same &= SameSequence(All<KneeCommand>(e), All<KneeCommand>(g), e.size(), g.size(), &equal,
+                           &compared);
     } else if (topic == "PlanRequest") {
-      same &= SameSequence(All<PlanRequest>(e), All<PlanRequest>(g), e.size(), g.size(), &equal, &compared);
+      same &= SameSequence(All<PlanRequest>(e), All<PlanRequest>(g), e.size(), g.size(), &equal,
+                           &compared);
     } else {
       std::fprintf(stderr, "compare_decisions: no decision view of topic '%s'\n", topic.c_str());
       return 2;
     }
-    std::printf("%-12s %d / %d the same (expected %zu messages, got %zu)\n", topic.c_str(), equal, compared, e.size(),
-                g.size());
+    std::printf("%-12s %d / %d the same (expected %zu messages, got %zu)\n", topic.c_str(), equal,
+                compared, e.size(), g.size());
   }
   return same ? 0 : 1;
 }

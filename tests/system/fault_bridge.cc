@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "fault_oracle.h"
 #include "service_support.h"
@@ -133,7 +133,8 @@ struct Round {
 
 class Bridge {
  public:
-  Bridge(Settings s, services::ServiceRuntime& rt, transport::Participant& workers_side, ArbiterProcess& arbiter)
+  Bridge(Settings s, services::ServiceRuntime& rt, transport::Participant& workers_side,
+         ArbiterProcess& arbiter)
       : s_(std::move(s)), rt_(rt), workers_side_(workers_side), arbiter_(arbiter), rng_(s_.seed) {
     kill_order_.resize(static_cast<std::size_t>(s_.workers));
     std::iota(kill_order_.begin(), kill_order_.end(), 0);
@@ -156,7 +157,8 @@ class Bridge {
     events_.emplace(std::move(*e));
     // Transient local, as the simulator's: a new arbiter's first command is not lost to a
     // reader that has not matched it yet.
-    auto c = transport::Reader<KneeCommand>::Create(*rt_.participant, {"", std::string(transport::kReliableTransientLocal)});
+    auto c = transport::Reader<KneeCommand>::Create(
+        *rt_.participant, {"", std::string(transport::kReliableTransientLocal)});
     auto q = transport::Writer<PlanRequest>::Create(workers_side_);
     auto r = transport::Reader<PlanResult>::Create(workers_side_);
     if (!c) return std::unexpected(c.error());
@@ -263,12 +265,14 @@ class Bridge {
 
   // Reorder and delay act on the whole round: once every live worker answered (or 50 ms).
   void ReleaseWaiting(Round& r) {
-    if (r.released || (r.record.fault != Fault::kReorder && r.record.fault != Fault::kDelay)) return;
+    if (r.released || (r.record.fault != Fault::kReorder && r.record.fault != Fault::kDelay))
+      return;
     const int alive = s_.workers - static_cast<int>(killed_.size());
     if (static_cast<int>(r.waiting.size()) < alive && Since(r) < 0.05) return;
     r.released = true;
-    std::sort(r.waiting.begin(), r.waiting.end(),
-              [](const PlanResult& a, const PlanResult& b) { return a.worker_id() > b.worker_id(); });
+    std::sort(r.waiting.begin(), r.waiting.end(), [](const PlanResult& a, const PlanResult& b) {
+      return a.worker_id() > b.worker_id();
+    });
     const auto now = Clock::now();
     if (r.record.fault == Fault::kReorder) {
       for (std::size_t i = 0; i < r.waiting.size(); ++i) {
@@ -278,7 +282,8 @@ class Bridge {
     }
     const PlanResult* lowest = nullptr;  // delay: the lowest feasible K̄p, past the deadline
     for (const PlanResult& p : r.waiting) {
-      if (p.status() == PLAN_FEASIBLE && (lowest == nullptr || p.worker_id() < lowest->worker_id())) lowest = &p;
+      if (p.status() == PLAN_FEASIBLE && (lowest == nullptr || p.worker_id() < lowest->worker_id()))
+        lowest = &p;
     }
     for (const PlanResult& p : r.waiting) {
       if (&p == lowest) {
@@ -312,7 +317,8 @@ class Bridge {
 
   void Forward(Round& r, const PlanResult& p, int copies) {
     Send(p, copies);
-    r.record.forwarded.push_back({static_cast<int>(p.worker_id()), p.status() == PLAN_FEASIBLE, p.kp_star(), Since(r)});
+    r.record.forwarded.push_back(
+        {static_cast<int>(p.worker_id()), p.status() == PLAN_FEASIBLE, p.kp_star(), Since(r)});
   }
   void Send(const PlanResult& p, int copies) {
     const std::size_t w = p.worker_id() < to_arbiter_.size() ? p.worker_id() : 0;
@@ -333,11 +339,12 @@ class Bridge {
       ++r->record.extra_commands;
       return;
     }
-    r->record.command = faults::Command{c.mode() == KNEE_RECOVERY, c.kp_subinterval(), c.kp_star(), Since(*r),
-                                        c.reason().to_string()};
+    r->record.command = faults::Command{c.mode() == KNEE_RECOVERY, c.kp_subinterval(), c.kp_star(),
+                                        Since(*r), c.reason().to_string()};
     // Mid-trial: after a recovery command the simulator runs its trials with the tracker
     // (hundreds of ms); after a fallback it may start the next round at once.
-    if (r->record.fault == Fault::kArbiterKill && c.mode() == KNEE_RECOVERY && phase_ < s_.schedule.size()) {
+    if (r->record.fault == Fault::kArbiterKill && c.mode() == KNEE_RECOVERY &&
+        phase_ < s_.schedule.size()) {
       kill_at_ = Clock::now() + std::chrono::milliseconds(20);
     }
     Advance(*r);
@@ -358,7 +365,8 @@ class Bridge {
       case Fault::kArbiterKill: r.effective = r.record.command->recovery; break;
       default: r.effective = true;
     }
-    if (phase_ >= s_.schedule.size() || r.record.fault != s_.schedule[phase_].fault || !r.effective) return;
+    if (phase_ >= s_.schedule.size() || r.record.fault != s_.schedule[phase_].fault || !r.effective)
+      return;
     if (++phase_rounds_ >= s_.schedule[phase_].rounds) ++phase_, phase_rounds_ = 0;
   }
 
@@ -366,19 +374,22 @@ class Bridge {
     const auto now = Clock::now();
     // A restart window runs from the signal to the first round the next arbiter serves: a
     // StumbleEvent written in it may reach no arbiter (volatile; the new one is not matched yet).
-    if (term_at_ && now >= *term_at_) arbiter_.Signal(SIGTERM), term_at_.reset(), windows_.push_back({now, {}});
+    if (term_at_ && now >= *term_at_)
+      arbiter_.Signal(SIGTERM), term_at_.reset(), windows_.push_back({now, {}});
     if (kill_at_ && now >= *kill_at_) {
       arbiter_.Signal(SIGKILL), kill_at_.reset(), windows_.push_back({now, {}});
       // The kill is meant for the trials after a command; if the simulator was quicker and the
       // next round is already open, that round dies with its arbiter.
       for (auto& [id, r] : rounds_) {
-        if (!r.record.command && Since(r) <= s_.deadline_s + kDecisionSlackS) r.record.arbiter_killed_undecided = true;
+        if (!r.record.command && Since(r) <= s_.deadline_s + kDecisionSlackS)
+          r.record.arbiter_killed_undecided = true;
       }
     }
     // Not while stopping: the launcher's SIGTERM reaches the arbiter too (same process group).
     if (!rt_.stop->stop_requested() && arbiter_.Reaped()) {
       arbiter_.Start();
-      stale_at_ = now + std::chrono::seconds(2);  // the new arbiter has discovered the bridge by then
+      stale_at_ =
+          now + std::chrono::seconds(2);  // the new arbiter has discovered the bridge by then
     }
     if (stale_at_ && now >= *stale_at_) {
       for (const PlanResult& p : after_restart_) Send(p, 1), ++stale_after_restart_;
@@ -399,7 +410,8 @@ class Bridge {
       if (static_cast<int>(killed_.size()) >= dead) break;
       if (std::find(killed_.begin(), killed_.end(), w) != killed_.end()) continue;
       for (const auto& p : status["processes"]) {
-        if (p.value("service", "") == "planner_worker" && p.value("index", -1) == w && p.value("pid", 0) > 0) {
+        if (p.value("service", "") == "planner_worker" && p.value("index", -1) == w &&
+            p.value("pid", 0) > 0) {
           const pid_t pid = p["pid"].get<int>();
           kill(pid, SIGKILL);
           killed_.push_back(w);
@@ -437,7 +449,8 @@ class Bridge {
 
 nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   struct Counts {
-    int rounds = 0, effective = 0, recovery = 0, fallback = 0, lost = 0, killed_undecided = 0, violation = 0;
+    int rounds = 0, effective = 0, recovery = 0, fallback = 0, lost = 0, killed_undecided = 0,
+        violation = 0;
     int dropped = 0, duplicated = 0, delayed = 0, stale = 0;
     double max_decision_ms = 0;
   };
@@ -456,7 +469,8 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     c.killed_undecided += j.verdict == faults::Verdict::kKilledUndecided;
     killed_undecided += j.verdict == faults::Verdict::kKilledUndecided;
     c.violation += j.verdict == faults::Verdict::kViolation;
-    c.dropped += r.dropped, c.duplicated += r.duplicated, c.delayed += r.delayed, c.stale += r.stale_injected;
+    c.dropped += r.dropped, c.duplicated += r.duplicated, c.delayed += r.delayed,
+        c.stale += r.stale_injected;
     const double ms = r.record.command ? 1e3 * r.record.command->t_s : -1.0;
     c.max_decision_ms = std::max(c.max_decision_ms, ms);
     nlohmann::json row = {{"request_id", id},
@@ -478,14 +492,17 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   const auto in_window = [this](Clock::time_point when) {
     bool in = false;
     for (const auto& [from, to] : windows_) {
-      in |= when >= from - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kJoinHorizonS)) &&
+      in |= when >= from - std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(kJoinHorizonS)) &&
             (!to || when <= *to);
     }
     return in;
   };
   int lost_in_restart = 0, unplanned_in_restart = 0;
-  nlohmann::json lost_in_restart_ids = nlohmann::json::array(), unplanned_in_restart_ids = nlohmann::json::array();
-  nlohmann::json lost_elsewhere = nlohmann::json::array(), unplanned_elsewhere = nlohmann::json::array();
+  nlohmann::json lost_in_restart_ids = nlohmann::json::array(),
+                 unplanned_in_restart_ids = nlohmann::json::array();
+  nlohmann::json lost_elsewhere = nlohmann::json::array(),
+                 unplanned_elsewhere = nlohmann::json::array();
   nlohmann::json unplanned_after_ms = nlohmann::json::array();
   nlohmann::json started_in_restart_ids = nlohmann::json::array();
   for (const auto& [id, when] : stumbles_) {
@@ -497,7 +514,8 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
     }
     const bool window = in_window(when);
     if (const auto a = answered_unplanned_.find(id); a != answered_unplanned_.end()) {
-      unplanned_after_ms.push_back(std::round(std::chrono::duration<double, std::milli>(a->second - when).count()));
+      unplanned_after_ms.push_back(
+          std::round(std::chrono::duration<double, std::milli>(a->second - when).count()));
       if (window) {
         ++unplanned_in_restart;
         unplanned_in_restart_ids.push_back(id);
@@ -513,14 +531,23 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
   }
   nlohmann::json table = nlohmann::json::object();
   for (const auto& [name, c] : by_fault) {
-    table[name] = {{"rounds", c.rounds}, {"effective", c.effective}, {"recovery", c.recovery}, {"fallback", c.fallback}, {"lost", c.lost},
+    table[name] = {{"rounds", c.rounds},
+                   {"effective", c.effective},
+                   {"recovery", c.recovery},
+                   {"fallback", c.fallback},
+                   {"lost", c.lost},
                    {"killed_undecided", c.killed_undecided},
-                   {"violation", c.violation}, {"results_dropped", c.dropped}, {"results_duplicated", c.duplicated},
-                   {"results_delayed", c.delayed}, {"stale_injected", c.stale},
+                   {"violation", c.violation},
+                   {"results_dropped", c.dropped},
+                   {"results_duplicated", c.duplicated},
+                   {"results_delayed", c.delayed},
+                   {"stale_injected", c.stale},
                    {"max_decision_ms", c.max_decision_ms}};
   }
   return {{"deadline_ms", 1e3 * s_.deadline_s},
-          {"oracle", {{"delivery_margin_ms", 1e3 * oracle.delivery_margin_s}, {"decision_slack_ms", 1e3 * oracle.decision_slack_s}}},
+          {"oracle",
+           {{"delivery_margin_ms", 1e3 * oracle.delivery_margin_s},
+            {"decision_slack_ms", 1e3 * oracle.decision_slack_s}}},
           {"rounds_total", order_.size()},
           {"stumbles_seen", stumbles_.size()},
           {"stumbles_lost_in_restart", lost_in_restart},
@@ -549,15 +576,19 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
 }
 
 std::string Markdown(const nlohmann::json& j) {
-  std::string md = "| fault | rounds | fault bit | recovery | fallback | lost | killed undecided | violation | dropped | duplicated | delayed | stale | max decision [ms] |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "| fault | rounds | fault bit | recovery | fallback | lost | killed undecided | violation | "
+      "dropped | duplicated | delayed | stale | max decision [ms] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[256];
   for (const auto& [name, c] : j["by_fault"].items()) {
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %.1f |\n", name.c_str(),
-                  c["rounds"].get<int>(), c["effective"].get<int>(), c["recovery"].get<int>(), c["fallback"].get<int>(), c["lost"].get<int>(),
-                  c["killed_undecided"].get<int>(),
-                  c["violation"].get<int>(), c["results_dropped"].get<int>(), c["results_duplicated"].get<int>(),
-                  c["results_delayed"].get<int>(), c["stale_injected"].get<int>(), c["max_decision_ms"].get<double>());
+    std::snprintf(
+        line, sizeof line, "| %s | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %d | %.1f |\n",
+        name.c_str(), c["rounds"].get<int>(), c["effective"].get<int>(), c["recovery"].get<int>(),
+        c["fallback"].get<int>(), c["lost"].get<int>(), c["killed_undecided"].get<int>(),
+        c["violation"].get<int>(), c["results_dropped"].get<int>(),
+        c["results_duplicated"].get<int>(), c["results_delayed"].get<int>(),
+        c["stale_injected"].get<int>(), c["max_decision_ms"].get<double>());
     md += line;
   }
   return md;
@@ -566,22 +597,39 @@ std::string Markdown(const nlohmann::json& j) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"TRIP-RTD fault-injection bridge between the arbiter's DDS domain and the workers' (tests/system/fault_test.sh)"};
+  CLI::App app{
+      "TRIP-RTD fault-injection bridge between the arbiter's DDS domain and the workers' "
+      "(tests/system/fault_test.sh)"};
   services::ServiceOptions options;
   services::AddServiceOptions(app, &options, false);
   Settings s;
-  std::string schedule = "none:1,drop:5,duplicate:4,reorder:4,stale:4,delay:4,arbiter_term:2,arbiter_kill:2,kill1:4,kill3:4,kill9:4";
+  std::string schedule =
+      "none:1,drop:5,duplicate:4,reorder:4,stale:4,delay:4,arbiter_term:2,arbiter_kill:2,kill1:4,"
+      "kill3:4,kill9:4";
   std::string arbiter_binary;
   int deadline_ms = 200;
-  app.add_option("--schedule", schedule, "FAULT:ROUNDS,… in order (none drop duplicate reorder stale delay arbiter_term arbiter_kill kill1 kill3 kill9)")
+  app.add_option("--schedule", schedule,
+                 "FAULT:ROUNDS,… in order (none drop duplicate reorder stale delay arbiter_term "
+                 "arbiter_kill kill1 kill3 kill9)")
       ->capture_default_str();
-  app.add_option("--workers", s.workers, "Planner workers")->capture_default_str()->check(CLI::Range(1, 32));
-  app.add_option("--worker-domain-offset", s.worker_domain_offset, "The workers' domain = --domain + this")
-      ->capture_default_str()->check(CLI::Range(1, 100));
-  app.add_option("--deadline-ms", deadline_ms, "The arbiter's deadline [ms]")->capture_default_str()->check(CLI::Range(10, 10000));
-  app.add_option("--seed", s.seed, "Seed of drops and of the order workers are killed in")->capture_default_str();
-  app.add_option("--arbiter-binary", arbiter_binary, "triprtd_arbiter, run as this process's child")->required()->check(CLI::ExistingFile);
-  app.add_option("--launch-status", s.launch_status, "The launcher's --status-file (the workers' pids)")->required();
+  app.add_option("--workers", s.workers, "Planner workers")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 32));
+  app.add_option("--worker-domain-offset", s.worker_domain_offset,
+                 "The workers' domain = --domain + this")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  app.add_option("--deadline-ms", deadline_ms, "The arbiter's deadline [ms]")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 10000));
+  app.add_option("--seed", s.seed, "Seed of drops and of the order workers are killed in")
+      ->capture_default_str();
+  app.add_option("--arbiter-binary", arbiter_binary, "triprtd_arbiter, run as this process's child")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--launch-status", s.launch_status,
+                 "The launcher's --status-file (the workers' pids)")
+      ->required();
   app.add_option("--report", s.report, "JSON report written at the end")->required();
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "fault_bridge")) return *rc;
   auto parsed = faults::ParseSchedule(schedule);
@@ -591,31 +639,45 @@ int main(int argc, char** argv) {
 
   auto rt = services::StartService(options, "fault_bridge");
   if (!rt) return services::Refuse("fault_bridge", rt.error().message);
-  auto workers_side = rt->factory->Create(options.profile, options.domain + static_cast<std::uint32_t>(s.worker_domain_offset));
+  auto workers_side = rt->factory->Create(
+      options.profile, options.domain + static_cast<std::uint32_t>(s.worker_domain_offset));
   if (!workers_side) return services::Refuse("fault_bridge", workers_side.error().message);
 
-  std::vector<std::string> arbiter_argv{arbiter_binary, "--workers", std::to_string(s.workers), "--deadline-ms",
-                                        std::to_string(deadline_ms), "--cost", "zero", "--profile", options.profile,
-                                        "--domain", std::to_string(options.domain)};
-  if (!options.profiles.empty()) arbiter_argv.insert(arbiter_argv.end(), {"--profiles", options.profiles});
-  for (const std::string& f : options.extra_profiles) arbiter_argv.insert(arbiter_argv.end(), {"--extra-profiles", f});
+  std::vector<std::string> arbiter_argv{arbiter_binary,
+                                        "--workers",
+                                        std::to_string(s.workers),
+                                        "--deadline-ms",
+                                        std::to_string(deadline_ms),
+                                        "--cost",
+                                        "zero",
+                                        "--profile",
+                                        options.profile,
+                                        "--domain",
+                                        std::to_string(options.domain)};
+  if (!options.profiles.empty())
+    arbiter_argv.insert(arbiter_argv.end(), {"--profiles", options.profiles});
+  for (const std::string& f : options.extra_profiles)
+    arbiter_argv.insert(arbiter_argv.end(), {"--extra-profiles", f});
   ArbiterProcess arbiter(arbiter_argv);
   faults::OracleSettings oracle;
   oracle.deadline_s = s.deadline_s;
   nlohmann::json report;
   {
     Bridge bridge(s, *rt, *workers_side, arbiter);
-    if (Result<void> ok = bridge.Connect(); !ok) return services::Refuse("fault_bridge", ok.error().message);
+    if (Result<void> ok = bridge.Connect(); !ok)
+      return services::Refuse("fault_bridge", ok.error().message);
     arbiter.Start();
     spdlog::info("fault_bridge: workers on domain {}, arbiter on {}; schedule {}",
-                 options.domain + static_cast<std::uint32_t>(s.worker_domain_offset), options.domain, schedule);
+                 options.domain + static_cast<std::uint32_t>(s.worker_domain_offset),
+                 options.domain, schedule);
     bridge.Run();
     arbiter.Stop();
     report = bridge.Report(oracle);
   }
   (void)WriteFileAtomically(s.report, report.dump(2) + "\n");
-  std::printf("fault_bridge: %zu rounds, %zu violations, arbiter started %d times, workers killed %zu\n%s",
-              report["rounds"].size(), report["violations"].size(), arbiter.starts(), report["workers_killed"].size(),
-              Markdown(report).c_str());
+  std::printf(
+      "fault_bridge: %zu rounds, %zu violations, arbiter started %d times, workers killed %zu\n%s",
+      report["rounds"].size(), report["violations"].size(), arbiter.starts(),
+      report["workers_killed"].size(), Markdown(report).c_str());
   return 0;
 }

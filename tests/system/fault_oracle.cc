@@ -55,14 +55,17 @@ Result<std::vector<Phase>> ParseSchedule(std::string_view text) {
     const std::string_view entry = text.substr(0, comma);
     text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
     const std::size_t colon = entry.find(':');
-    if (colon == std::string_view::npos) return Fail("schedule entry '" + std::string(entry) + "': expected FAULT:ROUNDS");
+    if (colon == std::string_view::npos)
+      return Fail("schedule entry '" + std::string(entry) + "': expected FAULT:ROUNDS");
     const std::string_view name = entry.substr(0, colon), count = entry.substr(colon + 1);
     Phase p;
     bool known = false;
     for (const auto& [f, n] : kNames) {
       if (n == name) p.fault = f, known = true;
     }
-    if (!known) return Fail("schedule entry '" + std::string(entry) + "': unknown fault '" + std::string(name) + "'");
+    if (!known)
+      return Fail("schedule entry '" + std::string(entry) + "': unknown fault '" +
+                  std::string(name) + "'");
     const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), p.rounds);
     if (ec != std::errc{} || end != count.data() + count.size() || p.rounds < 1) {
       return Fail("schedule entry '" + std::string(entry) + "': rounds must be an integer >= 1");
@@ -92,42 +95,50 @@ int DeadWorkersFor(Fault fault) {
 
 Judgement Judge(const RoundRecord& round, const OracleSettings& s) {
   if (!round.command) {
-    if (round.arbiter_killed_undecided) return {Verdict::kKilledUndecided, "its arbiter was killed before deciding"};
+    if (round.arbiter_killed_undecided)
+      return {Verdict::kKilledUndecided, "its arbiter was killed before deciding"};
     return {Verdict::kLost, "no KneeCommand"};
   }
   const Command& c = *round.command;
   if (round.extra_commands > 0) {
-    return {Verdict::kViolation, std::to_string(1 + round.extra_commands) + " KneeCommands for one round"};
+    return {Verdict::kViolation,
+            std::to_string(1 + round.extra_commands) + " KneeCommands for one round"};
   }
   if (c.t_s > s.deadline_s + s.decision_slack_s) {
-    return {Verdict::kViolation, "decided " + Ms(c.t_s) + " after the request, deadline " + Ms(s.deadline_s)};
+    return {Verdict::kViolation,
+            "decided " + Ms(c.t_s) + " after the request, deadline " + Ms(s.deadline_s)};
   }
   // The lowest feasible K̄p that surely reached the arbiter before the deadline.
   const Forwarded* best = nullptr;
   for (const Forwarded& f : round.forwarded) {
-    if (f.feasible && f.t_s <= s.deadline_s - s.delivery_margin_s && (best == nullptr || f.worker < best->worker)) {
+    if (f.feasible && f.t_s <= s.deadline_s - s.delivery_margin_s &&
+        (best == nullptr || f.worker < best->worker)) {
       best = &f;
     }
   }
   if (!c.recovery) {
     if (best != nullptr) {
-      return {Verdict::kViolation, "fell back (" + c.reason + ") although K̄p " + std::to_string(best->worker) +
-                                       " was feasible and forwarded " + Ms(best->t_s) + " after the request"};
+      return {Verdict::kViolation,
+              "fell back (" + c.reason + ") although K̄p " + std::to_string(best->worker) +
+                  " was feasible and forwarded " + Ms(best->t_s) + " after the request"};
     }
     return {Verdict::kFallback, c.reason};
   }
   const Forwarded* applied = nullptr;
   for (const Forwarded& f : round.forwarded) {
-    if (f.worker == c.kp_subinterval && f.feasible && f.kp_star == c.kp_star && f.t_s <= c.t_s) applied = &f;
+    if (f.worker == c.kp_subinterval && f.feasible && f.kp_star == c.kp_star && f.t_s <= c.t_s)
+      applied = &f;
   }
   if (applied == nullptr) {
-    return {Verdict::kViolation, "applied K̄p " + std::to_string(c.kp_subinterval) +
-                                     " k_p* " + std::to_string(c.kp_star) +
-                                     ", which is no result forwarded for this round before the command (stale or invented)"};
+    return {
+        Verdict::kViolation,
+        "applied K̄p " + std::to_string(c.kp_subinterval) + " k_p* " + std::to_string(c.kp_star) +
+            ", which is no result forwarded for this round before the command (stale or invented)"};
   }
   if (applied->t_s > s.deadline_s + s.delivery_margin_s) {
-    return {Verdict::kViolation, "applied K̄p " + std::to_string(c.kp_subinterval) + " forwarded " + Ms(applied->t_s) +
-                                     " after the request, past the deadline " + Ms(s.deadline_s)};
+    return {Verdict::kViolation, "applied K̄p " + std::to_string(c.kp_subinterval) + " forwarded " +
+                                     Ms(applied->t_s) + " after the request, past the deadline " +
+                                     Ms(s.deadline_s)};
   }
   if (best != nullptr && best->worker < c.kp_subinterval) {
     return {Verdict::kViolation, "chose K̄p " + std::to_string(c.kp_subinterval) + " although K̄p " +

@@ -67,9 +67,9 @@ struct Command {
 struct RoundRecord {
   std::uint64_t request_id = 0;
   Fault fault = Fault::kNone;
-  std::vector<Forwarded> forwarded;   ///< genuine results written to the arbiter, first copies
+  std::vector<Forwarded> forwarded;  ///< genuine results written to the arbiter, first copies
   std::optional<Command> command;
-  int extra_commands = 0;             ///< KneeCommands after the first for this round
+  int extra_commands = 0;  ///< KneeCommands after the first for this round
   /// The bridge SIGKILLed the round's arbiter while it was undecided, before its deadline: a
   /// killed process cannot answer, so the missing command is the fault's, not the arbiter's.
   bool arbiter_killed_undecided = false;

@@ -80,7 +80,8 @@ TEST(FaultOracle, AResultNeverForwardedOrInfeasibleIsAViolation) {
 TEST(FaultOracle, SkippingALowerFeasibleResultInTimeIsAViolation) {
   // What counting duplicates as distinct workers, or deciding on reordered results before the
   // lower K̄p are in, would do.
-  const auto r = RoundWith({{6, true, 0.65, 0.002}, {1, true, 0.15, 0.015}}, Recovery(6, 0.65, 0.003));
+  const auto r =
+      RoundWith({{6, true, 0.65, 0.002}, {1, true, 0.15, 0.015}}, Recovery(6, 0.65, 0.003));
   const Judgement j = Judge(r, Settings());
   EXPECT_EQ(j.verdict, Verdict::kViolation);
   EXPECT_NE(j.why.find("K̄p 1"), std::string::npos) << j.why;
@@ -88,17 +89,22 @@ TEST(FaultOracle, SkippingALowerFeasibleResultInTimeIsAViolation) {
 
 TEST(FaultOracle, AResultPastTheDeadlineMayNotBeAppliedNorBeRequired) {
   // The delayed lowest K̄p (past the deadline) is not required …
-  const auto ok = RoundWith({{5, true, 0.55, 0.003}, {1, true, 0.15, kDeadline + 0.2}}, Recovery(5, 0.55, kDeadline));
+  const auto ok = RoundWith({{5, true, 0.55, 0.003}, {1, true, 0.15, kDeadline + 0.2}},
+                            Recovery(5, 0.55, kDeadline));
   EXPECT_EQ(Judge(ok, Settings()).verdict, Verdict::kRecovery);
   // … and applying it would be applying a late result.
-  const auto late = RoundWith({{1, true, 0.15, kDeadline + 0.2}}, Recovery(1, 0.15, kDeadline + 0.21));
+  const auto late =
+      RoundWith({{1, true, 0.15, kDeadline + 0.2}}, Recovery(1, 0.15, kDeadline + 0.21));
   EXPECT_EQ(Judge(late, Settings()).verdict, Verdict::kViolation);
 }
 
 TEST(FaultOracle, FallbackOnlyWithoutAFeasibleResultInTime) {
-  EXPECT_EQ(Judge(RoundWith({{2, false, 0, 0.002}}, Fallback(kDeadline, "deadline: 1/10 results")), Settings()).verdict,
+  EXPECT_EQ(Judge(RoundWith({{2, false, 0, 0.002}}, Fallback(kDeadline, "deadline: 1/10 results")),
+                  Settings())
+                .verdict,
             Verdict::kFallback);
-  EXPECT_EQ(Judge(RoundWith({}, Fallback(kDeadline, "no results")), Settings()).verdict, Verdict::kFallback);
+  EXPECT_EQ(Judge(RoundWith({}, Fallback(kDeadline, "no results")), Settings()).verdict,
+            Verdict::kFallback);
   const auto bad = RoundWith({{2, true, 0.25, 0.002}}, Fallback(kDeadline, "no results"));
   EXPECT_EQ(Judge(bad, Settings()).verdict, Verdict::kViolation);
 }

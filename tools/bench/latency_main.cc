@@ -18,7 +18,8 @@ namespace {
 
 struct BenchOptions {
   services::ServiceOptions service;
-  int requests = 1000, warmup = 50, workers = 10, pings = 2000, gap_ms = 20, back_to_back = 1000, window = 1000;
+  int requests = 1000, warmup = 50, workers = 10, pings = 2000, gap_ms = 20, back_to_back = 1000,
+      window = 1000;
   std::string out_dir = "out/report_dds", note, launch_status;
   bool echo = false, breakdown = false, soak = false;
   double max_rss_growth_pct = 5.0, max_p99_ratio = 1.5;
@@ -27,38 +28,62 @@ struct BenchOptions {
 void AddOptions(CLI::App& app, BenchOptions* o) {
   services::AddServiceOptions(app, &o->service);
   app.add_flag("--breakdown", o->breakdown,
-               "Also watch each round's HumanPrediction, PlanRequest and PlanResults, and print where the time goes "
+               "Also watch each round's HumanPrediction, PlanRequest and PlanResults, and print "
+               "where the time goes "
                "(its polling adds load: the end-to-end figures are then not the benchmark's)");
-  app.add_option("--requests", o->requests, "Planning rounds measured")->capture_default_str()->check(CLI::Range(1, 1000000));
-  app.add_option("--warmup", o->warmup, "Rounds before measuring")->capture_default_str()->check(CLI::Range(0, 100000));
+  app.add_option("--requests", o->requests, "Planning rounds measured")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--warmup", o->warmup, "Rounds before measuring")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   app.add_option("--gap-ms", o->gap_ms,
-                 "Pause between a round's KneeCommand and the next StumbleEvent [ms], so that each stumble meets an "
+                 "Pause between a round's KneeCommand and the next StumbleEvent [ms], so that each "
+                 "stumble meets an "
                  "idle deployment as in use (stumbles come at most once a step); 0 = back to back")
-      ->capture_default_str()->check(CLI::Range(0, 10000));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
   app.add_option("--back-to-back", o->back_to_back,
-                 "Also measure this many rounds back to back (the saturated case; 0 = no; only with --gap-ms > 0)")
-      ->capture_default_str()->check(CLI::Range(0, 1000000));
-  app.add_option("--pings", o->pings, "Bare DDS round trips measured")->capture_default_str()->check(CLI::Range(1, 1000000));
-  app.add_option("--workers", o->workers, "Planner workers in the deployment")->capture_default_str()->check(CLI::Range(1, 64));
-  app.add_option("--out", o->out_dir, "Folder for latency.json and latency.md")->capture_default_str();
+                 "Also measure this many rounds back to back (the saturated case; 0 = no; only "
+                 "with --gap-ms > 0)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--pings", o->pings, "Bare DDS round trips measured")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--workers", o->workers, "Planner workers in the deployment")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--out", o->out_dir, "Folder for latency.json and latency.md")
+      ->capture_default_str();
   app.add_option("--note", o->note,
-                 "A sentence for the report, under its title (e.g. that the workers plan nothing: the floor run)");
+                 "A sentence for the report, under its title (e.g. that the workers plan nothing: "
+                 "the floor run)");
   app.add_flag("--echo", o->echo, "Internal: run as the echo process of the bare round trip");
-  app.add_option("--window", o->window, "Requests per window of the soak view (p99 per window, RSS at each end)")
-      ->capture_default_str()->check(CLI::Range(10, 1000000));
-  app.add_option("--launch-status", o->launch_status,
-                 "The launcher's --status-file: also sample the RSS of every process of the deployment")
+  app.add_option("--window", o->window,
+                 "Requests per window of the soak view (p99 per window, RSS at each end)")
+      ->capture_default_str()
+      ->check(CLI::Range(10, 1000000));
+  app.add_option(
+         "--launch-status", o->launch_status,
+         "The launcher's --status-file: also sample the RSS of every process of the deployment")
       ->check(CLI::ExistingFile);
   app.add_flag("--soak", o->soak,
-               "Fail (exit 1) if a process's RSS grows by more than --max-rss-growth-pct from the first window's end "
+               "Fail (exit 1) if a process's RSS grows by more than --max-rss-growth-pct from the "
+               "first window's end "
                "to the last's, or the last window's p99 exceeds --max-p99-ratio times the first's");
-  app.add_option("--max-rss-growth-pct", o->max_rss_growth_pct, "Soak limit on RSS growth [%]")->capture_default_str();
-  app.add_option("--max-p99-ratio", o->max_p99_ratio, "Soak limit on p99(last window) / p99(first window)")->capture_default_str();
+  app.add_option("--max-rss-growth-pct", o->max_rss_growth_pct, "Soak limit on RSS growth [%]")
+      ->capture_default_str();
+  app.add_option("--max-p99-ratio", o->max_p99_ratio,
+                 "Soak limit on p99(last window) / p99(first window)")
+      ->capture_default_str();
 }
 
 Result<void> Write(const BenchOptions& o, const LatencyReport& report) {
   std::filesystem::create_directories(o.out_dir);
-  if (auto ok = WriteFileAtomically(std::filesystem::path(o.out_dir) / "latency.json", report.json.dump(2) + "\n"); !ok) {
+  if (auto ok = WriteFileAtomically(std::filesystem::path(o.out_dir) / "latency.json",
+                                    report.json.dump(2) + "\n");
+      !ok) {
     return ok;
   }
   return WriteFileAtomically(std::filesystem::path(o.out_dir) / "latency.md", report.markdown);
@@ -70,13 +95,16 @@ Result<void> Write(const BenchOptions& o, const LatencyReport& report) {
 int main(int argc, char** argv) {
   using namespace triprtd;
   using namespace triprtd::bench;
-  CLI::App app{"TRIP-RTD latency benchmark: stumble event -> knee command over the running DDS deployment"};
+  CLI::App app{
+      "TRIP-RTD latency benchmark: stumble event -> knee command over the running DDS deployment"};
   BenchOptions o;
   AddOptions(app, &o);
-  if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "latency_bench")) return *rc;
+  if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "latency_bench"))
+    return *rc;
   if (o.echo) return RunEcho(o.service);
   if (o.note.size() > 1000) {
-    return services::Refuse("latency_bench", "--note: at most 1000 characters, got " + std::to_string(o.note.size()));
+    return services::Refuse(
+        "latency_bench", "--note: at most 1000 characters, got " + std::to_string(o.note.size()));
   }
   Result<services::Bundle> bundle = services::LoadBundle(o.service);
   if (!bundle) return services::Refuse("latency_bench", bundle.error().message);
@@ -104,10 +132,12 @@ int main(int argc, char** argv) {
   run.max_p99_ratio = o.max_p99_ratio;
   const std::string spaced = "through the deployment, " + std::to_string(o.gap_ms) + " ms apart";
   if (o.soak) monitor.SampleStart();
-  run.spaced = client->Run(*bundle, {spaced.c_str(), o.requests, o.warmup, std::chrono::milliseconds(o.gap_ms),
-                                     o.workers, &monitor, o.window});
+  run.spaced =
+      client->Run(*bundle, {spaced.c_str(), o.requests, o.warmup,
+                            std::chrono::milliseconds(o.gap_ms), o.workers, &monitor, o.window});
   if (o.back_to_back > 0 && o.gap_ms > 0) {
-    run.packed = client->Run(*bundle, {"back to back", o.back_to_back, o.warmup, {}, o.workers, nullptr, o.window});
+    run.packed = client->Run(
+        *bundle, {"back to back", o.back_to_back, o.warmup, {}, o.workers, nullptr, o.window});
   }
   run.bare = BareRoundTrips(*rt, o.service, argv[0], o.pings);
   run.sequential = SequentialInProcess(*bundle, o.requests, o.workers);
@@ -115,7 +145,9 @@ int main(int argc, char** argv) {
   const LatencyReport report = MakeLatencyReport(run, monitor);
   (void)Write(o, report);
   std::printf("%s", report.markdown.c_str());
-  for (const std::string& f : report.soak_failures) std::printf("latency_bench: soak: %s\n", f.c_str());
-  if (o.soak && o.requests < 2 * o.window) std::printf("latency_bench: soak: fewer than two windows, nothing compared\n");
+  for (const std::string& f : report.soak_failures)
+    std::printf("latency_bench: soak: %s\n", f.c_str());
+  if (o.soak && o.requests < 2 * o.window)
+    std::printf("latency_bench: soak: fewer than two windows, nothing compared\n");
   return report.lost == 0 && (!o.soak || report.soak_failures.empty()) ? 0 : 1;
 }

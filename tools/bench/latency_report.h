@@ -13,8 +13,8 @@
 namespace triprtd::bench {
 
 struct LatencyRun {
-  RoundSeries spaced, packed;                 ///< --gap-ms apart; back to back (maybe empty)
-  std::vector<double> bare, sequential;       ///< [µs]
+  RoundSeries spaced, packed;            ///< --gap-ms apart; back to back (maybe empty)
+  std::vector<double> bare, sequential;  ///< [µs]
   int requests = 0, gap_ms = 0, workers = 10, window = 1000;
   std::string profile, note;
   double max_rss_growth_pct = 5.0, max_p99_ratio = 1.5;

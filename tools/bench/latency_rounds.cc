@@ -17,7 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Us(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+double Us(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
 
 const transport::EndpointOptions kPing{"LatencyPing", std::string(transport::kReliableKeepLast)};
 const transport::EndpointOptions kPong{"LatencyPong", std::string(transport::kReliableKeepLast)};
@@ -52,11 +54,15 @@ Result<RoundClient> RoundClient::Create(const transport::Participant& participan
 
 Result<void> RoundClient::AwaitDeployment(const transport::Participant& participant, int workers,
                                           transport::StopSignal* stop) {
-  if (!events_->WaitForMatched(2, std::chrono::seconds(20)) || !commands_->WaitForMatched(1, std::chrono::seconds(20))) {
+  if (!events_->WaitForMatched(2, std::chrono::seconds(20)) ||
+      !commands_->WaitForMatched(1, std::chrono::seconds(20))) {
     return Fail("no arbiter and human_prediction matched within 20 s (is the deployment running?)");
   }
-  const std::vector<services::HealthyNeed> needs{{"arbiter", 1}, {"human_prediction", 1}, {"planner_worker", workers}};
-  if (Result<void> ok = services::WaitForHealthy(participant, needs, std::chrono::seconds(20), stop); !ok) {
+  const std::vector<services::HealthyNeed> needs{
+      {"arbiter", 1}, {"human_prediction", 1}, {"planner_worker", workers}};
+  if (Result<void> ok =
+          services::WaitForHealthy(participant, needs, std::chrono::seconds(20), stop);
+      !ok) {
     return Fail("deployment " + ok.error().message);
   }
   return {};
@@ -67,14 +73,15 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
   const int steps = static_cast<int>(fits.size());
   const bool breakdown = results_seen_.has_value();
   RoundSeries out;
-  std::printf("latency_bench: %d rounds (+%d warm-up) %s\n", series.count, series.warmup, series.what);
+  std::printf("latency_bench: %d rounds (+%d warm-up) %s\n", series.count, series.warmup,
+              series.what);
   for (int i = 0; i < series.warmup + series.count; ++i) {
     if (series.gap.count() > 0 && i > 0) std::this_thread::sleep_for(series.gap);
     const int s = i % steps, ih = (i / steps) % series.workers;
     const reach::Subinterval kh = reach::UniformSubinterval(ih, series.workers);
     const std::uint64_t id = ++next_id_;
-    const StumbleEvent e =
-        services::ToStumbleEvent(fits[s].onset_state, static_cast<std::uint32_t>(i), id, s, 0.0, kh.lo, kh.hi, kh.mid());
+    const StumbleEvent e = services::ToStumbleEvent(
+        fits[s].onset_state, static_cast<std::uint32_t>(i), id, s, 0.0, kh.lo, kh.hi, kh.mid());
     const bool measured = i >= series.warmup;
     const auto t0 = Clock::now();
     (void)events_->Write(e);
@@ -82,7 +89,8 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
     double t_request = -1, t_first = -1, t_last = -1, t_prediction = -1;
     int results_in = 0;
     while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
-      commands_->WaitFor(breakdown ? std::chrono::microseconds(200) : std::chrono::microseconds(100000));
+      commands_->WaitFor(breakdown ? std::chrono::microseconds(200)
+                                   : std::chrono::microseconds(100000));
       for (const HumanPrediction& p : TakeIf(predictions_seen_)) {
         if (p.request_id() == id && t_prediction < 0) t_prediction = Us(t0, Clock::now());
       }
@@ -111,7 +119,8 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
       }
     }
     out.lost += !got && measured;
-    if (series.monitor != nullptr && measured && (i + 1 - series.warmup) % series.window == 0) series.monitor->Sample();
+    if (series.monitor != nullptr && measured && (i + 1 - series.warmup) % series.window == 0)
+      series.monitor->Sample();
     if ((i + 1) % 200 == 0) {
       std::printf("  %d/%d\n", i + 1, series.warmup + series.count);
       std::fflush(stdout);
@@ -133,15 +142,19 @@ int RunEcho(const services::ServiceOptions& options) {
   return 0;
 }
 
-std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt, const services::ServiceOptions& options,
-                                   const char* argv0, int pings) {
+std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt,
+                                   const services::ServiceOptions& options, const char* argv0,
+                                   int pings) {
   std::vector<double> bare;
   const pid_t child = fork();
   if (child == 0) {
-    std::vector<std::string> args{argv0,    "--echo", "--profile", options.profile, "--domain", std::to_string(options.domain),
-                                  "--bundle", options.bundle, "--config", options.config};
+    std::vector<std::string> args{argv0,           "--echo",       "--profile",
+                                  options.profile, "--domain",     std::to_string(options.domain),
+                                  "--bundle",      options.bundle, "--config",
+                                  options.config};
     if (!options.profiles.empty()) args.insert(args.end(), {"--profiles", options.profiles});
-    for (const std::string& f : options.extra_profiles) args.insert(args.end(), {"--extra-profiles", f});
+    for (const std::string& f : options.extra_profiles)
+      args.insert(args.end(), {"--extra-profiles", f});
     std::vector<char*> c;
     for (std::string& a : args) c.push_back(a.data());
     c.push_back(nullptr);
@@ -189,7 +202,8 @@ std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requ
     r.k_h_index = (i / steps) % workers;
     r.k_h = reach::UniformSubinterval(r.k_h_index, workers);
     const auto t0 = Clock::now();
-    experiment::PlanInProcess(bundle.planning->reach(), inputs[r.step], fits[r.step].onset_state.q, exact, &r);
+    experiment::PlanInProcess(bundle.planning->reach(), inputs[r.step], fits[r.step].onset_state.q,
+                              exact, &r);
     sequential.push_back(Us(t0, Clock::now()));
   }
   return sequential;

@@ -34,7 +34,8 @@ class RoundClient {
   static Result<RoundClient> Create(const transport::Participant& participant, bool breakdown);
   /// Waits until the arbiter and the prediction have matched and every planning service says
   /// it serves (readiness.h).
-  Result<void> AwaitDeployment(const transport::Participant& participant, int workers, transport::StopSignal* stop);
+  Result<void> AwaitDeployment(const transport::Participant& participant, int workers,
+                               transport::StopSignal* stop);
 
   struct Series {
     const char* what;
@@ -62,8 +63,9 @@ class RoundClient {
 int RunEcho(const services::ServiceOptions& options);
 /// `pings` bare round trips to an echo process this starts (argv0 --echo …) on the same
 /// profile and domain [µs]; the first 50 are a warm-up.
-std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt, const services::ServiceOptions& options,
-                                   const char* argv0, int pings);
+std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt,
+                                   const services::ServiceOptions& options, const char* argv0,
+                                   int pings);
 /// The same rounds' subproblems planned one after another in this process [µs].
 std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers);
 

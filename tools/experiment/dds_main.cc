@@ -4,8 +4,8 @@
 // writes, with the deployment's section (and the real-time study's, if asked).
 #include <filesystem>
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "dds_link.h"
 #include "dds_report.h"
@@ -34,51 +34,81 @@ struct DriverOptions {
 void AddDriverOptions(CLI::App& app, DriverOptions* o) {
   services::AddServiceOptions(app, &o->service);
   o->settings.ipopt = false;  // the workers solve; the in-process run compares Ipopt
-  app.add_option("--out", o->out_dir, "Folder for report.json and report.md")->capture_default_str();
+  app.add_option("--out", o->out_dir, "Folder for report.json and report.md")
+      ->capture_default_str();
   app.add_option("--recorders", o->link.recorders,
-                 "Recorders in the deployment: also wait for their readers of StumbleEvent, SensorState and "
+                 "Recorders in the deployment: also wait for their readers of StumbleEvent, "
+                 "SensorState and "
                  "TrialOutcome before the first round")
-      ->capture_default_str()->check(CLI::Range(0, 8));
-  app.add_option("--await-healthy", o->await_healthy,
-                 "Before the first round, wait until Health shows these services serving (they say OK once their "
-                 "inputs have a writer): service[*count],... (default: arbiter,human_prediction,knee_tracker,"
-                 "planner_worker*WORKERS, and recorder*RECORDERS with --recorders; empty: do not wait)");
-  app.add_option("--workers", o->link.workers, "Planner workers, one per K_p subinterval")->capture_default_str()->check(CLI::Range(1, 64));
-  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
-  app.add_option("--oracle-grid", o->settings.oracle_grid, "k_p values of the oracle per K_h (0: none; simulated in this process)")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
+  app.add_option(
+      "--await-healthy", o->await_healthy,
+      "Before the first round, wait until Health shows these services serving (they say OK once "
+      "their "
+      "inputs have a writer): service[*count],... (default: arbiter,human_prediction,knee_tracker,"
+      "planner_worker*WORKERS, and recorder*RECORDERS with --recorders; empty: do not wait)");
+  app.add_option("--workers", o->link.workers, "Planner workers, one per K_p subinterval")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  app.add_option("--oracle-grid", o->settings.oracle_grid,
+                 "k_p values of the oracle per K_h (0: none; simulated in this process)")
+      ->capture_default_str();
   app.add_option("--seed", o->settings.seed, "Seed of the sampled k_h")->capture_default_str();
-  app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--tick-timeout-ms", o->tick_timeout_ms, "Wait for a tick's KneeTorque [ms]")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--discovery-timeout-s", o->discovery_s, "Wait for the deployment to be matched [s]")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--only-step-lengths", o->settings.only_steps, "Only these step-length indices (a short run)")
+  app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tick-timeout-ms", o->tick_timeout_ms, "Wait for a tick's KneeTorque [ms]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--discovery-timeout-s", o->discovery_s,
+                 "Wait for the deployment to be matched [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--only-step-lengths", o->settings.only_steps,
+                 "Only these step-length indices (a short run)")
       ->check(CLI::Range(0, 99));
-  app.add_option("--only-k-h", o->settings.only_k_h, "Only these K_h indices of each step length (a shorter run)")
+  app.add_option("--only-k-h", o->settings.only_k_h,
+                 "Only these K_h indices of each step length (a shorter run)")
       ->check(CLI::Range(0, 99));
-  app.add_flag("--compare-in-process", o->compare, "Also plan every K_h in this process and compare the decisions");
-  app.add_option("--real-time-latencies", o->latencies,
-                 "Real-time mode: after the deterministic run, one stumble per K_h with simulated time running with "
-                 "the wall clock and the plan applied this many ms after it arrives (e.g. 0 10 50 100)")
+  app.add_flag("--compare-in-process", o->compare,
+               "Also plan every K_h in this process and compare the decisions");
+  app.add_option(
+         "--real-time-latencies", o->latencies,
+         "Real-time mode: after the deterministic run, one stumble per K_h with simulated time "
+         "running with "
+         "the wall clock and the plan applied this many ms after it arrives (e.g. 0 10 50 100)")
       ->check(CLI::Range(0, 10000));
-  app.add_flag("--real-time-only", o->real_time_only, "Skip the deterministic run (needs --real-time-latencies)");
+  app.add_flag("--real-time-only", o->real_time_only,
+               "Skip the deterministic run (needs --real-time-latencies)");
 }
 
 // Until every service says it serves: a volatile reader that matches after the first round's
 // writes would miss them (services/common/readiness.h).
-Result<void> AwaitDeployment(services::ServiceRuntime& rt, services::DdsExperimentLink& dds, const DriverOptions& o) {
-  std::printf("simulator: waiting for the deployment (domain %u, profile %s, %d workers)\n", o.service.domain,
-              o.service.profile.c_str(), o.link.workers);
+Result<void> AwaitDeployment(services::ServiceRuntime& rt, services::DdsExperimentLink& dds,
+                             const DriverOptions& o) {
+  std::printf("simulator: waiting for the deployment (domain %u, profile %s, %d workers)\n",
+              o.service.domain, o.service.profile.c_str(), o.link.workers);
   std::fflush(stdout);
   if (Result<void> ok = dds.WaitForSystem(); !ok) return ok;
   std::string await = o.await_healthy;
   if (!o.await_healthy_given) {
-    await = "arbiter,human_prediction,knee_tracker,planner_worker*" + std::to_string(o.link.workers);
+    await =
+        "arbiter,human_prediction,knee_tracker,planner_worker*" + std::to_string(o.link.workers);
     // A recorder says OK once its readers have the deployment's writers (--await-writers).
     if (o.link.recorders > 0) await += ",recorder*" + std::to_string(o.link.recorders);
   }
   Result<std::vector<services::HealthyNeed>> needs = services::ParseHealthyNeeds(await);
   if (!needs) return Fail("--await-healthy: " + needs.error().message);
-  if (Result<void> ok = services::WaitForHealthy(*rt.participant, *needs, o.link.discovery_timeout, rt.stop.get()); !ok) {
+  if (Result<void> ok = services::WaitForHealthy(*rt.participant, *needs, o.link.discovery_timeout,
+                                                 rt.stop.get());
+      !ok) {
     return Fail("deployment " + ok.error().message);
   }
   rt.health->SetState(HEALTH_OK, "running the experiment");
@@ -115,7 +145,8 @@ Result<void> Write(const std::string& dir, const std::string& name, const std::s
 // The deterministic run (every K̄h, its trials in lockstep) and its report; the exit code (130:
 // interrupted, 1: decisions differ from the in-process planner's).
 Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperimentLink& dds,
-                             const biped::BipedModel& model, const std::vector<experiment::StepLengthInputs>& steps,
+                             const biped::BipedModel& model,
+                             const std::vector<experiment::StepLengthInputs>& steps,
                              const DriverOptions& o, const services::RealTimeStudy& real_time) {
   bool interrupted = false;
   const experiment::ExperimentResult result = experiment::RunExperiment(
@@ -123,7 +154,8 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
       [&](int done, int total) {
         if (rt.stop->stop_requested() && !interrupted) {
           interrupted = true;
-          spdlog::warn("simulator: stop requested; the run is abandoned (a partial report is not written)");
+          spdlog::warn(
+              "simulator: stop requested; the run is abandoned (a partial report is not written)");
         }
         if (done % 10 == 0 || done == total) {
           std::printf("  %d/%d K_h done\n", done, total);
@@ -137,14 +169,19 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
   if (o.compare) services::CompareWithInProcess(model, steps, o.settings, dds, result, &summary);
   nlohmann::json json = experiment::ReportJson(result, o.settings);
   json["deployment"] = experiment::DeploymentJson(summary);
-  if (!real_time.rows.empty()) json["deployment"]["real_time"] = experiment::RealTimeJson(real_time);
-  const std::string md = experiment::ReportMarkdown(result, o.settings) + experiment::DeploymentMarkdown(summary) +
+  if (!real_time.rows.empty())
+    json["deployment"]["real_time"] = experiment::RealTimeJson(real_time);
+  const std::string md = experiment::ReportMarkdown(result, o.settings) +
+                         experiment::DeploymentMarkdown(summary) +
                          experiment::RealTimeMarkdown(real_time);
-  if (Result<void> ok = Write(o.out_dir, "report.json", json.dump(2) + "\n"); !ok) return std::unexpected(ok.error());
+  if (Result<void> ok = Write(o.out_dir, "report.json", json.dump(2) + "\n"); !ok)
+    return std::unexpected(ok.error());
   if (Result<void> ok = Write(o.out_dir, "report.md", md); !ok) return std::unexpected(ok.error());
   std::printf("%s", md.c_str());
   std::printf("wrote %s/report.json, %s/report.md\n", o.out_dir.c_str(), o.out_dir.c_str());
-  return summary.decisions_compared > 0 && summary.decisions_equal != summary.decisions_compared ? 1 : 0;
+  return summary.decisions_compared > 0 && summary.decisions_equal != summary.decisions_compared
+             ? 1
+             : 0;
 }
 
 }  // namespace
@@ -152,8 +189,10 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
 
 int main(int argc, char** argv) {
   using namespace triprtd;
-  CLI::App app{"TRIP-RTD simulator: runs the paper's experiment through the DDS deployment (deterministic mode: "
-               "simulated time is frozen while the deployment plans)"};
+  CLI::App app{
+      "TRIP-RTD simulator: runs the paper's experiment through the DDS deployment (deterministic "
+      "mode: "
+      "simulated time is frozen while the deployment plans)"};
   DriverOptions o;
   AddDriverOptions(app, &o);
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "simulator")) return *rc;
@@ -173,12 +212,15 @@ int main(int argc, char** argv) {
   const biped::BipedModel& model = bundle->planning->model();
   auto dds = services::DdsExperimentLink::Create(*rt->participant, model, o.link);
   if (!dds) return services::Refuse("simulator", dds.error().message);
-  if (Result<void> ok = AwaitDeployment(*rt, **dds, o); !ok) return services::Refuse("simulator", ok.error().message);
+  if (Result<void> ok = AwaitDeployment(*rt, **dds, o); !ok)
+    return services::Refuse("simulator", ok.error().message);
 
   const std::vector<experiment::StepLengthInputs> steps = StepsOf(*bundle);
-  std::printf("simulator: %zu step lengths x %d K_h through the deployment, %d sampled + %d audit k_h, oracle over %d k_p\n",
-              steps.size(), o.settings.subintervals, o.settings.sampled_k_h, o.settings.audit_k_h,
-              o.settings.oracle_grid);
+  std::printf(
+      "simulator: %zu step lengths x %d K_h through the deployment, %d sampled + %d audit k_h, "
+      "oracle over %d k_p\n",
+      steps.size(), o.settings.subintervals, o.settings.sampled_k_h, o.settings.audit_k_h,
+      o.settings.oracle_grid);
   std::fflush(stdout);
   const services::RealTimeStudy real_time =
       services::RunRealTimeStudy(**dds, model, steps, o.settings, o.latencies,
@@ -190,8 +232,11 @@ int main(int argc, char** argv) {
   if (o.real_time_only) {
     DeliverEverything(**dds);
     const std::string md = experiment::RealTimeMarkdown(real_time);
-    if (Result<void> ok = Write(o.out_dir, "realtime.md", md); !ok) return services::Refuse("simulator", ok.error().message);
-    if (Result<void> ok = Write(o.out_dir, "realtime.json", experiment::RealTimeJson(real_time).dump(2) + "\n"); !ok) {
+    if (Result<void> ok = Write(o.out_dir, "realtime.md", md); !ok)
+      return services::Refuse("simulator", ok.error().message);
+    if (Result<void> ok =
+            Write(o.out_dir, "realtime.json", experiment::RealTimeJson(real_time).dump(2) + "\n");
+        !ok) {
       return services::Refuse("simulator", ok.error().message);
     }
     std::printf("%s", md.c_str());

@@ -28,27 +28,42 @@ namespace triprtd {
 namespace {
 
 struct Options {
-  std::string config_file = "deploy/config/offline.yaml", bundle_dir = "out/bundle", out_dir = "out/report";
+  std::string config_file = "deploy/config/offline.yaml", bundle_dir = "out/bundle",
+              out_dir = "out/report";
   std::string scenario, plot_dir = TRIPRTD_PLOT_DIR;
   bool in_process = false, no_ipopt = false, no_plots = false;
   experiment::ExperimentSettings settings;
 };
 
 void AddOptions(CLI::App& app, Options* o) {
-  app.add_flag("--in-process", o->in_process, "Solve the planner subproblems in this process (no DDS)")->required();
-  app.add_option("--config", o->config_file, "Offline pipeline config (YAML): the toe-catch settings")->capture_default_str();
+  app.add_flag("--in-process", o->in_process,
+               "Solve the planner subproblems in this process (no DDS)")
+      ->required();
+  app.add_option("--config", o->config_file,
+                 "Offline pipeline config (YAML): the toe-catch settings")
+      ->capture_default_str();
   app.add_option("--bundle", o->bundle_dir, "Artifact bundle directory")->capture_default_str();
-  app.add_option("--out", o->out_dir, "Folder for report.json and report.md")->capture_default_str();
-  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")->capture_default_str()->check(CLI::Range(2, 1000));
-  app.add_option("--oracle-grid", o->settings.oracle_grid, "k_p values of the oracle per K_h (0: none)")->capture_default_str();
-  app.add_option("--deadline", o->settings.ipopt_settings.deadline, "Ipopt deadline per subproblem [s]")->capture_default_str();
+  app.add_option("--out", o->out_dir, "Folder for report.json and report.md")
+      ->capture_default_str();
+  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  app.add_option("--oracle-grid", o->settings.oracle_grid,
+                 "k_p values of the oracle per K_h (0: none)")
+      ->capture_default_str();
+  app.add_option("--deadline", o->settings.ipopt_settings.deadline,
+                 "Ipopt deadline per subproblem [s]")
+      ->capture_default_str();
   app.add_option("--seed", o->settings.seed, "Seed of the sampled k_h")->capture_default_str();
   app.add_flag("--no-ipopt", o->no_ipopt, "Skip the Ipopt comparison");
   app.add_flag("--no-plots", o->no_plots, "Skip Fig. 2b and Fig. 3");
   app.add_option("--plot-dir", o->plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
   app.add_option("--scenario", o->scenario,
-                 "The stumbles scenario the bundle was built on, if not the config's (see triprtd_offline --scenario)");
+                 "The stumbles scenario the bundle was built on, if not the config's (see "
+                 "triprtd_offline --scenario)");
 }
 
 // What the experiment runs on: the config (with the chosen scenario), the model and the
@@ -72,24 +87,29 @@ Result<std::unique_ptr<Inputs>> LoadInputs(const Options& o) {
   }
   in->config = std::move(*c);
   Result<bundle::Manifest> manifest = bundle::ReadManifest(o.bundle_dir);
-  if (!manifest) return Fail(manifest.error().message + " (run tools/main_job.sh or the offline stages first)");
-  for (const auto& [name, version] : {std::pair{gait::kGaitFileName, gait::kGaitFileFormatVersion},
-                                      std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
-                                      std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
-    if (Result<void> ok = bundle::VerifyFile(o.bundle_dir, *manifest, name, version); !ok) return std::unexpected(ok.error());
+  if (!manifest)
+    return Fail(manifest.error().message + " (run tools/main_job.sh or the offline stages first)");
+  for (const auto& [name, version] :
+       {std::pair{gait::kGaitFileName, gait::kGaitFileFormatVersion},
+        std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
+        std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
+    if (Result<void> ok = bundle::VerifyFile(o.bundle_dir, *manifest, name, version); !ok)
+      return std::unexpected(ok.error());
   }
   const std::filesystem::path dir(o.bundle_dir);
   Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(dir / gait::kGaitFileName);
   if (!gaits) return std::unexpected(gaits.error());
   Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(dir / stumble::kFitFileName);
   if (!fits) return std::unexpected(fits.error());
-  Result<std::vector<targetset::TargetSet>> targets = targetset::LoadTargetSets(dir / targetset::kTargetSetFileName);
+  Result<std::vector<targetset::TargetSet>> targets =
+      targetset::LoadTargetSets(dir / targetset::kTargetSetFileName);
   if (!targets) return std::unexpected(targets.error());
   if (fits->size() != targets->size()) {
     return Fail(o.bundle_dir + ": " + std::to_string(fits->size()) + " step lengths but " +
                 std::to_string(targets->size()) + " target sets");
   }
-  Result<biped::BipedParams> params = config::LoadBipedParams(in->config.params_file, in->config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(in->config.params_file, in->config.parameter_set);
   if (!params) return std::unexpected(params.error());
   in->model = std::make_unique<biped::BipedModel>(*params);
   in->gaits = std::move(*gaits);
@@ -98,10 +118,12 @@ Result<std::unique_ptr<Inputs>> LoadInputs(const Options& o) {
   for (std::size_t s = 0; s < in->fits.size(); ++s) {
     const int g = in->fits[s].gait_index;
     if (g < 0 || g >= static_cast<int>(in->gaits.size())) {
-      return Fail("fits.json step " + std::to_string(s) + " names gait " + std::to_string(g) + ", not in gaits.json");
+      return Fail("fits.json step " + std::to_string(s) + " names gait " + std::to_string(g) +
+                  ", not in gaits.json");
     }
     const double length = in->fits[s].step_length;
-    in->steps.push_back({&in->gaits[g], &in->fits[s], &in->targets[s], config::ToeCatchFor(in->config, length),
+    in->steps.push_back({&in->gaits[g], &in->fits[s], &in->targets[s],
+                         config::ToeCatchFor(in->config, length),
                          config::KneeTrackingFor(in->config, length)});
   }
   return in;
@@ -133,9 +155,12 @@ int main(int argc, char** argv) {
     // Trials are judged at the full μ, under the scenario's contact physics.
     o.settings.trial.strict_contact = (*in)->config.stumble_run.strict_contact;
     const experiment::ExperimentSettings& settings = o.settings;
-    std::printf("experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d audit k_h, oracle over %d k_p\n",
-                (*in)->steps.size(), settings.subintervals, settings.subintervals, settings.ipopt ? " and Ipopt" : "",
-                settings.sampled_k_h, settings.audit_k_h, settings.oracle_grid);
+    std::printf(
+        "experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d "
+        "audit k_h, oracle over %d k_p\n",
+        (*in)->steps.size(), settings.subintervals, settings.subintervals,
+        settings.ipopt ? " and Ipopt" : "", settings.sampled_k_h, settings.audit_k_h,
+        settings.oracle_grid);
     const experiment::ExperimentResult result =
         experiment::RunExperiment(*(*in)->model, (*in)->steps, settings, [](int done, int total) {
           if (done % 10 == 0 || done == total) {
@@ -146,14 +171,22 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(o.out_dir);
     const std::filesystem::path json = std::filesystem::path(o.out_dir) / "report.json";
     const std::filesystem::path md = std::filesystem::path(o.out_dir) / "report.md";
-    if (Result<void> ok = WriteFileAtomically(json, experiment::ReportJson(result, settings).dump(1) + "\n"); !ok) {
+    if (Result<void> ok =
+            WriteFileAtomically(json, experiment::ReportJson(result, settings).dump(1) + "\n");
+        !ok) {
       return Refuse(ok.error().message, 1);
     }
     const std::string report = experiment::ReportMarkdown(result, settings);
-    if (Result<void> ok = WriteFileAtomically(md, report); !ok) return Refuse(ok.error().message, 1);
-    if (!o.no_plots) experiment::MakeReportPlots(*(*in)->model, (*in)->steps, result, settings, o.out_dir, o.plot_dir);
-    std::printf("%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
-                o.no_plots ? "" : (", plots in " + (std::filesystem::path(o.out_dir) / "plots").string()).c_str());
+    if (Result<void> ok = WriteFileAtomically(md, report); !ok)
+      return Refuse(ok.error().message, 1);
+    if (!o.no_plots)
+      experiment::MakeReportPlots(*(*in)->model, (*in)->steps, result, settings, o.out_dir,
+                                  o.plot_dir);
+    std::printf(
+        "%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
+        o.no_plots
+            ? ""
+            : (", plots in " + (std::filesystem::path(o.out_dir) / "plots").string()).c_str());
     return 0;
   } catch (const std::exception& error) {
     return Refuse(error.what(), 1);

@@ -8,7 +8,11 @@ namespace triprtd::experiment {
 namespace {
 
 nlohmann::json StatsJson(const Stats& s) {
-  return {{"count", s.count}, {"mean_us", s.mean}, {"median_us", s.median}, {"p99_us", s.p99}, {"max_us", s.max}};
+  return {{"count", s.count},
+          {"mean_us", s.mean},
+          {"median_us", s.median},
+          {"p99_us", s.p99},
+          {"max_us", s.max}};
 }
 
 }  // namespace
@@ -19,35 +23,62 @@ nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettin
   for (const KhResult& r : result.k_h) {
     nlohmann::json trials = nlohmann::json::array();
     for (const Trial& tr : r.trials) {
-      trials.push_back({{"k_h", tr.k_h}, {"audit", tr.audit}, {"trip_rtd_recovered", tr.trip_rtd_recovered},
-                        {"cause", ToString(tr.cause)}, {"nominal_recovered", tr.nominal_recovered},
+      trials.push_back({{"k_h", tr.k_h},
+                        {"audit", tr.audit},
+                        {"trip_rtd_recovered", tr.trip_rtd_recovered},
+                        {"cause", ToString(tr.cause)},
+                        {"nominal_recovered", tr.nominal_recovered},
                         {"failure", tr.failure}});
     }
-    per.push_back({{"step_length", r.step_length}, {"k_h", {r.k_h.lo, r.k_h.hi}}, {"feasible", r.feasible},
-                   {"k_p", r.k_p}, {"k_p_subinterval", r.k_p_index}, {"margin", r.margin},
-                   {"unsound", r.unsound}, {"oracle_feasible", r.oracle_feasible},
-                   {"exact_total_us", r.exact_total_us}, {"ipopt_total_us", r.ipopt_total_us},
+    per.push_back({{"step_length", r.step_length},
+                   {"k_h", {r.k_h.lo, r.k_h.hi}},
+                   {"feasible", r.feasible},
+                   {"k_p", r.k_p},
+                   {"k_p_subinterval", r.k_p_index},
+                   {"margin", r.margin},
+                   {"unsound", r.unsound},
+                   {"oracle_feasible", r.oracle_feasible},
+                   {"exact_total_us", r.exact_total_us},
+                   {"ipopt_total_us", r.ipopt_total_us},
                    {"trials", trials}});
   }
   nlohmann::json causes = nlohmann::json::object();
   for (const TrialCause c : kTrialCauses) causes[std::string(ToString(c))] = t.Count(c);
-  return {
-      {"settings", {{"subintervals", settings.subintervals}, {"sampled_k_h", settings.sampled_k_h},
-                    {"audit_k_h", settings.audit_k_h}, {"oracle_grid", settings.oracle_grid},
-                    {"ipopt_deadline_s", settings.ipopt_settings.deadline}, {"seed", settings.seed}}},
-      {"feasible_k_h", t.feasible}, {"k_h_subintervals", t.k_h}, {"trials", t.trials},
-      {"trip_rtd_successes", t.rtd}, {"nominal_successes", t.nominal}, {"audit_trials", t.audits},
-      {"audit_successes", t.audit_ok}, {"unsound_plans", t.unsound}, {"trial_causes", causes},
-      {"oracle_feasible_k_h", t.oracle},
-      {"certified_over_oracle", t.CertifiedOverOracle()},
-      {"ipopt_outside_exact", t.ipopt_outside}, {"ipopt_infeasible_where_exact_feasible", t.ipopt_missed},
-      {"ipopt_deadlines", t.deadlines},
-      {"planning_time", {{"exact_per_subproblem", StatsJson(t.exact_sub)}, {"ipopt_per_subproblem", StatsJson(t.ipopt_sub)},
-                         {"exact_per_k_h", StatsJson(t.exact_kh)}, {"ipopt_per_k_h", StatsJson(t.ipopt_kh)}}},
-      {"paper", {{"feasible_k_h", 71}, {"trials", 213}, {"trip_rtd_success_rate", 1.0},
-                 {"nominal_success_rate", 0.0}, {"planning_time_bound_ms", 101}}},
-      {"wall_time_s", result.wall_time}, {"where", result.where},
-      {"per_k_h", per}};
+  return {{"settings",
+           {{"subintervals", settings.subintervals},
+            {"sampled_k_h", settings.sampled_k_h},
+            {"audit_k_h", settings.audit_k_h},
+            {"oracle_grid", settings.oracle_grid},
+            {"ipopt_deadline_s", settings.ipopt_settings.deadline},
+            {"seed", settings.seed}}},
+          {"feasible_k_h", t.feasible},
+          {"k_h_subintervals", t.k_h},
+          {"trials", t.trials},
+          {"trip_rtd_successes", t.rtd},
+          {"nominal_successes", t.nominal},
+          {"audit_trials", t.audits},
+          {"audit_successes", t.audit_ok},
+          {"unsound_plans", t.unsound},
+          {"trial_causes", causes},
+          {"oracle_feasible_k_h", t.oracle},
+          {"certified_over_oracle", t.CertifiedOverOracle()},
+          {"ipopt_outside_exact", t.ipopt_outside},
+          {"ipopt_infeasible_where_exact_feasible", t.ipopt_missed},
+          {"ipopt_deadlines", t.deadlines},
+          {"planning_time",
+           {{"exact_per_subproblem", StatsJson(t.exact_sub)},
+            {"ipopt_per_subproblem", StatsJson(t.ipopt_sub)},
+            {"exact_per_k_h", StatsJson(t.exact_kh)},
+            {"ipopt_per_k_h", StatsJson(t.ipopt_kh)}}},
+          {"paper",
+           {{"feasible_k_h", 71},
+            {"trials", 213},
+            {"trip_rtd_success_rate", 1.0},
+            {"nominal_success_rate", 0.0},
+            {"planning_time_bound_ms", 101}}},
+          {"wall_time_s", result.wall_time},
+          {"where", result.where},
+          {"per_k_h", per}};
 }
 
 std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSettings& settings) {
@@ -56,56 +87,73 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
   char line[512];
   md << "# TRIP-RTD experiment (" << result.where << ")\n\n"
      << "Protocol: " << result.k_h.size() / std::max(1, settings.subintervals) << " step lengths × "
-     << settings.subintervals << " K̄h, " << settings.subintervals << " K̄p subproblems each solved in "
-     << "sequence (exact path; Ipopt beside it), " << settings.sampled_k_h << " sampled k_h per feasible "
-     << "K̄h against the nominal knee, an audit of " << settings.audit_k_h << " k_h (ends included), and an "
-     << "oracle over " << settings.oracle_grid << " k_p. The human is the stumble library's simulated "
-     << "human recovering toward k_h; the prosthetic knee tracks q̃_p(τ; k_p*) through θ (eq. 8).\n\n"
+     << settings.subintervals << " K̄h, " << settings.subintervals
+     << " K̄p subproblems each solved in "
+     << "sequence (exact path; Ipopt beside it), " << settings.sampled_k_h
+     << " sampled k_h per feasible "
+     << "K̄h against the nominal knee, an audit of " << settings.audit_k_h
+     << " k_h (ends included), and an "
+     << "oracle over " << settings.oracle_grid
+     << " k_p. The human is the stumble library's simulated "
+     << "human recovering toward k_h; the prosthetic knee tracks q̃_p(τ; k_p*) through θ (eq. "
+        "8).\n\n"
      << "| | ours | the paper |\n|---|---|---|\n";
   std::snprintf(line, sizeof line, "| feasible K̄h | %d / %d | 71 / 100 |\n", t.feasible, t.k_h);
   md << line;
   std::snprintf(line, sizeof line, "| trials (sampled k_h) | %d | 213 |\n", t.trials);
   md << line;
-  std::snprintf(line, sizeof line, "| TRIP-RTD successes | %d (%.1f %%) | 100 %% |\n", t.rtd, t.trials ? 100.0 * t.rtd / t.trials : 0.0);
+  std::snprintf(line, sizeof line, "| TRIP-RTD successes | %d (%.1f %%) | 100 %% |\n", t.rtd,
+                t.trials ? 100.0 * t.rtd / t.trials : 0.0);
   md << line;
-  std::snprintf(line, sizeof line, "| nominal-knee successes | %d (%.1f %%) | 0 %% |\n", t.nominal, t.trials ? 100.0 * t.nominal / t.trials : 0.0);
+  std::snprintf(line, sizeof line, "| nominal-knee successes | %d (%.1f %%) | 0 %% |\n", t.nominal,
+                t.trials ? 100.0 * t.nominal / t.trials : 0.0);
   md << line;
-  std::snprintf(line, sizeof line, "| audit trials / successes | %d / %d | — |\n", t.audits, t.audit_ok);
+  std::snprintf(line, sizeof line, "| audit trials / successes | %d / %d | — |\n", t.audits,
+                t.audit_ok);
   md << line;
   const auto count = [&](TrialCause c) { return t.Count(c); };
   std::snprintf(line, sizeof line,
-                "| TRIP-RTD trials (sampled + audit) by cause: recovered / fell, planned knee on time / fell, nominal "
+                "| TRIP-RTD trials (sampled + audit) by cause: recovered / fell, planned knee on "
+                "time / fell, nominal "
                 "or fallback / transport (plan late or not applied) | %d / %d / %d / %d | — |\n",
-                count(TrialCause::kRecovered), count(TrialCause::kFellPlanned), count(TrialCause::kFellNominal),
-                count(TrialCause::kTransport));
+                count(TrialCause::kRecovered), count(TrialCause::kFellPlanned),
+                count(TrialCause::kFellNominal), count(TrialCause::kTransport));
   md << line;
   std::snprintf(line, sizeof line,
-                "| **unsound plans** (feasible, some k_h fell with the planned knee applied on time) | **%d** | 0 |\n",
+                "| **unsound plans** (feasible, some k_h fell with the planned knee applied on "
+                "time) | **%d** | 0 |\n",
                 t.unsound);
   md << line;
-  std::snprintf(line, sizeof line, "| oracle-feasible K̄h; certified / oracle | %d; %.2f | — |\n", t.oracle,
-                t.CertifiedOverOracle());
+  std::snprintf(line, sizeof line, "| oracle-feasible K̄h; certified / oracle | %d; %.2f | — |\n",
+                t.oracle, t.CertifiedOverOracle());
   md << line;
-  std::snprintf(line, sizeof line, "| Ipopt outside the exact set / infeasible where exact is not / deadlines | %d / %d / %d | — |\n",
+  std::snprintf(line, sizeof line,
+                "| Ipopt outside the exact set / infeasible where exact is not / deadlines | %d / "
+                "%d / %d | — |\n",
                 t.ipopt_outside, t.ipopt_missed, t.deadlines);
   md << line;
-  md << "\nPlanning time (reach + X_C + solve), this machine:\n\n| | mean | median | p99 | max |\n|---|---|---|---|---|\n";
-  for (const auto& [name, s] : {std::pair{"exact, per subproblem [µs]", t.exact_sub}, std::pair{"exact, per K̄h (10 in sequence) [µs]", t.exact_kh},
-                                std::pair{"Ipopt, per subproblem [µs]", t.ipopt_sub}, std::pair{"Ipopt, per K̄h [µs]", t.ipopt_kh}}) {
+  md << "\nPlanning time (reach + X_C + solve), this machine:\n\n| | mean | median | p99 | max "
+        "|\n|---|---|---|---|---|\n";
+  for (const auto& [name, s] : {std::pair{"exact, per subproblem [µs]", t.exact_sub},
+                                std::pair{"exact, per K̄h (10 in sequence) [µs]", t.exact_kh},
+                                std::pair{"Ipopt, per subproblem [µs]", t.ipopt_sub},
+                                std::pair{"Ipopt, per K̄h [µs]", t.ipopt_kh}}) {
     if (s.count == 0) {
       md << "| " << name << " | not run | | | |\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f | %.0f |\n", name, s.mean, s.median, s.p99, s.max);
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f | %.0f |\n", name, s.mean, s.median,
+                  s.p99, s.max);
     md << line;
   }
-  md << "\nTrials that did not recover (step length, K̄h, k_p*, k_h, cause and why; only fell_planned is unsound):\n\n";
+  md << "\nTrials that did not recover (step length, K̄h, k_p*, k_h, cause and why; only "
+        "fell_planned is unsound):\n\n";
   for (const KhResult& r : result.k_h) {
     for (const Trial& tr : r.trials) {
       if (tr.trip_rtd_recovered) continue;
-      std::snprintf(line, sizeof line, "- %.4f m, [%.1f, %.1f], k_p* %.3f: k_h %.3f%s — %s: %s\n", r.step_length,
-                    r.k_h.lo, r.k_h.hi, r.k_p, tr.k_h, tr.audit ? " (audit)" : "", std::string(ToString(tr.cause)).c_str(),
-                    tr.failure.c_str());
+      std::snprintf(line, sizeof line, "- %.4f m, [%.1f, %.1f], k_p* %.3f: k_h %.3f%s — %s: %s\n",
+                    r.step_length, r.k_h.lo, r.k_h.hi, r.k_p, tr.k_h, tr.audit ? " (audit)" : "",
+                    std::string(ToString(tr.cause)).c_str(), tr.failure.c_str());
       md << line;
     }
   }

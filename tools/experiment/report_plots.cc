@@ -54,24 +54,31 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
     WritePolygon(t, in.target->target.vertices);
     for (int ip = 0; ip < settings.subintervals; ++ip) {
       const reach::HeelStrikeSet set =
-          *reach.Compose(pick->step, in.fit->onset_state.q, pick->k_h, reach::UniformSubinterval(ip, settings.subintervals));
+          *reach.Compose(pick->step, in.fit->onset_state.q, pick->k_h,
+                         reach::UniformSubinterval(ip, settings.subintervals));
       WritePolygon(u, reach::Vertices2d(reach::ToZonotope(set.xr)));
       u << "\n";
       if (ip == pick->k_p_index) {
         const double kappa = set.k_p.Factor(pick->k_p);
-        WritePolygon(c, reach::Vertices2d(reach::ToZonotope(reach::SliceAtPoint(set.xr, reach::kProsthesisFactor, kappa))));
+        WritePolygon(c, reach::Vertices2d(reach::ToZonotope(
+                            reach::SliceAtPoint(set.xr, reach::kProsthesisFactor, kappa))));
       }
     }
   }
   char title[160];
-  std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f", pick->step_length,
-                pick->k_h.lo, pick->k_h.hi, pick->k_p);
-  const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) + "; target=" + simulate::GnuplotQuote(target.string()) +
-                           "; union=" + simulate::GnuplotQuote(uni.string()) + "; chosen=" + simulate::GnuplotQuote(chosen.string()) +
-                           "; outfile=" + simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
+  std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f",
+                pick->step_length, pick->k_h.lo, pick->k_h.hi, pick->k_p);
+  const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) +
+                           "; target=" + simulate::GnuplotQuote(target.string()) +
+                           "; union=" + simulate::GnuplotQuote(uni.string()) +
+                           "; chosen=" + simulate::GnuplotQuote(chosen.string()) + "; outfile=" +
+                           simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
                            "; plottitle=" + simulate::GnuplotQuote(title);
-  if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, plot_dir / "reachable_sets.gp", plots / "gnuplot.log"); !ran) {
-    std::printf("    warning: fig2b_reachable_sets.png not drawn: %s\n", ran.error().message.c_str());
+  if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, plot_dir / "reachable_sets.gp",
+                                                    plots / "gnuplot.log");
+      !ran) {
+    std::printf("    warning: fig2b_reachable_sets.png not drawn: %s\n",
+                ran.error().message.c_str());
   }
 
   // Fig. 3: the middle of K̄h, TRIP-RTD against the nominal knee.
@@ -82,14 +89,16 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   for (const auto& [name, spec] :
        {std::pair{"fig3_trip_rtd", TripRtdStumble(in, k_h, pick->k_h.mid(), pick->k_p)},
         std::pair{"fig3_nominal", stumble::StumbleSpec::Nominal(k_h)}}) {
-    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, *in.gait, in.toe_catch, spec, run);
+    const stumble::StumbleOutcome o =
+        stumble::SimulateStumble(model, *in.gait, in.toe_catch, spec, run);
     const std::filesystem::path sub = plots / name;
     std::filesystem::create_directories(sub);
     (void)simulate::WriteTrajectoryCsv(sub / "trajectory.csv", model, o.result);
     simulate::PlotOptions options;
     options.plot_dir = plot_dir;
     options.strobe_interval = 0.05;
-    for (const simulate::PlotFailure& f : simulate::MakePlots(model, o.result, sub, options).failures) {
+    for (const simulate::PlotFailure& f :
+         simulate::MakePlots(model, o.result, sub, options).failures) {
       std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
     }
     std::printf("  %s: %s\n", name, o.recovered ? "recovered" : o.failure.c_str());

@@ -14,9 +14,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "triprtd/biped/params.h"
 #include "triprtd/config/biped_params.h"
 #include "triprtd/config/offline_config.h"
-#include "triprtd/biped/params.h"
 #include "triprtd/stumble/stumble_io.h"
 
 namespace {
@@ -29,7 +29,8 @@ struct Row {
   double pitch_median = 0;                 // trunk q_h1 at release − at onset [rad]
   int recovered = 0, nominal = 0, trials = 0;
   int feasible = 0, subintervals = 0;
-  int experiment_trials = 0, nominal_trials_recovered = 0;  // the experiment's sampled trials, nominal knee
+  int experiment_trials = 0,
+      nominal_trials_recovered = 0;  // the experiment's sampled trials, nominal knee
   double certified_over_oracle = 0;
   int oracle = 0;
   std::string no_experiment;  // why there is no experiment report (e.g. no target sets)
@@ -50,7 +51,8 @@ std::string Measure(const config::OfflineConfig& config, const biped::BipedModel
   }
   row->name = spec.substr(0, eq);
   const auto it = config.scenarios.find(row->name);
-  if (it == config.scenarios.end()) return "--scenario: '" + row->name + "' is not one of the config's";
+  if (it == config.scenarios.end())
+    return "--scenario: '" + row->name + "' is not one of the config's";
   row->catch_model = stumble::ToString(it->second.shortest.catch_model);
   row->physics = it->second.strict_contact ? "strict" : "bilateral stance, no impulse checks";
   const std::filesystem::path bundle = spec.substr(eq + 1, colon - eq - 1);
@@ -69,7 +71,8 @@ std::string Measure(const config::OfflineConfig& config, const biped::BipedModel
       double drift = 0.0, pitch = 0.0;
       for (const biped::Sample& s : o.result.samples) {
         if (s.t < o.times.onset || s.t > o.times.release) continue;
-        drift = std::max(drift, std::abs(model.Position(biped::Point::kSwingFoot, s.x.q, true).x() - x0));
+        drift = std::max(drift,
+                         std::abs(model.Position(biped::Point::kSwingFoot, s.x.q, true).x() - x0));
         pitch = s.x.q[biped::kTorso] - o.onset_state.q[biped::kTorso];
       }
       drifts.push_back(drift);
@@ -103,8 +106,9 @@ std::string Measure(const config::OfflineConfig& config, const biped::BipedModel
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"TRIP-RTD catch scenarios side by side: catch drift, library recoveries, nominal "
-               "success, feasible K̄h, certified / oracle."};
+  CLI::App app{
+      "TRIP-RTD catch scenarios side by side: catch drift, library recoveries, nominal "
+      "success, feasible K̄h, certified / oracle."};
   std::string config_file = "deploy/config/offline.yaml", out_file = "out/report/scenarios.md";
   std::vector<std::string> specs;
   app.add_option("--config", config_file, "Offline pipeline config (YAML) with stumbles.scenarios")
@@ -123,7 +127,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "triprtd_scenarios: %s\n", config.error().message.c_str());
     return 2;
   }
-  Result<biped::BipedParams> params = config::LoadBipedParams(config->params_file, config->parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(config->params_file, config->parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_scenarios: %s\n", params.error().message.c_str());
     return 2;
@@ -144,14 +149,18 @@ int main(int argc, char** argv) {
   out << "## Catch scenarios on the same gaits\n\n"
       << "Each scenario's own library, fits, target sets, reachable sets and in-process "
          "experiment (deploy/config/offline.yaml, stumbles.scenarios; the bundle's is `"
-      << config->scenario << "`). Catch drift: how far the caught toe moved in x from onset to "
+      << config->scenario
+      << "`). Catch drift: how far the caught toe moved in x from onset to "
          "release, over the library's trials; pitch: the trunk's q_h1 at release minus at onset "
          "(negative is forward).\n\n"
-      << "| scenario | catch | contact physics | catch drift, median / max [mm] | trunk pitch over the catch, median [rad] | library recoveries | nominal knee on the library's stumbles | feasible K̄h | nominal knee on the experiment's trials | certified / oracle |\n"
+      << "| scenario | catch | contact physics | catch drift, median / max [mm] | trunk pitch over "
+         "the catch, median [rad] | library recoveries | nominal knee on the library's stumbles | "
+         "feasible K̄h | nominal knee on the experiment's trials | certified / oracle |\n"
       << "|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (const Row& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %.3g / %.3g | %+.3f | %d / %d | %d / %d (%.0f %%) | ",
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %s | %.3g / %.3g | %+.3f | %d / %d | %d / %d (%.0f %%) | ",
                   r.name.c_str(), r.catch_model.c_str(), r.physics.c_str(), 1e3 * r.drift_median,
                   1e3 * r.drift_max, r.pitch_median, r.recovered, r.trials, r.nominal, r.trials,
                   r.trials ? 100.0 * r.nominal / r.trials : 0.0);
@@ -160,10 +169,11 @@ int main(int argc, char** argv) {
       out << r.no_experiment << " | — | — |\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "%d / %d | %d / %d (%.0f %%) | %d; %.2f |\n", r.feasible,
-                  r.subintervals, r.nominal_trials_recovered, r.experiment_trials,
-                  r.experiment_trials ? 100.0 * r.nominal_trials_recovered / r.experiment_trials : 0.0,
-                  r.oracle, r.certified_over_oracle);
+    std::snprintf(
+        line, sizeof line, "%d / %d | %d / %d (%.0f %%) | %d; %.2f |\n", r.feasible, r.subintervals,
+        r.nominal_trials_recovered, r.experiment_trials,
+        r.experiment_trials ? 100.0 * r.nominal_trials_recovered / r.experiment_trials : 0.0,
+        r.oracle, r.certified_over_oracle);
     out << line;
   }
   out << "\nThe paper: 71 / 100 feasible K̄h, nominal knee 0 % (its simulator never checks ground "

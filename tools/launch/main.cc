@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   for (int s : {SIGINT, SIGTERM, SIGCHLD}) sigaddset(&mask, s);
   sigprocmask(SIG_BLOCK, &mask, nullptr);
 
-  CLI::App app{"TRIP-RTD launcher: starts every service of a system file, watches them, stops them cleanly"};
+  CLI::App app{
+      "TRIP-RTD launcher: starts every service of a system file, watches them, stops them cleanly"};
   std::string file;
   std::optional<std::uint32_t> domain;
   std::vector<std::string> bin_dirs;
@@ -35,24 +36,34 @@ int main(int argc, char** argv) {
   int settle_ms = 0, stop_timeout_ms = 5000;
   LaunchOptions options;
   bool dry_run = false;
-  app.add_option("system", file, "System file (YAML), e.g. deploy/system/loopback.yaml")->required();
-  app.add_option("--domain", domain, "DDS domain for every service (replaces the file's)")->check(CLI::Range(0u, 232u));
+  app.add_option("system", file, "System file (YAML), e.g. deploy/system/loopback.yaml")
+      ->required();
+  app.add_option("--domain", domain, "DDS domain for every service (replaces the file's)")
+      ->check(CLI::Range(0u, 232u));
   std::optional<std::string> bundle, config_file;
   app.add_option("--bundle", bundle, "Artifact bundle for every service (replaces the file's)");
   app.add_option("--config", config_file, "Offline config for every service (replaces the file's)");
   app.add_option("--bin-dir", bin_dirs,
                  "Folder searched for service binaries before $PATH (repeatable; default: every "
                  "folder of " TRIPRTD_BUILD_DIR "/services and " TRIPRTD_BUILD_DIR "/tools)");
-  app.add_option("--on-failure", on_failure, "When a service exits unexpectedly: stop everything, or keep the rest")
-      ->check(CLI::IsMember({"stop", "keep"}))->capture_default_str();
-  app.add_option("--settle-ms", settle_ms, "Wait after the services before starting the driver [ms]")
-      ->check(CLI::Range(0, 600000))->capture_default_str();
+  app.add_option("--on-failure", on_failure,
+                 "When a service exits unexpectedly: stop everything, or keep the rest")
+      ->check(CLI::IsMember({"stop", "keep"}))
+      ->capture_default_str();
+  app.add_option("--settle-ms", settle_ms,
+                 "Wait after the services before starting the driver [ms]")
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   app.add_option("--stop-timeout-ms", stop_timeout_ms, "SIGTERM → SIGKILL grace [ms]")
-      ->check(CLI::Range(0, 600000))->capture_default_str();
-  app.add_option("--status-file", options.status_file, "Write where each process runs (JSON), kept up to date");
-  app.add_option("--log-dir", options.log_dir, "Send each process's stdout/stderr to <dir>/<instance>.log")
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
+  app.add_option("--status-file", options.status_file,
+                 "Write where each process runs (JSON), kept up to date");
+  app.add_option("--log-dir", options.log_dir,
+                 "Send each process's stdout/stderr to <dir>/<instance>.log")
       ->check(CLI::ExistingDirectory);
-  app.add_flag("--dry-run", dry_run, "Validate the file and print the command lines; start nothing");
+  app.add_flag("--dry-run", dry_run,
+               "Validate the file and print the command lines; start nothing");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -84,7 +95,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  options.on_failure = on_failure == "keep" ? LaunchOptions::OnFailure::kKeep : LaunchOptions::OnFailure::kStop;
+  options.on_failure =
+      on_failure == "keep" ? LaunchOptions::OnFailure::kKeep : LaunchOptions::OnFailure::kStop;
   options.settle = std::chrono::milliseconds(settle_ms);
   options.stop_timeout = std::chrono::milliseconds(stop_timeout_ms);
   return RunSystem(*config, processes, options);

@@ -54,7 +54,8 @@ std::vector<std::string> RemoveAbandonedSegments(const std::set<std::string>& lo
     const std::string segment = lock.substr(0, lock.size() - 3);
     RemoveIfPresent(segment, &removed);
     RemoveIfPresent(lock, &removed);
-    if (segment.starts_with("fastrtps_port")) RemoveIfPresent("sem." + segment + "_mutex", &removed);
+    if (segment.starts_with("fastrtps_port"))
+      RemoveIfPresent("sem." + segment + "_mutex", &removed);
   }
   return removed;
 }

@@ -48,7 +48,8 @@ std::string Describe(const ProcessRecord& p) {
     case ProcessRecord::State::kNotStarted: return "not started";
     case ProcessRecord::State::kRunning: return "running";
     case ProcessRecord::State::kExited:
-      return p.signal != 0 ? "signal " + SignalName(p.signal) : "exit " + std::to_string(p.exit_code);
+      return p.signal != 0 ? "signal " + SignalName(p.signal)
+                           : "exit " + std::to_string(p.exit_code);
   }
   return "?";
 }
@@ -60,13 +61,14 @@ std::string Table(const std::vector<ProcessRecord>& processes) {
   for (const ProcessRecord& p : processes) width = std::max(width, p.spec.instance.size());
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "  %-*s %8s  %-14s %-16s %s\n", static_cast<int>(width), "INSTANCE", "PID",
-                "NETNS", "HOST", "COMMAND");
+  std::snprintf(line, sizeof line, "  %-*s %8s  %-14s %-16s %s\n", static_cast<int>(width),
+                "INSTANCE", "PID", "NETNS", "HOST", "COMMAND");
   out << line;
   for (const ProcessRecord& p : processes) {
     if (p.state == ProcessRecord::State::kNotStarted) continue;
-    std::snprintf(line, sizeof line, "  %-*s %8d  %-14s %-16s ", static_cast<int>(width), p.spec.instance.c_str(),
-                  static_cast<int>(p.pid), p.spec.netns.empty() ? "-" : p.spec.netns.c_str(), p.host.c_str());
+    std::snprintf(line, sizeof line, "  %-*s %8d  %-14s %-16s ", static_cast<int>(width),
+                  p.spec.instance.c_str(), static_cast<int>(p.pid),
+                  p.spec.netns.empty() ? "-" : p.spec.netns.c_str(), p.host.c_str());
     out << line << Join(p.spec.argv) << (p.spec.driver ? "   [driver]" : "") << "\n";
   }
   return out.str();
@@ -129,7 +131,9 @@ void WriteStatusFile(const std::filesystem::path& file, const nlohmann::json& js
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) std::fprintf(stderr, "triprtd_launch: cannot write %s: %s\n", file.c_str(), ec.message().c_str());
+  if (ec)
+    std::fprintf(stderr, "triprtd_launch: cannot write %s: %s\n", file.c_str(),
+                 ec.message().c_str());
 }
 
 }  // namespace triprtd::launch

@@ -19,15 +19,15 @@ namespace triprtd::launch {
 /// One started (or about to be started) process and what became of it.
 struct ProcessRecord {
   ProcessSpec spec;
-  pid_t pid = -1;          ///< also its process group id
+  pid_t pid = -1;  ///< also its process group id
   std::string host;
   enum class State { kNotStarted, kRunning, kExited } state = State::kNotStarted;
-  int exit_code = -1;      ///< when it exited normally
-  int signal = 0;          ///< when a signal ended it
-  bool term_sent = false;  ///< the launcher asked it to stop
-  bool killed = false;     ///< the launcher had to SIGKILL it
-  std::set<std::string> shm_locks;        ///< Fast DDS lock files it was seen holding
-  std::vector<std::string> shm_removed;   ///< what the launcher removed after its death
+  int exit_code = -1;                    ///< when it exited normally
+  int signal = 0;                        ///< when a signal ended it
+  bool term_sent = false;                ///< the launcher asked it to stop
+  bool killed = false;                   ///< the launcher had to SIGKILL it
+  std::set<std::string> shm_locks;       ///< Fast DDS lock files it was seen holding
+  std::vector<std::string> shm_removed;  ///< what the launcher removed after its death
 };
 
 /// "exit 3", "signal SIGKILL", "running", "not started".

@@ -24,11 +24,15 @@ using Clock = std::chrono::steady_clock;
 using State = ProcessRecord::State;
 
 constexpr auto kPollPeriod = std::chrono::milliseconds(200);  // SHM lock snapshots, settle timer
-constexpr auto kKillWait = std::chrono::seconds(3);          // SIGKILL → gone
+constexpr auto kKillWait = std::chrono::seconds(3);           // SIGKILL → gone
 
-void Say(const std::string& message) { std::fprintf(stderr, "triprtd_launch: %s\n", message.c_str()); }
+void Say(const std::string& message) {
+  std::fprintf(stderr, "triprtd_launch: %s\n", message.c_str());
+}
 
-std::string Who(const ProcessRecord& p) { return p.spec.instance + " (pid " + std::to_string(p.pid) + ")"; }
+std::string Who(const ProcessRecord& p) {
+  return p.spec.instance + " (pid " + std::to_string(p.pid) + ")";
+}
 
 // Ended the way a stop request should end a process: exit 0, or our SIGTERM (by default
 // action, or a handler that exits 128 + 15 as shells do).
@@ -39,7 +43,8 @@ bool StoppedCleanly(const ProcessRecord& p) {
 
 class Supervisor {
  public:
-  Supervisor(const SystemConfig& config, const std::vector<ProcessSpec>& specs, const LaunchOptions& options)
+  Supervisor(const SystemConfig& config, const std::vector<ProcessSpec>& specs,
+             const LaunchOptions& options)
       : config_(config), options_(options) {
     char host[256] = {};
     gethostname(host, sizeof host - 1);
@@ -95,7 +100,8 @@ bool Supervisor::Start(ProcessRecord* p) {
   }
   const int null_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
   int error_pipe[2];
-  if (pipe2(error_pipe, O_CLOEXEC) != 0) return Say(std::string("pipe: ") + std::strerror(errno)), false;
+  if (pipe2(error_pipe, O_CLOEXEC) != 0)
+    return Say(std::string("pipe: ") + std::strerror(errno)), false;
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
@@ -149,7 +155,8 @@ std::vector<ProcessRecord*> Supervisor::Reap() {
   for (ProcessRecord& p : processes_) {
     if (p.state != State::kRunning) continue;
     siginfo_t info{};
-    if (waitid(P_PID, static_cast<id_t>(p.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != p.pid) {
+    if (waitid(P_PID, static_cast<id_t>(p.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+        info.si_pid != p.pid) {
       continue;
     }
     p.state = State::kExited;
@@ -175,7 +182,8 @@ Supervisor::Event Supervisor::Watch(std::optional<Clock::time_point> until) {
   for (;;) {
     auto wait = kPollPeriod;
     if (until) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(*until - Clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(*until - Clock::now());
       if (left.count() <= 0) return Event::kTimeout;
       wait = std::min(wait, left);
     }
@@ -185,7 +193,8 @@ Supervisor::Event Supervisor::Watch(std::optional<Clock::time_point> until) {
       bool stop = false;
       while (read(signal_fd_, &info, sizeof info) == sizeof info) {
         if (info.ssi_signo == SIGINT || info.ssi_signo == SIGTERM) {
-          Say(std::string("got ") + (info.ssi_signo == SIGINT ? "SIGINT" : "SIGTERM") + ": stopping");
+          Say(std::string("got ") + (info.ssi_signo == SIGINT ? "SIGINT" : "SIGTERM") +
+              ": stopping");
           stop = true;
         }
       }
@@ -202,7 +211,8 @@ Supervisor::Event Supervisor::Watch(std::optional<Clock::time_point> until) {
       ++failures_;
       Say("service " + Who(*p) + " exited unexpectedly: " + Describe(*p));
     }
-    if (!exited.empty() && options_.on_failure == LaunchOptions::OnFailure::kStop) return Event::kFailure;
+    if (!exited.empty() && options_.on_failure == LaunchOptions::OnFailure::kStop)
+      return Event::kFailure;
     if (!AnyRunning(false)) return Event::kNothingLeft;
   }
 }
@@ -220,8 +230,13 @@ bool Supervisor::Stop() {
   bool hurry = false;
   while (AnyRunning(false) && !hurry && Clock::now() < deadline) {
     pollfd fd{signal_fd_, POLLIN, 0};
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-    if (poll(&fd, 1, static_cast<int>(std::min<std::chrono::milliseconds>(left, std::chrono::milliseconds(50)).count())) > 0) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (poll(
+            &fd, 1,
+            static_cast<int>(
+                std::min<std::chrono::milliseconds>(left, std::chrono::milliseconds(50)).count())) >
+        0) {
       signalfd_siginfo info{};
       while (read(signal_fd_, &info, sizeof info) == sizeof info) {
         if (info.ssi_signo == SIGINT || info.ssi_signo == SIGTERM) hurry = true;  // a second ^C
@@ -233,8 +248,10 @@ bool Supervisor::Stop() {
   for (ProcessRecord& p : processes_) {
     if (p.state != State::kRunning) continue;
     p.killed = true;
-    Say(Who(p) + (hurry ? " still running at the second stop request" : " did not stop within " +
-                  std::to_string(options_.stop_timeout.count()) + " ms") + ": SIGKILL");
+    Say(Who(p) +
+        (hurry ? " still running at the second stop request"
+               : " did not stop within " + std::to_string(options_.stop_timeout.count()) + " ms") +
+        ": SIGKILL");
   }
   // Leftover group members (children of a leader that is gone) get SIGKILL as well.
   for (ProcessRecord& p : processes_) {
@@ -292,7 +309,8 @@ int Supervisor::Run() {
 
   Event event = Event::kTimeout;
   if (options_.settle.count() > 0) event = Watch(Clock::now() + options_.settle);
-  ProcessRecord* driver = !processes_.empty() && processes_.back().spec.driver ? &processes_.back() : nullptr;
+  ProcessRecord* driver =
+      !processes_.empty() && processes_.back().spec.driver ? &processes_.back() : nullptr;
   if (event == Event::kTimeout && driver != nullptr) {
     if (!Start(driver)) {
       Stop();
@@ -304,7 +322,8 @@ int Supervisor::Run() {
   }
   if (event == Event::kTimeout) event = Watch(std::nullopt);
   const bool clean = Stop();
-  if (event == Event::kDriverExited && ShellStatus(*driver) != 0) return Finish(ShellStatus(*driver));
+  if (event == Event::kDriverExited && ShellStatus(*driver) != 0)
+    return Finish(ShellStatus(*driver));
   if (event == Event::kFailure || event == Event::kNothingLeft || failures_ > 0 || !clean) {
     return Finish(kExitFailed);
   }
@@ -313,7 +332,8 @@ int Supervisor::Run() {
 
 }  // namespace
 
-int RunSystem(const SystemConfig& config, const std::vector<ProcessSpec>& processes, const LaunchOptions& options) {
+int RunSystem(const SystemConfig& config, const std::vector<ProcessSpec>& processes,
+              const LaunchOptions& options) {
   return Supervisor(config, processes, options).Run();
 }
 

@@ -27,6 +27,7 @@ inline constexpr int kExitFailed = 1;  ///< a process failed, would not start, o
 /// Returns the launcher's exit code: the driver's when it ran to its end and ended nonzero,
 /// else kExitClean if every process stopped cleanly, else kExitFailed.
 /// SIGINT, SIGTERM and SIGCHLD must be blocked in the calling thread (and every other).
-int RunSystem(const SystemConfig& config, const std::vector<ProcessSpec>& processes, const LaunchOptions& options);
+int RunSystem(const SystemConfig& config, const std::vector<ProcessSpec>& processes,
+              const LaunchOptions& options);
 
 }  // namespace triprtd::launch

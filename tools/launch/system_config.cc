@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 using config::ConfigError;
 using config::ConfigNode;
 
-constexpr std::uint32_t kMaxDomainId = 232;  // RTPS ports 7400 + 250·domain + … fit 16 bits
+constexpr std::uint32_t kMaxDomainId = 232;      // RTPS ports 7400 + 250·domain + … fit 16 bits
 constexpr const char* kNetnsDir = "/run/netns";  // where `ip netns add` puts its names
 
 // "${VAR}" and "${VAR:-default}" from the environment, so one file serves runs whose
@@ -45,7 +45,8 @@ std::string ExpandEnv(const ConfigNode& node, std::string_view key, const std::s
     } else if (fallback) {
       out += *fallback;
     } else {
-      node.Throw(key, "environment variable " + name + " is not set (write ${" + name + ":-default})");
+      node.Throw(key,
+                 "environment variable " + name + " is not set (write ${" + name + ":-default})");
     }
     at = close + 1;
   }
@@ -57,7 +58,8 @@ std::string String(const ConfigNode& node, std::string_view key, std::string fal
 }
 
 std::vector<std::string> Strings(const ConfigNode& node, std::string_view key) {
-  std::vector<std::string> out = node.GetStringsOr(key, "quote \"{i}\": unquoted braces are a YAML mapping");
+  std::vector<std::string> out =
+      node.GetStringsOr(key, "quote \"{i}\": unquoted braces are a YAML mapping");
   for (std::string& s : out) s = ExpandEnv(node, key, s);
   return out;
 }
@@ -66,7 +68,8 @@ std::string ExistingFile(const ConfigNode& node, std::string_view key, const std
   std::error_code ec;
   const fs::path absolute = fs::absolute(path, ec);
   if (!fs::is_regular_file(absolute, ec)) {
-    node.Throw(key, "file not found: " + absolute.string() + (node.Has(key) ? "" : " (the default; set it here)"));
+    node.Throw(key, "file not found: " + absolute.string() +
+                        (node.Has(key) ? "" : " (the default; set it here)"));
   }
   return absolute.lexically_normal().string();
 }
@@ -80,7 +83,8 @@ bool IsExecutable(const fs::path& path) {
 std::optional<fs::path> FindExecutable(const std::string& name, std::vector<fs::path> dirs) {
   if (const char* path = std::getenv("PATH"); path != nullptr) {
     std::istringstream parts(path);
-    for (std::string dir; std::getline(parts, dir, ':');) dirs.emplace_back(dir.empty() ? "." : dir);
+    for (std::string dir; std::getline(parts, dir, ':');)
+      dirs.emplace_back(dir.empty() ? "." : dir);
   }
   for (const fs::path& dir : dirs) {
     if (IsExecutable(dir / name)) return fs::absolute(dir / name).lexically_normal();
@@ -88,11 +92,13 @@ std::optional<fs::path> FindExecutable(const std::string& name, std::vector<fs::
   return std::nullopt;
 }
 
-fs::path ResolveBinary(const ConfigNode& node, const std::string& binary, const LoadOptions& options) {
+fs::path ResolveBinary(const ConfigNode& node, const std::string& binary,
+                       const LoadOptions& options) {
   if (binary.empty()) node.Throw("binary", "must not be empty");
   if (binary.find('/') != std::string::npos) {
     const fs::path absolute = fs::absolute(binary).lexically_normal();
-    if (!IsExecutable(absolute)) node.Throw("binary", "not an executable file: " + absolute.string());
+    if (!IsExecutable(absolute))
+      node.Throw("binary", "not an executable file: " + absolute.string());
     return absolute;
   }
   if (std::optional<fs::path> found = FindExecutable(binary, options.bin_dirs)) return *found;
@@ -118,23 +124,25 @@ void CheckProfileDefined(const ConfigNode& node, std::string_view key, const std
 }
 
 std::string Substitute(std::string text, int index, int count) {
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"{i}", std::to_string(index)},
-                                 std::pair<std::string, std::string>{"{n}", std::to_string(count)}}) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"{i}", std::to_string(index)},
+        std::pair<std::string, std::string>{"{n}", std::to_string(count)}}) {
+    for (std::size_t at = text.find(from); at != std::string::npos;
+         at = text.find(from, at + to.size())) {
       text.replace(at, from.size(), to);
     }
   }
   return text;
 }
 
-ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, const LoadOptions& options,
-                         bool driver) {
+ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system,
+                         const LoadOptions& options, bool driver) {
   if (driver) {
-    node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile", "bundle_flags",
-                            "domain_offset"});
+    node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile",
+                            "bundle_flags", "domain_offset"});
   } else {
-    node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile", "bundle_flags",
-                            "domain_offset"});
+    node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile",
+                            "bundle_flags", "domain_offset"});
   }
   ServiceSpec s;
   s.name = node.GetString("name");
@@ -150,15 +158,19 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, con
   s.bundle_flags = node.GetBoolOr("bundle_flags", true);
   // A second domain splits the system, e.g. the workers behind a fault-injecting bridge.
   s.domain_offset = node.GetIntOr("domain_offset", 0);
-  if (s.domain_offset < 0 || system.domain + static_cast<std::uint32_t>(s.domain_offset) > kMaxDomainId) {
-    node.Throw("domain_offset", "domain " + std::to_string(system.domain) + " + " + std::to_string(s.domain_offset) +
-                                    " must be in [0, " + std::to_string(kMaxDomainId) + "]");
+  if (s.domain_offset < 0 ||
+      system.domain + static_cast<std::uint32_t>(s.domain_offset) > kMaxDomainId) {
+    node.Throw("domain_offset", "domain " + std::to_string(system.domain) + " + " +
+                                    std::to_string(s.domain_offset) + " must be in [0, " +
+                                    std::to_string(kMaxDomainId) + "]");
   }
   s.netns = String(node, "netns", "");
   if (!s.netns.empty()) {
     // sbin is not on every PATH (ctest's, sudo's); iproute2 lives there.
     const std::optional<fs::path> ip = FindExecutable("ip", {"/usr/sbin", "/sbin"});
-    if (!ip) node.Throw("netns", "needs the 'ip' command (iproute2), not found in /usr/sbin, /sbin or $PATH");
+    if (!ip)
+      node.Throw("netns",
+                 "needs the 'ip' command (iproute2), not found in /usr/sbin, /sbin or $PATH");
     s.ip_command = *ip;
     std::error_code ec;
     if (!fs::exists(fs::path(kNetnsDir) / s.netns, ec)) {
@@ -169,7 +181,8 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system, con
   // {i} and {n} as in args: a file per instance, e.g. each worker's DDS Security identity
   // (deploy/security). Every instance's file must exist and define the profile.
   for (const std::string& file : Strings(node, "extra_profiles")) {
-    for (int i = 0; i < s.count; ++i) (void)ExistingFile(node, "extra_profiles", Substitute(file, i, s.count));
+    for (int i = 0; i < s.count; ++i)
+      (void)ExistingFile(node, "extra_profiles", Substitute(file, i, s.count));
     s.extra_profiles.push_back(fs::absolute(file).lexically_normal().string());
   }
   s.profile = String(node, "profile", "");
@@ -193,8 +206,9 @@ ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool 
   if (!s.netns.empty()) p.argv = {s.ip_command.string(), "netns", "exec", s.netns};
   p.argv.push_back(s.binary.string());
   for (const std::string& arg : s.args) p.argv.push_back(Substitute(arg, index, s.count));
-  p.argv.insert(p.argv.end(), {"--profiles", c.profiles, "--profile", s.profile, "--domain",
-                                 std::to_string(c.domain + static_cast<std::uint32_t>(s.domain_offset))});
+  p.argv.insert(p.argv.end(),
+                {"--profiles", c.profiles, "--profile", s.profile, "--domain",
+                 std::to_string(c.domain + static_cast<std::uint32_t>(s.domain_offset))});
   if (s.bundle_flags) p.argv.insert(p.argv.end(), {"--bundle", c.bundle, "--config", c.config});
   p.argv.insert(p.argv.end(), {"--instance", p.instance});
   for (const std::string& file : s.extra_profiles) {
@@ -212,27 +226,35 @@ Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& o
   return config::ParseConfig([&]() -> SystemConfig {
     SystemConfig c;
     c.file = file;
-    if (!root->IsMap()) throw ConfigError(file.string() + ": expected a mapping with a services list");
-    root->RejectUnknownKeys({"domain", "profiles", "profile", "bundle", "config", "services", "driver"});
+    if (!root->IsMap())
+      throw ConfigError(file.string() + ": expected a mapping with a services list");
+    root->RejectUnknownKeys(
+        {"domain", "profiles", "profile", "bundle", "config", "services", "driver"});
     if (options.domain) {
       c.domain = *options.domain;
     } else {
       const int domain = root->GetInt("domain");
       if (domain < 0 || domain > static_cast<int>(kMaxDomainId)) {
-        root->Throw("domain", "must be in [0, " + std::to_string(kMaxDomainId) + "], got " + std::to_string(domain));
+        root->Throw("domain", "must be in [0, " + std::to_string(kMaxDomainId) + "], got " +
+                                  std::to_string(domain));
       }
       c.domain = static_cast<std::uint32_t>(domain);
     }
-    c.profiles = ExistingFile(*root, "profiles", String(*root, "profiles", options.default_profiles.string()));
+    c.profiles = ExistingFile(*root, "profiles",
+                              String(*root, "profiles", options.default_profiles.string()));
     c.profile = String(*root, "profile", "loopback_udp");
-    c.bundle = fs::absolute(options.bundle ? *options.bundle : String(*root, "bundle", "out/bundle"))
-                   .lexically_normal().string();
+    c.bundle =
+        fs::absolute(options.bundle ? *options.bundle : String(*root, "bundle", "out/bundle"))
+            .lexically_normal()
+            .string();
     std::error_code ec;
     if (!fs::is_directory(c.bundle, ec)) {
-      root->Throw("bundle", "not a directory: " + c.bundle + " (build it with triprtd_offline, or --bundle)");
+      root->Throw("bundle",
+                  "not a directory: " + c.bundle + " (build it with triprtd_offline, or --bundle)");
     }
-    c.config = ExistingFile(*root, "config",
-                            options.config ? *options.config : String(*root, "config", "deploy/config/offline.yaml"));
+    c.config = ExistingFile(
+        *root, "config",
+        options.config ? *options.config : String(*root, "config", "deploy/config/offline.yaml"));
 
     const ConfigNode list = root->Child("services");
     if (list.Size() == 0) list.Throw("", "expected a non-empty list");
@@ -241,13 +263,15 @@ Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& o
       const ConfigNode entry = list.Entry(i);
       if (!entry.IsMap()) entry.Throw("", "expected a mapping with name and binary");
       ServiceSpec s = ParseService(entry, c, options, false);
-      if (!names.insert(s.name).second) entry.Throw("name", "duplicate service name '" + s.name + "'");
+      if (!names.insert(s.name).second)
+        entry.Throw("name", "duplicate service name '" + s.name + "'");
       c.services.push_back(std::move(s));
     }
     if (std::optional<ConfigNode> driver = root->OptionalChild("driver")) {
       if (!driver->IsMap()) driver->Throw("", "expected a mapping with name and binary");
       ServiceSpec s = ParseService(*driver, c, options, true);
-      if (names.contains(s.name)) driver->Throw("name", "duplicate name '" + s.name + "' (also a service)");
+      if (names.contains(s.name))
+        driver->Throw("name", "duplicate name '" + s.name + "' (also a service)");
       c.driver = std::move(s);
     }
     return c;
@@ -270,7 +294,8 @@ std::vector<fs::path> DefaultBinDirs(const fs::path& build_dir) {
   // triprtd_simulator).
   for (const char* tree : {"services", "tools"}) {
     for (const auto& entry : fs::directory_iterator(build_dir / tree, ec)) {
-      if (entry.is_directory(ec) && entry.path().filename() != "CMakeFiles") dirs.push_back(entry.path());
+      if (entry.is_directory(ec) && entry.path().filename() != "CMakeFiles")
+        dirs.push_back(entry.path());
     }
   }
   std::sort(dirs.begin(), dirs.end());

@@ -17,15 +17,16 @@ namespace triprtd::launch {
 /// One `services:` entry (or the `driver:`), as written, with the binary resolved.
 struct ServiceSpec {
   std::string name;
-  std::filesystem::path binary;          ///< absolute, executable
-  int count = 1;                         ///< processes of this binary; {i} = 0..count-1
-  std::vector<std::string> args;         ///< before {i}/{n} substitution
-  std::string netns;                     ///< empty: the launcher's own namespace
-  std::filesystem::path ip_command;      ///< iproute2's `ip`, when netns is set
-  std::vector<std::string> extra_profiles;  ///< absolute paths before {i}/{n}, passed as --extra-profiles
-  std::string profile;                   ///< participant profile (the file's `profile` if not set)
-  bool bundle_flags = true;              ///< append --bundle/--config (services that load the bundle)
-  int domain_offset = 0;                 ///< this service's domain = the system's + offset
+  std::filesystem::path binary;      ///< absolute, executable
+  int count = 1;                     ///< processes of this binary; {i} = 0..count-1
+  std::vector<std::string> args;     ///< before {i}/{n} substitution
+  std::string netns;                 ///< empty: the launcher's own namespace
+  std::filesystem::path ip_command;  ///< iproute2's `ip`, when netns is set
+  std::vector<std::string>
+      extra_profiles;        ///< absolute paths before {i}/{n}, passed as --extra-profiles
+  std::string profile;       ///< participant profile (the file's `profile` if not set)
+  bool bundle_flags = true;  ///< append --bundle/--config (services that load the bundle)
+  int domain_offset = 0;     ///< this service's domain = the system's + offset
 };
 
 struct SystemConfig {
@@ -33,22 +34,24 @@ struct SystemConfig {
   std::uint32_t domain = 0;
   std::string profiles;  ///< absolute path of the profiles XML
   std::string profile;
-  std::string bundle;    ///< absolute
-  std::string config;    ///< absolute
-  std::vector<ServiceSpec> services;      ///< in start order
+  std::string bundle;                 ///< absolute
+  std::string config;                 ///< absolute
+  std::vector<ServiceSpec> services;  ///< in start order
   std::optional<ServiceSpec> driver;
 };
 
 struct LoadOptions {
-  std::optional<std::uint32_t> domain;         ///< --domain (0..232, checked by the CLI): replaces the file's
+  std::optional<std::uint32_t>
+      domain;  ///< --domain (0..232, checked by the CLI): replaces the file's
   std::optional<std::string> bundle, config;    ///< --bundle, --config: replace the file's
   std::vector<std::filesystem::path> bin_dirs;  ///< searched before PATH
-  std::filesystem::path default_profiles;      ///< when the file names none
+  std::filesystem::path default_profiles;       ///< when the file names none
 };
 
 /// Reads and validates `file`. Relative paths (files, binaries with a '/') are taken from the
 /// current directory and made absolute. Errors are one line "file:line: key: message".
-Result<SystemConfig> LoadSystemConfig(const std::filesystem::path& file, const LoadOptions& options);
+Result<SystemConfig> LoadSystemConfig(const std::filesystem::path& file,
+                                      const LoadOptions& options);
 
 /// One process to start: a service instance or the driver.
 struct ProcessSpec {

@@ -8,11 +8,11 @@
 #include "plot.h"
 #include "simulate_config.h"
 #include "trajectory_writer.h"
-#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/bundle/manifest.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/gait/gait_io.h"
 #include "triprtd/gait/gait_library.h"
 
@@ -66,7 +66,8 @@ void WriteReport(const std::filesystem::path& file, const std::vector<gait::Gait
   std::ofstream out(file);
   out << "# Gait library\n\n"
       << "| step length [m] | ok | Ipopt status | iterations | solve [s] | max violation | "
-         "spectral radius | one step from the gait: ‖P(x)−x‖ | step time [s] | max abs(u) [N·m] | min Fn [N] | "
+         "spectral radius | one step from the gait: ‖P(x)−x‖ | step time [s] | max abs(u) [N·m] | "
+         "min Fn [N] | "
          "±5 % perturbation after 50 steps |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
@@ -77,13 +78,14 @@ void WriteReport(const std::filesystem::path& file, const std::vector<gait::Gait
       out << line;
       continue;
     }
-    std::snprintf(line, sizeof line,
-                  "| %.4f | %s | %s | %d | %.2f | %.1e | %.3f | %.1e | %.3f | %.1f | %.0f | %.1e / %.1e |\n",
-                  e.step_length, e.ok ? "yes" : "NO", e.report.status.c_str(), e.report.iterations,
-                  e.report.wall_time, e.report.max_constraint_violation,
-                  e.analysis.spectral_radius, e.analysis.gait_step_residual, e.gait.step_time,
-                  e.analysis.max_abs_torque, e.analysis.min_normal_force,
-                  e.analysis.perturbed_distance_plus, e.analysis.perturbed_distance_minus);
+    std::snprintf(
+        line, sizeof line,
+        "| %.4f | %s | %s | %d | %.2f | %.1e | %.3f | %.1e | %.3f | %.1f | %.0f | %.1e / %.1e |\n",
+        e.step_length, e.ok ? "yes" : "NO", e.report.status.c_str(), e.report.iterations,
+        e.report.wall_time, e.report.max_constraint_violation, e.analysis.spectral_radius,
+        e.analysis.gait_step_residual, e.gait.step_time, e.analysis.max_abs_torque,
+        e.analysis.min_normal_force, e.analysis.perturbed_distance_plus,
+        e.analysis.perturbed_distance_minus);
     out << line;
   }
   for (const gait::GaitEntry& e : entries) {
@@ -99,7 +101,8 @@ void Plot(const biped::BipedModel& model, const gait::GaitEntry& e, const Offlin
   std::filesystem::create_directories(dir);
   gait::AnalysisSettings settings = config.analysis;
   settings.simulator.sample_interval = 0.002;
-  Result<biped::SimulationResult> step = gait::SimulatePeriod(model, e.gait, e.analysis.fixed_point, 1, settings);
+  Result<biped::SimulationResult> step =
+      gait::SimulatePeriod(model, e.gait, e.analysis.fixed_point, 1, settings);
   if (step) {
     (void)simulate::WriteTrajectoryCsv(dir / "trajectory.csv", model, *step);
     simulate::PlotOptions plot;
@@ -131,8 +134,8 @@ void Plot(const biped::BipedModel& model, const gait::GaitEntry& e, const Offlin
                            "; datafile=" + simulate::GnuplotQuote((dir / "profile.csv").string()) +
                            "; outfile=" + simulate::GnuplotQuote((dir / "profile.png").string()) +
                            "; plottitle=" + simulate::GnuplotQuote(title);
-  if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, options.plot_dir / "gait_profile.gp",
-                                                    dir / "gnuplot.log");
+  if (Result<void> ran = simulate::RunGnuplotScript(
+          "gnuplot", vars, options.plot_dir / "gait_profile.gp", dir / "gnuplot.log");
       !ran) {
     std::printf("    warning: profile.png not drawn: %s\n", ran.error().message.c_str());
   }
@@ -152,7 +155,8 @@ int RunGaitStage(const OfflineConfig& config, const StageOptions& options) {
                 (options.bundle_dir / gait::kGaitFileName).c_str(), config.file.c_str());
     return 0;
   }
-  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_offline: %s\n", params.error().message.c_str());
     return 2;
@@ -175,13 +179,14 @@ int RunGaitStage(const OfflineConfig& config, const StageOptions& options) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (e.report.converged) {
-          std::printf("  [%2d/%d] %.4f m  %-16s %3d it %5.2f s  viol %.1e  rho %.3f  %s  (%.0f s)\n",
-                      k + 1, n, e.step_length, e.report.status.c_str(), e.report.iterations,
-                      e.report.wall_time, e.report.max_constraint_violation,
-                      e.analysis.spectral_radius, e.ok ? "ok" : e.error.c_str(), elapsed);
+          std::printf(
+              "  [%2d/%d] %.4f m  %-16s %3d it %5.2f s  viol %.1e  rho %.3f  %s  (%.0f s)\n", k + 1,
+              n, e.step_length, e.report.status.c_str(), e.report.iterations, e.report.wall_time,
+              e.report.max_constraint_violation, e.analysis.spectral_radius,
+              e.ok ? "ok" : e.error.c_str(), elapsed);
         } else {
-          std::printf("  [%2d/%d] %.4f m  %s  (%.0f s)\n", k + 1, n, e.step_length,
-                      e.error.c_str(), elapsed);
+          std::printf("  [%2d/%d] %.4f m  %s  (%.0f s)\n", k + 1, n, e.step_length, e.error.c_str(),
+                      elapsed);
         }
         std::fflush(stdout);
       });
@@ -189,7 +194,8 @@ int RunGaitStage(const OfflineConfig& config, const StageOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const std::filesystem::path gaits_file = options.bundle_dir / gait::kGaitFileName;
-  if (Result<void> saved = gait::SaveGaitLibrary(gaits_file, config.parameter_set, entries); !saved) {
+  if (Result<void> saved = gait::SaveGaitLibrary(gaits_file, config.parameter_set, entries);
+      !saved) {
     std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
     return 1;
   }

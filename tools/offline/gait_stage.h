@@ -8,15 +8,15 @@
 
 namespace triprtd::offline {
 
+using config::KneeTrackingFor;
 using config::OfflineConfig;
 using config::StumbleScenario;
 using config::ToeCatchFor;
-using config::KneeTrackingFor;
 
 struct StageOptions {
   std::filesystem::path bundle_dir = "out/bundle";
-  std::filesystem::path plot_dir;   ///< gnuplot scripts
-  bool force = false;               ///< rebuild even if the bundle is up to date
+  std::filesystem::path plot_dir;  ///< gnuplot scripts
+  bool force = false;              ///< rebuild even if the bundle is up to date
   bool plots = true;
 };
 

@@ -22,9 +22,10 @@ constexpr double kQ0Perturbation = 2.0 * 3.14159265358979323846 / 180.0;  // ±2
 
 int RunReachStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
-  if (std::optional<int> rc = BeginStage("reach", config, options, {"model"},
-                                         {{stumble::kFitFileName, stumble::kFitFileFormatVersion}},
-                                         reach::kReachFileName, reach::kReachFileFormatVersion, &inputs)) {
+  if (std::optional<int> rc =
+          BeginStage("reach", config, options, {"model"},
+                     {{stumble::kFitFileName, stumble::kFitFileFormatVersion}},
+                     reach::kReachFileName, reach::kReachFileFormatVersion, &inputs)) {
     return *rc;
   }
   Result<std::vector<stumble::StepLengthFit>> fits =
@@ -56,7 +57,8 @@ int RunReachStage(const OfflineConfig& config, const StageOptions& options) {
   md << "# Heel-strike reachable sets\n\nPer step length: X_R composed for every (K̄h, K̄p) of "
      << kSubintervals << "×" << kSubintervals << " subintervals from q0 within ±2° of the stumble "
      << "onset; exact kinematic heel strikes sampled at the corners and inside each box.\n\n"
-     << "| step length [m] | samples | outside X_R | outside X_R,poly ⊕ buffer | width/extent median | "
+     << "| step length [m] | samples | outside X_R | outside X_R,poly ⊕ buffer | width/extent "
+        "median | "
         "width/extent max |\n|---|---|---|---|---|---|\n";
   long total = 0, outside = 0;
   for (int s = 0; s < online.step_lengths(); ++s) {
@@ -77,7 +79,8 @@ int RunReachStage(const OfflineConfig& config, const StageOptions& options) {
         Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
         for (int a = 0; a <= 4; ++a) {
           for (int b = 0; b <= 4; ++b) {
-            const double k_h = kh.lo + a * (kh.hi - kh.lo) / 4, k_p = kp.lo + b * (kp.hi - kp.lo) / 4;
+            const double k_h = kh.lo + a * (kh.hi - kh.lo) / 4,
+                         k_p = kp.lo + b * (kp.hi - kp.lo) / 4;
             const Eigen::Vector2d p = targetset::TargetCoordinates(
                 *inputs.model, q0 + online.fit(s).Offset(1.0, k_h, k_p),
                 online.fit(s).VelocityPerTau(1.0, k_h, k_p), true);
@@ -97,16 +100,19 @@ int RunReachStage(const OfflineConfig& config, const StageOptions& options) {
     std::sort(ratios.begin(), ratios.end());
     total += samples;
     outside += out_xr + out_split;
-    md << "| " << Fixed(online.fit(s).step_length, 4) << " | " << samples << " | " << out_xr << " | "
-       << out_split << " | " << Fixed(ratios[ratios.size() / 2], 4) << " | " << Fixed(ratios.back(), 4) << " |\n";
+    md << "| " << Fixed(online.fit(s).step_length, 4) << " | " << samples << " | " << out_xr
+       << " | " << out_split << " | " << Fixed(ratios[ratios.size() / 2], 4) << " | "
+       << Fixed(ratios.back(), 4) << " |\n";
   }
   const double wall = Since(start);
-  md << "\nBuilt in " << Fixed(build_time, 3) << " s; checked in " << Fixed(wall - build_time, 2) << " s.\n";
+  md << "\nBuilt in " << Fixed(build_time, 3) << " s; checked in " << Fixed(wall - build_time, 2)
+     << " s.\n";
   std::ofstream(options.bundle_dir / "reach.md") << md.str();
-  std::printf("reach: %d step lengths x %dx%d subintervals x 5 joints; %ld sampled heel strikes, %ld "
-              "outside; %.2f s; wrote %s, %s\n",
-              online.step_lengths(), kSubintervals, kSubintervals, total, outside, wall, file.c_str(),
-              (options.bundle_dir / "reach.md").c_str());
+  std::printf(
+      "reach: %d step lengths x %dx%d subintervals x 5 joints; %ld sampled heel strikes, %ld "
+      "outside; %.2f s; wrote %s, %s\n",
+      online.step_lengths(), kSubintervals, kSubintervals, total, outside, wall, file.c_str(),
+      (options.bundle_dir / "reach.md").c_str());
   return outside == 0 ? 0 : 3;
 }
 

@@ -12,17 +12,21 @@
 
 namespace triprtd::offline {
 
-int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, const SeverityGrid& grid) {
+int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options,
+                     const SeverityGrid& grid) {
   if (config.toe_catch.catch_model != stumble::CatchModel::kObstacle) {
-    std::fprintf(stderr, "triprtd_offline: severity: scenario '%s' has no obstacle\n", config.scenario.c_str());
+    std::fprintf(stderr, "triprtd_offline: severity: scenario '%s' has no obstacle\n",
+                 config.scenario.c_str());
     return 2;
   }
-  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(options.bundle_dir / gait::kGaitFileName);
+  Result<std::vector<gait::Gait>> gaits =
+      gait::LoadGaitLibrary(options.bundle_dir / gait::kGaitFileName);
   if (!gaits) {
     std::fprintf(stderr, "triprtd_offline: severity: %s\n", gaits.error().message.c_str());
     return 2;
   }
-  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) {
     std::fprintf(stderr, "triprtd_offline: severity: %s\n", params.error().message.c_str());
     return 2;
@@ -43,7 +47,8 @@ int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, c
   for (size_t i = 0; i < grid.strengths.size(); ++i) md << "---|";
   md << "\n";
   std::ostringstream phases;
-  phases << "\n| catch | strength [N·m] | catch | swing_over | impact | later_steps |\n|---|---|---|---|---|---|\n";
+  phases << "\n| catch | strength [N·m] | catch | swing_over | impact | later_steps "
+            "|\n|---|---|---|---|---|---|\n";
   const int cells = static_cast<int>(grid.release_phases.size() * grid.strengths.size());
   int done = 0;
   for (double release : grid.release_phases) {
@@ -57,8 +62,8 @@ int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, c
       std::vector<stumble::StepLengthRecoveries> library(gaits->size());
       ParallelFor(static_cast<int>(gaits->size()), [&](int i) {
         const gait::Gait& g = (*gaits)[i];
-        library[i] = stumble::BuildRecoveries(model, g, i, ToeCatchFor(config, scenario, g.step_length),
-                                              config.stumble_run, search);
+        library[i] = stumble::BuildRecoveries(
+            model, g, i, ToeCatchFor(config, scenario, g.step_length), config.stumble_run, search);
       });
       int recovered = 0, nominal = 0;
       std::map<std::string, int> failed;
@@ -71,9 +76,10 @@ int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, c
       }
       md << recovered << " / " << nominal << " | ";
       phases << "| 0.6–" << release << " | " << strength << " | " << failed["catch"] << " | "
-             << failed["swing_over"] << " | " << failed["impact"] << " | " << failed["later_steps"] << " |\n";
-      std::printf("  severity %d/%d: catch to %.2f, %.0f N·m: %d recoveries, nominal %d (%.0f s)\n", ++done,
-                  cells, release, strength, recovered, nominal, Since(start));
+             << failed["swing_over"] << " | " << failed["impact"] << " | " << failed["later_steps"]
+             << " |\n";
+      std::printf("  severity %d/%d: catch to %.2f, %.0f N·m: %d recoveries, nominal %d (%.0f s)\n",
+                  ++done, cells, release, strength, recovered, nominal, Since(start));
       std::fflush(stdout);
     }
     md << "\n";

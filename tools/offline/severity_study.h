@@ -18,6 +18,7 @@ struct SeverityGrid {
 };
 
 /// 0 written, 1 could not run, 2 bad input (named).
-int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options, const SeverityGrid& grid);
+int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options,
+                     const SeverityGrid& grid);
 
 }  // namespace triprtd::offline

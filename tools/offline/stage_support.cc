@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <thread>
 
-#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/params.h"
+#include "triprtd/config/biped_params.h"
 #include "triprtd/stumble/stumble_io.h"
 
 namespace triprtd::offline {
@@ -34,7 +34,8 @@ Result<Inputs> OpenInputs(const OfflineConfig& config, const StageOptions& optio
     all += "\n" + name + " " + in.manifest.files.at(name).sha256;
   }
   in.hash = bundle::Sha256Hex(all);
-  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file, config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) return std::unexpected(params.error());
   in.model = std::make_unique<biped::BipedModel>(*params);
   return in;
@@ -54,8 +55,7 @@ double Since(Clock::time_point start) {
 }
 
 std::optional<int> BeginStage(const char* stage, const OfflineConfig& config,
-                              const StageOptions& options,
-                              const std::vector<std::string>& sections,
+                              const StageOptions& options, const std::vector<std::string>& sections,
                               const std::vector<std::pair<std::string, int>>& files,
                               const std::string& output, int output_version, Inputs* in) {
   Result<Inputs> opened = OpenInputs(config, options, files, stage, sections);
@@ -104,6 +104,5 @@ std::string Fixed(double v, int digits) {
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
 }
-
 
 }  // namespace triprtd::offline

@@ -40,14 +40,16 @@ void PlotStumbleExample(const biped::BipedModel& model, const gait::Gait& gait,
   for (const auto& [name, knee] :
        {std::pair<std::string, std::optional<stumble::KneeVelocityPlan>>{"recovery", trial.knee},
         {"nominal_knee", std::nullopt}}) {
-    const stumble::StumbleOutcome o = stumble::SimulateStumble(model, gait, toe, stumble::StumbleSpec::Planned(trial.k, knee), run);
+    const stumble::StumbleOutcome o = stumble::SimulateStumble(
+        model, gait, toe, stumble::StumbleSpec::Planned(trial.k, knee), run);
     const std::filesystem::path sub = dir / name;
     std::filesystem::create_directories(sub);
     (void)simulate::WriteTrajectoryCsv(sub / "trajectory.csv", model, o.result);
     simulate::PlotOptions plot;
     plot.plot_dir = options.plot_dir;
     plot.strobe_interval = 0.05;
-    for (const simulate::PlotFailure& f : simulate::MakePlots(model, o.result, sub, plot).failures) {
+    for (const simulate::PlotFailure& f :
+         simulate::MakePlots(model, o.result, sub, plot).failures) {
       std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
     }
   }
@@ -61,7 +63,8 @@ std::string Sci(double v) {
 
 // Min/max of a quantity over trials.
 struct Span {
-  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  double lo = std::numeric_limits<double>::infinity(),
+         hi = -std::numeric_limits<double>::infinity();
   void Add(double v) {
     if (!std::isfinite(v)) return;
     lo = std::min(lo, v);
@@ -119,9 +122,12 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
     }
   }
   md << "| over the " << trials << " planned trials | |\n|---|---|\n"
-     << "| toe drift in x, onset to release [m] | " << Sci(drift.lo) << " … " << Sci(drift.hi) << " |\n"
-     << "| trunk pitch at release − at onset, q_h1 [rad] (negative: forward) | " << pitch.Text(3) << " |\n"
-     << "| trunk pitch, most forward in the stumble step − at onset [rad] | " << lowest.Text(3) << " |\n";
+     << "| toe drift in x, onset to release [m] | " << Sci(drift.lo) << " … " << Sci(drift.hi)
+     << " |\n"
+     << "| trunk pitch at release − at onset, q_h1 [rad] (negative: forward) | " << pitch.Text(3)
+     << " |\n"
+     << "| trunk pitch, most forward in the stumble step − at onset [rad] | " << lowest.Text(3)
+     << " |\n";
   if (impacts > 0) {
     md << "| toe impulse Λx at the catch [N·s] (≤ 0: pushes only) | " << impulse.Text(3) << " |\n"
        << "| its stance-foot share, tangential / normal [N·s] | " << stance_t.Text(3) << " / "
@@ -136,7 +142,8 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
   }
   md << "\nWhere the stumbles that did not recover fell (catch, swing over the obstacle, the "
         "stumble heel strike, the nominal steps after):\n\n| knee | "
-        "none (recovered) | catch | swing_over | impact | later_steps |\n|---|---|---|---|---|---|\n";
+        "none (recovered) | catch | swing_over | impact | later_steps "
+        "|\n|---|---|---|---|---|---|\n";
   for (int k = 0; k < 2; ++k) {
     md << "| " << (k == 0 ? "planned" : "nominal") << " | ";
     for (const char* phase : {"none", "catch", "swing_over", "impact", "later_steps"}) {
@@ -151,10 +158,10 @@ std::string CatchSummary(const biped::BipedModel& model, const OfflineConfig& co
 
 int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
-  if (std::optional<int> rc = BeginStage("stumbles", config, options, {"model", "gaits", "stumbles"},
-                                         {{gait::kGaitFileName, gait::kGaitFileFormatVersion}},
-                                         stumble::kStumbleFileName,
-                                         stumble::kStumbleFileFormatVersion, &inputs)) {
+  if (std::optional<int> rc =
+          BeginStage("stumbles", config, options, {"model", "gaits", "stumbles"},
+                     {{gait::kGaitFileName, gait::kGaitFileFormatVersion}},
+                     stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion, &inputs)) {
     return *rc;
   }
   const Inputs* in = &inputs;
@@ -171,33 +178,36 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
       stumble::ToeCatchController check(*in->model, g, ToeCatchFor(config, g.step_length),
                                         stumble::StumbleSpec::Nominal(0.5));
     } catch (const ContractViolation& e) {
-      std::fprintf(stderr, "triprtd_offline: stumbles: %s: stumbles.scenarios.%s at step length %.4f m: %s\n",
-                   config.file.c_str(), config.scenario.c_str(), g.step_length, e.what());
+      std::fprintf(
+          stderr,
+          "triprtd_offline: stumbles: %s: stumbles.scenarios.%s at step length %.4f m: %s\n",
+          config.file.c_str(), config.scenario.c_str(), g.step_length, e.what());
       return 2;
     }
   }
-  const int per = config.knee_search.configurations * config.knee_search.grid * config.knee_search.grid;
-  std::printf("stumbles: %d step lengths x %d final configurations, %d knee plans searched each "
-              "(%d simulations), %u threads\n",
-              n, config.knee_search.configurations, config.knee_search.grid * config.knee_search.grid,
-              n * per, std::max(1u, std::thread::hardware_concurrency()));
+  const int per =
+      config.knee_search.configurations * config.knee_search.grid * config.knee_search.grid;
+  std::printf(
+      "stumbles: %d step lengths x %d final configurations, %d knee plans searched each "
+      "(%d simulations), %u threads\n",
+      n, config.knee_search.configurations, config.knee_search.grid * config.knee_search.grid,
+      n * per, std::max(1u, std::thread::hardware_concurrency()));
   const auto start = Clock::now();
   std::vector<stumble::StepLengthRecoveries> library(n);
   std::mutex print;
   std::atomic<int> grids_done{0};
   ParallelFor(n, [&](int i) {
     const gait::Gait& g = (*gaits)[i];
-    library[i] = stumble::BuildRecoveries(*in->model, g, i, ToeCatchFor(config, g.step_length),
-                                          config.stumble_run, config.knee_search,
-                                          [&](int, int) {
-                                            const int done = ++grids_done;
-                                            if (done % 10 != 0) return;
-                                            std::lock_guard<std::mutex> lock(print);
-                                            std::printf("  %d/%d configuration grids (%.0f s)\n",
-                                                        done, n * config.knee_search.configurations,
-                                                        Since(start));
-                                            std::fflush(stdout);
-                                          });
+    library[i] =
+        stumble::BuildRecoveries(*in->model, g, i, ToeCatchFor(config, g.step_length),
+                                 config.stumble_run, config.knee_search, [&](int, int) {
+                                   const int done = ++grids_done;
+                                   if (done % 10 != 0) return;
+                                   std::lock_guard<std::mutex> lock(print);
+                                   std::printf("  %d/%d configuration grids (%.0f s)\n", done,
+                                               n * config.knee_search.configurations, Since(start));
+                                   std::fflush(stdout);
+                                 });
   });
   const double wall = Since(start);
 
@@ -206,7 +216,8 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
     std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
     return 1;
   }
-  if (int rc = Record(options, stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion)) return rc;
+  if (int rc = Record(options, stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion))
+    return rc;
 
   // Report.
   int recovered = 0, nominal_recovered = 0, total = 0, interpolated = 0;
@@ -218,7 +229,8 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
         "prosthetic stance knee, found by grid search and interpolation in k "
         "(libs/stumble/include/triprtd/stumble/recovery_library.h).\n\n"
      << "| step length [m] | hold [N·m] | plan at k=0 | plan at k=1 | least robustness [cells] | "
-        "grid plans recovering | recovered | nominal knee recovered |\n|---|---|---|---|---|---|---|---|\n";
+        "grid plans recovering | recovered | nominal knee recovered "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   std::ostringstream failures;
   for (const stumble::StepLengthRecoveries& r : library) {
     int rec = 0, nom = 0;
@@ -254,20 +266,23 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
     const stumble::StepLengthRecoveries& r = library[mid];
     const stumble::RecoveryTrial& t = r.trials[r.trials.size() / 2];
     std::printf("stumbles: drawing the example stumble (%.3f m, k = %.2f)\n", r.step_length, t.k);
-    PlotStumbleExample(*in->model, (*gaits)[mid], ToeCatchFor(config, r.step_length), t, config, options);
+    PlotStumbleExample(*in->model, (*gaits)[mid], ToeCatchFor(config, r.step_length), t, config,
+                       options);
   }
-  std::printf("stumbles: %d of %d recoveries succeed, nominal knee %d of %d; %.1f s; wrote %s, %s\n",
-              recovered, total, nominal_recovered, total, wall, file.c_str(),
-              (options.bundle_dir / "stumbles.md").c_str());
+  std::printf(
+      "stumbles: %d of %d recoveries succeed, nominal knee %d of %d; %.1f s; wrote %s, %s\n",
+      recovered, total, nominal_recovered, total, wall, file.c_str(),
+      (options.bundle_dir / "stumbles.md").c_str());
   std::printf("%s", failures.str().c_str());
   return recovered == total ? 0 : 3;
 }
 
 int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
-  if (std::optional<int> rc = BeginStage(
-          "fits", config, options, {"model", "stumbles"}, {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}},
-          stumble::kFitFileName, stumble::kFitFileFormatVersion, &inputs)) {
+  if (std::optional<int> rc =
+          BeginStage("fits", config, options, {"model", "stumbles"},
+                     {{stumble::kStumbleFileName, stumble::kStumbleFileFormatVersion}},
+                     stumble::kFitFileName, stumble::kFitFileFormatVersion, &inputs)) {
     return *rc;
   }
   const Inputs* in = &inputs;
@@ -283,7 +298,8 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
   md << "# Trajectory fits (eq. 9)\n\nVelocity per unit τ, degree 4 in τ and 1 in k on each piece, "
         "fitted on trials 0, 3, 6, 9 of each step length; held-out trials 1, 2, 4, 5, 7, 8.\n\n"
      << "| step length [m] | held-out RMS dq/dτ [rad]: q_h1 | q_h2 | q_h3 | q_h4 | q_p1 | "
-        "heel-strike foot error [mm] median / max | duration RMS [ms] |\n|---|---|---|---|---|---|---|---|\n";
+        "heel-strike foot error [mm] median / max | duration RMS [ms] "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   int index = 0;
   for (const stumble::StepLengthRecoveries& r : *library) {
     std::printf("  [%2d/%zu] %.4f m", ++index, library->size(), r.step_length);
@@ -294,7 +310,8 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
       continue;
     }
     std::vector<double> e;
-    for (double v : fit->heel_strike_error) if (std::isfinite(v)) e.push_back(v);
+    for (double v : fit->heel_strike_error)
+      if (std::isfinite(v)) e.push_back(v);
     std::sort(e.begin(), e.end());
     const double median = e.empty() ? NAN : e[e.size() / 2], max = e.empty() ? NAN : e.back();
     std::printf("  held-out RMS max %.3f rad/τ, heel-strike error median %.1f mm max %.1f mm\n",
@@ -323,11 +340,11 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
 
 int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) {
   Inputs inputs;
-  if (std::optional<int> rc = BeginStage("targetsets", config, options, {"model", "gaits", "stumbles", "targetsets"},
-                                         {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
-                                          {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
-                                         targetset::kTargetSetFileName,
-                                         targetset::kTargetSetFileFormatVersion, &inputs)) {
+  if (std::optional<int> rc = BeginStage(
+          "targetsets", config, options, {"model", "gaits", "stumbles", "targetsets"},
+          {{gait::kGaitFileName, gait::kGaitFileFormatVersion},
+           {stumble::kFitFileName, stumble::kFitFileFormatVersion}},
+          targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion, &inputs)) {
     return *rc;
   }
   const Inputs* in = &inputs;
@@ -342,8 +359,10 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
   const int n = static_cast<int>(fits->size());
   const int g = config.target_sets.grid;
   const double e = config.target_sets.k_extension;
-  std::printf("targetsets: %d step lengths x %dx%d (k_h, k_p) samples on [%g, %g]^2, each an impact and %d "
-              "nominal steps\n", n, g, g, -e, 1.0 + e, config.target_sets.steps_after);
+  std::printf(
+      "targetsets: %d step lengths x %dx%d (k_h, k_p) samples on [%g, %g]^2, each an impact and %d "
+      "nominal steps\n",
+      n, g, g, -e, 1.0 + e, config.target_sets.steps_after);
   const auto start = Clock::now();
   std::vector<Result<targetset::TargetSet>> sets(n, Fail("not run"));
   std::mutex print;
@@ -351,20 +370,21 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
   ParallelFor(n, [&](int i) {
     const stumble::StepLengthFit& fit = (*fits)[i];
     if (fit.gait_index < 0 || fit.gait_index >= static_cast<int>(gaits->size())) {
-      sets[i] = Fail("fits.json: gait_index " + std::to_string(fit.gait_index) + " not in gaits.json");
+      sets[i] =
+          Fail("fits.json: gait_index " + std::to_string(fit.gait_index) + " not in gaits.json");
       return;
     }
     targetset::TargetSetSettings settings = config.target_sets;
     settings.toe_catch = ToeCatchFor(config, fit.step_length);
     settings.knee = KneeTrackingFor(config, fit.step_length);
-    sets[i] = targetset::BuildTargetSet(*in->model, (*gaits)[fit.gait_index], fit, settings,
-                                        [&](int, int) {
-                                          const int done = ++rows;
-                                          if (done % 21 != 0) return;
-                                          std::lock_guard<std::mutex> lock(print);
-                                          std::printf("  %d/%d grid rows (%.0f s)\n", done, n * g, Since(start));
-                                          std::fflush(stdout);
-                                        });
+    sets[i] = targetset::BuildTargetSet(
+        *in->model, (*gaits)[fit.gait_index], fit, settings, [&](int, int) {
+          const int done = ++rows;
+          if (done % 21 != 0) return;
+          std::lock_guard<std::mutex> lock(print);
+          std::printf("  %d/%d grid rows (%.0f s)\n", done, n * g, Since(start));
+          std::fflush(stdout);
+        });
   });
   const double wall = Since(start);
   std::vector<targetset::TargetSet> ok;
@@ -373,7 +393,8 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
         "fitted heel strike (τ = 1). Hull: CGAL convex hull of the successes; X_T: the hull with "
         "every failure inside cut out by a half-plane (libs/targetset/polygon_set.h, Shrink).\n\n"
      << "| step length [m] | successes | failures in hull | cuts | failures in X_T | successes "
-        "lost | hull area | X_T area | X_T vertices | knee correction of successes, max [mrad] | not "
+        "lost | hull area | X_T area | X_T vertices | knee correction of successes, max [mrad] | "
+        "not "
         "projectable onto the ground |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int i = 0; i < n; ++i) {
@@ -390,15 +411,17 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
       if (x.success) correction = std::max(correction, std::abs(x.knee_correction));
       unprojectable += x.failure.rfind("fitted heel strike cannot", 0) == 0;
     }
-    md << "| " << Fixed(s.step_length, 4) << " | " << s.successes << "/" << s.samples.size() << " | "
-       << s.shrink.failures_inside_before << " | " << s.shrink.cuts << " | "
+    md << "| " << Fixed(s.step_length, 4) << " | " << s.successes << "/" << s.samples.size()
+       << " | " << s.shrink.failures_inside_before << " | " << s.shrink.cuts << " | "
        << s.shrink.failures_inside_after << " | " << s.shrink.successes_lost << " | "
        << Fixed(s.hull.Area(), 6) << " | " << Fixed(s.target.Area(), 6) << " | "
        << s.target.vertices.size() << " | " << Fixed(1e3 * correction, 1) << " | " << unprojectable
        << " |\n";
-    std::printf("  %.4f m: %d/%zu successes, %d failures in the hull -> %d in X_T, %zu vertices, area %.3g\n",
-                s.step_length, s.successes, s.samples.size(), s.shrink.failures_inside_before,
-                s.shrink.failures_inside_after, s.target.vertices.size(), s.target.Area());
+    std::printf(
+        "  %.4f m: %d/%zu successes, %d failures in the hull -> %d in X_T, %zu vertices, area "
+        "%.3g\n",
+        s.step_length, s.successes, s.samples.size(), s.shrink.failures_inside_before,
+        s.shrink.failures_inside_after, s.target.vertices.size(), s.target.Area());
     ok.push_back(s);
   }
   md << "\nWall time " << Fixed(wall, 1) << " s.\n";
@@ -408,7 +431,9 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
     std::fprintf(stderr, "triprtd_offline: %s\n", saved.error().message.c_str());
     return 1;
   }
-  if (int rc = Record(options, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion)) return rc;
+  if (int rc =
+          Record(options, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion))
+    return rc;
   std::ofstream(options.bundle_dir / "targetsets.md") << md.str();
   if (options.plots) {
     const std::filesystem::path dir = options.bundle_dir / "plots" / "targetsets";
@@ -423,19 +448,24 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
       {
         std::ofstream out(samples);
         out << "x,y,success\n";
-        for (const targetset::LabelledSample& x : s.samples) out << x.point.x() << "," << x.point.y() << "," << x.success << "\n";
+        for (const targetset::LabelledSample& x : s.samples)
+          out << x.point.x() << "," << x.point.y() << "," << x.success << "\n";
         std::ofstream h(hull);
         h << "x,y\n";
         for (const targetset::Point2& v : s.target.vertices) h << v.x() << "," << v.y() << "\n";
-        if (!s.target.vertices.empty()) h << s.target.vertices[0].x() << "," << s.target.vertices[0].y() << "\n";
+        if (!s.target.vertices.empty())
+          h << s.target.vertices[0].x() << "," << s.target.vertices[0].y() << "\n";
       }
       const std::string title = "X_T, step length " + Fixed(s.step_length, 3) + " m";
-      const std::string vars = "dir=" + simulate::GnuplotQuote(plot_dir) +
-                               "; samples=" + simulate::GnuplotQuote(samples.string()) +
-                               "; hull=" + simulate::GnuplotQuote(hull.string()) +
-                               "; outfile=" + simulate::GnuplotQuote((dir / (std::string(name) + ".png")).string()) +
-                               "; plottitle=" + simulate::GnuplotQuote(title);
-      if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, options.plot_dir / "target_set.gp", dir / "gnuplot.log"); !ran) {
+      const std::string vars =
+          "dir=" + simulate::GnuplotQuote(plot_dir) +
+          "; samples=" + simulate::GnuplotQuote(samples.string()) +
+          "; hull=" + simulate::GnuplotQuote(hull.string()) +
+          "; outfile=" + simulate::GnuplotQuote((dir / (std::string(name) + ".png")).string()) +
+          "; plottitle=" + simulate::GnuplotQuote(title);
+      if (Result<void> ran = simulate::RunGnuplotScript(
+              "gnuplot", vars, options.plot_dir / "target_set.gp", dir / "gnuplot.log");
+          !ran) {
         std::printf("    warning: %s.png not drawn: %s\n", name, ran.error().message.c_str());
       }
     }
@@ -443,7 +473,8 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
   int inside = 0;
   for (const targetset::TargetSet& s : ok) inside += s.shrink.failures_inside_after;
   std::printf("targetsets: %zu of %d step lengths, %d failures inside X_T; %.1f s; wrote %s, %s\n",
-              ok.size(), n, inside, wall, file.c_str(), (options.bundle_dir / "targetsets.md").c_str());
+              ok.size(), n, inside, wall, file.c_str(),
+              (options.bundle_dir / "targetsets.md").c_str());
   std::printf("%s", problems.str().c_str());
   return (static_cast<int>(ok.size()) == n && inside == 0) ? 0 : 3;
 }

@@ -1,8 +1,8 @@
 // triprtd_replay: plays MCAP recordings back onto the DDS topics, and describes them (README.md).
 #include <algorithm>
-#include <cstring>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -39,14 +39,20 @@ nlohmann::json InfoJson(const fs::path& file, const mcap::Info& info) {
     const auto count = info.statistics.channel_message_counts.contains(c.id)
                            ? info.statistics.channel_message_counts.at(c.id)
                            : 0;
-    channels.push_back({{"id", c.id}, {"topic", c.topic}, {"type", schema_names[c.schema_id]},
-                        {"encoding", c.message_encoding}, {"messages", count}, {"metadata", c.metadata}});
+    channels.push_back({{"id", c.id},
+                        {"topic", c.topic},
+                        {"type", schema_names[c.schema_id]},
+                        {"encoding", c.message_encoding},
+                        {"messages", count},
+                        {"metadata", c.metadata}});
   }
   nlohmann::json metadata = nlohmann::json::object();
   for (const auto& m : info.metadata) metadata[m.name] = m.entries;
   const auto& st = info.statistics;
   const double duration =
-      st.message_count > 0 ? static_cast<double>(st.message_end_time_ns - st.message_start_time_ns) * 1e-9 : 0.0;
+      st.message_count > 0
+          ? static_cast<double>(st.message_end_time_ns - st.message_start_time_ns) * 1e-9
+          : 0.0;
   return {{"file", file.string()},
           {"summary", info.has_summary},
           {"truncated_bytes", info.truncated_bytes},
@@ -63,11 +69,15 @@ nlohmann::json InfoJson(const fs::path& file, const mcap::Info& info) {
 
 void PrintInfo(const nlohmann::json& j) {
   std::printf("%s\n", j["file"].get<std::string>().c_str());
-  std::printf("  summary: %s   library: %s   chunks: %llu (%s)\n", j["summary"].get<bool>() ? "yes" : "no (scanned)",
+  std::printf("  summary: %s   library: %s   chunks: %llu (%s)\n",
+              j["summary"].get<bool>() ? "yes" : "no (scanned)",
               j["library"].get<std::string>().c_str(), j["chunks"].get<unsigned long long>(),
-              j["compression"].get<std::string>().empty() ? "uncompressed" : j["compression"].get<std::string>().c_str());
+              j["compression"].get<std::string>().empty()
+                  ? "uncompressed"
+                  : j["compression"].get<std::string>().c_str());
   if (j["truncated_bytes"].get<std::uint64_t>() > 0) {
-    std::printf("  TRUNCATED: %llu trailing bytes ignored\n", j["truncated_bytes"].get<unsigned long long>());
+    std::printf("  TRUNCATED: %llu trailing bytes ignored\n",
+                j["truncated_bytes"].get<unsigned long long>());
   }
   std::printf("  messages: %llu   duration: %.3f s\n", j["messages"].get<unsigned long long>(),
               j["duration_s"].get<double>());
@@ -79,7 +89,8 @@ void PrintInfo(const nlohmann::json& j) {
   }
   for (const auto& [name, entries] : j["metadata"].items()) {
     std::printf("  metadata '%s':\n", name.c_str());
-    for (const auto& [k, v] : entries.items()) std::printf("    %-20s %s\n", k.c_str(), v.get<std::string>().c_str());
+    for (const auto& [k, v] : entries.items())
+      std::printf("    %-20s %s\n", k.c_str(), v.get<std::string>().c_str());
   }
 }
 
@@ -92,7 +103,8 @@ int RunInfo(const std::vector<std::string>& files, bool json, bool allow_truncat
     if (!info) return Refuse(info.error().message);
     if (check) {
       // The summary alone says nothing about the chunks: read every message (CRCs checked).
-      Result<void> read = reader->ForEachMessage([](const auto&, const auto*, const auto&) { return true; });
+      Result<void> read =
+          reader->ForEachMessage([](const auto&, const auto*, const auto&) { return true; });
       if (!read) return Refuse(read.error().message);
     }
     nlohmann::json j = InfoJson(f, *info);
@@ -158,9 +170,10 @@ int RunCompare(const std::string& a, const std::string& b, const std::vector<std
     const auto [ia, ib] = std::mismatch(va.begin(), va.end(), vb.begin(), vb.end());
     const bool equal = ia == va.end() && ib == vb.end();
     same &= equal;
-    const std::string verdict = equal ? (keyed ? "identical (keyed: compared as a set)" : "identical")
-                                      : keyed ? "differ (as a set)"
-                                              : "differ from message " + std::to_string(ia - va.begin());
+    const std::string verdict = equal
+                                    ? (keyed ? "identical (keyed: compared as a set)" : "identical")
+                                : keyed ? "differ (as a set)"
+                                        : "differ from message " + std::to_string(ia - va.begin());
     std::printf("%-16s %10zu %10zu  %s\n", topic.c_str(), va.size(), vb.size(), verdict.c_str());
   }
   std::printf("%s\n", same ? "identical payloads on every topic" : "recordings differ");
@@ -189,7 +202,8 @@ int RunPlay(const PlayOptions& o) {
   if (!stop) return Refuse(stop.error().message);
   auto recording = replay::LoadRecordedMessages({o.files.begin(), o.files.end()}, o.selection);
   if (!recording) return Refuse(recording.error().message);
-  std::vector<fs::path> profile_files{o.profiles.empty() ? transport::DefaultProfilesFile() : fs::path(o.profiles)};
+  std::vector<fs::path> profile_files{o.profiles.empty() ? transport::DefaultProfilesFile()
+                                                         : fs::path(o.profiles)};
   for (const auto& e : o.extra_profiles) profile_files.emplace_back(e);
   auto factory = transport::ParticipantFactory::Load(profile_files);
   if (!factory) return Refuse(factory.error().message);
@@ -208,8 +222,9 @@ int RunPlay(const PlayOptions& o) {
   }
   for (const auto& w : writers) {
     if (o.wait_for_readers > 0 &&
-        !w.WaitForMatched(o.wait_for_readers, std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                  std::chrono::duration<double>(o.wait_timeout_s)))) {
+        !w.WaitForMatched(o.wait_for_readers,
+                          std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::duration<double>(o.wait_timeout_s)))) {
       return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
                     std::to_string(o.wait_for_readers) + " readers matched after " +
                     std::to_string(o.wait_timeout_s) + " s");
@@ -226,8 +241,9 @@ int RunPlay(const PlayOptions& o) {
       const replay::RecordedMessage& m = recording->messages[i];
       if (!o.fast) {
         // Waiting on the stop signal, not sleeping: SIGINT ends a long gap at once.
-        const auto due = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(replay::DueSeconds(*recording, m, o.rate)));
+        const auto due =
+            t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(replay::DueSeconds(*recording, m, o.rate)));
         const auto now = std::chrono::steady_clock::now();
         if (due > now && (*stop)->WaitFor(due - now)) break;
       }
@@ -245,64 +261,86 @@ int RunPlay(const PlayOptions& o) {
   for (const auto& w : writers) {
     if (!w.WaitForAcknowledgments(std::chrono::duration_cast<std::chrono::nanoseconds>(
             std::chrono::duration<double>(o.ack_timeout_s)))) {
-      std::fprintf(stderr, "triprtd_replay: topic '%s': not every reader acknowledged within %.0f s\n",
+      std::fprintf(stderr,
+                   "triprtd_replay: topic '%s': not every reader acknowledged within %.0f s\n",
                    w.topic().c_str(), o.ack_timeout_s);
       return 1;
     }
   }
-  std::fprintf(stderr, "triprtd_replay: published %llu messages\n", static_cast<unsigned long long>(published));
+  std::fprintf(stderr, "triprtd_replay: published %llu messages\n",
+               static_cast<unsigned long long>(published));
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, or describes them"};
+  CLI::App app{
+      "TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, or describes them"};
   app.require_subcommand(1);
 
-  CLI::App* info = app.add_subcommand("info", "List topics, types, message counts, duration and metadata");
+  CLI::App* info =
+      app.add_subcommand("info", "List topics, types, message counts, duration and metadata");
   std::vector<std::string> info_files;
   bool json = false;
   bool allow_truncated = false;
   info->add_option("files", info_files, "MCAP files")->required()->check(CLI::ExistingFile);
   info->add_flag("--json", json, "print JSON instead of a table");
-  info->add_flag("--allow-truncated", allow_truncated, "describe a file cut short (e.g. a crashed recorder's .part)");
+  info->add_flag("--allow-truncated", allow_truncated,
+                 "describe a file cut short (e.g. a crashed recorder's .part)");
   bool check = false;
   info->add_flag("--check", check, "also read every message, checking chunk and data CRCs");
 
-  CLI::App* compare = app.add_subcommand("compare", "Compare two recordings' payloads per topic (exit 1 if they differ)");
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare two recordings' payloads per topic (exit 1 if they differ)");
   std::string compare_a, compare_b;
   std::vector<std::string> compare_topics;
   compare->add_option("a", compare_a, "first MCAP file")->required()->check(CLI::ExistingFile);
   compare->add_option("b", compare_b, "second MCAP file")->required()->check(CLI::ExistingFile);
-  compare->add_option("--topics", compare_topics, "only topics fully matching any of these regexes");
+  compare->add_option("--topics", compare_topics,
+                      "only topics fully matching any of these regexes");
 
   CLI::App* play = app.add_subcommand("play", "Publish the recorded payloads on their topics");
   PlayOptions o;
-  play->add_option("files", o.files, "MCAP files, played as one recording")->required()->check(CLI::ExistingFile);
-  play->add_option("--topics", o.selection.topic_patterns, "only topics fully matching any of these regexes");
+  play->add_option("files", o.files, "MCAP files, played as one recording")
+      ->required()
+      ->check(CLI::ExistingFile);
+  play->add_option("--topics", o.selection.topic_patterns,
+                   "only topics fully matching any of these regexes");
   play->add_option("--start", o.selection.start_s, "skip the first S seconds of the recording")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  play->add_option("--duration", o.selection.duration_s, "only the S seconds after --start (0: to the end)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  play->add_option("--rate", o.rate, "time scale: 2 plays twice as fast")->capture_default_str()
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--duration", o.selection.duration_s,
+                   "only the S seconds after --start (0: to the end)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--rate", o.rate, "time scale: 2 plays twice as fast")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   play->add_flag("--fast", o.fast, "as fast as possible (keeps the order, not the timing)");
   auto* loops = play->add_option("--loops", o.loops, "times to play it; 0: until SIGINT/SIGTERM")
-                    ->capture_default_str()->check(CLI::NonNegativeNumber);
-  play->add_flag_callback("--loop", [&o] { o.loops = 0; }, "play until SIGINT/SIGTERM (same as --loops 0)")
+                    ->capture_default_str()
+                    ->check(CLI::NonNegativeNumber);
+  play->add_flag_callback(
+          "--loop", [&o] { o.loops = 0; }, "play until SIGINT/SIGTERM (same as --loops 0)")
       ->excludes(loops);
-  play->add_option("--wait-for-readers", o.wait_for_readers, "before playing, wait for N readers on every topic")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  play->add_option("--wait-timeout", o.wait_timeout_s, "... for at most this long [s]")->capture_default_str();
-  play->add_option("--ack-timeout", o.ack_timeout_s, "at the end, wait this long for readers to acknowledge [s]")
+  play->add_option("--wait-for-readers", o.wait_for_readers,
+                   "before playing, wait for N readers on every topic")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--wait-timeout", o.wait_timeout_s, "... for at most this long [s]")
       ->capture_default_str();
-  play->add_option("--profiles", o.profiles, "XML profiles file (default: $TRIPRTD_DDS_PROFILES or deploy/dds/profiles.xml)");
+  play->add_option("--ack-timeout", o.ack_timeout_s,
+                   "at the end, wait this long for readers to acknowledge [s]")
+      ->capture_default_str();
+  play->add_option("--profiles", o.profiles,
+                   "XML profiles file (default: $TRIPRTD_DDS_PROFILES or deploy/dds/profiles.xml)");
   play->add_option("--extra-profiles", o.extra_profiles, "further XML profile files (site files)");
   play->add_option("--profile", o.profile, "participant profile")->capture_default_str();
   std::string instance;
   play->add_option("--instance", instance, "a name for logs (the launcher passes one)");
-  play->add_option("--domain", o.domain, "DDS domain id")->capture_default_str()
+  play->add_option("--domain", o.domain, "DDS domain id")
+      ->capture_default_str()
       ->check(CLI::Range(0u, transport::kMaxDomainId));
 
   try {

@@ -1,8 +1,8 @@
 #include "recorded_messages.h"
 
 #include <algorithm>
-#include <map>
 #include <limits>
+#include <map>
 #include <regex>
 
 namespace triprtd::replay {
@@ -19,7 +19,8 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
   }
   const auto selected = [&](const std::string& topic) {
     if (patterns.empty()) return true;
-    return std::any_of(patterns.begin(), patterns.end(), [&](const std::regex& re) { return std::regex_match(topic, re); });
+    return std::any_of(patterns.begin(), patterns.end(),
+                       [&](const std::regex& re) { return std::regex_match(topic, re); });
   };
   if (files.empty()) return Fail("no recording given");
   RecordedMessages out;
@@ -28,38 +29,46 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
   for (const auto& file : files) {
     auto reader = mcap::Reader::Open(file);
     if (!reader) return std::unexpected(reader.error());
-    Result<void> read = reader->ForEachMessage([&](const mcap::Channel& channel, const mcap::Schema* schema,
-                                                   const mcap::Message& message) {
-      if (!any_message || message.log_time_ns < out.first_log_time_ns) out.first_log_time_ns = message.log_time_ns;
-      any_message = true;
-      if (!selected(channel.topic)) return true;
-      auto [it, added] = topic_index.try_emplace(channel.topic, static_cast<int>(out.topics.size()));
-      if (added) {
-        const auto keyed = channel.metadata.find("dds_keyed");
-        out.topics.push_back({channel.topic, schema != nullptr ? schema->name : "",
-                              keyed != channel.metadata.end() && keyed->second == "true"});
-      }
-      out.messages.push_back({it->second, message.log_time_ns, message.publish_time_ns, message.data});
-      return true;
-    });
+    Result<void> read =
+        reader->ForEachMessage([&](const mcap::Channel& channel, const mcap::Schema* schema,
+                                   const mcap::Message& message) {
+          if (!any_message || message.log_time_ns < out.first_log_time_ns)
+            out.first_log_time_ns = message.log_time_ns;
+          any_message = true;
+          if (!selected(channel.topic)) return true;
+          auto [it, added] =
+              topic_index.try_emplace(channel.topic, static_cast<int>(out.topics.size()));
+          if (added) {
+            const auto keyed = channel.metadata.find("dds_keyed");
+            out.topics.push_back({channel.topic, schema != nullptr ? schema->name : "",
+                                  keyed != channel.metadata.end() && keyed->second == "true"});
+          }
+          out.messages.push_back(
+              {it->second, message.log_time_ns, message.publish_time_ns, message.data});
+          return true;
+        });
     if (!read) return std::unexpected(read.error());
     auto info = reader->ReadInfo();
     if (!info) return std::unexpected(info.error());
     for (const mcap::Channel& c : info->channels) {
       if (selected(c.topic) && c.message_encoding != "cdr") {
-        return Fail(file.string() + ": channel '" + c.topic + "' has message encoding '" + c.message_encoding +
-                    "', replay publishes only 'cdr'");
+        return Fail(file.string() + ": channel '" + c.topic + "' has message encoding '" +
+                    c.message_encoding + "', replay publishes only 'cdr'");
       }
     }
   }
-  const auto start_ns = out.first_log_time_ns + static_cast<std::uint64_t>(std::max(0.0, selection.start_s) * 1e9);
+  const auto start_ns =
+      out.first_log_time_ns + static_cast<std::uint64_t>(std::max(0.0, selection.start_s) * 1e9);
   const auto end_ns = selection.duration_s > 0
                           ? start_ns + static_cast<std::uint64_t>(selection.duration_s * 1e9)
                           : std::numeric_limits<std::uint64_t>::max();
-  std::erase_if(out.messages,
-                [&](const RecordedMessage& m) { return m.log_time_ns < start_ns || m.log_time_ns >= end_ns; });
+  std::erase_if(out.messages, [&](const RecordedMessage& m) {
+    return m.log_time_ns < start_ns || m.log_time_ns >= end_ns;
+  });
   std::stable_sort(out.messages.begin(), out.messages.end(),
-                   [](const RecordedMessage& a, const RecordedMessage& b) { return a.log_time_ns < b.log_time_ns; });
+                   [](const RecordedMessage& a, const RecordedMessage& b) {
+                     return a.log_time_ns < b.log_time_ns;
+                   });
   if (out.messages.empty()) {
     std::string which = "any topic";
     if (!selection.topic_patterns.empty()) {
@@ -67,7 +76,9 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
       for (const std::string& p : selection.topic_patterns) which += " '" + p + "'";
     }
     return Fail("the recording has no messages on " + which +
-                (selection.start_s > 0 ? " after --start " + std::to_string(selection.start_s) + " s" : ""));
+                (selection.start_s > 0
+                     ? " after --start " + std::to_string(selection.start_s) + " s"
+                     : ""));
   }
   return out;
 }

@@ -35,7 +35,7 @@ struct RecordedMessages {
 struct Selection {
   std::vector<std::string> topic_patterns;  ///< full-match regexes; empty: every topic
   double start_s = 0;                       ///< skip messages before first + start_s
-  double duration_s = 0;                    ///< > 0: only messages before first + start_s + duration_s
+  double duration_s = 0;  ///< > 0: only messages before first + start_s + duration_s
 };
 
 /// Reads every file (in the order given, as one recording). Fails naming the file for a file

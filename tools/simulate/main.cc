@@ -22,12 +22,12 @@
 #include "plot.h"
 #include "simulate_config.h"
 #include "trajectory_writer.h"
-#include "triprtd/config/biped_params.h"
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/joint_pd_controller.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/log.h"
+#include "triprtd/config/biped_params.h"
 
 #ifndef TRIPRTD_PLOT_DIR
 #define TRIPRTD_PLOT_DIR "tools/plot"
@@ -93,10 +93,10 @@ biped::BipedState StartState(const biped::BipedModel& model, const SimulateConfi
   Log().info("initial impact: impulse (t, n) = ({:.3f}, {:.3f}) N s, admissible: {}",
              impact.impulse.x(), impact.impulse.y(), impact.admissible());
   if (!impact.admissible()) {
-    Log().warn("initial_state: the impact of the given pre-impact state is not admissible "
-               "(normal impulse > 0: {}, in friction cone: {}, old stance lifts off: {})",
-               impact.normal_impulse_positive, impact.within_friction_cone,
-               impact.old_stance_lifts_off);
+    Log().warn(
+        "initial_state: the impact of the given pre-impact state is not admissible "
+        "(normal impulse > 0: {}, in friction cone: {}, old stance lifts off: {})",
+        impact.normal_impulse_positive, impact.within_friction_cone, impact.old_stance_lifts_off);
   }
   return impact.post;
 }
@@ -109,8 +109,8 @@ void PrintSummary(const SimulateConfig& config, const biped::SimulationResult& r
     const biped::StepRecord& step = result.steps[i];
     const bool aborted = result.fell() && i + 1 == result.steps.size();
     std::printf("  step %d  %-10s stance  t = %.3f .. %.3f s (%.3f s)", step.index,
-                step.prosthesis_in_stance ? "prosthesis" : "intact", step.start_time,
-                step.end_time, step.duration());
+                step.prosthesis_in_stance ? "prosthesis" : "intact", step.start_time, step.end_time,
+                step.duration());
     if (aborted) {
       std::printf("  aborted by the fall\n");
     } else {
@@ -121,10 +121,11 @@ void PrintSummary(const SimulateConfig& config, const biped::SimulationResult& r
     std::printf("  fall: %s at t = %.3f s: %s\n", ToString(result.fall_reason), result.final_time,
                 result.fall_detail.c_str());
   }
-  std::printf("  simulated %.3f s in %.4f s wall (real-time factor %.1f), %ld rhs evaluations, "
-              "distance %.3f m\n",
-              stats.simulated_time, stats.wall_time, stats.real_time_factor(),
-              result.rhs_evaluations, result.final_stance_foot_x);
+  std::printf(
+      "  simulated %.3f s in %.4f s wall (real-time factor %.1f), %ld rhs evaluations, "
+      "distance %.3f m\n",
+      stats.simulated_time, stats.wall_time, stats.real_time_factor(), result.rhs_evaluations,
+      result.final_stance_foot_x);
 }
 
 // One line for all failed pictures; those failing for the same reason are listed together.
@@ -144,8 +145,7 @@ void PrintPlotFailures(const std::vector<PlotFailure>& failures) {
   for (const auto& [message, files] : by_message) {
     line += (line.empty() ? "" : "; ") + files + ": " + message;
   }
-  std::printf("  warning: plots not drawn (CSV and JSON outputs are complete): %s\n",
-              line.c_str());
+  std::printf("  warning: plots not drawn (CSV and JSON outputs are complete): %s\n", line.c_str());
 }
 
 int Run(const Options& options) {
@@ -159,8 +159,8 @@ int Run(const Options& options) {
   if (options.max_steps) config.simulation.max_steps = *options.max_steps;
   if (options.max_time) config.simulation.max_time = *options.max_time;
 
-  Result<biped::BipedParams> params = config::LoadBipedParams(config.params_file,
-                                                             config.parameter_set);
+  Result<biped::BipedParams> params =
+      config::LoadBipedParams(config.params_file, config.parameter_set);
   if (!params) return PrintError(params.error().message, kExitBadConfig);
   const biped::BipedModel model(*params);
   biped::JointPdController controller(config.controller);
@@ -177,17 +177,17 @@ int Run(const Options& options) {
   std::error_code ec;
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {
-    return PrintError(options.out_dir.string() + ": cannot create output folder (" +
-                          ec.message() + ")",
-                      kExitFailure);
+    return PrintError(
+        options.out_dir.string() + ": cannot create output folder (" + ec.message() + ")",
+        kExitFailure);
   }
   std::vector<std::filesystem::path> written;
   const std::filesystem::path trajectory = options.out_dir / "trajectory.csv";
   const std::filesystem::path steps = options.out_dir / "steps.csv";
   const std::filesystem::path summary = options.out_dir / "summary.json";
-  for (Result<void> ok : {WriteTrajectoryCsv(trajectory, model, result),
-                          WriteStepsCsv(steps, result),
-                          WriteSummaryJson(summary, config, result, stats)}) {
+  for (Result<void> ok :
+       {WriteTrajectoryCsv(trajectory, model, result), WriteStepsCsv(steps, result),
+        WriteSummaryJson(summary, config, result, stats)}) {
     if (!ok) return PrintError(ok.error().message, kExitFailure);
   }
   written.insert(written.end(), {trajectory, steps, summary});
@@ -223,14 +223,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--param-set", options.parameter_set,
                  "Parameter set name; overrides model.parameter_set");
-  app.add_option("--steps", options.max_steps, "Stop after N steps; overrides "
-                                                "simulation.max_steps")
+  app.add_option("--steps", options.max_steps,
+                 "Stop after N steps; overrides "
+                 "simulation.max_steps")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   app.add_option("--duration", options.max_time,
                  "Simulated time limit [s]; overrides simulation.max_time")
       ->check(triprtd::simulate::PositiveNumber());
-  app.add_flag("--no-plots", [&options](std::int64_t) { options.plots = false; },
-               "Write only the CSV and JSON files, run no gnuplot");
+  app.add_flag(
+      "--no-plots", [&options](std::int64_t) { options.plots = false; },
+      "Write only the CSV and JSON files, run no gnuplot");
   app.add_option("--plot-dir", options.plot_dir, "Folder of the gnuplot scripts (*.gp)")
       ->capture_default_str();
   app.add_option("--strobe-interval", options.strobe_interval,

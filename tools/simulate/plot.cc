@@ -68,9 +68,9 @@ std::string RangeVariables(const Bounds& b, int height, int min_width, int max_w
   const double ymin = -kGroundDepth;
   const double ymax = b.ymax + kMarginTop;
   // The extra pixels leave room for the axis labels and the key.
-  const int width = std::clamp(
-      static_cast<int>(std::lround(height * (xmax - xmin) / (ymax - ymin))) + 150, min_width,
-      max_width);
+  const int width =
+      std::clamp(static_cast<int>(std::lround(height * (xmax - xmin) / (ymax - ymin))) + 150,
+                 min_width, max_width);
   return "xmin=" + Num(xmin) + "; xmax=" + Num(xmax) + "; ymin=" + Num(ymin) +
          "; ymax=" + Num(ymax) + "; width=" + std::to_string(width) +
          "; height=" + std::to_string(height);
@@ -243,13 +243,13 @@ PlotReport MakePlots(const biped::BipedModel& model, const biped::SimulationResu
        common + "; format='svg'; " + strobe_range + obstacle);
   const int delay_cs = std::max(1, static_cast<int>(std::lround(options.strobe_interval * 100.0)));
   draw("stick_animation.gp", out_dir / "stick_figure.gif",
-       common + "; nframes=" + std::to_string(frames.size()) +
-           "; delay=" + std::to_string(delay_cs) + "; " + RangeVariables(bounds, 360, 400, 1600) +
-           obstacle);
+       common + "; nframes=" + std::to_string(frames.size()) + "; delay=" +
+           std::to_string(delay_cs) + "; " + RangeVariables(bounds, 360, 400, 1600) + obstacle);
   if (face.placed) {
     std::string marks;
     for (const biped::Event& event : result.events) {
-      if (event.kind == biped::EventKind::kPhaseSwitch || event.kind == biped::EventKind::kHeelStrike) {
+      if (event.kind == biped::EventKind::kPhaseSwitch ||
+          event.kind == biped::EventKind::kHeelStrike) {
         marks += Num(event.time) + " ";
       }
     }

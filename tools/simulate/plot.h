@@ -13,9 +13,9 @@
 namespace triprtd::simulate {
 
 struct PlotOptions {
-  std::filesystem::path plot_dir;  ///< folder holding the *.gp scripts
-  double strobe_interval = 0.04;   ///< time between stick-figure frames [s]
-  std::string gnuplot = "gnuplot"; ///< program, looked up on PATH
+  std::filesystem::path plot_dir;   ///< folder holding the *.gp scripts
+  double strobe_interval = 0.04;    ///< time between stick-figure frames [s]
+  std::string gnuplot = "gnuplot";  ///< program, looked up on PATH
 };
 
 /// A picture that could not be drawn, and why.
@@ -37,8 +37,7 @@ std::vector<int> SelectFrames(const std::vector<biped::Sample>& samples, double 
 /// Writes frames.dat (one gnuplot index block per frame: x [m], y [m], colour index 1
 /// prosthesis leg / 2 intact leg / 3 torso, t [s]), in world coordinates.
 Result<void> WriteFrames(const std::filesystem::path& file, const biped::BipedModel& model,
-                         const std::vector<biped::Sample>& samples,
-                         const std::vector<int>& frames);
+                         const std::vector<biped::Sample>& samples, const std::vector<int>& frames);
 
 /// Writes frames.dat into `out_dir` and runs gnuplot for stick_figure.{png,svg},
 /// stick_figure.gif and joint_angles.png (the last reads `out_dir`/trajectory.csv).

@@ -85,8 +85,8 @@ Result<void> WriteStepsCsv(const std::filesystem::path& file, const SimulationRe
          "impulse_t,impulse_n,impact_admissible,min_normal_force,max_abs_torque,ended_in_fall\n";
   for (std::size_t i = 0; i < result.steps.size(); ++i) {
     const biped::StepRecord& step = result.steps[i];
-    out << step.index << ',' << (step.prosthesis_in_stance ? 1 : 0) << ',' << step.start_time
-        << ',' << step.end_time << ',' << step.duration() << ',' << step.step_length << ','
+    out << step.index << ',' << (step.prosthesis_in_stance ? 1 : 0) << ',' << step.start_time << ','
+        << step.end_time << ',' << step.duration() << ',' << step.step_length << ','
         << step.guard_residual << ',' << step.impulse.x() << ',' << step.impulse.y() << ','
         << (step.impact_admissible ? 1 : 0) << ',';
     // "nan" rather than "inf" when no accepted integrator step measured the force.

@@ -16,9 +16,7 @@ struct RunStats {
   double simulated_time = 0.0;  ///< final time − start time [s]
   double wall_time = 0.0;       ///< time spent in Simulate() [s]
   /// Simulated seconds per wall-clock second (> 1 is faster than real time).
-  double real_time_factor() const {
-    return wall_time > 0.0 ? simulated_time / wall_time : 0.0;
-  }
+  double real_time_factor() const { return wall_time > 0.0 ? simulated_time / wall_time : 0.0; }
 };
 
 /// Number of steps that ended in an accepted heel strike (an aborted last step is not one).

@@ -56,13 +56,14 @@ struct LastEvaluation {
 };
 
 // q̈ and the toe force under u: free single support, or with the toe held against a face.
-Vec5 Accelerations(const BipedModel& model, const BipedState& s, const Torques& u,
-                   bool toe_contact, double* toe_force) {
+Vec5 Accelerations(const BipedModel& model, const BipedState& s, const Torques& u, bool toe_contact,
+                   double* toe_force) {
   if (!toe_contact) {
     *toe_force = 0.0;
     return model.ForwardDynamics(s.q, s.qd, u, s.prosthesis_in_stance);
   }
-  const ToeContactDynamics held = ConstrainedToeDynamics(model, s.q, s.qd, u, s.prosthesis_in_stance);
+  const ToeContactDynamics held =
+      ConstrainedToeDynamics(model, s.q, s.qd, u, s.prosthesis_in_stance);
   *toe_force = held.force_x;
   return held.qdd;
 }
@@ -104,9 +105,11 @@ std::string Fmt(double v) {
 class Run {
  public:
   Run(const BipedModel& model, Controller* controller, const SimulatorConfig& config)
-      : model_(model), controller_(controller), config_(config),
-        dense_(odeint::make_dense_output(config.abs_tol, config.rel_tol, config.max_dt,
-                                         Stepper())) {}
+      : model_(model),
+        controller_(controller),
+        config_(config),
+        dense_(
+            odeint::make_dense_output(config.abs_tol, config.rel_tol, config.max_dt, Stepper())) {}
 
   SimulationResult Execute(const BipedState& x0, double t0) {
     pis_ = x0.prosthesis_in_stance;
@@ -116,8 +119,9 @@ class Run {
     next_sample_index_ = 1;
 
     while (true) {
-      const SingleSupportField field{&model_, controller_, &context_, pis_,
-                                     &result_.rhs_evaluations, &last_evaluation_, toe_contact_};
+      const SingleSupportField field{
+          &model_,           controller_, &context_, pis_, &result_.rhs_evaluations,
+          &last_evaluation_, toe_contact_};
       const std::pair<double, double> interval = dense_.do_step(field);
       ++result_.integrator_steps;
       const double t_old = interval.first;
@@ -140,8 +144,9 @@ class Run {
       // ever sees one control law and one held input.
       double t_end = t_new;
       enum class Switch { kNone, kPhase, kTime, kObstacle } pending = Switch::kNone;
-      if (const double t_tick = controller_->NextSwitchTime();
-          std::isfinite(t_tick) && t_tick > t_old && t_tick <= t_new && t_tick <= config_.max_time) {
+      if (const double t_tick = controller_->NextSwitchTime(); std::isfinite(t_tick) &&
+                                                               t_tick > t_old && t_tick <= t_new &&
+                                                               t_tick <= config_.max_time) {
         t_end = t_tick;
         pending = Switch::kTime;
       }
@@ -218,8 +223,8 @@ class Run {
       BipedState restart = s_new;
       if (pending == Switch::kPhase) {
         controller_->OnPhaseSwitch(t_end, s_new, context_);
-        result_.events.push_back({t_end, EventKind::kPhaseSwitch,
-                                  "theta " + Fmt(theta_switch) + " rad"});
+        result_.events.push_back(
+            {t_end, EventKind::kPhaseSwitch, "theta " + Fmt(theta_switch) + " rad"});
         PlaceObstacle();
         if (face_ && !toe_contact_ && !result_.obstacle.cleared && ToeAtFace(s_new)) {
           if (std::optional<SimulationResult> fell = ToeImpact(t_end, &restart); fell) return *fell;
@@ -234,7 +239,8 @@ class Run {
       // leaves it right here.
       if (toe_contact_) {
         double force = 0.0;
-        Accelerations(model_, restart, controller_->Compute(t_end, restart, context_), true, &force);
+        Accelerations(model_, restart, controller_->Compute(t_end, restart, context_), true,
+                      &force);
         if (force > 0.0) LeaveFace(t_end, false);
       }
       dense_.initialize(Pack(restart), t_end, std::min(config_.initial_dt, config_.max_dt));
@@ -318,7 +324,8 @@ class Run {
                   "swing foot touched down behind the stance foot (x = " + Fmt(foot.x()) + " m)");
     }
     if (foot_vy >= 0.0) {
-      return Fall(t_hit, FallReason::kSwingFootScuff, "swing foot contact without downward velocity");
+      return Fall(t_hit, FallReason::kSwingFootScuff,
+                  "swing foot contact without downward velocity");
     }
     if (toe_contact_) {  // a toe slid down the face onto the ground: the contact ends here
       result_.obstacle.contact_time += t_hit - contact_start_;
@@ -336,14 +343,15 @@ class Run {
     if (!current_.impact_admissible) {
       std::string why;
       auto add = [&why](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
-      if (!impact.normal_impulse_positive) add("normal impulse " + Fmt(impact.impulse.y()) + " <= 0");
+      if (!impact.normal_impulse_positive)
+        add("normal impulse " + Fmt(impact.impulse.y()) + " <= 0");
       if (!impact.within_friction_cone) add("impulse outside the friction cone");
       if (!impact.old_stance_lifts_off) add("old stance foot does not lift off");
       return Fall(t_hit, FallReason::kInadmissibleContact, "impact: " + why);
     }
-    result_.events.push_back({t_hit, EventKind::kHeelStrike,
-                              "step " + std::to_string(current_.index) + ", length " +
-                                  Fmt(foot.x()) + " m"});
+    result_.events.push_back(
+        {t_hit, EventKind::kHeelStrike,
+         "step " + std::to_string(current_.index) + ", length " + Fmt(foot.x()) + " m"});
     result_.steps.push_back(current_);
     stance_foot_x_ += foot.x();
     pis_ = impact.post.prosthesis_in_stance;
@@ -351,7 +359,7 @@ class Run {
       FinishAt(t_hit, impact.post, SimulationResult::Status::kCompletedSteps);
       result_.events.push_back({t_hit, EventKind::kStepLimit, ""});
       context_.step_index = static_cast<int>(result_.steps.size());  // the post-impact sample
-      RecordSample(t_hit, impact.post);                               // opens the next step
+      RecordSample(t_hit, impact.post);                              // opens the next step
 
       return std::move(result_);
     }
@@ -385,7 +393,8 @@ class Run {
         return Fall(t, FallReason::kInadmissibleContact,
                     "stance foot unloads (normal force " + Fmt(grf.y()) + " N)");
       }
-      if (std::abs(grf.x()) > f.friction_utilisation * model_.params().friction_coefficient * grf.y()) {
+      if (std::abs(grf.x()) >
+          f.friction_utilisation * model_.params().friction_coefficient * grf.y()) {
         return Fall(t, FallReason::kInadmissibleContact,
                     "stance foot slips (|Ft|/Fn = " + Fmt(std::abs(grf.x()) / grf.y()) + ")");
       }
@@ -406,8 +415,8 @@ class Run {
     result_.steps.push_back(current_);
     result_.fall_reason = reason;
     result_.fall_detail = std::move(detail);
-    result_.events.push_back({t, EventKind::kFall,
-                              std::string(ToString(reason)) + ": " + result_.fall_detail});
+    result_.events.push_back(
+        {t, EventKind::kFall, std::string(ToString(reason)) + ": " + result_.fall_detail});
     FinishAt(t, x, SimulationResult::Status::kFell);
     return std::move(result_);
   }
@@ -508,9 +517,11 @@ class Run {
       }
       return first;
     }
-    if (auto reaches = RiseTime([&](double t) { return ToeAt(StateAt(t)).x() - face_x; }, t_lo, t_hi)) {
+    if (auto reaches =
+            RiseTime([&](double t) { return ToeAt(StateAt(t)).x() - face_x; }, t_lo, t_hi)) {
       const bool below = ToeAt(StateAt(*reaches)).y() < top;
-      return ObstacleEvent{*reaches, below ? ObstacleEventKind::kMeets : ObstacleEventKind::kPassesAbove};
+      return ObstacleEvent{*reaches,
+                           below ? ObstacleEventKind::kMeets : ObstacleEventKind::kPassesAbove};
     }
     return std::nullopt;
   }
@@ -526,8 +537,9 @@ class Run {
     result_.obstacle.contact_time += t - contact_start_;
     result_.obstacle.release_time = t;
     if (over_top) MarkCleared(t);
-    result_.events.push_back({t, EventKind::kObstacleRelease,
-                              over_top ? "toe over the top edge" : "toe pulled back from the face"});
+    result_.events.push_back(
+        {t, EventKind::kObstacleRelease,
+         over_top ? "toe over the top edge" : "toe pulled back from the face"});
   }
 
   std::optional<SimulationResult> ApplyObstacleEvent(double t, BipedState* state) {
@@ -554,11 +566,11 @@ class Run {
                               "impact " + std::to_string(record.impacts) + ", impulse " +
                                   Fmt(impact.impulse_x) + " N s"});
     if (config_.fall.check_impact_admissibility && !impact.admissible()) {
-      return FallAt(t, *state, FallReason::kInadmissibleContact,
-                    "toe impact on the obstacle: stance impulse (" +
-                        Fmt(impact.stance_impulse.x()) + ", " + Fmt(impact.stance_impulse.y()) +
-                        ") N s " +
-                        (impact.stance_not_pulled ? "outside the friction cone" : "pulls the foot"));
+      return FallAt(
+          t, *state, FallReason::kInadmissibleContact,
+          "toe impact on the obstacle: stance impulse (" + Fmt(impact.stance_impulse.x()) + ", " +
+              Fmt(impact.stance_impulse.y()) + ") N s " +
+              (impact.stance_not_pulled ? "outside the friction cone" : "pulls the foot"));
     }
     *state = impact.post;
     toe_contact_ = true;
@@ -585,7 +597,7 @@ class Run {
   std::optional<ObstacleFace> face_;  // the obstacle in the current step, if any
   bool toe_contact_ = false;          // the swing toe is held against it
   double contact_start_ = 0.0;
-  ObstacleEvent obstacle_event_;      // the pending one
+  ObstacleEvent obstacle_event_;  // the pending one
   DenseStepper dense_;
   SimulationResult result_;
   StepRecord current_;
@@ -630,21 +642,26 @@ const char* ToString(SimulationResult::Status status) {
 void SimulatorConfig::Validate() const {
   TRIPRTD_THROW_UNLESS(max_steps >= 1, "SimulatorConfig.max_steps must be >= 1, got " << max_steps);
   TRIPRTD_THROW_UNLESS(max_time > 0, "SimulatorConfig.max_time must be > 0, got " << max_time);
-  TRIPRTD_THROW_UNLESS(rel_tol > 0 && abs_tol > 0,
-                       "SimulatorConfig.rel_tol/abs_tol must be > 0, got " << rel_tol << ", " << abs_tol);
-  TRIPRTD_THROW_UNLESS(initial_dt > 0 && max_dt > 0,
-                       "SimulatorConfig: initial_dt and max_dt must be > 0, got " << initial_dt << ", " << max_dt);
-  TRIPRTD_THROW_UNLESS(guard_tolerance > 0 && guard_tolerance <= 1e-9,
-                       "SimulatorConfig.guard_tolerance must be in (0, 1e-9] m, got " << guard_tolerance);
-  TRIPRTD_THROW_UNLESS(guard_min_step_time >= 0,
-                       "SimulatorConfig.guard_min_step_time must be >= 0, got " << guard_min_step_time);
+  TRIPRTD_THROW_UNLESS(
+      rel_tol > 0 && abs_tol > 0,
+      "SimulatorConfig.rel_tol/abs_tol must be > 0, got " << rel_tol << ", " << abs_tol);
+  TRIPRTD_THROW_UNLESS(
+      initial_dt > 0 && max_dt > 0,
+      "SimulatorConfig: initial_dt and max_dt must be > 0, got " << initial_dt << ", " << max_dt);
+  TRIPRTD_THROW_UNLESS(
+      guard_tolerance > 0 && guard_tolerance <= 1e-9,
+      "SimulatorConfig.guard_tolerance must be in (0, 1e-9] m, got " << guard_tolerance);
+  TRIPRTD_THROW_UNLESS(
+      guard_min_step_time >= 0,
+      "SimulatorConfig.guard_min_step_time must be >= 0, got " << guard_min_step_time);
   TRIPRTD_THROW_UNLESS(sample_interval >= 0,
                        "SimulatorConfig.sample_interval must be >= 0, got " << sample_interval);
   TRIPRTD_THROW_UNLESS(fall.friction_utilisation > 0 && fall.friction_utilisation <= 1,
                        "SimulatorConfig.fall.friction_utilisation must be in (0, 1], got "
                            << fall.friction_utilisation);
-  TRIPRTD_THROW_UNLESS(fall.nominal_step_time > 0 && fall.max_step_time_factor > 0,
-                       "SimulatorConfig.fall: nominal_step_time and max_step_time_factor must be > 0");
+  TRIPRTD_THROW_UNLESS(
+      fall.nominal_step_time > 0 && fall.max_step_time_factor > 0,
+      "SimulatorConfig.fall: nominal_step_time and max_step_time_factor must be > 0");
 }
 
 SimulationResult Simulate(const BipedModel& model, const BipedState& x0, Controller* controller,
@@ -671,8 +688,8 @@ BipedState IntegrateSingleSupport(const BipedModel& model, const BipedState& x0,
   const SingleSupportField field{&model, controller, &context, x0.prosthesis_in_stance,
                                  &evaluations};
   OdeState x = Pack(x0);
-  odeint::integrate_adaptive(odeint::make_controlled(abs_tol, rel_tol, Stepper()), field, x, t0,
-                             tf, 1e-3);
+  odeint::integrate_adaptive(odeint::make_controlled(abs_tol, rel_tol, Stepper()), field, x, t0, tf,
+                             1e-3);
   if (!AllFinite(x)) throw std::runtime_error("IntegrateSingleSupport: state became non-finite");
   return Unpack(x, x0.prosthesis_in_stance);
 }

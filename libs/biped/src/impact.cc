@@ -79,7 +79,8 @@ double AngularMomentumAbout(const BipedModel& model, const Vec5& q, const Vec7& 
     const Vec2 r = model.Position(com, q, prosthesis_in_stance) - point;
     const Vec2 v = model.Velocity(com, q, qd, prosthesis_in_stance) + foot_velocity;
     const double m = model.link_mass(link, prosthesis_in_stance);
-    h += m * (r.x() * v.y() - r.y() * v.x()) + model.link_inertia(link, prosthesis_in_stance) * omega[l];
+    h += m * (r.x() * v.y() - r.y() * v.x()) +
+         model.link_inertia(link, prosthesis_in_stance) * omega[l];
   }
   return h;
 }

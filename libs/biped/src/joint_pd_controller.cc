@@ -5,16 +5,14 @@
 
 namespace triprtd::biped {
 
-void ValidatePdGains(const Vec4& kp, const Vec4& kd, double torque_limit,
-                     std::string_view owner) {
+void ValidatePdGains(const Vec4& kp, const Vec4& kd, double torque_limit, std::string_view owner) {
   const std::string name(owner);
   ThrowUnlessFinite(kp, name + ".kp");
   ThrowUnlessFinite(kd, name + ".kd");
   TRIPRTD_THROW_UNLESS((kp.array() >= 0).all() && (kd.array() >= 0).all(),
                        name << ": gains must be >= 0 (u = -Kp e - Kd edot), got kp = "
                             << kp.transpose() << ", kd = " << kd.transpose());
-  TRIPRTD_THROW_UNLESS(torque_limit > 0,
-                       name << ".torque_limit must be > 0, got " << torque_limit);
+  TRIPRTD_THROW_UNLESS(torque_limit > 0, name << ".torque_limit must be > 0, got " << torque_limit);
 }
 
 void JointPdConfig::Validate() const {

@@ -138,8 +138,7 @@ Vec2 BipedModel::JacobianDotTimesVelocity(Point point, const Vec5& q, const Vec5
   return JacobianDotTimesVelocityT<double>(point, q, qd, prosthesis_in_stance);
 }
 
-DynamicsTerms BipedModel::Dynamics(const Vec5& q, const Vec5& qd,
-                                   bool prosthesis_in_stance) const {
+DynamicsTerms BipedModel::Dynamics(const Vec5& q, const Vec5& qd, bool prosthesis_in_stance) const {
   return DynamicsT<double>(q, qd, prosthesis_in_stance);
 }
 
@@ -177,7 +176,7 @@ Vec5 BipedModel::ForwardDynamics(const Vec5& q, const Vec5& qd, const Torques& u
   link_torque[3] = u[1] - u[2];   // swing femur
   link_torque[4] = u[2];          // swing tibia
   const Vec5 rhs = link_torque - link.coriolis - link.gravity;
-  Vec5 a;  // link angular accelerations φ̈
+  Vec5 a;                                        // link angular accelerations φ̈
   internal::SolveSpd<5>(link.inertia, rhs, &a);  // NaN out if H is not SPD (NaN input)
   // q̈ = A⁻¹ φ̈: relative accelerations are differences of link accelerations.
   Vec5 qdd;
@@ -202,9 +201,8 @@ Vec2 BipedModel::StanceGroundReaction(const Vec5& q, const Vec5& qd, const Vec5&
   return total_mass_ * (a_com + Vec2(0.0, params_.gravity));
 }
 
-BipedModel::SupportCheck BipedModel::EvaluateSupport(const Vec5& q, const Vec5& qd,
-                                                      const Vec5& qdd,
-                                                      bool prosthesis_in_stance) const {
+BipedModel::SupportCheck BipedModel::EvaluateSupport(const Vec5& q, const Vec5& qd, const Vec5& qdd,
+                                                     bool prosthesis_in_stance) const {
   const LinkTrig t(q);
   const Vec5 w = LinkAngles(qd);
   const Vec5 wd = LinkAngles(qdd);
@@ -216,7 +214,8 @@ BipedModel::SupportCheck BipedModel::EvaluateSupport(const Vec5& q, const Vec5& 
                    tangential.dot(t.s) + centripetal.dot(t.c));
   SupportCheck out;
   out.hip = Combine<double>(coefficients(Point::kHip, prosthesis_in_stance), t.s, -t.c);
-  out.swing_foot = Combine<double>(coefficients(Point::kSwingFoot, prosthesis_in_stance), t.s, -t.c);
+  out.swing_foot =
+      Combine<double>(coefficients(Point::kSwingFoot, prosthesis_in_stance), t.s, -t.c);
   out.ground_reaction = total_mass_ * (a_com + Vec2(0.0, params_.gravity));
   return out;
 }

@@ -35,9 +35,9 @@ Result<void> BipedParams::Validate() const {
   if (!(friction_coefficient > 0.0) || !std::isfinite(friction_coefficient)) {
     return Fail("friction_coefficient: must be > 0, got " + std::to_string(friction_coefficient));
   }
-  for (auto [link, link_name] : {std::pair{&torso, "torso"}, std::pair{&femur, "femur"},
-                                 std::pair{&tibia, "tibia"},
-                                 std::pair{&prosthetic_tibia, "prosthetic_tibia"}}) {
+  for (auto [link, link_name] :
+       {std::pair{&torso, "torso"}, std::pair{&femur, "femur"}, std::pair{&tibia, "tibia"},
+        std::pair{&prosthetic_tibia, "prosthetic_tibia"}}) {
     if (std::string problem = CheckLink(*link, link_name, true); !problem.empty()) {
       return Fail(problem);
     }

@@ -21,8 +21,8 @@ namespace triprtd::biped::internal {
 template <int N>
 bool SolveSpd(const Eigen::Matrix<double, N, N>& h, const Eigen::Matrix<double, N, 1>& b,
               Eigen::Matrix<double, N, 1>* x) {
-  double l[N][N] = {};  // strictly lower part of L
-  double ld[N][N] = {}; // L_ik · d_k, reused across rows
+  double l[N][N] = {};   // strictly lower part of L
+  double ld[N][N] = {};  // L_ik · d_k, reused across rows
   double inv_d[N];
   for (int j = 0; j < N; ++j) {
     double d = h(j, j);

@@ -30,8 +30,8 @@ ToeContactDynamics ConstrainedToeDynamics(const BipedModel& model, const Vec5& q
                                           const Torques& u, bool prosthesis_in_stance) {
   const ToeDirection d = ToeDirectionAt(model, q, prosthesis_in_stance);
   const Vec5 qdd_free = model.ForwardDynamics(q, qd, u, prosthesis_in_stance);
-  const double jdot_qd = model.JacobianDotTimesVelocity(Point::kSwingFoot, q, qd,
-                                                        prosthesis_in_stance).x();
+  const double jdot_qd =
+      model.JacobianDotTimesVelocity(Point::kSwingFoot, q, qd, prosthesis_in_stance).x();
   ToeContactDynamics out;
   out.force_x = -(d.j.dot(qdd_free) + jdot_qd) / d.schur;
   out.qdd = qdd_free + d.m_inv_jt * out.force_x;
@@ -55,12 +55,11 @@ ToeImpactResult ApplyToeImpact(const BipedModel& model, const BipedState& pre) {
   out.impulse_x = toe_vx > 0.0 ? -toe_vx / d.schur : 0.0;
   out.post.qd = pre.qd + d.m_inv_jt * out.impulse_x;
   const Mat2x5 j_com = model.Jacobian(Point::kCom, pre.q, pis);
-  out.stance_impulse = model.total_mass() * (j_com * (out.post.qd - pre.qd)) -
-                       Vec2(out.impulse_x, 0.0);
+  out.stance_impulse =
+      model.total_mass() * (j_com * (out.post.qd - pre.qd)) - Vec2(out.impulse_x, 0.0);
   const double mu = model.params().friction_coefficient;
   out.stance_not_pulled = out.stance_impulse.y() >= 0.0;
-  out.stance_within_friction_cone =
-      std::abs(out.stance_impulse.x()) <= mu * out.stance_impulse.y();
+  out.stance_within_friction_cone = std::abs(out.stance_impulse.x()) <= mu * out.stance_impulse.y();
   return out;
 }
 

@@ -4,8 +4,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <openssl/evp.h>
+#include <nlohmann/json.hpp>
 
 #include "triprtd/common/file_io.h"
 
@@ -53,9 +53,9 @@ Result<Manifest> ReadManifest(const std::filesystem::path& dir) {
     }
     m.config_hash = j.at("config_hash").get<std::string>();
     for (const auto& [name, entry] : j.at("files").items()) {
-      m.files[name] = FileEntry{entry.at("sha256").get<std::string>(),
-                                entry.at("bytes").get<std::uintmax_t>(),
-                                entry.at("format_version").get<int>()};
+      m.files[name] =
+          FileEntry{entry.at("sha256").get<std::string>(), entry.at("bytes").get<std::uintmax_t>(),
+                    entry.at("format_version").get<int>()};
     }
     return m;
   } catch (const nlohmann::json::exception& e) {
@@ -69,8 +69,8 @@ Result<void> WriteManifest(const std::filesystem::path& dir, const Manifest& man
   j["config_hash"] = manifest.config_hash;
   j["files"] = nlohmann::json::object();
   for (const auto& [name, entry] : manifest.files) {
-    j["files"][name] = {{"sha256", entry.sha256}, {"bytes", entry.bytes},
-                        {"format_version", entry.format_version}};
+    j["files"][name] = {
+        {"sha256", entry.sha256}, {"bytes", entry.bytes}, {"format_version", entry.format_version}};
   }
   return WriteFileAtomically(dir / kManifestName, j.dump(2) + "\n");
 }
@@ -101,7 +101,8 @@ Result<void> VerifyFile(const std::filesystem::path& dir, const Manifest& manife
   if (!hash) return std::unexpected(hash.error());
   if (*hash != it->second.sha256) {
     return Fail(file.string() + ": checksum mismatch (manifest " + it->second.sha256.substr(0, 12) +
-                "…, file " + hash->substr(0, 12) + "…): the file changed after the bundle was built");
+                "…, file " + hash->substr(0, 12) +
+                "…): the file changed after the bundle was built");
   }
   return {};
 }

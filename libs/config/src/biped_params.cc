@@ -28,7 +28,8 @@ LinkParams ParseLink(const ConfigNode& set, std::string_view key, const LinkPara
 
 }  // namespace
 
-Result<biped::BipedParams> LoadBipedParams(const std::filesystem::path& file, std::string_view set_name) {
+Result<biped::BipedParams> LoadBipedParams(const std::filesystem::path& file,
+                                           std::string_view set_name) {
   Result<ConfigNode> root = ConfigNode::LoadFile(file);
   if (!root) return std::unexpected(root.error());
   return ParseConfig([&]() -> biped::BipedParams {
@@ -51,9 +52,9 @@ Result<biped::BipedParams> LoadBipedParams(const std::filesystem::path& file, st
     params.femur = ParseLink(set, "femur", nullptr);
     params.tibia = ParseLink(set, "tibia", nullptr);
     // The prosthetic shank defaults to the intact tibia; its length, if given, must match.
-    params.prosthetic_tibia =
-        set.Has("prosthetic_tibia") ? ParseLink(set, "prosthetic_tibia", &params.tibia)
-                                    : params.tibia;
+    params.prosthetic_tibia = set.Has("prosthetic_tibia")
+                                  ? ParseLink(set, "prosthetic_tibia", &params.tibia)
+                                  : params.tibia;
     if (!LengthsMatch(params.femur.length, params.tibia.length)) {
       set.Child("tibia").Throw("length",
                                "must equal femur.length (" + std::to_string(params.femur.length) +

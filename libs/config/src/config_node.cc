@@ -28,17 +28,21 @@ Result<ConfigNode> ConfigNode::LoadFile(const std::filesystem::path& path) {
     return Fail(path.string() + ": config file not found");
   }
   try {
-    return ConfigNode(std::make_shared<const Node>(Node{YAML::LoadFile(path.string())}), path.string(), "");
+    return ConfigNode(std::make_shared<const Node>(Node{YAML::LoadFile(path.string())}),
+                      path.string(), "");
   } catch (const YAML::Exception& error) {
-    return Fail(path.string() + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " + error.msg);
+    return Fail(path.string() + ":" + std::to_string(error.mark.line + 1) +
+                ": not valid YAML: " + error.msg);
   }
 }
 
 Result<ConfigNode> ConfigNode::LoadString(std::string_view text, std::string source_name) {
   try {
-    return ConfigNode(std::make_shared<const Node>(Node{YAML::Load(std::string(text))}), source_name, "");
+    return ConfigNode(std::make_shared<const Node>(Node{YAML::Load(std::string(text))}),
+                      source_name, "");
   } catch (const YAML::Exception& error) {
-    return Fail(source_name + ":" + std::to_string(error.mark.line + 1) + ": not valid YAML: " + error.msg);
+    return Fail(source_name + ":" + std::to_string(error.mark.line + 1) +
+                ": not valid YAML: " + error.msg);
   }
 }
 
@@ -70,7 +74,8 @@ std::string ConfigNode::Dump() const { return YAML::Dump(node_->yaml); }
 ConfigNode ConfigNode::Entry(std::size_t i) const {
   if (i >= Size()) Throw("", "has no entry " + std::to_string(i));
   const YAML::Node& self = node_->yaml;
-  return ConfigNode(std::make_shared<const Node>(Node{self[i]}), source_, path_ + "[" + std::to_string(i) + "]");
+  return ConfigNode(std::make_shared<const Node>(Node{self[i]}), source_,
+                    path_ + "[" + std::to_string(i) + "]");
 }
 
 bool ConfigNode::Has(std::string_view key) const {
@@ -180,7 +185,8 @@ std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_si
   const YAML::Node child = Required(key).node_->yaml;
   if (!child.IsSequence()) Throw(key, "expected a list of numbers");
   if (expected_size >= 0 && static_cast<int>(child.size()) != expected_size) {
-    Throw(key, "expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(child.size()));
+    Throw(key, "expected " + std::to_string(expected_size) + " numbers, got " +
+                   std::to_string(child.size()));
   }
   std::vector<double> values;
   values.reserve(child.size());
@@ -189,7 +195,8 @@ std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_si
     try {
       value = child[i].as<double>();
     } catch (const YAML::BadConversion&) {
-      Throw(key, "entry " + std::to_string(i) + ": expected a number, got '" + child[i].Scalar() + "'");
+      Throw(key,
+            "entry " + std::to_string(i) + ": expected a number, got '" + child[i].Scalar() + "'");
     }
     if (!std::isfinite(value)) {
       Throw(key, "entry " + std::to_string(i) + ": must be finite, got " + Describe(value));
@@ -199,7 +206,8 @@ std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_si
   return values;
 }
 
-std::vector<std::string> ConfigNode::GetStringsOr(std::string_view key, std::string_view hint) const {
+std::vector<std::string> ConfigNode::GetStringsOr(std::string_view key,
+                                                  std::string_view hint) const {
   std::vector<std::string> out;
   if (!Has(key)) return out;
   const YAML::Node list = node_->yaml[std::string(key)];
@@ -225,7 +233,8 @@ void ConfigNode::RejectUnknownKeys(std::initializer_list<std::string_view> allow
   }
 }
 
-std::filesystem::path ResolveConfigPath(const std::filesystem::path& path, const std::filesystem::path& config_file) {
+std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
+                                        const std::filesystem::path& config_file) {
   if (path.is_absolute()) return path;
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) return path;

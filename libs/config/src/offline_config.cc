@@ -12,7 +12,8 @@ namespace triprtd::config {
 namespace {
 
 // A scenario key that is one number, or {shortest, longest}: its values at the two ends.
-std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, double lo, double hi) {
+std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, double lo,
+                                  double hi) {
   // Child() names a missing key; indexing the YAML node directly would throw YAML's own
   // InvalidNode out of the loader (found by tests/fuzz/config_fuzz.cc).
   if (const std::optional<ConfigNode> given = node.OptionalChild(key); given && given->IsMap()) {
@@ -27,11 +28,10 @@ std::pair<double, double> GetEnds(const ConfigNode& node, std::string_view key, 
 // stumbles.scenarios.<name>: what differs between the ways of catching the toe.
 StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
                               const stumble::ToeCatchConfig& shared) {
-  node.RejectUnknownKeys({"catch", "release_phase", "base_of_support_range",
-                          "recovery_time_fraction", "knee_lift", "hold_torque_limit",
-                          "retraction_rate", "torso_gains", "knee_ramp_time",
-                          "friction_utilisation", "strict_contact", "obstacle",
-                          "fit_heel_strike_weight"});
+  node.RejectUnknownKeys(
+      {"catch", "release_phase", "base_of_support_range", "recovery_time_fraction", "knee_lift",
+       "hold_torque_limit", "retraction_rate", "torso_gains", "knee_ramp_time",
+       "friction_utilisation", "strict_contact", "obstacle", "fit_heel_strike_weight"});
   StumbleScenario sc;
   sc.name = name;
   stumble::ToeCatchConfig t = shared;
@@ -50,11 +50,13 @@ StumbleScenario ParseScenario(const ConfigNode& node, const std::string& name,
                                     std::to_string(t.release_phase));
   }
   t.knee_lift = node.GetDoubleIn("knee_lift", 0.0, 1.49);
-  t.knee_ramp_time = node.Has("knee_ramp_time") ? node.GetDoubleIn("knee_ramp_time", 0.0, 0.49) : 0.0;
+  t.knee_ramp_time =
+      node.Has("knee_ramp_time") ? node.GetDoubleIn("knee_ramp_time", 0.0, 0.49) : 0.0;
   sc.friction_utilisation = node.GetDoubleIn("friction_utilisation", 1e-3, 1.0);
   sc.strict_contact = node.GetBoolOr("strict_contact", true);
-  sc.fits.heel_strike_weight =
-      node.Has("fit_heel_strike_weight") ? node.GetDoubleIn("fit_heel_strike_weight", 0.0, 1e3) : 0.0;
+  sc.fits.heel_strike_weight = node.Has("fit_heel_strike_weight")
+                                   ? node.GetDoubleIn("fit_heel_strike_weight", 0.0, 1e3)
+                                   : 0.0;
   sc.shortest = sc.longest = t;
   auto ends = [&](const ConfigNode& from, std::string_view key, double lo, double hi,
                   double stumble::ToeCatchConfig::*field) {
@@ -139,7 +141,8 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     d.min_phase_rate = g.GetPositive("min_phase_rate");
     d.max_zero_dynamics_multiplier = g.GetDoubleIn("max_zero_dynamics_multiplier", 1e-3, 0.999);
     d.grid_intervals = g.GetInt("grid_intervals");
-    if (d.grid_intervals < 4 || d.grid_intervals > 400) g.Throw("grid_intervals", "must be in [4, 400]");
+    if (d.grid_intervals < 4 || d.grid_intervals > 400)
+      g.Throw("grid_intervals", "must be in [4, 400]");
     const ConfigNode ipopt = g.Child("ipopt");
     ipopt.RejectUnknownKeys({"tol", "constr_viol_tol", "max_iter", "max_cpu_time"});
     d.ipopt_tol = ipopt.GetPositive("tol");
@@ -176,8 +179,10 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     shared.onset_phase = st.GetDoubleIn("onset_phase", 0.01, 0.98);
     const std::vector<double> swing = st.GetDoubles("swing_gains", 2);
     const std::vector<double> knee = st.GetDoubles("knee_gains", 2);
-    shared.swing_kp = swing[0]; shared.swing_kd = swing[1];
-    shared.knee_kp = knee[0]; shared.knee_kd = knee[1];
+    shared.swing_kp = swing[0];
+    shared.swing_kd = swing[1];
+    shared.knee_kp = knee[0];
+    shared.knee_kd = knee[1];
     shared.torque_limit = st.GetPositive("torque_limit");
     const ConfigNode scenarios = st.Child("scenarios");
     for (const std::string& name : scenarios.Keys()) {
@@ -201,14 +206,15 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
     c.stumble_run.convergence_tolerance = st.GetPositive("convergence_tolerance");
 
     const ConfigNode ts = root->Child("targetsets");
-    ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin", "check_stumble_step",
-                         "k_extension", "knee_tick"});
+    ts.RejectUnknownKeys({"grid", "steps_after", "convergence_tolerance", "shrink_margin",
+                          "check_stumble_step", "k_extension", "knee_tick"});
     c.target_sets.grid = ts.GetInt("grid");
     c.target_sets.steps_after = ts.GetInt("steps_after");
     c.target_sets.convergence_tolerance = ts.GetPositive("convergence_tolerance");
     c.target_sets.shrink_margin = ts.GetDoubleIn("shrink_margin", 0.0, 1.0);
     c.target_sets.check_stumble_step = ts.GetBoolOr("check_stumble_step", true);
-    c.target_sets.k_extension = ts.Has("k_extension") ? ts.GetDoubleIn("k_extension", 0.0, 0.5) : 0.0;
+    c.target_sets.k_extension =
+        ts.Has("k_extension") ? ts.GetDoubleIn("k_extension", 0.0, 0.5) : 0.0;
     c.knee_tick = ts.Has("knee_tick") ? ts.GetDoubleIn("knee_tick", 0.0, 0.1) : 1e-3;
     c.target_sets.stumble_run.steps_after = c.stumble_run.steps_after;
     c.target_sets.stumble_run.convergence_tolerance = c.stumble_run.convergence_tolerance;
@@ -222,7 +228,8 @@ Result<OfflineConfig> LoadOfflineConfig(const std::filesystem::path& file) {
 stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, const StumbleScenario& scenario,
                                     double step_length) {
   const double span = config.step_length_max - config.step_length_min;
-  const double w = span > 0 ? std::clamp((step_length - config.step_length_min) / span, 0.0, 1.0) : 0.0;
+  const double w =
+      span > 0 ? std::clamp((step_length - config.step_length_min) / span, 0.0, 1.0) : 0.0;
   stumble::ToeCatchConfig t = scenario.shortest;
   const stumble::ToeCatchConfig& b = scenario.longest;
   auto mix = [w](double x, double y) { return (1 - w) * x + w * y; };
@@ -256,7 +263,8 @@ Result<OfflineConfig> WithScenario(const OfflineConfig& config, const std::strin
 }
 
 tracking::KneeTrackingSettings KneeTrackingFor(const OfflineConfig& config, double step_length) {
-  return tracking::KneeTrackingSettings::FromToeCatch(ToeCatchFor(config, step_length), config.knee_tick);
+  return tracking::KneeTrackingSettings::FromToeCatch(ToeCatchFor(config, step_length),
+                                                      config.knee_tick);
 }
 
 }  // namespace triprtd::config

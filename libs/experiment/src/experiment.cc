@@ -39,22 +39,22 @@ std::string_view ToString(TrialCause cause) {
   return "?";
 }
 
-stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p) {
+stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model,
+                                    double k_p) {
   return tracking::TrackedKneeStumble(*in.fit, *in.gait, k_h, k_h_model, k_p, in.knee);
 }
 
-TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
-                        double k_h_model, const stumble::StumbleRunSettings& run) {
+TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h,
+                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run) {
   TrialRun out;
-  out.cause = Recovers(model, in, k_h, k_p, k_h_model, run, &out.failure) ? TrialCause::kRecovered
-                                                                         : TrialCause::kFellPlanned;
+  out.cause = Recovers(model, in, k_h, k_p, k_h_model, run, &out.failure)
+                  ? TrialCause::kRecovered
+                  : TrialCause::kFellPlanned;
   if (out.recovered()) out.failure.clear();
   return out;
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 Stats StatsOf(std::vector<double> v) {
   Stats s;
@@ -72,11 +72,12 @@ void ExperimentSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(subintervals >= 1, "ExperimentSettings.subintervals must be >= 1");
   TRIPRTD_THROW_UNLESS(sampled_k_h >= 1, "ExperimentSettings.sampled_k_h must be >= 1");
   TRIPRTD_THROW_UNLESS(audit_k_h >= 2, "ExperimentSettings.audit_k_h must be >= 2 (both ends)");
-  TRIPRTD_THROW_UNLESS(oracle_grid == 0 || oracle_grid >= 2, "ExperimentSettings.oracle_grid must be 0 or >= 2");
+  TRIPRTD_THROW_UNLESS(oracle_grid == 0 || oracle_grid >= 2,
+                       "ExperimentSettings.oracle_grid must be 0 or >= 2");
 }
 
-void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in, const biped::Vec5& q0,
-                   const ExperimentSettings& settings, KhResult* r_out) {
+void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in,
+                   const biped::Vec5& q0, const ExperimentSettings& settings, KhResult* r_out) {
   KhResult& r = *r_out;
   const planner::ExactSolver exact;
   const planner::IpoptSolver ipopt(settings.ipopt_settings);
@@ -87,7 +88,8 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
     const reach::Subinterval kp = reach::UniformSubinterval(ip, n);
     auto t0 = Clock::now();
     const reach::HeelStrikeSet set = *reach.Compose(s, q0, r.k_h, kp);
-    const planner::PlanResult e = planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
+    const planner::PlanResult e =
+        planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
     r.exact_us.push_back(MicrosSince(t0));
     r.exact_status.push_back(e.status);
     if (e.feasible() && !r.feasible) {
@@ -99,14 +101,17 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
     if (settings.ipopt) {
       t0 = Clock::now();
       const reach::HeelStrikeSet set2 = *reach.Compose(s, q0, r.k_h, kp);
-      const planner::PlanResult i = planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
+      const planner::PlanResult i =
+          planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
       r.ipopt_us.push_back(MicrosSince(t0));
       r.ipopt_status.push_back(i.status);
       r.ipopt_deadlines += i.status == planner::PlanStatus::kDeadline;
       if (i.feasible()) {
-        const planner::Constraint c(set, planner::PontryaginDifference(in.target->target, set.buffer));
+        const planner::Constraint c(set,
+                                    planner::PontryaginDifference(in.target->target, set.buffer));
         bool inside = false;
-        for (const auto& [lo, hi] : planner::FeasibleIntervals(c)) inside |= i.k_p >= lo && i.k_p <= hi;
+        for (const auto& [lo, hi] : planner::FeasibleIntervals(c))
+          inside |= i.k_p >= lo && i.k_p <= hi;
         r.ipopt_outside_exact += !inside;
       } else if (e.feasible() && i.status != planner::PlanStatus::kDeadline) {
         ++r.ipopt_missed;
@@ -126,7 +131,8 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   const auto start = Clock::now();
   std::vector<stumble::StepLengthFit> fits;
   for (const StepLengthInputs& s : steps) {
-    TRIPRTD_THROW_UNLESS(s.gait && s.fit && s.target, "RunExperiment: a step length lacks its inputs");
+    TRIPRTD_THROW_UNLESS(s.gait && s.fit && s.target,
+                         "RunExperiment: a step length lacks its inputs");
     fits.push_back(*s.fit);
   }
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
@@ -135,9 +141,11 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   ExperimentResult out;
   out.where = backends.where;
   // In process the planned knee is applied exactly: a fall is the plan's.
-  const auto run_trial = [&](const StepLengthInputs& in, int step, double k_p, double k_h_model, Trial* t) {
-    const TrialRun run = backends.trial ? backends.trial(in, step, t->k_h, k_p, k_h_model)
-                                        : TrialInProcess(model, in, t->k_h, k_p, k_h_model, settings.trial);
+  const auto run_trial = [&](const StepLengthInputs& in, int step, double k_p, double k_h_model,
+                             Trial* t) {
+    const TrialRun run = backends.trial
+                             ? backends.trial(in, step, t->k_h, k_p, k_h_model)
+                             : TrialInProcess(model, in, t->k_h, k_p, k_h_model, settings.trial);
     t->cause = run.cause;
     t->trip_rtd_recovered = run.recovered();
     t->failure = run.recovered() ? std::string() : run.failure;
@@ -146,12 +154,14 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
     const StepLengthInputs& in = steps[s];
     if (!settings.only_steps.empty() &&
-        std::find(settings.only_steps.begin(), settings.only_steps.end(), s) == settings.only_steps.end()) {
+        std::find(settings.only_steps.begin(), settings.only_steps.end(), s) ==
+            settings.only_steps.end()) {
       continue;
     }
     for (int ih = 0; ih < n; ++ih) {
       if (!settings.only_k_h.empty() &&
-          std::find(settings.only_k_h.begin(), settings.only_k_h.end(), ih) == settings.only_k_h.end()) {
+          std::find(settings.only_k_h.begin(), settings.only_k_h.end(), ih) ==
+              settings.only_k_h.end()) {
         continue;
       }
       KhResult r;
@@ -168,15 +178,17 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
 
       // Sampled k_h (the paper's 3) with TRIP-RTD and the nominal knee, and the audit.
       std::vector<double> sampled;
-      for (int m = 0; m < settings.sampled_k_h; ++m) sampled.push_back(UniformScalar(&rng, r.k_h.lo, r.k_h.hi));
+      for (int m = 0; m < settings.sampled_k_h; ++m)
+        sampled.push_back(UniformScalar(&rng, r.k_h.lo, r.k_h.hi));
       if (r.feasible) {
         for (double k_h : sampled) {
           Trial t;
           t.k_h = k_h;
           run_trial(in, s, r.k_p, r.k_h.mid(), &t);
-          t.nominal_recovered = stumble::SimulateStumble(model, *in.gait, in.toe_catch,
-                                                         stumble::StumbleSpec::Nominal(k_h), settings.trial)
-                                    .recovered;
+          t.nominal_recovered =
+              stumble::SimulateStumble(model, *in.gait, in.toe_catch,
+                                       stumble::StumbleSpec::Nominal(k_h), settings.trial)
+                  .recovered;
           r.trials.push_back(t);
         }
         for (int m = 0; m < settings.audit_k_h; ++m) {
@@ -199,8 +211,11 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       }
       out.k_h.push_back(std::move(r));
       if (progress) {
-        const int total = settings.only_steps.empty() ? static_cast<int>(steps.size()) : static_cast<int>(settings.only_steps.size());
-        const int per_step = settings.only_k_h.empty() ? n : static_cast<int>(settings.only_k_h.size());
+        const int total = settings.only_steps.empty()
+                              ? static_cast<int>(steps.size())
+                              : static_cast<int>(settings.only_steps.size());
+        const int per_step =
+            settings.only_k_h.empty() ? n : static_cast<int>(settings.only_k_h.size());
         progress(++done, total * per_step);
       }
     }

@@ -11,8 +11,8 @@ namespace triprtd::gait {
 
 GaitReference Gait::ReferenceAt(double theta) const {
   const double span = theta_minus - theta_plus;
-  TRIPRTD_THROW_UNLESS(span > 0, "Gait::ReferenceAt: θ⁻ (" << theta_minus << ") <= θ⁺ ("
-                                                            << theta_plus << ")");
+  TRIPRTD_THROW_UNLESS(
+      span > 0, "Gait::ReferenceAt: θ⁻ (" << theta_minus << ") <= θ⁺ (" << theta_plus << ")");
   GaitReference out;
   out.s = (theta - theta_plus) / span;
   const BezierPoint<double, 4> b = EvaluateBezier<double, 4, kBezierDegree + 1>(alpha, out.s);

@@ -108,9 +108,8 @@ Result<GaitAnalysis> AnalyzeGait(const biped::BipedModel& model, const Gait& gai
   for (int it = 0; it < settings.newton_iterations && residual > 1e-9; ++it) {
     Eigen::Matrix<double, 10, 10> jac;
     if (Result<void> ok = jacobian_at(y, &jac); !ok) return std::unexpected(ok.error());
-    const Vec10 step = (jac - Eigen::Matrix<double, 10, 10>::Identity())
-                           .fullPivLu()
-                           .solve(-(*py - y));
+    const Vec10 step =
+        (jac - Eigen::Matrix<double, 10, 10>::Identity()).fullPivLu().solve(-(*py - y));
     y += step;
     py = step_map(y, nullptr);
     if (!py) return std::unexpected(py.error());
@@ -165,7 +164,8 @@ Result<GaitAnalysis> AnalyzeGait(const biped::BipedModel& model, const Gait& gai
         SimulatePeriod(model, gait, x0, settings.perturbation_steps, loose);
     double distance = std::numeric_limits<double>::infinity();
     if (walk) {
-      distance = (walk->final_state.x() - out.fixed_point.x()).cwiseQuotient(scale).cwiseAbs().maxCoeff();
+      distance =
+          (walk->final_state.x() - out.fixed_point.x()).cwiseQuotient(scale).cwiseAbs().maxCoeff();
     }
     (sign > 0 ? out.perturbed_distance_plus : out.perturbed_distance_minus) = distance;
   }

@@ -24,11 +24,15 @@ json GaitToJson(const Gait& g) {
   for (int r = 0; r < g.alpha.rows(); ++r) alpha.push_back(ToJson(g.alpha.row(r)));
   json ff = json::array();
   for (const biped::Torques& u : g.feedforward) ff.push_back(ToJson(u));
-  return {{"step_length", g.step_length},   {"alpha", alpha},
-          {"theta_plus", g.theta_plus},     {"theta_minus", g.theta_minus},
-          {"zeta_plus", g.zeta_plus},       {"zeta_minus", g.zeta_minus},
+  return {{"step_length", g.step_length},
+          {"alpha", alpha},
+          {"theta_plus", g.theta_plus},
+          {"theta_minus", g.theta_minus},
+          {"zeta_plus", g.zeta_plus},
+          {"zeta_minus", g.zeta_minus},
           {"zero_dynamics_multiplier", g.zero_dynamics_multiplier},
-          {"cost", g.cost},                 {"step_time", g.step_time},
+          {"cost", g.cost},
+          {"step_time", g.step_time},
           {"feedforward", ff}};
 }
 

@@ -28,13 +28,15 @@ GaitEntry SolveAndCheck(const biped::BipedModel& model, GaitDesign design, doubl
   }
   entry.analysis = *checked;
   if (entry.analysis.gait_step_residual > analysis.fixed_point_tolerance) {
-    entry.error = "gait " + std::to_string(step_length) + " m: one step from the gait misses it by " +
+    entry.error = "gait " + std::to_string(step_length) +
+                  " m: one step from the gait misses it by " +
                   std::to_string(entry.analysis.gait_step_residual) + " (scaled)";
   } else if (!(entry.analysis.spectral_radius < 1.0)) {
     entry.error = "gait " + std::to_string(step_length) + " m: unstable, spectral radius " +
                   std::to_string(entry.analysis.spectral_radius);
   } else if (!entry.analysis.perturbations_converged) {
-    entry.error = "gait " + std::to_string(step_length) + " m: ±5 % velocity perturbation did not converge";
+    entry.error =
+        "gait " + std::to_string(step_length) + " m: ±5 % velocity perturbation did not converge";
   } else if (!entry.analysis.phase_monotonic) {
     entry.error = "gait " + std::to_string(step_length) + " m: θ not strictly increasing";
   } else if (entry.analysis.max_abs_torque > design.torque_limit + 1e-9) {
@@ -58,7 +60,8 @@ Result<GaitGuess> GuessFromSimulatedStep(const biped::SimulationResult& result, 
   std::vector<double> s;
   std::vector<biped::Vec4> y;
   for (const biped::Sample& sample : result.samples) {
-    if (sample.step_index != step_index || sample.t <= step.start_time || sample.t >= step.end_time) continue;
+    if (sample.step_index != step_index || sample.t <= step.start_time || sample.t >= step.end_time)
+      continue;
     s.push_back((biped::Phase(sample.x.q) - theta_plus) / (theta_minus - theta_plus));
     y.push_back(sample.x.q.tail<4>());
   }
@@ -89,9 +92,8 @@ std::vector<GaitEntry> BuildGaitLibrary(const biped::BipedModel& model, const Ga
   // from the last success on its side.
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return step_lengths[a] < step_lengths[b];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return step_lengths[a] < step_lengths[b]; });
   int start = 0;
   for (int k = 1; k < n; ++k) {
     if (std::abs(step_lengths[order[k]] - seed_step_length) <

@@ -32,10 +32,22 @@ constexpr int kFeedforwardIntervals = 400;
 
 void Bounds(Row kind, double torque_limit, double* lo, double* hi) {
   switch (kind) {
-    case Row::kEqualZero: *lo = 0.0; *hi = 0.0; return;
-    case Row::kAtMostZero: *lo = -kInfinity; *hi = 0.0; return;
-    case Row::kAtLeastZero: *lo = 0.0; *hi = kInfinity; return;
-    case Row::kTorque: *lo = -torque_limit; *hi = torque_limit; return;
+    case Row::kEqualZero:
+      *lo = 0.0;
+      *hi = 0.0;
+      return;
+    case Row::kAtMostZero:
+      *lo = -kInfinity;
+      *hi = 0.0;
+      return;
+    case Row::kAtLeastZero:
+      *lo = 0.0;
+      *hi = kInfinity;
+      return;
+    case Row::kTorque:
+      *lo = -torque_limit;
+      *hi = torque_limit;
+      return;
   }
 }
 
@@ -141,8 +153,8 @@ class GaitNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index, Index* i_row,
-                  Index* j_col, Number* values) override {
+  bool eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index, Index* i_row, Index* j_col,
+                  Number* values) override {
     if (values == nullptr) {
       for (Index r = 0, k = 0; r < m; ++r) {
         for (Index c = 0; c < n; ++c, ++k) {
@@ -189,7 +201,8 @@ class GaitNlp final : public Ipopt::TNLP {
 void GaitDesign::Validate() const {
   TRIPRTD_THROW_UNLESS(step_length > 0 && std::isfinite(step_length),
                        "GaitDesign.step_length must be > 0 [m], got " << step_length);
-  TRIPRTD_THROW_UNLESS(torque_limit > 0, "GaitDesign.torque_limit must be > 0, got " << torque_limit);
+  TRIPRTD_THROW_UNLESS(torque_limit > 0,
+                       "GaitDesign.torque_limit must be > 0, got " << torque_limit);
   TRIPRTD_THROW_UNLESS(friction_coefficient > 0,
                        "GaitDesign.friction_coefficient must be > 0, got " << friction_coefficient);
   TRIPRTD_THROW_UNLESS(friction_margin > 0 && friction_margin <= 1,
@@ -220,7 +233,8 @@ GaitGuess GuessFromGait(const Gait& gait) {
 SolveReport EvaluateGuess(const biped::BipedModel& model, const GaitDesign& design,
                           const GaitGuess& guess, double* cost) {
   design.Validate();
-  const internal::Transcription<double> t = internal::Transcribe<double>(model, design, internal::PackDecision(guess));
+  const internal::Transcription<double> t =
+      internal::Transcribe<double>(model, design, internal::PackDecision(guess));
   SolveReport report;
   report.status = "evaluated";
   report.max_constraint_violation = MaxViolation(t, design.torque_limit);
@@ -251,7 +265,8 @@ Result<GaitSolution> OptimizeGait(const biped::BipedModel& model, const GaitDesi
   app->Options()->SetStringValue("sb", "yes");  // no banner
   // Initialize("") : the default would silently read ./ipopt.opt.
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
-    return Fail("step length " + std::to_string(design.step_length) + " m: Ipopt failed to initialise");
+    return Fail("step length " + std::to_string(design.step_length) +
+                " m: Ipopt failed to initialise");
   }
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
 

@@ -120,8 +120,10 @@ Transcription<T> Transcribe(const biped::BipedModel& model, const GaitDesign& de
     q_minus << -theta_minus - a5[0] - 0.5 * a5[3], a5;
     dq_minus << -1.0 - d1[0] - 0.5 * d1[3], d1;
   }
-  const biped::ImpactVelocityT<T> impact = biped::ImpactVelocityMap<T>(model, q_minus, dq_minus, true);
-  const Vec5T<T> w = biped::RelabelMatrix().template cast<T>() * impact.qe_dot_plus.template head<5>();
+  const biped::ImpactVelocityT<T> impact =
+      biped::ImpactVelocityMap<T>(model, q_minus, dq_minus, true);
+  const Vec5T<T> w =
+      biped::RelabelMatrix().template cast<T>() * impact.qe_dot_plus.template head<5>();
   const T delta = -w[0] - w[1] - 0.5 * w[4];  // θ̇⁺ per unit θ̇⁻
   alpha.col(0) << a5[1], a5[0], a5[3], a5[2];
   alpha.col(1) = alpha.col(0) + w.template tail<4>() * (span / (double(kBezierDegree) * delta));
@@ -131,8 +133,10 @@ Transcription<T> Transcribe(const biped::BipedModel& model, const GaitDesign& de
   std::vector<ZeroDynamicsPoint<T>> nodes, mids;
   nodes.reserve(n + 1);
   mids.reserve(n);
-  for (int i = 0; i <= n; ++i) nodes.push_back(EvaluateZeroDynamics<T>(model, alpha, theta_plus, span, i * h));
-  for (int i = 0; i < n; ++i) mids.push_back(EvaluateZeroDynamics<T>(model, alpha, theta_plus, span, (i + 0.5) * h));
+  for (int i = 0; i <= n; ++i)
+    nodes.push_back(EvaluateZeroDynamics<T>(model, alpha, theta_plus, span, i * h));
+  for (int i = 0; i < n; ++i)
+    mids.push_back(EvaluateZeroDynamics<T>(model, alpha, theta_plus, span, (i + 0.5) * h));
   auto f = [&](const ZeroDynamicsPoint<T>& p, const T& zeta, bool homogeneous) -> T {
     const T forcing = homogeneous ? T(0.0) : p.g;
     return span * (2.0 * p.a * zeta + forcing);
@@ -150,7 +154,10 @@ Transcription<T> Transcribe(const biped::BipedModel& model, const GaitDesign& de
       const T k3 = f(mids[i], y + 0.5 * h * k2, homogeneous);
       const T k4 = f(nodes[i + 1], y + h * k3, homogeneous);
       const T next = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      if (homogeneous) phi_h = next; else zeta[i + 1] = next;
+      if (homogeneous)
+        phi_h = next;
+      else
+        zeta[i + 1] = next;
     }
   }
 

@@ -56,8 +56,8 @@ Result<void> DecompressZstd(Bytes input, std::uint64_t uncompressed_size,
   // than that ratio cannot be right and is refused before the output is allocated.
   constexpr std::uint64_t kMaxRatio = 32 * 1024;
   if (uncompressed_size > input.size() * kMaxRatio) {
-    why << "uncompressed_size " << uncompressed_size << " is impossible for "
-        << input.size() << " bytes of zstd data";
+    why << "uncompressed_size " << uncompressed_size << " is impossible for " << input.size()
+        << " bytes of zstd data";
     return Fail(why.str());
   }
   const unsigned long long frame_size = ZSTD_getFrameContentSize(input.data(), input.size());
@@ -70,7 +70,8 @@ Result<void> DecompressZstd(Bytes input, std::uint64_t uncompressed_size,
   }
   output->resize(static_cast<std::size_t>(uncompressed_size));
   const std::size_t n = ZSTD_decompress(output->data(), output->size(), input.data(), input.size());
-  if (ZSTD_isError(n)) return Fail(std::string("zstd decompression failed: ") + ZSTD_getErrorName(n));
+  if (ZSTD_isError(n))
+    return Fail(std::string("zstd decompression failed: ") + ZSTD_getErrorName(n));
   if (n != uncompressed_size) {
     why << "zstd data decompresses to " << n << " bytes but uncompressed_size is "
         << uncompressed_size;

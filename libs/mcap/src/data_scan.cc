@@ -58,16 +58,14 @@ class Scanner {
         case Op::kMetadata: {
           Metadata metadata;
           if (const char* field = DecodeMetadata(rec.content, &metadata)) {
-            return Err(rec.offset, std::string("Metadata: field ") + field + " runs past the record");
+            return Err(rec.offset,
+                       std::string("Metadata: field ") + field + " runs past the record");
           }
           visitor_->OnMetadata(metadata);
           break;
         }
-        case Op::kAttachment:
-          visitor_->OnAttachment();
-          break;
-        case Op::kDataEnd:
-          return OnDataEnd(rec, pos);
+        case Op::kAttachment: visitor_->OnAttachment(); break;
+        case Op::kDataEnd: return OnDataEnd(rec, pos);
         case Op::kHeader:
         case Op::kFooter:
         case Op::kChunkIndex:
@@ -121,8 +119,9 @@ class Scanner {
     if (schema.id == 0) return {};  // invalid, ignored by readers (spec "Schema")
     auto [it, inserted] = schemas_.emplace(schema.id, schema);
     if (!inserted && !(it->second == schema)) {
-      return ErrAt(rec, in_chunk, "schema id " + std::to_string(schema.id) +
-                                      " is redefined with different content");
+      return ErrAt(
+          rec, in_chunk,
+          "schema id " + std::to_string(schema.id) + " is redefined with different content");
     }
     if (inserted) visitor_->OnSchema(it->second);
     return {};
@@ -137,9 +136,9 @@ class Scanner {
     if (c.schema_id != 0) {
       auto schema = schemas_.find(c.schema_id);
       if (schema == schemas_.end()) {
-        return ErrAt(rec, in_chunk, "channel " + std::to_string(c.id) + " (" + c.topic +
-                                        ") uses schema id " + std::to_string(c.schema_id) +
-                                        ", which is not defined before it");
+        return ErrAt(rec, in_chunk,
+                     "channel " + std::to_string(c.id) + " (" + c.topic + ") uses schema id " +
+                         std::to_string(c.schema_id) + ", which is not defined before it");
       }
       entry.schema = &schema->second;
     }
@@ -159,8 +158,9 @@ class Scanner {
     }
     auto it = channels_.find(message.channel_id);
     if (it == channels_.end()) {
-      return ErrAt(rec, in_chunk, "channel id " + std::to_string(message.channel_id) +
-                                      " is not defined before the message");
+      return ErrAt(rec, in_chunk,
+                   "channel id " + std::to_string(message.channel_id) +
+                       " is not defined before the message");
     }
     if (!visitor_->OnMessage(it->second.channel, it->second.schema, message)) stopped_ = true;
     return {};
@@ -229,10 +229,8 @@ class Scanner {
         case Op::kMetadata:
         case Op::kMetadataIndex:
         case Op::kSummaryOffset:
-        case Op::kDataEnd:
-          return ErrAt(inner, &where, "record is not allowed inside a chunk");
-        default:
-          break;  // unknown opcode: skipped
+        case Op::kDataEnd: return ErrAt(inner, &where, "record is not allowed inside a chunk");
+        default: break;  // unknown opcode: skipped
       }
     }
 

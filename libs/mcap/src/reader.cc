@@ -102,8 +102,10 @@ Result<void> Reader::State::Frame() {
   const Bytes b = bytes;
   const std::uint64_t size = b.size();
   constexpr std::uint64_t kMagicSize = internal::kMagic.size();
-  if (size < kMagicSize || !std::equal(internal::kMagic.begin(), internal::kMagic.end(), b.begin())) {
-    const bool prefix = size < kMagicSize && std::equal(b.begin(), b.end(), internal::kMagic.begin());
+  if (size < kMagicSize ||
+      !std::equal(internal::kMagic.begin(), internal::kMagic.end(), b.begin())) {
+    const bool prefix =
+        size < kMagicSize && std::equal(b.begin(), b.end(), internal::kMagic.begin());
     return Fail(name + (prefix ? ": truncated: " + std::to_string(size) +
                                      " bytes, shorter than the MCAP magic"
                                : ": not an MCAP file (no \\x89MCAP0\\r\\n magic at offset 0)"));
@@ -133,16 +135,17 @@ Result<void> Reader::State::Frame() {
       internal::LoadLe(b.data() + footer_offset + 1, 8) == internal::kFooterContentSize;
   if (!framed) {
     if (options.allow_truncated) return FindTruncatedEnd(pos);
-    return Fail(name + ": truncated: no Footer record and trailing magic at the end (file size " +
-                std::to_string(size) +
-                "); the writer did not finish it (a .part file?). Its complete records can still be "
-                "read (triprtd_replay info --allow-truncated; ReadOptions::allow_truncated)");
+    return Fail(
+        name + ": truncated: no Footer record and trailing magic at the end (file size " +
+        std::to_string(size) +
+        "); the writer did not finish it (a .part file?). Its complete records can still be "
+        "read (triprtd_replay info --allow-truncated; ReadOptions::allow_truncated)");
   }
 
   internal::FooterRecord footer;
-  internal::DecodeFooter(b.subspan(footer_offset + internal::kRecordPrefixSize,
-                                   internal::kFooterContentSize),
-                         &footer);
+  internal::DecodeFooter(
+      b.subspan(footer_offset + internal::kRecordPrefixSize, internal::kFooterContentSize),
+      &footer);
   data.require_data_end = true;
   if (footer.summary_start == 0) {
     data.end = footer_offset;  // no summary: the data section runs up to the Footer
@@ -187,8 +190,8 @@ Result<void> Reader::State::ReadSummary(std::uint64_t footer_offset,
   if (footer.summary_crc != 0) {
     // From summary_start through the Footer's summary_offset_start field (spec "Footer").
     const std::uint64_t crc_end = footer_offset + internal::kRecordPrefixSize + 16;
-    const std::uint32_t crc = internal::Crc32(
-        bytes.subspan(footer.summary_start, crc_end - footer.summary_start));
+    const std::uint32_t crc =
+        internal::Crc32(bytes.subspan(footer.summary_start, crc_end - footer.summary_start));
     if (crc != footer.summary_crc) {
       std::ostringstream msg;
       msg << "Footer: summary CRC mismatch: summary_crc is 0x" << std::hex << footer.summary_crc
@@ -210,7 +213,8 @@ Result<void> Reader::State::ReadSummary(std::uint64_t footer_offset,
     const auto next = internal::ReadRecord(section, 0, &pos, &rec);
     if (next == internal::NextRecord::kEnd) break;
     if (next == internal::NextRecord::kIncomplete) {
-      return Err(at, "summary record runs past the Footer at offset " + std::to_string(footer_offset));
+      return Err(at,
+                 "summary record runs past the Footer at offset " + std::to_string(footer_offset));
     }
     if (rec.offset < summary_end && pos > summary_end) {
       return Err(at, internal::OpName(rec.opcode) + " record runs past summary_offset_start " +
@@ -225,7 +229,8 @@ Result<void> Reader::State::ReadSummary(std::uint64_t footer_offset,
 
 Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64_t summary_end) {
   auto bad_field = [&](const char* field) {
-    return Err(rec.offset, internal::OpName(rec.opcode) + ": field " + field + " runs past the record");
+    return Err(rec.offset,
+               internal::OpName(rec.opcode) + ": field " + field + " runs past the record");
   };
   switch (static_cast<Op>(rec.opcode)) {
     case Op::kSchema: {
@@ -238,7 +243,8 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
     }
     case Op::kChannel: {
       Channel channel;
-      if (const char* field = internal::DecodeChannel(rec.content, &channel)) return bad_field(field);
+      if (const char* field = internal::DecodeChannel(rec.content, &channel))
+        return bad_field(field);
       const bool seen = std::any_of(channels.begin(), channels.end(),
                                     [&](const Channel& c) { return c.id == channel.id; });
       if (!seen) channels.push_back(std::move(channel));
@@ -253,7 +259,8 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
     }
     case Op::kChunkIndex: {
       internal::ChunkIndexRecord index;
-      if (const char* field = internal::DecodeChunkIndex(rec.content, &index)) return bad_field(field);
+      if (const char* field = internal::DecodeChunkIndex(rec.content, &index))
+        return bad_field(field);
       const ChunkIndexEntry& e = index.entry;
       if (e.chunk_start_offset < data.begin || e.chunk_start_offset >= data.end ||
           e.chunk_length > data.end - e.chunk_start_offset ||
@@ -268,13 +275,15 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
     }
     case Op::kMetadataIndex: {
       internal::MetadataIndexRecord index;
-      if (const char* field = internal::DecodeMetadataIndex(rec.content, &index)) return bad_field(field);
+      if (const char* field = internal::DecodeMetadataIndex(rec.content, &index))
+        return bad_field(field);
       metadata_indexes.push_back(std::move(index));
       return {};
     }
     case Op::kSummaryOffset: {
       internal::SummaryOffsetRecord group;
-      if (const char* field = internal::DecodeSummaryOffset(rec.content, &group)) return bad_field(field);
+      if (const char* field = internal::DecodeSummaryOffset(rec.content, &group))
+        return bad_field(field);
       if (group.group_start < data.end || group.group_start > summary_end ||
           group.group_length > summary_end - group.group_start ||
           (group.group_length > 0 && bytes[group.group_start] != group.group_opcode)) {
@@ -285,8 +294,7 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
       }
       return {};
     }
-    case Op::kAttachmentIndex:
-      return {};  // attachments are not read by this library
+    case Op::kAttachmentIndex: return {};  // attachments are not read by this library
     case Op::kHeader:
     case Op::kFooter:
     case Op::kMessage:
@@ -295,14 +303,16 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
     case Op::kAttachment:
     case Op::kMetadata:
     case Op::kDataEnd:
-      return Err(rec.offset, internal::OpName(rec.opcode) + " record is not allowed in the summary");
+      return Err(rec.offset,
+                 internal::OpName(rec.opcode) + " record is not allowed in the summary");
   }
   return {};  // unknown opcode: skipped
 }
 
 Result<Metadata> Reader::State::ReadMetadata(const internal::MetadataIndexRecord& index) const {
   auto bad = [&](const std::string& what) {
-    return Err(index.offset, "Metadata (named by a MetadataIndex as '" + index.name + "'): " + what);
+    return Err(index.offset,
+               "Metadata (named by a MetadataIndex as '" + index.name + "'): " + what);
   };
   if (index.offset < data.begin || index.offset >= data.end ||
       index.length > data.end - index.offset) {
@@ -425,7 +435,8 @@ Result<Info> Reader::ReadInfo() const {
     // No summary, or one without Statistics: everything comes from one pass over the data.
     Info scanned = info;
     InfoVisitor visitor(&scanned);
-    if (auto ok = internal::ScanDataSection(s.data, &visitor); !ok) return std::unexpected(ok.error());
+    if (auto ok = internal::ScanDataSection(s.data, &visitor); !ok)
+      return std::unexpected(ok.error());
     if (!s.has_summary) return scanned;
     info.statistics = scanned.statistics;
   } else {

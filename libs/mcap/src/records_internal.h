@@ -72,7 +72,8 @@ std::uint64_t EncodeChannel(const Channel& channel, ByteWriter* out);
 std::uint64_t EncodeMessage(const Message& message, ByteWriter* out);
 /// The Chunk record up to and including the records length; the `records_size` bytes of
 /// (compressed) records follow it in the file. `chunk.records` is ignored.
-std::uint64_t EncodeChunkPrefix(const ChunkRecord& chunk, std::uint64_t records_size, ByteWriter* out);
+std::uint64_t EncodeChunkPrefix(const ChunkRecord& chunk, std::uint64_t records_size,
+                                ByteWriter* out);
 std::uint64_t EncodeMessageIndex(std::uint16_t channel_id, const MessageIndexEntries& entries,
                                  ByteWriter* out);
 std::uint64_t EncodeChunkIndex(const ChunkIndexRecord& index, ByteWriter* out);

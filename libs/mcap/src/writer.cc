@@ -23,8 +23,8 @@
 
 namespace triprtd::mcap {
 
-using internal::ByteWriter;
 using internal::Bytes;
+using internal::ByteWriter;
 using internal::MessageIndexEntries;
 
 namespace {
@@ -40,13 +40,13 @@ struct Writer::State {
   WriterOptions options;
   std::unique_ptr<char[]> file_buffer;  // outlives `file` (closed in ~State or Finish)
   std::FILE* file = nullptr;
-  std::uint64_t offset = 0;        // bytes handed to `file`
-  std::uint32_t crc = 0;           // data-section CRC, then the summary CRC
-  std::optional<Error> error;      // the first I/O failure; nothing is written after it
+  std::uint64_t offset = 0;    // bytes handed to `file`
+  std::uint32_t crc = 0;       // data-section CRC, then the summary CRC
+  std::optional<Error> error;  // the first I/O failure; nothing is written after it
   bool closed = false;
 
-  std::vector<Schema> schemas;     // id = index + 1
-  std::vector<Channel> channels;   // id = index
+  std::vector<Schema> schemas;    // id = index + 1
+  std::vector<Channel> channels;  // id = index
   Statistics statistics;
 
   // The open chunk: uncompressed records and, per channel id, (log_time, offset) entries.
@@ -128,7 +128,8 @@ Result<void> Writer::State::FlushChunk() {
 
   scratch.clear();
   ByteWriter out(&scratch);
-  index.entry.chunk_length = internal::EncodeChunkPrefix(record, records.size(), &out) + records.size();
+  index.entry.chunk_length =
+      internal::EncodeChunkPrefix(record, records.size(), &out) + records.size();
   if (auto ok = Emit(scratch); !ok) return ok;
   if (auto ok = Emit(records); !ok) return ok;
 
@@ -290,8 +291,8 @@ Result<std::uint16_t> Writer::AddChannel(std::uint16_t schema_id, const std::str
   if (s.channels.size() > std::numeric_limits<std::uint16_t>::max()) {
     return Fail(s.path.string() + ": AddChannel(" + topic + "): all 65536 channel ids are in use");
   }
-  Channel channel{static_cast<std::uint16_t>(s.channels.size()), schema_id, topic,
-                  message_encoding, metadata};
+  Channel channel{static_cast<std::uint16_t>(s.channels.size()), schema_id, topic, message_encoding,
+                  metadata};
   s.scratch.clear();
   ByteWriter out(&s.scratch);
   internal::EncodeChannel(channel, &out);
@@ -307,8 +308,8 @@ Result<void> Writer::Write(const Message& message) {
   State& s = *state_;
   TRIPRTD_THROW_UNLESS(message.channel_id < s.channels.size(),
                        "mcap::Writer::Write: channel_id " << message.channel_id
-                           << " was not returned by AddChannel (" << s.channels.size()
-                           << " channels)");
+                                                          << " was not returned by AddChannel ("
+                                                          << s.channels.size() << " channels)");
   if (auto ok = s.Usable(); !ok) return ok;
   const std::uint64_t record_size =
       internal::kRecordPrefixSize + internal::kMessagePrefixSize + message.data.size();

@@ -16,8 +16,7 @@ bool KnownStatus(planner::PlanStatus s) {
     case planner::PlanStatus::kEmptyConstraintSet:
     case planner::PlanStatus::kInfeasible:
     case planner::PlanStatus::kDeadline:
-    case planner::PlanStatus::kBadInput:
-      return true;
+    case planner::PlanStatus::kBadInput: return true;
   }
   return false;
 }
@@ -41,15 +40,18 @@ const char* ToString(OfferOutcome outcome) {
 
 ArbiterCore::ArbiterCore(int subintervals, double deadline_s, std::uint64_t first_request_id)
     : deadline_s_(deadline_s), next_id_(first_request_id) {
-  TRIPRTD_THROW_UNLESS(subintervals >= 1, "ArbiterCore: subintervals must be >= 1, got " << subintervals);
+  TRIPRTD_THROW_UNLESS(subintervals >= 1,
+                       "ArbiterCore: subintervals must be >= 1, got " << subintervals);
   TRIPRTD_THROW_UNLESS(std::isfinite(deadline_s) && deadline_s > 0.0,
                        "ArbiterCore: deadline_s must be finite and > 0, got " << deadline_s);
-  TRIPRTD_THROW_UNLESS(first_request_id >= 1, "ArbiterCore: request ids start at >= 1 (0 means none)");
+  TRIPRTD_THROW_UNLESS(first_request_id >= 1,
+                       "ArbiterCore: request ids start at >= 1 (0 means none)");
   for (int i = 0; i < subintervals; ++i) kp_.push_back(reach::UniformSubinterval(i, subintervals));
 }
 
 std::uint64_t ArbiterCore::Begin(std::uint32_t trial_id, double now_s) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Begin: now_s is not finite (" << now_s << ")");
+  TRIPRTD_THROW_UNLESS(std::isfinite(now_s),
+                       "ArbiterCore::Begin: now_s is not finite (" << now_s << ")");
   TRIPRTD_THROW_UNLESS(next_id_ != 0, "ArbiterCore::Begin: request ids exhausted");
   if (open()) ++stats_.abandoned;
   current_id_ = next_id_++;
@@ -62,10 +64,11 @@ std::uint64_t ArbiterCore::Begin(std::uint32_t trial_id, double now_s) {
 }
 
 void ArbiterCore::Begin(std::uint64_t request_id, std::uint32_t trial_id, double now_s) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Begin: now_s is not finite (" << now_s << ")");
+  TRIPRTD_THROW_UNLESS(std::isfinite(now_s),
+                       "ArbiterCore::Begin: now_s is not finite (" << now_s << ")");
   TRIPRTD_THROW_UNLESS(request_id != 0, "ArbiterCore::Begin: request id 0 means none");
-  TRIPRTD_THROW_UNLESS(request_id != current_id_,
-                       "ArbiterCore::Begin: request id " << request_id << " is the current request's");
+  TRIPRTD_THROW_UNLESS(request_id != current_id_, "ArbiterCore::Begin: request id "
+                                                      << request_id << " is the current request's");
   if (open()) ++stats_.abandoned;
   current_id_ = request_id;
   // Automatic ids stay unused: past every id seen (0, "exhausted", after the largest).
@@ -110,12 +113,13 @@ std::string ArbiterCore::Malformation(const PlanResultData& r, int index) const 
   // Worker i owns K̄p i (--worker-id I --subintervals N): an answer for another worker's
   // subinterval is not this worker's to give, whatever arrives first.
   if (r.worker_id != index) {
-    return "worker_id " + std::to_string(r.worker_id) + " does not own K_p subinterval " + std::to_string(index);
+    return "worker_id " + std::to_string(r.worker_id) + " does not own K_p subinterval " +
+           std::to_string(index);
   }
-  for (const auto& [value, name] : {std::pair{r.kp_star, "kp_star"}, std::pair{r.cost, "cost"},
-                                    std::pair{r.margin, "margin"}, std::pair{r.reach_us, "reach_us"},
-                                    std::pair{r.constraint_us, "constraint_us"},
-                                    std::pair{r.solve_us, "solve_us"}, std::pair{r.total_us, "total_us"}}) {
+  for (const auto& [value, name] :
+       {std::pair{r.kp_star, "kp_star"}, std::pair{r.cost, "cost"}, std::pair{r.margin, "margin"},
+        std::pair{r.reach_us, "reach_us"}, std::pair{r.constraint_us, "constraint_us"},
+        std::pair{r.solve_us, "solve_us"}, std::pair{r.total_us, "total_us"}}) {
     if (!std::isfinite(value)) return std::string(name) + " is not finite";
   }
   for (const auto& [lo, hi] : r.feasible_set) {
@@ -135,13 +139,16 @@ std::string ArbiterCore::Malformation(const PlanResultData& r, int index) const 
 }
 
 AcceptResult ArbiterCore::Offer(const PlanResultData& result, double now_s) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Offer: now_s is not finite (" << now_s << ")");
+  TRIPRTD_THROW_UNLESS(std::isfinite(now_s),
+                       "ArbiterCore::Offer: now_s is not finite (" << now_s << ")");
   if (current_id_ == 0 || result.request_id != current_id_) {
     return Reject(OfferOutcome::kStale, "request " + std::to_string(result.request_id) +
-                                            " is not the open request " + std::to_string(current_id_));
+                                            " is not the open request " +
+                                            std::to_string(current_id_));
   }
   if (decided_) {
-    return Reject(OfferOutcome::kStale, "request " + std::to_string(current_id_) + " is already decided");
+    return Reject(OfferOutcome::kStale,
+                  "request " + std::to_string(current_id_) + " is already decided");
   }
   const int index = MatchSubinterval(result.kp_lo, result.kp_hi);
   if (now_s > deadline_at_s()) {
@@ -153,10 +160,12 @@ AcceptResult ArbiterCore::Offer(const PlanResultData& result, double now_s) {
     return Reject(OfferOutcome::kMalformed, std::move(bad), index);
   }
   if (results_[index]) {
-    return Reject(OfferOutcome::kDuplicate, "K_p subinterval " + std::to_string(index) + " already answered", index);
+    return Reject(OfferOutcome::kDuplicate,
+                  "K_p subinterval " + std::to_string(index) + " already answered", index);
   }
   if (std::find(workers_.begin(), workers_.end(), result.worker_id) != workers_.end()) {
-    return Reject(OfferOutcome::kDuplicate, "worker " + std::to_string(result.worker_id) + " already answered", index);
+    return Reject(OfferOutcome::kDuplicate,
+                  "worker " + std::to_string(result.worker_id) + " already answered", index);
   }
   results_[index] = result;
   workers_.push_back(result.worker_id);
@@ -165,7 +174,8 @@ AcceptResult ArbiterCore::Offer(const PlanResultData& result, double now_s) {
 }
 
 bool ArbiterCore::Complete() const {
-  return current_id_ != 0 && std::all_of(results_.begin(), results_.end(), [](const auto& r) { return r.has_value(); });
+  return current_id_ != 0 &&
+         std::all_of(results_.begin(), results_.end(), [](const auto& r) { return r.has_value(); });
 }
 
 bool ArbiterCore::Settled() const {
@@ -181,7 +191,8 @@ bool ArbiterCore::Settled() const {
 }
 
 Decision ArbiterCore::Decide(double now_s) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(now_s), "ArbiterCore::Decide: now_s is not finite (" << now_s << ")");
+  TRIPRTD_THROW_UNLESS(std::isfinite(now_s),
+                       "ArbiterCore::Decide: now_s is not finite (" << now_s << ")");
   if (!open()) {
     ++stats_.stale;
     if (current_id_ != 0) return last_decision_;
@@ -218,8 +229,8 @@ Decision ArbiterCore::Decide(double now_s) {
     d.worker_id = r->worker_id;
     d.margin = r->margin;
     d.cost = r->cost;
-    d.reason = "K_p subinterval " + std::to_string(i) + ", lowest cost of " + std::to_string(d.feasible) +
-               " feasible, " + Fraction(d.received, subintervals());
+    d.reason = "K_p subinterval " + std::to_string(i) + ", lowest cost of " +
+               std::to_string(d.feasible) + " feasible, " + Fraction(d.received, subintervals());
     break;
   }
   if (d.mode == Decision::kFallback) {

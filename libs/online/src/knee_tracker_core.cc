@@ -13,11 +13,14 @@ namespace {
 
 constexpr std::size_t kKeptCommands = 256;
 
-bool AllFinite(const KneeTick& t) { return t.x.q.allFinite() && t.x.qd.allFinite() && std::isfinite(t.t_s); }
+bool AllFinite(const KneeTick& t) {
+  return t.x.q.allFinite() && t.x.qd.allFinite() && std::isfinite(t.t_s);
+}
 
 }  // namespace
 
-KneeTrackerCore::KneeTrackerCore(std::vector<KneeStep> steps, std::optional<tracking::KneeEnvelope> envelope)
+KneeTrackerCore::KneeTrackerCore(std::vector<KneeStep> steps,
+                                 std::optional<tracking::KneeEnvelope> envelope)
     : steps_(std::move(steps)) {
   for (std::size_t s = 0; s < steps_.size(); ++s) {
     const KneeStep& k = steps_[s];
@@ -39,7 +42,8 @@ Result<void> KneeTrackerCore::Accept(const KneeCommandData& c) {
   } else if (c.step_length_index < 0 || c.step_length_index >= steps) {
     why << "step_length_index " << c.step_length_index << " not in [0, " << steps << ")";
   } else if (c.valid_from_tick > c.valid_until_tick) {
-    why << "valid_from_tick " << c.valid_from_tick << " after valid_until_tick " << c.valid_until_tick;
+    why << "valid_from_tick " << c.valid_from_tick << " after valid_until_tick "
+        << c.valid_until_tick;
   } else if (*c.mode == KneeMode::kRecovery) {
     if (!std::isfinite(c.kp_star) || c.kp_star < 0.0 || c.kp_star > 1.0) {
       why << "kp_star " << c.kp_star << " not in [0, 1]";
@@ -90,9 +94,10 @@ KneeTorqueData KneeTrackerCore::Torque(const KneeTick& t) {
   const auto it = commands_.find(t.request_id);
   const Stored* stored = it == commands_.end() ? nullptr : &it->second;
   const int steps = step_lengths();
-  int step = stored && stored->command.step_length_index >= 0 && stored->command.step_length_index < steps
-                 ? stored->command.step_length_index
-                 : -1;
+  int step =
+      stored && stored->command.step_length_index >= 0 && stored->command.step_length_index < steps
+          ? stored->command.step_length_index
+          : -1;
   TorqueSource why = TorqueSource::kNominalNoCommand;
   if (stored && !stored->rejected &&
       (t.tick < stored->command.valid_from_tick || t.tick > stored->command.valid_until_tick)) {

@@ -26,7 +26,8 @@ std::string Mismatch(const std::vector<stumble::StepLengthFit>& fits,
   for (size_t s = 0; s < fits.size(); ++s) {
     if (!(std::abs(fits[s].step_length - targets[s].step_length) <= kStepLengthTolerance)) {
       return "step " + std::to_string(s) + " is " + std::to_string(fits[s].step_length) +
-             " m in the fits but " + std::to_string(targets[s].step_length) + " m in the target sets";
+             " m in the fits but " + std::to_string(targets[s].step_length) +
+             " m in the target sets";
     }
   }
   return {};
@@ -52,18 +53,22 @@ PlanningContext PlanningContext::FromParts(const biped::BipedParams& params,
                                            std::vector<stumble::StepLengthFit> fits,
                                            std::vector<targetset::TargetSet> target_sets,
                                            int subintervals) {
-  TRIPRTD_THROW_UNLESS(subintervals >= 1, "PlanningContext: subintervals must be >= 1, got " << subintervals);
-  return PlanningContext(params, std::move(fits), std::move(target_sets), std::nullopt, subintervals);
+  TRIPRTD_THROW_UNLESS(subintervals >= 1,
+                       "PlanningContext: subintervals must be >= 1, got " << subintervals);
+  return PlanningContext(params, std::move(fits), std::move(target_sets), std::nullopt,
+                         subintervals);
 }
 
 Result<PlanningContext> PlanningContext::Load(const std::filesystem::path& bundle_dir,
                                               const biped::BipedParams& params, int subintervals) {
-  if (subintervals < 1) return Fail("PlanningContext: subintervals must be >= 1, got " + std::to_string(subintervals));
+  if (subintervals < 1)
+    return Fail("PlanningContext: subintervals must be >= 1, got " + std::to_string(subintervals));
   if (Result<void> ok = params.Validate(); !ok) return Fail("biped params: " + ok.error().message);
   Result<bundle::Manifest> manifest = bundle::ReadManifest(bundle_dir);
   if (!manifest) return std::unexpected(manifest.error());
-  for (const auto& [name, version] : {std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
-                                      std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
+  for (const auto& [name, version] :
+       {std::pair{stumble::kFitFileName, stumble::kFitFileFormatVersion},
+        std::pair{targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion}}) {
     if (Result<void> ok = bundle::VerifyFile(bundle_dir, *manifest, name, version); !ok) {
       return std::unexpected(ok.error());
     }
@@ -83,7 +88,8 @@ Result<PlanningContext> PlanningContext::Load(const std::filesystem::path& bundl
   std::optional<reach::ReachTable> table;
   const std::filesystem::path reach_file = bundle_dir / reach::kReachFileName;
   std::error_code ec;
-  const bool has_reach = manifest->files.contains(reach::kReachFileName) || std::filesystem::exists(reach_file, ec);
+  const bool has_reach =
+      manifest->files.contains(reach::kReachFileName) || std::filesystem::exists(reach_file, ec);
   if (has_reach) {
     if (Result<void> ok = bundle::VerifyFile(bundle_dir, *manifest, reach::kReachFileName,
                                              reach::kReachFileFormatVersion);
@@ -99,7 +105,8 @@ Result<PlanningContext> PlanningContext::Load(const std::filesystem::path& bundl
     table = std::move(*loaded);
   }
   try {
-    return PlanningContext(params, std::move(*fits), std::move(*targets), std::move(table), subintervals);
+    return PlanningContext(params, std::move(*fits), std::move(*targets), std::move(table),
+                           subintervals);
   } catch (const ContractViolation& error) {
     // HeelStrikeReach refuses a table whose step lengths differ from the fits'.
     return Fail((has_reach ? reach_file : bundle_dir).string() + ": " + error.what());

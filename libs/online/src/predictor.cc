@@ -19,8 +19,8 @@ Result<void> CheckKh(double k_h) {
   return {};
 }
 
-HumanPredictionData Prediction(std::uint64_t request_id, std::uint32_t trial_id, double lo, double hi,
-                               const char* name) {
+HumanPredictionData Prediction(std::uint64_t request_id, std::uint32_t trial_id, double lo,
+                               double hi, const char* name) {
   HumanPredictionData out;
   out.request_id = request_id;
   out.trial_id = trial_id;
@@ -32,14 +32,17 @@ HumanPredictionData Prediction(std::uint64_t request_id, std::uint32_t trial_id,
 
 }  // namespace
 
-Result<HumanPredictionData> OraclePredictor::Predict(std::uint64_t request_id, std::uint32_t trial_id,
+Result<HumanPredictionData> OraclePredictor::Predict(std::uint64_t request_id,
+                                                     std::uint32_t trial_id,
                                                      const TrialTruth& truth) const {
   if (Result<void> ok = CheckKh(truth.k_h); !ok) return std::unexpected(ok.error());
-  if (Result<void> ok = truth.k_h_subinterval.Check("truth.k_h_subinterval"); !ok) return std::unexpected(ok.error());
+  if (Result<void> ok = truth.k_h_subinterval.Check("truth.k_h_subinterval"); !ok)
+    return std::unexpected(ok.error());
   const reach::Subinterval& k = truth.k_h_subinterval;
   if (truth.k_h < k.lo || truth.k_h > k.hi) {
     std::ostringstream s;
-    s << "truth.k_h " << truth.k_h << " is outside its subinterval [" << k.lo << ", " << k.hi << "]";
+    s << "truth.k_h " << truth.k_h << " is outside its subinterval [" << k.lo << ", " << k.hi
+      << "]";
     return Fail(s.str());
   }
   return Prediction(request_id, trial_id, k.lo, k.hi, name());
@@ -52,11 +55,12 @@ NoisyPredictor::NoisyPredictor(double width, double miss_rate, std::uint64_t see
   TRIPRTD_THROW_UNLESS(std::isfinite(miss_rate) && miss_rate >= 0.0 && miss_rate <= 1.0,
                        "NoisyPredictor: miss_rate must be in [0, 1], got " << miss_rate);
   TRIPRTD_THROW_UNLESS(miss_rate == 0.0 || width <= 0.5 - kMissGap,
-                       "NoisyPredictor: a miss_rate > 0 needs width <= " << 0.5 - kMissGap
-                                                                          << " (room beside every k_h), got " << width);
+                       "NoisyPredictor: a miss_rate > 0 needs width <= "
+                           << 0.5 - kMissGap << " (room beside every k_h), got " << width);
 }
 
-Result<HumanPredictionData> NoisyPredictor::Predict(std::uint64_t request_id, std::uint32_t trial_id,
+Result<HumanPredictionData> NoisyPredictor::Predict(std::uint64_t request_id,
+                                                    std::uint32_t trial_id,
                                                     const TrialTruth& truth) const {
   if (Result<void> ok = CheckKh(truth.k_h); !ok) return std::unexpected(ok.error());
   const double k = truth.k_h, w = width_, g = kMissGap;

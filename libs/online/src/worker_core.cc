@@ -29,13 +29,15 @@ std::string Validate(const PlanRequestData& r, int step_lengths) {
   if (r.request_id == 0) return "request_id: 0 is not a planning round";
   for (int j = 0; j < biped::kNq; ++j) {
     if (!std::isfinite(r.q0[j])) {
-      return "q0[" + std::to_string(j) + "] (" + biped::kCoordinateNames[j] + "): not finite (got " +
-             Number(r.q0[j]) + ")";
+      return "q0[" + std::to_string(j) + "] (" + biped::kCoordinateNames[j] +
+             "): not finite (got " + Number(r.q0[j]) + ")";
     }
   }
   for (const auto& [value, name] : {std::pair{r.kh_lo, "kh_lo"}, std::pair{r.kh_hi, "kh_hi"}}) {
-    if (!std::isfinite(value)) return std::string(name) + ": not finite (got " + Number(value) + ")";
-    if (value < 0.0 || value > 1.0) return std::string(name) + ": " + Number(value) + " is outside [0, 1]";
+    if (!std::isfinite(value))
+      return std::string(name) + ": not finite (got " + Number(value) + ")";
+    if (value < 0.0 || value > 1.0)
+      return std::string(name) + ": " + Number(value) + " is outside [0, 1]";
   }
   if (r.kh_lo > r.kh_hi) {
     return "kh_lo > kh_hi: [" + Number(r.kh_lo) + ", " + Number(r.kh_hi) + "] is inverted";
@@ -49,15 +51,13 @@ std::string Validate(const PlanRequestData& r, int step_lengths) {
   }
   switch (r.cost_kind) {
     case planner::Cost::Kind::kZero:
-    case planner::Cost::Kind::kKneeWork:
-      break;
+    case planner::Cost::Kind::kKneeWork: break;
     case planner::Cost::Kind::kPreferred:
       if (!std::isfinite(r.preferred_kp) || r.preferred_kp < 0.0 || r.preferred_kp > 1.0) {
         return "preferred_kp: must be in [0, 1], got " + Number(r.preferred_kp);
       }
       break;
-    default:
-      return "cost_kind: unknown value " + std::to_string(static_cast<int>(r.cost_kind));
+    default: return "cost_kind: unknown value " + std::to_string(static_cast<int>(r.cost_kind));
   }
   if (r.solver != PlanRequestData::kExact && r.solver != PlanRequestData::kIpopt) {
     return "solver: unknown value " + std::to_string(static_cast<int>(r.solver));
@@ -67,12 +67,11 @@ std::string Validate(const PlanRequestData& r, int step_lengths) {
 
 planner::Cost CostFor(const PlanRequestData& r, const PlanningContext& context) {
   switch (r.cost_kind) {
-    case planner::Cost::Kind::kPreferred:
-      return planner::Cost::Preferred(r.preferred_kp);
+    case planner::Cost::Kind::kPreferred: return planner::Cost::Preferred(r.preferred_kp);
     case planner::Cost::Kind::kKneeWork:
-      return planner::Cost::KneeWork(context.fits()[r.step_length_index].joints[biped::kStanceKnee]);
-    case planner::Cost::Kind::kZero:
-      break;
+      return planner::Cost::KneeWork(
+          context.fits()[r.step_length_index].joints[biped::kStanceKnee]);
+    case planner::Cost::Kind::kZero: break;
   }
   return planner::Cost::Zero();
 }
@@ -82,7 +81,8 @@ planner::Cost CostFor(const PlanRequestData& r, const PlanningContext& context) 
 WorkerCore::WorkerCore(const PlanningContext& context, int worker_id, reach::Subinterval kp)
     : context_(context), worker_id_(worker_id), kp_(kp) {
   TRIPRTD_THROW_UNLESS(worker_id >= 0, "WorkerCore: worker_id must be >= 0, got " << worker_id);
-  if (Result<void> ok = kp.Check("WorkerCore: K_p"); !ok) throw ContractViolation(ok.error().message);
+  if (Result<void> ok = kp.Check("WorkerCore: K_p"); !ok)
+    throw ContractViolation(ok.error().message);
 }
 
 PlanResultData WorkerCore::Handle(const PlanRequestData& request) const {
@@ -103,7 +103,8 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request) const {
   }
   try {
     const reach::Subinterval kh{request.kh_lo, request.kh_hi};
-    Result<reach::HeelStrikeSet> set = context_.reach().Compose(request.step_length_index, request.q0, kh, kp_);
+    Result<reach::HeelStrikeSet> set =
+        context_.reach().Compose(request.step_length_index, request.q0, kh, kp_);
     const Clock::time_point t_reach = Clock::now();
     out.reach_us = MicrosBetween(t0, t_reach);
     if (!set) {

@@ -42,7 +42,8 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
     a->Options()->SetNumericValue("tol", 1e-10);
     a->Options()->SetNumericValue("bound_relax_factor", 0.0);
     // Initialize("") : the default would silently read ./ipopt.opt.
-    return a->Initialize("") == Ipopt::Solve_Succeeded ? a : Ipopt::SmartPtr<Ipopt::IpoptApplication>();
+    return a->Initialize("") == Ipopt::Solve_Succeeded ? a
+                                                       : Ipopt::SmartPtr<Ipopt::IpoptApplication>();
   }();
   if (!Ipopt::IsValid(app)) {
     out.status = PlanStatus::kBadInput;
@@ -55,14 +56,16 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
   const reach::Subinterval& k = constraint.k_p();
   bool deadline_hit = false;
   for (double t : {0.5, 0.25, 0.75, 0.05, 0.95}) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left = settings_.deadline - elapsed;
     if (left <= 0.0) {
       deadline_hit = true;
       break;
     }
     app->Options()->SetNumericValue("max_cpu_time", left);
-    Ipopt::SmartPtr<PlanNlp> nlp = new PlanNlp(constraint, cost, k.lo + t * (k.hi - k.lo), settings_.constraint_margin);
+    Ipopt::SmartPtr<PlanNlp> nlp =
+        new PlanNlp(constraint, cost, k.lo + t * (k.hi - k.lo), settings_.constraint_margin);
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     if (Ipopt::IsValid(app->Statistics())) out.iterations += app->Statistics()->IterationCount();
     if (status == Ipopt::Maximum_CpuTime_Exceeded) {

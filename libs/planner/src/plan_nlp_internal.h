@@ -29,7 +29,8 @@ class PlanNlp final : public Ipopt::TNLP {
     index_style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
     x_l[0] = constraint_.k_p().lo;
     x_u[0] = constraint_.k_p().hi;
     for (Index i = 0; i < m; ++i) {

@@ -30,8 +30,8 @@ double HornerSecond(const Eigen::VectorXd& p, double x) {
 }
 
 // Keeps the polygon's part with n·x ≤ d (Sutherland–Hodgman on a convex polygon).
-std::vector<Eigen::Vector2d> Clip(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& n,
-                                  double d) {
+std::vector<Eigen::Vector2d> Clip(const std::vector<Eigen::Vector2d>& poly,
+                                  const Eigen::Vector2d& n, double d) {
   std::vector<Eigen::Vector2d> out;
   for (size_t i = 0; i < poly.size(); ++i) {
     const Eigen::Vector2d& p = poly[i];
@@ -86,9 +86,10 @@ ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
 Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polytope)
     : polytope_(std::move(polytope)), k_p_(set.k_p) {
   const reach::PolyZonotope& poly = set.poly;
-  TRIPRTD_THROW_UNLESS(poly.dim() == 2 && poly.independent() == 0 &&
-                           (poly.ids.empty() || (poly.ids.size() == 1 && poly.ids[0] == reach::kProsthesisFactor)),
-                       "Constraint: X_R,poly must be 2-D and depend on κ_p alone");
+  TRIPRTD_THROW_UNLESS(
+      poly.dim() == 2 && poly.independent() == 0 &&
+          (poly.ids.empty() || (poly.ids.size() == 1 && poly.ids[0] == reach::kProsthesisFactor)),
+      "Constraint: X_R,poly must be 2-D and depend on κ_p alone");
   int degree = 0;
   for (int i = 0; i < poly.dependent(); ++i) degree = std::max(degree, poly.e(0, i));
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(2, degree + 1);  // X_R,poly(κ) = Σ_m p.col(m) κ^m
@@ -102,14 +103,16 @@ Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polyt
 }
 
 Eigen::VectorXd Constraint::Values(double k_p, Eigen::VectorXd* gradient) const {
-  TRIPRTD_THROW_UNLESS(std::isfinite(k_p) && k_p >= k_p_.lo - 1e-12 && k_p <= k_p_.hi + 1e-12,
-                       "Constraint: k_p " << k_p << " outside [" << k_p_.lo << ", " << k_p_.hi << "]");
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(k_p) && k_p >= k_p_.lo - 1e-12 && k_p <= k_p_.hi + 1e-12,
+      "Constraint: k_p " << k_p << " outside [" << k_p_.lo << ", " << k_p_.hi << "]");
   const double kappa = std::clamp(k_p_.Factor(k_p), -1.0, 1.0);
   Eigen::VectorXd c(rows());
   if (gradient) gradient->resize(rows());
   for (int i = 0; i < rows(); ++i) {
     c[i] = Horner(rows_[i], kappa);
-    if (gradient) (*gradient)[i] = k_p_.radius() > 0 ? HornerDerivative(rows_[i], kappa) / k_p_.radius() : 0.0;
+    if (gradient)
+      (*gradient)[i] = k_p_.radius() > 0 ? HornerDerivative(rows_[i], kappa) / k_p_.radius() : 0.0;
   }
   return c;
 }
@@ -140,8 +143,10 @@ Cost Cost::Preferred(double preferred) {
 Cost Cost::KneeWork(const stumble::JointVelocityFit& knee) {
   // v(τ; k) = v0(τ) + k v1(τ); ∫ v² = ∫ v0² + 2k ∫ v0 v1 + k² ∫ v1², by 5-point Gauss–Legendre
   // on each piece (exact: the integrands are polynomials of degree ≤ 8).
-  static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
-  static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665, 0.2369268850561891};
+  static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                              0.9061798459386640};
+  static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                              0.4786286704993665, 0.2369268850561891};
   Cost c;
   c.kind = Kind::kKneeWork;
   for (const auto& [a, b] : {std::pair{0.0, 0.5}, std::pair{0.5, 1.0}}) {
@@ -259,7 +264,8 @@ PlanResult ExactSolver::Solve(const Constraint& constraint, const Cost& cost) co
   }
   out.cost = cost(out.k_p);
   out.status = out.margin > 0.0 ? PlanStatus::kFeasible : PlanStatus::kInfeasible;
-  if (!out.feasible()) out.detail = "feasible intervals too narrow to hold a strictly feasible point";
+  if (!out.feasible())
+    out.detail = "feasible intervals too narrow to hold a strictly feasible point";
   return out;
 }
 

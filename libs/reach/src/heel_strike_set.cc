@@ -27,7 +27,8 @@ PolyZonotope Compose(const PolyZonotope& a, const PolyZonotope& b, const Compose
 }  // namespace
 
 Result<void> Subinterval::Check(const char* what) const {
-  if (!std::isfinite(lo) || !std::isfinite(hi)) return Fail(std::string(what) + ": non-finite bound");
+  if (!std::isfinite(lo) || !std::isfinite(hi))
+    return Fail(std::string(what) + ": non-finite bound");
   if (lo > hi) {
     return Fail(std::string(what) + ": inverted interval [" + std::to_string(lo) + ", " +
                 std::to_string(hi) + "]");
@@ -44,7 +45,8 @@ Subinterval UniformSubinterval(int i, int n) {
   return {static_cast<double>(i) / n, static_cast<double>(i + 1) / n};
 }
 
-JointSet JointHeelStrikeSet(const stumble::JointVelocityFit& fit, const Subinterval& k, FactorId id) {
+JointSet JointHeelStrikeSet(const stumble::JointVelocityFit& fit, const Subinterval& k,
+                            FactorId id) {
   if (Result<void> ok = k.Check("JointHeelStrikeSet: subinterval"); !ok) {
     throw ContractViolation(ok.error().message);
   }
@@ -96,10 +98,12 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
   for (int j = 0; j < biped::kNq; ++j) u[j] = LinearMap(Rotation(q0[j]), joints[j].rotation);
   std::array<PolyZonotope, biped::kNumLinks> link;
   link[static_cast<int>(Link::kTorso)] = u[biped::kTorso];
-  link[static_cast<int>(Link::kStanceFemur)] = Compose(u[biped::kTorso], u[biped::kStanceHip], settings);
+  link[static_cast<int>(Link::kStanceFemur)] =
+      Compose(u[biped::kTorso], u[biped::kStanceHip], settings);
   link[static_cast<int>(Link::kStanceTibia)] =
       Compose(link[static_cast<int>(Link::kStanceFemur)], u[biped::kStanceKnee], settings);
-  link[static_cast<int>(Link::kSwingFemur)] = Compose(u[biped::kTorso], u[biped::kSwingHip], settings);
+  link[static_cast<int>(Link::kSwingFemur)] =
+      Compose(u[biped::kTorso], u[biped::kSwingHip], settings);
   link[static_cast<int>(Link::kSwingTibia)] =
       Compose(link[static_cast<int>(Link::kSwingFemur)], u[biped::kSwingKnee], settings);
 
@@ -116,7 +120,8 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
     x = ExactPlus(x, LinearMap(pick_sin, link[j]));
     PolyZonotope rate = PolyZonotope::Point(Eigen::VectorXd::Zero(1));
     for (int l = 0; l < biped::kNq; ++l) {
-      if (a(j, l) != 0.0) rate = ExactPlus(rate, LinearMap(Eigen::MatrixXd::Constant(1, 1, a(j, l)), joints[l].rate));
+      if (a(j, l) != 0.0)
+        rate = ExactPlus(rate, LinearMap(Eigen::MatrixXd::Constant(1, 1, a(j, l)), joints[l].rate));
     }
     y = ExactPlus(y, ScalarTimes(rate, LinearMap(pick_cos, link[j])));
   }
@@ -126,8 +131,9 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
   HeelStrikeSet out;
   out.k_h = k_h;
   out.k_p = k_p;
-  out.xr = Reduce(ExactPlus(LinearMap(Eigen::Vector2d(1.0, 0.0), x), LinearMap(Eigen::Vector2d(0.0, 1.0), y)),
-                  factors, settings.max_dependent, settings.max_independent);
+  out.xr = Reduce(
+      ExactPlus(LinearMap(Eigen::Vector2d(1.0, 0.0), x), LinearMap(Eigen::Vector2d(0.0, 1.0), y)),
+      factors, settings.max_dependent, settings.max_independent);
   const SplitResult split = SplitOnFactor(out.xr, kProsthesisFactor);
   out.poly = split.poly;
   out.buffer = split.buffer;
@@ -135,12 +141,14 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
 }
 
 Eigen::Vector2d HeelStrikeSet::PolyAt(double k_p_value, Eigen::Vector2d* gradient) const {
-  TRIPRTD_THROW_UNLESS(std::isfinite(k_p_value) && k_p_value >= k_p.lo - 1e-12 && k_p_value <= k_p.hi + 1e-12,
-                       "PolyAt: k_p " << k_p_value << " outside [" << k_p.lo << ", " << k_p.hi << "]");
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(k_p_value) && k_p_value >= k_p.lo - 1e-12 && k_p_value <= k_p.hi + 1e-12,
+      "PolyAt: k_p " << k_p_value << " outside [" << k_p.lo << ", " << k_p.hi << "]");
   Eigen::VectorXd d;
   const double kappa = std::clamp(k_p.Factor(k_p_value), -1.0, 1.0);
   const Eigen::VectorXd v = EvaluateIn(poly, kProsthesisFactor, kappa, &d);
-  if (gradient) *gradient = k_p.radius() > 0 ? Eigen::Vector2d(d / k_p.radius()) : Eigen::Vector2d::Zero();
+  if (gradient)
+    *gradient = k_p.radius() > 0 ? Eigen::Vector2d(d / k_p.radius()) : Eigen::Vector2d::Zero();
   return v;
 }
 
@@ -153,7 +161,8 @@ ReachTable BuildReachTable(const std::vector<stumble::StepLengthFit>& fits, int 
     for (int j = 0; j < biped::kNq; ++j) {
       const FactorId id = j == biped::kStanceKnee ? kProsthesisFactor : kHumanFactor;
       for (int i = 0; i < subintervals; ++i) {
-        joints[j].push_back(JointHeelStrikeSet(fit.joints[j], UniformSubinterval(i, subintervals), id));
+        joints[j].push_back(
+            JointHeelStrikeSet(fit.joints[j], UniformSubinterval(i, subintervals), id));
       }
     }
     table.step_lengths.push_back(fit.step_length);
@@ -170,21 +179,21 @@ HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
 HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
                                  std::vector<stumble::StepLengthFit> fits, ReachTable table,
                                  ComposeSettings settings)
-    : model_(model), fits_(std::move(fits)), settings_(settings),
-      table_(std::move(table)) {
+    : model_(model), fits_(std::move(fits)), settings_(settings), table_(std::move(table)) {
   TRIPRTD_THROW_UNLESS(table_.sets.size() == fits_.size(),
-                       "HeelStrikeReach: the table has " << table_.sets.size()
-                                                         << " step lengths, the fits " << fits_.size());
+                       "HeelStrikeReach: the table has "
+                           << table_.sets.size() << " step lengths, the fits " << fits_.size());
   for (size_t s = 0; s < fits_.size(); ++s) {
     TRIPRTD_THROW_UNLESS(std::abs(table_.step_lengths[s] - fits_[s].step_length) < 1e-9,
-                         "HeelStrikeReach: step length " << s << " is " << table_.step_lengths[s]
-                                                         << " m in the table, " << fits_[s].step_length
-                                                         << " m in the fits");
+                         "HeelStrikeReach: step length "
+                             << s << " is " << table_.step_lengths[s] << " m in the table, "
+                             << fits_[s].step_length << " m in the fits");
   }
 }
 
 Result<HeelStrikeSet> HeelStrikeReach::Compose(int step_length_index, const biped::Vec5& q0,
-                                               const Subinterval& k_h, const Subinterval& k_p) const {
+                                               const Subinterval& k_h,
+                                               const Subinterval& k_p) const {
   if (step_length_index < 0 || step_length_index >= step_lengths()) {
     return Fail("unknown step-length index " + std::to_string(step_length_index) + " (have " +
                 std::to_string(step_lengths()) + ")");
@@ -192,7 +201,8 @@ Result<HeelStrikeSet> HeelStrikeReach::Compose(int step_length_index, const bipe
   if (Result<void> ok = k_h.Check("K_h"); !ok) return std::unexpected(ok.error());
   if (Result<void> ok = k_p.Check("K_p"); !ok) return std::unexpected(ok.error());
   for (int j = 0; j < biped::kNq; ++j) {
-    if (!std::isfinite(q0[j])) return Fail(std::string("q0.") + biped::kCoordinateNames[j] + " is not finite");
+    if (!std::isfinite(q0[j]))
+      return Fail(std::string("q0.") + biped::kCoordinateNames[j] + " is not finite");
   }
   auto grid_index = [this](const Subinterval& k) {
     const int n = table_.subintervals;

@@ -133,9 +133,9 @@ PolyZonotope PolyZonotope::Linear(const Eigen::VectorXd& c, const Eigen::VectorX
 
 void PolyZonotope::Validate() const {
   const int n = dim();
-  TRIPRTD_THROW_UNLESS(g.rows() == n && gi.rows() == n,
-                       "PolyZonotope: generator rows " << g.rows() << "/" << gi.rows()
-                                                       << " differ from dimension " << n);
+  TRIPRTD_THROW_UNLESS(g.rows() == n && gi.rows() == n, "PolyZonotope: generator rows "
+                                                            << g.rows() << "/" << gi.rows()
+                                                            << " differ from dimension " << n);
   TRIPRTD_THROW_UNLESS(e.cols() == g.cols() && e.rows() == static_cast<int>(ids.size()),
                        "PolyZonotope: exponent matrix is " << e.rows() << "×" << e.cols()
                                                            << ", expected " << ids.size() << "×"
@@ -220,7 +220,8 @@ PolyZonotope Compact(PolyZonotope z) {
 }
 
 PolyZonotope ExactPlus(const PolyZonotope& a, const PolyZonotope& b) {
-  TRIPRTD_THROW_UNLESS(a.dim() == b.dim(), "ExactPlus: dimensions " << a.dim() << " and " << b.dim());
+  TRIPRTD_THROW_UNLESS(a.dim() == b.dim(),
+                       "ExactPlus: dimensions " << a.dim() << " and " << b.dim());
   PolyZonotope out;
   out.ids = UnionIds(a.ids, b.ids);
   const int n = a.dim(), p = static_cast<int>(out.ids.size());
@@ -239,7 +240,8 @@ PolyZonotope MinkowskiSum(const PolyZonotope& a, const PolyZonotope& b) {
 
 PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z) {
   TRIPRTD_THROW_UNLESS(m.cols() == z.dim(), "LinearMap: matrix has " << m.cols()
-                                                                    << " columns for dimension " << z.dim());
+                                                                     << " columns for dimension "
+                                                                     << z.dim());
   PolyZonotope out;
   out.c = m * z.c;
   out.g = m * z.g;
@@ -249,7 +251,8 @@ PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z) {
   return Compact(std::move(out));
 }
 
-PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, const PolyZonotope& z) {
+PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi,
+                         const PolyZonotope& z) {
   TRIPRTD_THROW_UNLESS(lo.rows() == hi.rows() && lo.cols() == hi.cols() && lo.cols() == z.dim(),
                        "IntervalMap: bounds and set do not match");
   TRIPRTD_THROW_UNLESS((lo.array() <= hi.array()).all(), "IntervalMap: lo > hi somewhere");
@@ -272,21 +275,21 @@ MatPolyZonotope RotationOf(const PolyZonotope& u) {
 }
 
 PolyZonotope Multiply(const MatPolyZonotope& m, const PolyZonotope& x) {
-  TRIPRTD_THROW_UNLESS(m.cols == x.dim() && m.z.dim() == m.rows * m.cols,
-                       "Multiply: " << m.rows << "×" << m.cols << " matrix set and dimension "
-                                    << x.dim());
+  TRIPRTD_THROW_UNLESS(
+      m.cols == x.dim() && m.z.dim() == m.rows * m.cols,
+      "Multiply: " << m.rows << "×" << m.cols << " matrix set and dimension " << x.dim());
   const int rows = m.rows, cols = m.cols;
   return BilinearProduct(m.z, x, rows, [rows, cols](const auto& a, const auto& v, auto&& out) {
     out.noalias() = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(
-                        a.data(), rows, cols, Eigen::OuterStride<>(rows)) * v;
+                        a.data(), rows, cols, Eigen::OuterStride<>(rows)) *
+                    v;
   });
 }
 
 PolyZonotope ScalarTimes(const PolyZonotope& s, const PolyZonotope& x) {
   TRIPRTD_THROW_UNLESS(s.dim() == 1, "ScalarTimes: the scalar set has dimension " << s.dim());
-  return BilinearProduct(s, x, x.dim(), [](const auto& a, const auto& v, auto&& out) {
-    out = a[0] * v;
-  });
+  return BilinearProduct(s, x, x.dim(),
+                         [](const auto& a, const auto& v, auto&& out) { out = a[0] * v; });
 }
 
 bool AllEven(const ExponentMatrix& e, int column) {
@@ -299,8 +302,9 @@ bool AllEven(const ExponentMatrix& e, int column) {
 PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, int max_dependent,
                     int max_independent) {
   const int n = z.dim();
-  TRIPRTD_THROW_UNLESS(max_independent >= n && max_dependent >= 0,
-                       "Reduce: need max_independent >= dimension " << n << " and max_dependent >= 0");
+  TRIPRTD_THROW_UNLESS(
+      max_independent >= n && max_dependent >= 0,
+      "Reduce: need max_independent >= dimension " << n << " and max_dependent >= 0");
   PolyZonotope out = z;
   Eigen::VectorXd radius = Eigen::VectorXd::Zero(n);
   // Dependent generators with a factor outside `keep`, smallest first, until few enough.
@@ -318,8 +322,10 @@ PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, in
       if (!only_kept) candidates.push_back(i);
     }
     const Eigen::VectorXd norms = z.g.colwise().norm().transpose();
-    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return norms[a] < norms[b]; });
-    const int excess = std::min<int>(z.dependent() - max_dependent, static_cast<int>(candidates.size()));
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return norms[a] < norms[b]; });
+    const int excess =
+        std::min<int>(z.dependent() - max_dependent, static_cast<int>(candidates.size()));
     std::vector<char> boxed(z.dependent(), 0);
     for (int k = 0; k < excess; ++k) {
       const int i = candidates[k];
@@ -400,8 +406,9 @@ PolyZonotope SliceAtPoint(const PolyZonotope& z, FactorId id, double value) {
 }
 
 PolyZonotope SliceOnInterval(const PolyZonotope& z, FactorId id, double lo, double hi) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(lo) && std::isfinite(hi) && -1.0 <= lo && lo <= hi && hi <= 1.0,
-                       "SliceOnInterval: need -1 <= lo <= hi <= 1, got [" << lo << ", " << hi << "]");
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(lo) && std::isfinite(hi) && -1.0 <= lo && lo <= hi && hi <= 1.0,
+      "SliceOnInterval: need -1 <= lo <= hi <= 1, got [" << lo << ", " << hi << "]");
   const auto it = std::find(z.ids.begin(), z.ids.end(), id);
   if (it == z.ids.end()) return z;
   const int row = static_cast<int>(it - z.ids.begin());
@@ -430,8 +437,9 @@ PolyZonotope SliceOnInterval(const PolyZonotope& z, FactorId id, double lo, doub
 
 Eigen::VectorXd EvaluateIn(const PolyZonotope& z, FactorId id, double value,
                            Eigen::VectorXd* derivative) {
-  TRIPRTD_THROW_UNLESS(z.independent() == 0 && (z.ids.empty() || (z.ids.size() == 1 && z.ids[0] == id)),
-                       "EvaluateIn: the set depends on more than factor " << id);
+  TRIPRTD_THROW_UNLESS(
+      z.independent() == 0 && (z.ids.empty() || (z.ids.size() == 1 && z.ids[0] == id)),
+      "EvaluateIn: the set depends on more than factor " << id);
   Eigen::VectorXd v = z.c;
   if (derivative) *derivative = Eigen::VectorXd::Zero(z.dim());
   for (int i = 0; i < z.dependent(); ++i) {

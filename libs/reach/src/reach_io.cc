@@ -23,7 +23,8 @@ json MatrixJson(const Eigen::MatrixXd& m) {
 }
 
 Eigen::MatrixXd MatrixFrom(const json& j, int rows, const std::string& what) {
-  if (!j.is_array() || static_cast<int>(j.size()) != rows) throw std::runtime_error(what + ": expected " + std::to_string(rows) + " rows");
+  if (!j.is_array() || static_cast<int>(j.size()) != rows)
+    throw std::runtime_error(what + ": expected " + std::to_string(rows) + " rows");
   const int cols = rows ? static_cast<int>(j[0].size()) : 0;
   Eigen::MatrixXd m(rows, cols);
   for (int r = 0; r < rows; ++r) {
@@ -48,7 +49,8 @@ json PzJson(const PolyZonotope& z) {
 PolyZonotope PzFrom(const json& j, int n, FactorId expected_id, const std::string& what) {
   PolyZonotope z;
   const json& c = j.at("c");
-  if (static_cast<int>(c.size()) != n) throw std::runtime_error(what + ".c: expected " + std::to_string(n) + " values");
+  if (static_cast<int>(c.size()) != n)
+    throw std::runtime_error(what + ".c: expected " + std::to_string(n) + " values");
   z.c.resize(n);
   for (int i = 0; i < n; ++i) z.c[i] = c[i].get<double>();
   z.g = MatrixFrom(j.at("g"), n, what + ".g");
@@ -58,11 +60,14 @@ PolyZonotope PzFrom(const json& j, int n, FactorId expected_id, const std::strin
   if (e.size() != z.ids.size()) throw std::runtime_error(what + ".e: one row per id expected");
   z.e.resize(static_cast<int>(z.ids.size()), z.g.cols());
   for (size_t r = 0; r < z.ids.size(); ++r) {
-    if (static_cast<int>(e[r].size()) != z.g.cols()) throw std::runtime_error(what + ".e: one column per generator expected");
+    if (static_cast<int>(e[r].size()) != z.g.cols())
+      throw std::runtime_error(what + ".e: one column per generator expected");
     for (int col = 0; col < z.g.cols(); ++col) z.e(static_cast<int>(r), col) = e[r][col].get<int>();
   }
   for (FactorId id : z.ids) {
-    if (id != expected_id) throw std::runtime_error(what + ": factor id " + std::to_string(id) + ", expected " + std::to_string(expected_id));
+    if (id != expected_id)
+      throw std::runtime_error(what + ": factor id " + std::to_string(id) + ", expected " +
+                               std::to_string(expected_id));
   }
   try {
     z.Validate();
@@ -92,10 +97,11 @@ Result<void> SaveReachTable(const std::filesystem::path& file, const std::string
                   {"inputs_hash", inputs_hash},
                   {"subintervals", table.subintervals},
                   {"factors", {{"human", kHumanFactor}, {"prosthesis", kProsthesisFactor}}},
-                  {"contents", "per step length, joint (q_h1..q_h4, q_p1) and subinterval i of 10: "
-                               "rotation = (cos, sin) of the relative-angle change at tau = 1, "
-                               "rate = its velocity per unit tau; factor kappa in [-1, 1] over the "
-                               "subinterval"},
+                  {"contents",
+                   "per step length, joint (q_h1..q_h4, q_p1) and subinterval i of 10: "
+                   "rotation = (cos, sin) of the relative-angle change at tau = 1, "
+                   "rate = its velocity per unit tau; factor kappa in [-1, 1] over the "
+                   "subinterval"},
                   {"step_lengths", steps}};
   return WriteFileAtomically(file, j.dump(1) + "\n");
 }
@@ -126,7 +132,8 @@ Result<ReachTable> LoadReachTable(const std::filesystem::path& file) {
                                    std::to_string(table.subintervals) + " subintervals");
         }
         for (size_t i = 0; i < subs.size(); ++i) {
-          const std::string w = where + ".joints[" + std::to_string(jj) + "].subintervals[" + std::to_string(i) + "]";
+          const std::string w =
+              where + ".joints[" + std::to_string(jj) + "].subintervals[" + std::to_string(i) + "]";
           sets[jj].push_back({PzFrom(subs[i].at("rotation"), 2, id, w + ".rotation"),
                               PzFrom(subs[i].at("rate"), 1, id, w + ".rate")});
         }

@@ -49,10 +49,10 @@ void ComputeRobustness(PlanGrid* grid) {
 }  // namespace
 
 void KneeSearchSettings::Validate() const {
-  TRIPRTD_THROW_UNLESS(std::isfinite(velocity_min) && std::isfinite(velocity_max) &&
-                           velocity_min < velocity_max,
-                       "KneeSearchSettings: need velocity_min < velocity_max, got "
-                           << velocity_min << ", " << velocity_max);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(velocity_min) && std::isfinite(velocity_max) && velocity_min < velocity_max,
+      "KneeSearchSettings: need velocity_min < velocity_max, got " << velocity_min << ", "
+                                                                   << velocity_max);
   TRIPRTD_THROW_UNLESS(grid >= 2 && grid <= 401, "KneeSearchSettings.grid must be in [2, 401]");
   TRIPRTD_THROW_UNLESS(configurations >= 2, "KneeSearchSettings.configurations must be >= 2");
 }
@@ -101,7 +101,8 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
     g.ok.assign(g.n * g.n, 0);
     for (int a = 0; a < g.n; ++a) {
       for (int b = 0; b < g.n; ++b) {
-        const StumbleSpec spec = StumbleSpec::Planned(k_of(j), KneeVelocityPlan{g.Speed(a), g.Speed(b)});
+        const StumbleSpec spec =
+            StumbleSpec::Planned(k_of(j), KneeVelocityPlan{g.Speed(a), g.Speed(b)});
         g.ok[a * g.n + b] = SimulateStumble(model, gait, config, spec, grid_run).recovered;
         out.grid_recovering += g.ok[a * g.n + b];
         ++out.grid_plans;
@@ -163,7 +164,8 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
         trial.knee = {g.Speed(cell / g.n), g.Speed(cell % g.n)};
         trial.interpolated = false;
         trial.robustness = *it;
-        trial.outcome = SimulateStumble(model, gait, config, StumbleSpec::Planned(k, trial.knee), keep);
+        trial.outcome =
+            SimulateStumble(model, gait, config, StumbleSpec::Planned(k, trial.knee), keep);
       }
     }
     trial.nominal = SimulateStumble(model, gait, config, StumbleSpec::Nominal(k), grid_run);

@@ -80,8 +80,9 @@ double StepLengthFit::TauAtPhase(double theta, double k_h, double k_p) const {
 Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
                                     const StepLengthRecoveries& recoveries,
                                     const FitSettings& settings) {
-  TRIPRTD_THROW_UNLESS(std::isfinite(settings.heel_strike_weight) && settings.heel_strike_weight >= 0.0,
-                       "FitSettings.heel_strike_weight must be >= 0, got " << settings.heel_strike_weight);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(settings.heel_strike_weight) && settings.heel_strike_weight >= 0.0,
+      "FitSettings.heel_strike_weight must be >= 0, got " << settings.heel_strike_weight);
   StepLengthFit fit;
   fit.gait_index = recoveries.gait_index;
   fit.step_length = recoveries.step_length;
@@ -94,8 +95,8 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
   for (int j : fit.fit_trials) {
     const RecoveryTrial& trial = recoveries.trials[j];
     if (!trial.outcome.recovered) {
-      return Fail(where + ": fitted trial k = " + std::to_string(trial.k) +
-                  " did not recover (" + trial.outcome.failure + ")");
+      return Fail(where + ": fitted trial k = " + std::to_string(trial.k) + " did not recover (" +
+                  trial.outcome.failure + ")");
     }
   }
   fit.onset_state = recoveries.trials[fit.fit_trials[0]].outcome.onset_state;
@@ -111,16 +112,15 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
     // The heel-strike state (FitSettings): its velocity (the last sample, τ = 1) and its
     // position (the displacement since onset), weighted against the rest of its piece.
     const std::vector<biped::Sample>& trajectory = trial.outcome.result.samples;
-    const double after_samples = static_cast<double>(std::count_if(
-        trajectory.begin(), trajectory.end(),
-        [&](const biped::Sample& s) { return norm.Tau(s.t) > kStumbleEnd; }));
+    const double after_samples = static_cast<double>(
+        std::count_if(trajectory.begin(), trajectory.end(),
+                      [&](const biped::Sample& s) { return norm.Tau(s.t) > kStumbleEnd; }));
     for (const biped::Sample& s : trajectory) {
       const double tau = std::clamp(norm.Tau(s.t), 0.0, 1.0);
       const double rate = norm.TauRate(tau);
-      const double weight =
-          tau == 1.0 && settings.heel_strike_weight > 0.0
-              ? std::max(1.0, settings.heel_strike_weight * after_samples)
-              : 1.0;
+      const double weight = tau == 1.0 && settings.heel_strike_weight > 0.0
+                                ? std::max(1.0, settings.heel_strike_weight * after_samples)
+                                : 1.0;
       for (int i = 0; i < biped::kNq; ++i) {
         samples[i].push_back({tau, trial.k, s.x.qd[i] / rate, weight});
       }
@@ -138,7 +138,8 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
   }
   for (int i = 0; i < biped::kNq; ++i) {
     Result<JointVelocityFit> joint = FitJointVelocity(samples[i], displacements[i]);
-    if (!joint) return Fail(where + ", joint " + biped::kCoordinateNames[i] + ": " + joint.error().message);
+    if (!joint)
+      return Fail(where + ", joint " + biped::kCoordinateNames[i] + ": " + joint.error().message);
     fit.joints[i] = *joint;
   }
   fit.catch_duration = FitAffine(ks, catch_durations);

@@ -45,8 +45,9 @@ Result<json> ReadJson(const std::filesystem::path& file, int version) {
   try {
     json j = json::parse(in);
     if (j.at("format_version").get<int>() != version) {
-      return Fail(file.string() + ": format_version " + std::to_string(j["format_version"].get<int>()) +
-                  ", expected " + std::to_string(version));
+      return Fail(file.string() + ": format_version " +
+                  std::to_string(j["format_version"].get<int>()) + ", expected " +
+                  std::to_string(version));
     }
     return j;
   } catch (const std::exception& e) {
@@ -260,8 +261,10 @@ Result<std::vector<StepLengthFit>> LoadFits(const std::filesystem::path& file,
       for (int i = 0; i < biped::kNq; ++i) {
         f.joints[i] = FitFrom(joints[i], where + ".joints[" + std::to_string(i) + "]");
       }
-      f.catch_duration = {l.at("catch_duration").at(0).get<double>(), l.at("catch_duration").at(1).get<double>()};
-      f.after_duration = {l.at("after_duration").at(0).get<double>(), l.at("after_duration").at(1).get<double>()};
+      f.catch_duration = {l.at("catch_duration").at(0).get<double>(),
+                          l.at("catch_duration").at(1).get<double>()};
+      f.after_duration = {l.at("after_duration").at(0).get<double>(),
+                          l.at("after_duration").at(1).get<double>()};
       for (double k : {0.0, 1.0}) {
         if (!(f.catch_duration(k) > 0.0) || !(f.after_duration(k) > 0.0)) {
           throw std::runtime_error(where + ": durations must be > 0 over k in [0, 1]");
@@ -270,8 +273,11 @@ Result<std::vector<StepLengthFit>> LoadFits(const std::filesystem::path& file,
       f.fit_trials = l.at("fit_trials").get<std::vector<int>>();
       f.held_out_trials = l.at("held_out_trials").get<std::vector<int>>();
       for (int i = 0; i < biped::kNq; ++i) {
-        f.held_out_rms[i] = l.at("held_out_rms").at(i).is_null() ? std::nan("") : l["held_out_rms"][i].get<double>();
-        f.fit_rms[i] = l.at("fit_rms").at(i).is_null() ? std::nan("") : l["fit_rms"][i].get<double>();
+        f.held_out_rms[i] = l.at("held_out_rms").at(i).is_null()
+                                ? std::nan("")
+                                : l["held_out_rms"][i].get<double>();
+        f.fit_rms[i] =
+            l.at("fit_rms").at(i).is_null() ? std::nan("") : l["fit_rms"][i].get<double>();
       }
       for (const json& e : l.at("heel_strike_error")) {
         f.heel_strike_error.push_back(e.is_null() ? std::nan("") : e.get<double>());

@@ -27,8 +27,8 @@ SwingLegReference SwingLegInverseKinematics(const biped::BipedModel& model,
   // foot then points at the target): Newton would otherwise chase the singularity.
   const biped::Vec2 hip = model.Position(Point::kHip, x.q, pis);
   const double femur = model.params().femur.length, tibia = model.params().tibia.length;
-  const double max_reach = std::sqrt(femur * femur + tibia * tibia +
-                                     2.0 * femur * tibia * std::cos(min_knee_flexion));
+  const double max_reach =
+      std::sqrt(femur * femur + tibia * tibia + 2.0 * femur * tibia * std::cos(min_knee_flexion));
   Eigen::Vector2d target = foot_target;
   const Eigen::Vector2d from_hip = target - hip;
   if (from_hip.norm() > max_reach) {

@@ -36,29 +36,31 @@ const char* ToString(FailurePhase phase) {
 void ToeCatchConfig::Validate() const {
   TRIPRTD_THROW_UNLESS(onset_phase > 0.0 && onset_phase < release_phase && release_phase < 1.0,
                        "ToeCatchConfig: need 0 < onset_phase < release_phase < 1, got "
-                       "onset_phase " << onset_phase << ", release_phase " << release_phase);
-  TRIPRTD_THROW_UNLESS(std::isfinite(obstacle_height_above_toe) && obstacle_height_above_toe > 0.0,
-                       "ToeCatchConfig.obstacle_height_above_toe must be > 0 m, got "
-                           << obstacle_height_above_toe);
-  TRIPRTD_THROW_UNLESS(std::isfinite(knee_ramp_time) && knee_ramp_time >= 0.0 && knee_ramp_time < 0.5,
-                       "ToeCatchConfig.knee_ramp_time must be in [0, 0.5) s, got " << knee_ramp_time);
-  TRIPRTD_THROW_UNLESS(std::isfinite(lift_clearance) && lift_clearance >= 0.0 && lift_clearance < 0.5,
-                       "ToeCatchConfig.lift_clearance must be in [0, 0.5) m, got " << lift_clearance);
-  TRIPRTD_THROW_UNLESS(std::isfinite(lift_time_fraction) && lift_time_fraction > 0.0 &&
-                           lift_time_fraction <= 1.0,
-                       "ToeCatchConfig.lift_time_fraction must be in (0, 1], got "
-                           << lift_time_fraction);
-  TRIPRTD_THROW_UNLESS(base_of_support_range >= 0.0 && base_of_support_range < 0.5,
-                       "ToeCatchConfig.base_of_support_range must be in [0, 0.5), got "
-                           << base_of_support_range);
-  TRIPRTD_THROW_UNLESS(recovery_time_fraction > 0.0 && recovery_time_fraction <= 2.0,
-                       "ToeCatchConfig.recovery_time_fraction must be in (0, 2], got "
-                           << recovery_time_fraction);
+                       "onset_phase "
+                           << onset_phase << ", release_phase " << release_phase);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(obstacle_height_above_toe) && obstacle_height_above_toe > 0.0,
+      "ToeCatchConfig.obstacle_height_above_toe must be > 0 m, got " << obstacle_height_above_toe);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(knee_ramp_time) && knee_ramp_time >= 0.0 && knee_ramp_time < 0.5,
+      "ToeCatchConfig.knee_ramp_time must be in [0, 0.5) s, got " << knee_ramp_time);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(lift_clearance) && lift_clearance >= 0.0 && lift_clearance < 0.5,
+      "ToeCatchConfig.lift_clearance must be in [0, 0.5) m, got " << lift_clearance);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(lift_time_fraction) && lift_time_fraction > 0.0 && lift_time_fraction <= 1.0,
+      "ToeCatchConfig.lift_time_fraction must be in (0, 1], got " << lift_time_fraction);
+  TRIPRTD_THROW_UNLESS(
+      base_of_support_range >= 0.0 && base_of_support_range < 0.5,
+      "ToeCatchConfig.base_of_support_range must be in [0, 0.5), got " << base_of_support_range);
+  TRIPRTD_THROW_UNLESS(
+      recovery_time_fraction > 0.0 && recovery_time_fraction <= 2.0,
+      "ToeCatchConfig.recovery_time_fraction must be in (0, 2], got " << recovery_time_fraction);
   TRIPRTD_THROW_UNLESS(std::isfinite(knee_lift) && knee_lift >= 0.0 && knee_lift < 1.5,
                        "ToeCatchConfig.knee_lift must be in [0, 1.5) rad, got " << knee_lift);
-  TRIPRTD_THROW_UNLESS(std::isfinite(retraction_rate) && retraction_rate >= 0.0,
-                       "ToeCatchConfig.retraction_rate must be finite and >= 0, got "
-                           << retraction_rate);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(retraction_rate) && retraction_rate >= 0.0,
+      "ToeCatchConfig.retraction_rate must be finite and >= 0, got " << retraction_rate);
   for (double gain : {swing_kp, swing_kd, torso_kp, torso_kd, knee_kp, knee_kd}) {
     TRIPRTD_THROW_UNLESS(std::isfinite(gain) && gain >= 0.0,
                          "ToeCatchConfig: PD gains must be finite and >= 0, got " << gain);
@@ -68,9 +70,8 @@ void ToeCatchConfig::Validate() const {
   nominal.Validate();
 }
 
-FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model,
-                                           const gait::Gait& gait, const ToeCatchConfig& config,
-                                           double k) {
+FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model, const gait::Gait& gait,
+                                           const ToeCatchConfig& config, double k) {
   TRIPRTD_THROW_UNLESS(std::isfinite(k) && k >= 0.0 && k <= 1.0,
                        "final configuration k must be in [0, 1], got " << k);
   using biped::Point;
@@ -94,7 +95,10 @@ FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model,
 
 ToeCatchController::ToeCatchController(const biped::BipedModel& model, const gait::Gait& gait,
                                        ToeCatchConfig config, StumbleSpec spec)
-    : model_(model), gait_(gait), config_(std::move(config)), spec_(spec),
+    : model_(model),
+      gait_(gait),
+      config_(std::move(config)),
+      spec_(spec),
       nominal_(gait, config_.nominal) {
   config_.Validate();
   final_ = FinalSwingConfiguration(model_, gait_, config_, spec_.k);
@@ -118,7 +122,8 @@ std::optional<biped::ObstacleFace> ToeCatchController::Obstacle() const {
       !(mode_ == Mode::kCatch || mode_ == Mode::kRecovery)) {
     return std::nullopt;
   }
-  return biped::ObstacleFace{caught_foot_.x(), caught_foot_.y() + config_.obstacle_height_above_toe};
+  return biped::ObstacleFace{caught_foot_.x(),
+                             caught_foot_.y() + config_.obstacle_height_above_toe};
 }
 
 double ToeCatchController::PhaseAt(double s) const {
@@ -155,10 +160,11 @@ void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const Cont
     release_state_ = x;
     StartSwing(t, x);
     toe_at_release_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
-    toe_rate_at_release_ = model_.Velocity(biped::Point::kSwingFoot, x.q, x.qd, x.prosthesis_in_stance);
-    lift_target_ = Eigen::Vector2d(caught_foot_.x(), caught_foot_.y() +
-                                                         config_.obstacle_height_above_toe +
-                                                         config_.lift_clearance);
+    toe_rate_at_release_ =
+        model_.Velocity(biped::Point::kSwingFoot, x.q, x.qd, x.prosthesis_in_stance);
+    lift_target_ =
+        Eigen::Vector2d(caught_foot_.x(), caught_foot_.y() + config_.obstacle_height_above_toe +
+                                              config_.lift_clearance);
   }
 }
 
@@ -216,7 +222,7 @@ double HermitePath(double t_rel, double T, double p0, double v0, double p1, doub
   const double sigma = std::max(t_rel, 0.0) / T;
   const double s2 = sigma * sigma, s3 = s2 * sigma, s4 = s3 * sigma, s5 = s4 * sigma;
   const double h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5;  // position at 0
-  const double h1 = sigma - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;   // rate at 0
+  const double h1 = sigma - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;  // rate at 0
   const double h4 = -4.0 * s3 + 7.0 * s4 - 3.0 * s5;         // rate at 1
   const double dh0 = -30.0 * s2 + 60.0 * s3 - 30.0 * s4;
   const double dh1 = 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4;
@@ -277,8 +283,8 @@ void ToeCatchController::SwingReference(double t, const BipedState& x, double th
     const double elapsed = t - t_release_;
     Eigen::Vector2d target, target_rate;
     for (int i = 0; i < 2; ++i) {
-      target[i] = HermitePath(elapsed, lift_duration_, toe_at_release_[i],
-                              toe_rate_at_release_[i], lift_target_[i], 0.0, &target_rate[i]);
+      target[i] = HermitePath(elapsed, lift_duration_, toe_at_release_[i], toe_rate_at_release_[i],
+                              lift_target_[i], 0.0, &target_rate[i]);
     }
     const SwingLegReference ik = SwingLegInverseKinematics(model_, x, target, target_rate);
     *leg_q = ik.q;
@@ -292,10 +298,11 @@ void ToeCatchController::SwingReference(double t, const BipedState& x, double th
   const double trunk = world_frame_swing() ? x.q[kTorso] : 0.0;
   const double trunk_rate = world_frame_swing() ? x.qd[kTorso] : 0.0;
   const double final_hip =
-      final_.swing_hip + (world_frame_swing() ? gait_.ReferenceAt(gait_.theta_minus).q[kTorso] : 0.0);
+      final_.swing_hip +
+      (world_frame_swing() ? gait_.ReferenceAt(gait_.theta_minus).q[kTorso] : 0.0);
   *leg_q << HermitePath(elapsed, recovery_duration_, swing_at_release_[0],
-                        swing_rate_at_release_[0], final_hip, -config_.retraction_rate,
-                        &hip_rate) - trunk,
+                        swing_rate_at_release_[0], final_hip, -config_.retraction_rate, &hip_rate) -
+                trunk,
       HermitePath(elapsed, recovery_duration_, swing_at_release_[1], swing_rate_at_release_[1],
                   final_.swing_knee, 0.0, &knee_rate);
   // Elevating strategy: extra knee flexion 16σ²(1−σ)²·lift mid-swing lifts the foot clear
@@ -303,8 +310,8 @@ void ToeCatchController::SwingReference(double t, const BipedState& x, double th
   const double sigma = std::clamp(elapsed / recovery_duration_, 0.0, 1.0);
   (*leg_q)[1] -= config_.knee_lift * 16.0 * sigma * sigma * (1.0 - sigma) * (1.0 - sigma);
   if (sigma < 1.0) {
-    knee_rate -= config_.knee_lift * 32.0 * sigma * (1.0 - sigma) * (1.0 - 2.0 * sigma) /
-                 recovery_duration_;
+    knee_rate -=
+        config_.knee_lift * 32.0 * sigma * (1.0 - sigma) * (1.0 - 2.0 * sigma) / recovery_duration_;
   }
   *leg_qd << hip_rate - trunk_rate, knee_rate;
 }
@@ -332,8 +339,8 @@ Torques ToeCatchController::Compute(double t, const BipedState& x, const Control
   u[2] = -config_.swing_kp * (x.q[kSwingKnee] - leg_q[1]) -
          config_.swing_kd * (x.qd[kSwingKnee] - leg_qd[1]);
   if (mode_ == Mode::kCatch) {
-    u.segment<2>(1) = u.segment<2>(1).cwiseMax(-config_.hold_torque_limit)
-                          .cwiseMin(config_.hold_torque_limit);
+    u.segment<2>(1) =
+        u.segment<2>(1).cwiseMax(-config_.hold_torque_limit).cwiseMin(config_.hold_torque_limit);
   }
 
   if (spec_.knee) {
@@ -414,9 +421,8 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
     if (event.kind != biped::EventKind::kPhaseSwitch) continue;
     (switches++ == 0 ? out.times.onset : out.times.release) = event.time;
   }
-  const bool first_step_done =
-      !out.result.steps.empty() && out.result.steps[0].impact_admissible &&
-      !(out.result.fell() && out.result.steps.size() == 1);
+  const bool first_step_done = !out.result.steps.empty() && out.result.steps[0].impact_admissible &&
+                               !(out.result.fell() && out.result.steps.size() == 1);
   out.completed_stumble_step = switches == 2 && first_step_done;
   if (out.completed_stumble_step) {
     out.times.strike = out.result.steps[0].end_time;
@@ -437,8 +443,8 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   const BipedState& last = out.result.final_state;
   out.distance_to_gait = std::max((last.q - fixed.q).cwiseAbs().maxCoeff(),
                                   0.1 * (last.qd - fixed.qd).cwiseAbs().maxCoeff());
-  out.recovered = out.completed_stumble_step &&
-                  out.distance_to_gait <= settings.convergence_tolerance;
+  out.recovered =
+      out.completed_stumble_step && out.distance_to_gait <= settings.convergence_tolerance;
   if (!out.recovered) {
     out.failure_phase = FailurePhase::kLaterSteps;
     std::ostringstream why;

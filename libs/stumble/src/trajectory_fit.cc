@@ -71,8 +71,8 @@ Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& sam
                   std::to_string(s.k) + ", weight " + std::to_string(s.weight) + ")");
     }
     if (s.tau < 0 || s.tau > 1 || s.k < 0 || s.k > 1) {
-      return Fail("FitJointVelocity: sample outside [0, 1] (tau " + std::to_string(s.tau) +
-                  ", k " + std::to_string(s.k) + ")");
+      return Fail("FitJointVelocity: sample outside [0, 1] (tau " + std::to_string(s.tau) + ", k " +
+                  std::to_string(s.k) + ")");
     }
     ++counts[s.tau <= kStumbleEnd ? 0 : 1];
     k_min = std::min(k_min, s.k);
@@ -113,7 +113,8 @@ Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& sam
   for (const DisplacementSample& d : displacements) {
     const double w = std::sqrt(d.weight);
     a.block<1, kFitCoefficients>(r, 0) = w * basis_integral(0.0, kStumbleEnd, d.k).transpose();
-    a.block<1, kFitCoefficients>(r, kFitCoefficients) = w * basis_integral(kStumbleEnd, 1.0, d.k).transpose();
+    a.block<1, kFitCoefficients>(r, kFitCoefficients) =
+        w * basis_integral(kStumbleEnd, 1.0, d.k).transpose();
     y[r++] = w * d.displacement;
   }
   const Eigen::VectorXd c = a.colPivHouseholderQr().solve(y);

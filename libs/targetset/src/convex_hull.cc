@@ -26,8 +26,8 @@ Result<ConvexPolygon> ConvexHull(const std::vector<Point2>& points) {
   CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
   if (hull.size() < 3) {
     return Fail("ConvexHull: need at least three non-collinear points, got " +
-                std::to_string(points.size()) + " point(s) spanning " + std::to_string(hull.size()) +
-                " hull vertices");
+                std::to_string(points.size()) + " point(s) spanning " +
+                std::to_string(hull.size()) + " hull vertices");
   }
   std::vector<Point2> vertices;
   vertices.reserve(hull.size());

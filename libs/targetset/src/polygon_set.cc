@@ -31,7 +31,8 @@ std::vector<Point2> Clip(const std::vector<Point2>& poly, const Point2& n, doubl
     const Point2& q = poly[(i + 1) % poly.size()];
     const double fp = n.dot(p) - d, fq = n.dot(q) - d;
     if (fp <= 0.0) out.push_back(p);
-    if ((fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0)) out.push_back(p + (q - p) * (fp / (fp - fq)));
+    if ((fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0))
+      out.push_back(p + (q - p) * (fp / (fp - fq)));
   }
   return out;
 }
@@ -122,7 +123,8 @@ Result<ConvexPolygon> Shrink(const ConvexPolygon& hull, const std::vector<Point2
   ConvexPolygon out = FromVertices(poly);
   if (out.vertices.size() < 3) return Fail("Shrink: cutting out the failures left an empty set");
   for (const Point2& f : failures) r.failures_inside_after += out.Contains(f) ? 1 : 0;
-  for (const Point2& s : successes) r.successes_lost += (hull.Contains(s) && !out.Contains(s)) ? 1 : 0;
+  for (const Point2& s : successes)
+    r.successes_lost += (hull.Contains(s) && !out.Contains(s)) ? 1 : 0;
   if (report != nullptr) *report = r;
   return out;
 }

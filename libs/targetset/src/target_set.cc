@@ -24,7 +24,8 @@ Point2 TargetCoordinates(const biped::BipedModel& model, const biped::Vec5& q,
 void TargetSetSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(grid >= 2 && grid <= 201, "TargetSetSettings.grid must be in [2, 201]");
   TRIPRTD_THROW_UNLESS(steps_after >= 1, "TargetSetSettings.steps_after must be >= 1");
-  TRIPRTD_THROW_UNLESS(convergence_tolerance > 0, "TargetSetSettings.convergence_tolerance must be > 0");
+  TRIPRTD_THROW_UNLESS(convergence_tolerance > 0,
+                       "TargetSetSettings.convergence_tolerance must be > 0");
   TRIPRTD_THROW_UNLESS(shrink_margin >= 0, "TargetSetSettings.shrink_margin must be >= 0");
   TRIPRTD_THROW_UNLESS(subintervals >= 1, "TargetSetSettings.subintervals must be >= 1");
   TRIPRTD_THROW_UNLESS(k_extension >= 0.0 && k_extension <= 0.5,
@@ -45,16 +46,16 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
   out.k_h = k_h;
   out.k_p = k_p;
   biped::BipedState pre = fit.StateAt(1.0, k_h, k_p);
-  out.point = TargetCoordinates(model, pre.q, fit.VelocityPerTau(1.0, k_h, k_p),
-                                pre.prosthesis_in_stance);
+  out.point =
+      TargetCoordinates(model, pre.q, fit.VelocityPerTau(1.0, k_h, k_p), pre.prosthesis_in_stance);
 
   // Put the swing foot on the ground by the swing knee (Newton on the height).
   const double knee_before = pre.q[biped::kSwingKnee];
   for (int i = 0; i < 30; ++i) {
     const double h = biped::SwingFootHeight(model, pre.q, pre.prosthesis_in_stance);
     if (std::abs(h) < 1e-12) break;
-    const double dh = model.Jacobian(Point::kSwingFoot, pre.q, pre.prosthesis_in_stance)(
-        1, biped::kSwingKnee);
+    const double dh =
+        model.Jacobian(Point::kSwingFoot, pre.q, pre.prosthesis_in_stance)(1, biped::kSwingKnee);
     if (std::abs(dh) < 1e-9) break;
     pre.q[biped::kSwingKnee] -= h / dh;
   }
@@ -88,7 +89,8 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
   const biped::SimulationResult walk = biped::Simulate(model, impact.post, &controller, sim);
   if (walk.fell()) {
     std::ostringstream why;
-    why << "fell in step " << walk.steps.back().index + 1 << ": " << biped::ToString(walk.fall_reason);
+    why << "fell in step " << walk.steps.back().index + 1 << ": "
+        << biped::ToString(walk.fall_reason);
     out.failure = why.str();
     return out;
   }
@@ -112,7 +114,8 @@ LabelledSample LabelSample(const biped::BipedModel& model, const gait::Gait& gai
       const double hi = static_cast<double>(i + 1) / settings.subintervals;
       if (k_h < lo - 1e-12 || k_h > hi + 1e-12) continue;
       const stumble::StumbleOutcome step = stumble::SimulateStumble(
-          model, gait, settings.toe_catch, tracking::TrackedKneeStumble(fit, gait, k_h, 0.5 * (lo + hi), k_p, settings.knee),
+          model, gait, settings.toe_catch,
+          tracking::TrackedKneeStumble(fit, gait, k_h, 0.5 * (lo + hi), k_p, settings.knee),
           settings.stumble_run);
       if (!step.recovered) {
         out.failure = "stumble step with this knee: " + step.failure;
@@ -153,14 +156,15 @@ Result<TargetSet> BuildTargetSet(const biped::BipedModel& model, const gait::Gai
   out.successes = static_cast<int>(successes.size());
   Result<ConvexPolygon> hull = ConvexHull(successes);
   if (!hull) {
-    return Fail("step length " + std::to_string(fit.step_length) + " m: " +
-                std::to_string(successes.size()) + " successes of " +
+    return Fail("step length " + std::to_string(fit.step_length) +
+                " m: " + std::to_string(successes.size()) + " successes of " +
                 std::to_string(n * n) + " do not span a hull (" + hull.error().message + ")");
   }
   out.hull = *hull;
   Result<ConvexPolygon> target =
       Shrink(out.hull, failures, successes, settings.shrink_margin, &out.shrink);
-  if (!target) return Fail("step length " + std::to_string(fit.step_length) + " m: " + target.error().message);
+  if (!target)
+    return Fail("step length " + std::to_string(fit.step_length) + " m: " + target.error().message);
   out.target = *target;
   return out;
 }

@@ -21,7 +21,8 @@ json PolygonJson(const ConvexPolygon& p) {
 
 ConvexPolygon PolygonFrom(const json& j, const std::string& what) {
   std::vector<Point2> vertices;
-  for (const json& v : j.at("vertices")) vertices.emplace_back(v.at(0).get<double>(), v.at(1).get<double>());
+  for (const json& v : j.at("vertices"))
+    vertices.emplace_back(v.at(0).get<double>(), v.at(1).get<double>());
   if (vertices.size() < 3) throw std::runtime_error(what + ": fewer than 3 vertices");
   ConvexPolygon p = FromVertices(vertices);
   const json& h = j.at("halfplanes_a1_a2_b");
@@ -29,7 +30,8 @@ ConvexPolygon PolygonFrom(const json& j, const std::string& what) {
     throw std::runtime_error(what + ": half-plane count does not match the vertices");
   }
   for (size_t i = 0; i < h.size(); ++i) {
-    const double a1 = h[i].at(0).get<double>(), a2 = h[i].at(1).get<double>(), b = h[i].at(2).get<double>();
+    const double a1 = h[i].at(0).get<double>(), a2 = h[i].at(1).get<double>(),
+                 b = h[i].at(2).get<double>();
     if (std::abs(std::hypot(a1, a2) - 1.0) > 1e-9 || std::abs(a1 - p.a(i, 0)) > 1e-9 ||
         std::abs(a2 - p.a(i, 1)) > 1e-9 || std::abs(b - p.b[i]) > 1e-9) {
       throw std::runtime_error(what + ": half-plane " + std::to_string(i) +
@@ -47,8 +49,11 @@ Result<void> SaveTargetSets(const std::filesystem::path& file, const std::string
   for (const TargetSet& s : sets) {
     json samples = json::array();
     for (const LabelledSample& x : s.samples) {
-      samples.push_back({{"k_h", x.k_h}, {"k_p", x.k_p}, {"point", {x.point.x(), x.point.y()}},
-                         {"success", x.success}, {"failure", x.failure},
+      samples.push_back({{"k_h", x.k_h},
+                         {"k_p", x.k_p},
+                         {"point", {x.point.x(), x.point.y()}},
+                         {"success", x.success},
+                         {"failure", x.failure},
                          {"knee_correction", x.knee_correction}});
     }
     lengths.push_back({{"gait_index", s.gait_index},

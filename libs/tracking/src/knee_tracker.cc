@@ -12,15 +12,18 @@ namespace triprtd::tracking {
 void KneeEnvelope::Validate() const {
   TRIPRTD_THROW_UNLESS(std::isfinite(q_min) && std::isfinite(q_max) && q_min < q_max,
                        "KneeEnvelope: need q_min < q_max, got [" << q_min << ", " << q_max << "]");
-  TRIPRTD_THROW_UNLESS(std::isfinite(rate_max) && rate_max > 0, "KneeEnvelope.rate_max must be > 0");
-  TRIPRTD_THROW_UNLESS(std::isfinite(torque_max) && torque_max > 0, "KneeEnvelope.torque_max must be > 0");
+  TRIPRTD_THROW_UNLESS(std::isfinite(rate_max) && rate_max > 0,
+                       "KneeEnvelope.rate_max must be > 0");
+  TRIPRTD_THROW_UNLESS(std::isfinite(torque_max) && torque_max > 0,
+                       "KneeEnvelope.torque_max must be > 0");
 }
 
 KneeTracker::KneeTracker(const gait::Gait& gait, KneeGains gains, KneeEnvelope envelope)
     : gait_(gait), gains_(gains), envelope_(envelope) {
   envelope_.Validate();
-  TRIPRTD_THROW_UNLESS(std::isfinite(gains_.kp) && gains_.kp >= 0 && std::isfinite(gains_.kd) && gains_.kd >= 0,
-                       "KneeGains must be finite and >= 0");
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(gains_.kp) && gains_.kp >= 0 && std::isfinite(gains_.kd) && gains_.kd >= 0,
+      "KneeGains must be finite and >= 0");
 }
 
 Result<void> KneeTracker::Admit(const KneeTrajectory& trajectory) const {
@@ -32,8 +35,8 @@ Result<void> KneeTracker::Admit(const KneeTrajectory& trajectory) const {
     if (!std::isfinite(r.q) || !std::isfinite(r.rate)) {
       why << "knee reference not finite at tau " << tau;
     } else if (r.q < envelope_.q_min || r.q > envelope_.q_max) {
-      why << "knee angle " << r.q << " rad at tau " << tau << " outside [" << envelope_.q_min << ", "
-          << envelope_.q_max << "]";
+      why << "knee angle " << r.q << " rad at tau " << tau << " outside [" << envelope_.q_min
+          << ", " << envelope_.q_max << "]";
     } else if (std::abs(r.rate) > envelope_.rate_max) {
       why << "knee rate " << r.rate << " rad/s at tau " << tau << " beyond " << envelope_.rate_max;
     }
@@ -54,7 +57,8 @@ KneeTorque KneeTracker::Torque(const KneeTrajectory& trajectory, const biped::Bi
   return out;
 }
 
-KneeTrackingSettings KneeTrackingSettings::FromToeCatch(const stumble::ToeCatchConfig& config, double tick) {
+KneeTrackingSettings KneeTrackingSettings::FromToeCatch(const stumble::ToeCatchConfig& config,
+                                                        double tick) {
   KneeTrackingSettings s;
   s.tick = tick;
   s.gains = {config.knee_kp, config.knee_kd};
@@ -81,7 +85,10 @@ stumble::StumbleSpec TrackedKneeStumble(const stumble::StepLengthFit& fit, const
   }
   const KneeTracker tracker(gait, settings.gains, settings.envelope);
   return stumble::StumbleSpec::Sampled(
-      k_h, [trajectory, tracker](double, const biped::BipedState& x) { return tracker.Torque(trajectory, x).torque; },
+      k_h,
+      [trajectory, tracker](double, const biped::BipedState& x) {
+        return tracker.Torque(trajectory, x).torque;
+      },
       settings.tick);
 }
 

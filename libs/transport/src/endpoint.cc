@@ -29,7 +29,8 @@ struct WriterCore::State final : dds::DataWriterListener {
   MatchedCount matched;
   std::atomic<std::uint64_t> written{0};
 
-  void on_publication_matched(dds::DataWriter* /*writer*/, const dds::PublicationMatchedStatus& info) override {
+  void on_publication_matched(dds::DataWriter* /*writer*/,
+                              const dds::PublicationMatchedStatus& info) override {
     matched.Set(info.current_count);
   }
 
@@ -45,7 +46,8 @@ WriterCore::~WriterCore() = default;
 
 Result<std::unique_ptr<WriterCore>> WriterCore::Create(const Participant& participant,
                                                        std::unique_ptr<dds::TopicDataType> type,
-                                                       const std::string& topic, const std::string& qos_profile) {
+                                                       const std::string& topic,
+                                                       const std::string& qos_profile) {
   auto state = std::make_unique<State>();
   state->participant = participant.core();
   state->topic_name = topic;
@@ -53,18 +55,19 @@ Result<std::unique_ptr<WriterCore>> WriterCore::Create(const Participant& partic
   if (!publisher) return std::unexpected(publisher.error());
   state->publisher = *publisher;
   dds::DataWriterQos qos;
-  if (state->publisher->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Fail("DDS topic '" + topic + "': data_writer profile '" + qos_profile + "' not found in " +
-                state->participant->files());
+  if (state->publisher->get_datawriter_qos_from_profile(qos_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Fail("DDS topic '" + topic + "': data_writer profile '" + qos_profile +
+                "' not found in " + state->participant->files());
   }
   auto acquired = state->participant->AcquireTopic(topic, std::move(type));
   if (!acquired) return std::unexpected(acquired.error());
   state->topic = *acquired;
-  state->writer = state->publisher->create_datawriter_with_profile(state->topic, qos_profile, state.get(),
-                                                                   dds::StatusMask::publication_matched());
+  state->writer = state->publisher->create_datawriter_with_profile(
+      state->topic, qos_profile, state.get(), dds::StatusMask::publication_matched());
   if (state->writer == nullptr) {
-    return Fail("DDS topic '" + topic + "': could not create a DataWriter with profile '" + qos_profile +
-                "' (inconsistent QoS? Fast DDS's log says why)");
+    return Fail("DDS topic '" + topic + "': could not create a DataWriter with profile '" +
+                qos_profile + "' (inconsistent QoS? Fast DDS's log says why)");
   }
   return std::unique_ptr<WriterCore>(new WriterCore(std::move(state)));
 }
@@ -101,7 +104,8 @@ struct ReaderCore::State final : dds::DataReaderListener {
   MatchedCount matched;
   std::atomic<std::uint64_t> taken{0};
 
-  void on_subscription_matched(dds::DataReader* /*reader*/, const dds::SubscriptionMatchedStatus& info) override {
+  void on_subscription_matched(dds::DataReader* /*reader*/,
+                               const dds::SubscriptionMatchedStatus& info) override {
     matched.Set(info.current_count);
   }
 
@@ -116,7 +120,8 @@ ReaderCore::~ReaderCore() = default;
 
 Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(const Participant& participant,
                                                        std::unique_ptr<dds::TopicDataType> type,
-                                                       const std::string& topic, const std::string& qos_profile) {
+                                                       const std::string& topic,
+                                                       const std::string& qos_profile) {
   auto state = std::make_unique<State>();
   state->participant = participant.core();
   state->topic_name = topic;
@@ -124,19 +129,20 @@ Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(const Participant& partic
   if (!subscriber) return std::unexpected(subscriber.error());
   state->subscriber = *subscriber;
   dds::DataReaderQos qos;
-  if (state->subscriber->get_datareader_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Fail("DDS topic '" + topic + "': data_reader profile '" + qos_profile + "' not found in " +
-                state->participant->files());
+  if (state->subscriber->get_datareader_qos_from_profile(qos_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Fail("DDS topic '" + topic + "': data_reader profile '" + qos_profile +
+                "' not found in " + state->participant->files());
   }
   auto acquired = state->participant->AcquireTopic(topic, std::move(type));
   if (!acquired) return std::unexpected(acquired.error());
   state->topic = *acquired;
   // Only the matched status: data arrival is waited for with wait_for_unread_message.
-  state->reader = state->subscriber->create_datareader_with_profile(state->topic, qos_profile, state.get(),
-                                                                    dds::StatusMask::subscription_matched());
+  state->reader = state->subscriber->create_datareader_with_profile(
+      state->topic, qos_profile, state.get(), dds::StatusMask::subscription_matched());
   if (state->reader == nullptr) {
-    return Fail("DDS topic '" + topic + "': could not create a DataReader with profile '" + qos_profile +
-                "' (inconsistent QoS? Fast DDS's log says why)");
+    return Fail("DDS topic '" + topic + "': could not create a DataReader with profile '" +
+                qos_profile + "' (inconsistent QoS? Fast DDS's log says why)");
   }
   return std::unique_ptr<ReaderCore>(new ReaderCore(std::move(state)));
 }

@@ -29,7 +29,8 @@ Result<std::unique_ptr<HealthPublisher>> HealthPublisher::Create(const Participa
   }
   auto writer = Writer<Health>::Create(participant, options.endpoint);
   if (!writer) return std::unexpected(writer.error());
-  std::unique_ptr<HealthPublisher> publisher(new HealthPublisher(std::move(*writer), std::move(options)));
+  std::unique_ptr<HealthPublisher> publisher(
+      new HealthPublisher(std::move(*writer), std::move(options)));
   {
     std::lock_guard lock(publisher->mutex_);
     publisher->PublishLocked();

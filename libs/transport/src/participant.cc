@@ -5,11 +5,11 @@
 #include <mutex>
 #include <sstream>
 
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutConsumer.hpp>
-#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 
 #include "participant_internal.h"
 
@@ -27,7 +27,8 @@ std::string Joined(const std::vector<std::filesystem::path>& files) {
   return out;
 }
 
-std::vector<std::string> ToStrings(const eprosima::fastrtps::ResourceLimitedVector<rtps::Locator_t>& locators) {
+std::vector<std::string> ToStrings(
+    const eprosima::fastrtps::ResourceLimitedVector<rtps::Locator_t>& locators) {
   std::vector<std::string> out;
   for (const auto& locator : locators) {
     std::ostringstream s;
@@ -41,7 +42,8 @@ std::vector<std::string> ToStrings(const eprosima::fastrtps::ResourceLimitedVect
 // here instead of the terminal, so a refusal is one line that quotes them.
 class CapturingConsumer : public dds::LogConsumer {
  public:
-  explicit CapturingConsumer(std::shared_ptr<std::vector<std::string>> out) : out_(std::move(out)) {}
+  explicit CapturingConsumer(std::shared_ptr<std::vector<std::string>> out)
+      : out_(std::move(out)) {}
   void Consume(const dds::Log::Entry& entry) override {
     const std::lock_guard lock(mutex_);
     out_->push_back(entry.message);
@@ -118,9 +120,12 @@ Result<ParticipantFactory> ParticipantFactory::Load(std::vector<std::filesystem:
   return ParticipantFactory(std::move(files));
 }
 
-Result<ParticipantFactory> ParticipantFactory::LoadDefault() { return Load({DefaultProfilesFile()}); }
+Result<ParticipantFactory> ParticipantFactory::LoadDefault() {
+  return Load({DefaultProfilesFile()});
+}
 
-Result<Participant> ParticipantFactory::Create(const std::string& profile, std::uint32_t domain_id) const {
+Result<Participant> ParticipantFactory::Create(const std::string& profile,
+                                               std::uint32_t domain_id) const {
   if (domain_id > kMaxDomainId) {
     return Fail("DDS domain id " + std::to_string(domain_id) + " out of range [0, " +
                 std::to_string(kMaxDomainId) + "] (profile '" + profile + "')");
@@ -133,11 +138,12 @@ Result<Participant> ParticipantFactory::Create(const std::string& profile, std::
   auto core = std::make_shared<internal::ParticipantCore>(profile, domain_id, Joined(files_));
   // The core is the listener, for discovery only: StatusMask::none() leaves endpoint statuses
   // to the endpoints' own listeners (on_participant_discovery is not masked).
-  dds::DomainParticipant* participant =
-      factory->create_participant_with_profile(domain_id, profile, core.get(), dds::StatusMask::none());
+  dds::DomainParticipant* participant = factory->create_participant_with_profile(
+      domain_id, profile, core.get(), dds::StatusMask::none());
   if (participant == nullptr) {
-    return Fail("DDS participant from profile '" + profile + "' (" + Joined(files_) + ") on domain " +
-                std::to_string(domain_id) + ": Fast DDS could not create it (its log says why)");
+    return Fail("DDS participant from profile '" + profile + "' (" + Joined(files_) +
+                ") on domain " + std::to_string(domain_id) +
+                ": Fast DDS could not create it (its log says why)");
   }
   core->Adopt(participant);
   return Participant(std::move(core));
@@ -162,15 +168,19 @@ ParticipantCore::~ParticipantCore() {
 
 Result<dds::Publisher*> ParticipantCore::publisher() {
   std::lock_guard lock(entities_mutex_);
-  if (publisher_ == nullptr) publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  if (publisher_ == nullptr) return Fail("DDS: could not create a publisher (profile '" + profile_ + "')");
+  if (publisher_ == nullptr)
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  if (publisher_ == nullptr)
+    return Fail("DDS: could not create a publisher (profile '" + profile_ + "')");
   return publisher_;
 }
 
 Result<dds::Subscriber*> ParticipantCore::subscriber() {
   std::lock_guard lock(entities_mutex_);
-  if (subscriber_ == nullptr) subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (subscriber_ == nullptr) return Fail("DDS: could not create a subscriber (profile '" + profile_ + "')");
+  if (subscriber_ == nullptr)
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ == nullptr)
+    return Fail("DDS: could not create a subscriber (profile '" + profile_ + "')");
   return subscriber_;
 }
 
@@ -188,7 +198,8 @@ Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
     if (it->second.data_type != data_type) {
       // Same type name, other serialisation (a raw endpoint beside a typed one): the topic's
       // registered TopicDataType would hand this endpoint samples of the wrong C++ type.
-      return Fail("DDS topic '" + name + "': raw and typed endpoints of " + support.get_type_name() +
+      return Fail("DDS topic '" + name + "': raw and typed endpoints of " +
+                  support.get_type_name() +
                   " cannot share a participant; use a second participant");
     }
     ++it->second.users;
@@ -197,9 +208,11 @@ Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
   if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     return Fail("DDS topic '" + name + "': could not register type " + support.get_type_name());
   }
-  dds::Topic* topic = participant_->create_topic(name, support.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* topic =
+      participant_->create_topic(name, support.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
-    return Fail("DDS topic '" + name + "' (type " + support.get_type_name() + "): could not create it");
+    return Fail("DDS topic '" + name + "' (type " + support.get_type_name() +
+                "): could not create it");
   }
   topics_[name] = TopicEntry{topic, 1, data_type};
   return topic;
@@ -226,7 +239,8 @@ std::vector<PeerInfo> ParticipantCore::peers() const {
 
 bool ParticipantCore::WaitForPeers(int n, std::chrono::nanoseconds timeout) const {
   std::unique_lock lock(peers_mutex_);
-  return peers_changed_.wait_for(lock, timeout, [&] { return static_cast<int>(peers_.size()) >= n; });
+  return peers_changed_.wait_for(lock, timeout,
+                                 [&] { return static_cast<int>(peers_.size()) >= n; });
 }
 
 void ParticipantCore::on_participant_discovery(dds::DomainParticipant* /*participant*/,

@@ -5,11 +5,11 @@
 #include <cstring>
 #include <mutex>
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "endpoint_internal.h"
@@ -39,17 +39,24 @@ constexpr std::string_view kReplayTransientLocal = "replay_transient_local";
 template <typename T>
 TopicInfo InfoOf(std::string_view type_name) {
   const std::string_view qos = TopicTraits<T>::kQosProfile;
-  return TopicInfo{TopicTraits<T>::kTopic, type_name, qos,
-                   qos == kBestEffortSensor ? kRecordBestEffort : kRecordReliable,
-                   qos == kHealthQos || qos == kReliableTransientLocal ? kReplayTransientLocal : kReplayVolatile,
-                   T::isKeyDefined()};
+  return TopicInfo{
+      TopicTraits<T>::kTopic,
+      type_name,
+      qos,
+      qos == kBestEffortSensor ? kRecordBestEffort : kRecordReliable,
+      qos == kHealthQos || qos == kReliableTransientLocal ? kReplayTransientLocal : kReplayVolatile,
+      T::isKeyDefined()};
 }
 
 const TopicInfo kTopics[] = {
-    InfoOf<SensorState>("triprtd::SensorState"),       InfoOf<StumbleEvent>("triprtd::StumbleEvent"),
-    InfoOf<TrialOutcome>("triprtd::TrialOutcome"),     InfoOf<HumanPrediction>("triprtd::HumanPrediction"),
-    InfoOf<PlanRequest>("triprtd::PlanRequest"),       InfoOf<PlanResult>("triprtd::PlanResult"),
-    InfoOf<KneeCommand>("triprtd::KneeCommand"),       InfoOf<KneeTorque>("triprtd::KneeTorque"),
+    InfoOf<SensorState>("triprtd::SensorState"),
+    InfoOf<StumbleEvent>("triprtd::StumbleEvent"),
+    InfoOf<TrialOutcome>("triprtd::TrialOutcome"),
+    InfoOf<HumanPrediction>("triprtd::HumanPrediction"),
+    InfoOf<PlanRequest>("triprtd::PlanRequest"),
+    InfoOf<PlanResult>("triprtd::PlanResult"),
+    InfoOf<KneeCommand>("triprtd::KneeCommand"),
+    InfoOf<KneeTorque>("triprtd::KneeTorque"),
     InfoOf<Health>("triprtd::Health"),
 };
 
@@ -96,7 +103,8 @@ class RawTopicDataType final : public dds::TopicDataType {
   }
   void* createData() override { return new RawSample(); }
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override {
     if (!m_isGetKeyDefined) return false;
     const auto& bytes = static_cast<RawSample*>(data)->payload;
     SerializedPayload_t copy(static_cast<std::uint32_t>(bytes.size()));
@@ -124,11 +132,13 @@ Result<const TopicInfo*> Known(std::string_view topic) {
   if (const TopicInfo* info = FindTopic(topic)) return info;
   std::string names;
   for (const TopicInfo& t : kTopics) names += (names.empty() ? "" : ", ") + std::string(t.topic);
-  return Fail("DDS topic '" + std::string(topic) + "' is not one of the system's topics (" + names + ")");
+  return Fail("DDS topic '" + std::string(topic) + "' is not one of the system's topics (" + names +
+              ")");
 }
 
 std::int64_t NanosecondsOf(const eprosima::fastrtps::rtps::Time_t& t) {
-  return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+  return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 +
+         static_cast<std::int64_t>(t.nanosec());
 }
 
 }  // namespace
@@ -153,7 +163,8 @@ struct RawWriter::State final : dds::DataWriterListener {
   MatchedCount matched;
   RawSample scratch;
 
-  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) override {
+  void on_publication_matched(dds::DataWriter*,
+                              const dds::PublicationMatchedStatus& info) override {
     matched.Set(info.current_count);
   }
   ~State() override {
@@ -167,7 +178,8 @@ RawWriter::RawWriter(RawWriter&&) noexcept = default;
 RawWriter& RawWriter::operator=(RawWriter&&) noexcept = default;
 RawWriter::~RawWriter() = default;
 
-Result<RawWriter> RawWriter::Create(const Participant& participant, std::string_view topic, std::string qos_profile) {
+Result<RawWriter> RawWriter::Create(const Participant& participant, std::string_view topic,
+                                    std::string qos_profile) {
   auto info = Known(topic);
   if (!info) return std::unexpected(info.error());
   if (qos_profile.empty()) qos_profile = std::string((*info)->replay_profile);
@@ -178,32 +190,35 @@ Result<RawWriter> RawWriter::Create(const Participant& participant, std::string_
   if (!publisher) return std::unexpected(publisher.error());
   state->publisher = *publisher;
   dds::DataWriterQos qos;
-  if (state->publisher->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Fail("DDS topic '" + state->topic_name + "': data_writer profile '" + qos_profile + "' not found in " +
-                state->participant->files());
+  if (state->publisher->get_datawriter_qos_from_profile(qos_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Fail("DDS topic '" + state->topic_name + "': data_writer profile '" + qos_profile +
+                "' not found in " + state->participant->files());
   }
   auto type = std::make_unique<RawTopicDataType>(TypedTypeFor(topic));
   state->max_size = type->m_typeSize;
   auto acquired = state->participant->AcquireTopic(state->topic_name, std::move(type));
   if (!acquired) return std::unexpected(acquired.error());
   state->topic = *acquired;
-  state->writer = state->publisher->create_datawriter_with_profile(state->topic, qos_profile, state.get(),
-                                                                   dds::StatusMask::publication_matched());
+  state->writer = state->publisher->create_datawriter_with_profile(
+      state->topic, qos_profile, state.get(), dds::StatusMask::publication_matched());
   if (state->writer == nullptr) {
-    return Fail("DDS topic '" + state->topic_name + "': could not create a DataWriter with profile '" +
-                qos_profile + "'");
+    return Fail("DDS topic '" + state->topic_name +
+                "': could not create a DataWriter with profile '" + qos_profile + "'");
   }
   return RawWriter(std::move(state));
 }
 
 Result<void> RawWriter::Write(std::span<const std::uint8_t> payload) {
   if (payload.size() < 4 || payload.size() > state_->max_size) {
-    return Fail("DDS topic '" + state_->topic_name + "': payload of " + std::to_string(payload.size()) +
-                " bytes is not a serialized sample (4 to " + std::to_string(state_->max_size) + " bytes)");
+    return Fail("DDS topic '" + state_->topic_name + "': payload of " +
+                std::to_string(payload.size()) + " bytes is not a serialized sample (4 to " +
+                std::to_string(state_->max_size) + " bytes)");
   }
   state_->scratch.payload.assign(payload.begin(), payload.end());
   if (!state_->writer->write(&state_->scratch)) {
-    return Fail("DDS topic '" + state_->topic_name + "': write failed (history full past max_blocking_time?)");
+    return Fail("DDS topic '" + state_->topic_name +
+                "': write failed (history full past max_blocking_time?)");
   }
   return {};
 }
@@ -228,7 +243,8 @@ struct RawReader::State final : dds::DataReaderListener {
   dds::DataReader* reader = nullptr;
   MatchedCount matched;
 
-  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+  void on_subscription_matched(dds::DataReader*,
+                               const dds::SubscriptionMatchedStatus& status) override {
     matched.Set(status.current_count);
   }
   ~State() override {
@@ -255,19 +271,20 @@ Result<RawReader> RawReader::Create(const Participant& participant, std::string_
   if (!subscriber) return std::unexpected(subscriber.error());
   state->subscriber = *subscriber;
   dds::DataReaderQos qos;
-  if (state->subscriber->get_datareader_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Fail("DDS topic '" + state->topic_name + "': data_reader profile '" + qos_profile + "' not found in " +
-                state->participant->files());
+  if (state->subscriber->get_datareader_qos_from_profile(qos_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Fail("DDS topic '" + state->topic_name + "': data_reader profile '" + qos_profile +
+                "' not found in " + state->participant->files());
   }
-  auto acquired = state->participant->AcquireTopic(state->topic_name,
-                                                   std::make_unique<RawTopicDataType>(TypedTypeFor(topic)));
+  auto acquired = state->participant->AcquireTopic(
+      state->topic_name, std::make_unique<RawTopicDataType>(TypedTypeFor(topic)));
   if (!acquired) return std::unexpected(acquired.error());
   state->topic = *acquired;
-  state->reader = state->subscriber->create_datareader_with_profile(state->topic, qos_profile, state.get(),
-                                                                    dds::StatusMask::subscription_matched());
+  state->reader = state->subscriber->create_datareader_with_profile(
+      state->topic, qos_profile, state.get(), dds::StatusMask::subscription_matched());
   if (state->reader == nullptr) {
-    return Fail("DDS topic '" + state->topic_name + "': could not create a DataReader with profile '" +
-                qos_profile + "'");
+    return Fail("DDS topic '" + state->topic_name +
+                "': could not create a DataReader with profile '" + qos_profile + "'");
   }
   return RawReader(std::move(state));
 }

@@ -24,7 +24,8 @@ constexpr unsigned char kExitByte = 0;
 extern "C" void OnStopSignal(int signal_number) {
   const int saved_errno = errno;
   const unsigned char byte = static_cast<unsigned char>(signal_number);
-  [[maybe_unused]] const ssize_t n = write(g_pipe[1], &byte, 1);  // non-blocking; a full pipe is fine
+  [[maybe_unused]] const ssize_t n =
+      write(g_pipe[1], &byte, 1);  // non-blocking; a full pipe is fine
   errno = saved_errno;
 }
 
@@ -48,7 +49,8 @@ Result<std::unique_ptr<StopSignal>> StopSignal::Install() {
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;
-  if (sigaction(SIGINT, &action, &g_previous_int) != 0 || sigaction(SIGTERM, &action, &g_previous_term) != 0) {
+  if (sigaction(SIGINT, &action, &g_previous_int) != 0 ||
+      sigaction(SIGTERM, &action, &g_previous_term) != 0) {
     const std::string error = std::strerror(errno);
     sigaction(SIGINT, &g_previous_int, nullptr);
     ClosePipe();

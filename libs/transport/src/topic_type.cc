@@ -10,7 +10,8 @@ namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-CheckedTopicDataType::CheckedTopicDataType(std::unique_ptr<dds::TopicDataType> typed) : typed_(std::move(typed)) {
+CheckedTopicDataType::CheckedTopicDataType(std::unique_ptr<dds::TopicDataType> typed)
+    : typed_(std::move(typed)) {
   setName(typed_->getName());
   m_typeSize = typed_->m_typeSize;
   m_isGetKeyDefined = typed_->m_isGetKeyDefined;
@@ -49,6 +50,8 @@ bool CheckedTopicDataType::getKey(void* data, InstanceHandle_t* handle, bool for
 
 bool CheckedTopicDataType::is_bounded() const { return typed_->is_bounded(); }
 bool CheckedTopicDataType::is_plain() const { return typed_->is_plain(); }
-bool CheckedTopicDataType::construct_sample(void* memory) const { return typed_->construct_sample(memory); }
+bool CheckedTopicDataType::construct_sample(void* memory) const {
+  return typed_->construct_sample(memory);
+}
 
 }  // namespace triprtd::transport

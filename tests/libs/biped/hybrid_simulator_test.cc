@@ -211,7 +211,8 @@ TEST(HybridSimulatorTest, PhaseSwitchesHappenExactlyAtTheirPhase) {
   const SimulationResult plain = Simulate(model, x0, &pd, OneStepConfig());
   ASSERT_EQ(plain.status, SimulationResult::Status::kCompletedSteps) << plain.fall_detail;
   const double theta0 = Phase(x0.q), theta1 = Phase(plain.steps[0].pre_impact.q);
-  const double theta_a = theta0 + 0.3 * (theta1 - theta0), theta_b = theta0 + 0.6 * (theta1 - theta0);
+  const double theta_a = theta0 + 0.3 * (theta1 - theta0),
+               theta_b = theta0 + 0.6 * (theta1 - theta0);
 
   std::vector<double> switch_times[2];
   int run = 0;
@@ -302,8 +303,9 @@ TEST(HybridSimulatorTest, ControlTicksSampleTheExactStateAndHoldTheInput) {
   double worst = 0.0;
   for (size_t k = 0; k + 1 < sampled.tick_times.size(); ++k) {
     ConstantTorque hold(sampled.tick_torques[k]);
-    const BipedState x = IntegrateSingleSupport(model, sampled.tick_states[k], &hold, sampled.tick_times[k],
-                                                sampled.tick_times[k + 1], 1e-12, 1e-12);
+    const BipedState x =
+        IntegrateSingleSupport(model, sampled.tick_states[k], &hold, sampled.tick_times[k],
+                               sampled.tick_times[k + 1], 1e-12, 1e-12);
     worst = std::max({worst, (x.q - sampled.tick_states[k + 1].q).cwiseAbs().maxCoeff(),
                       (x.qd - sampled.tick_states[k + 1].qd).cwiseAbs().maxCoeff()});
   }
@@ -319,7 +321,8 @@ TEST(HybridSimulatorTest, ControlTicksSampleTheExactStateAndHoldTheInput) {
     const SimulationResult s = Simulate(model, x0, &c, config);
     ASSERT_EQ(s.status, SimulationResult::Status::kCompletedSteps) << s.fall_detail;
     const double d = std::abs(s.steps[0].end_time - continuous.steps[0].end_time);
-    testing::ReportMeasured("sampled_vs_continuous_strike_time_difference_s_dt_" + std::to_string(dt), d);
+    testing::ReportMeasured(
+        "sampled_vs_continuous_strike_time_difference_s_dt_" + std::to_string(dt), d);
     EXPECT_LT(d, previous);
     previous = d;
   }
@@ -385,8 +388,7 @@ class NanAfterController final : public Controller {
 TEST(HybridSimulatorTest, IntegratorFailureIsReportedNeverNaN) {
   const BipedModel model(RabbitParams());
   NanAfterController nan_controller;
-  const SimulationResult r =
-      RunToFall(testing::TextbookPostImpactState(model), &nan_controller);
+  const SimulationResult r = RunToFall(testing::TextbookPostImpactState(model), &nan_controller);
   EXPECT_EQ(r.fall_reason, FallReason::kIntegratorFailure);
   EXPECT_LE(r.final_time, 0.1 + 1e-2);
 }

@@ -83,11 +83,13 @@ TEST(ImpactTest, RelabelIsAnInvolutionAndSwapsLegs) {
     EXPECT_EQ(once.q[kTorso], s.q[kTorso]);
     // Same physical pose seen from the other foot.
     const Vec2 other_foot = model.Position(Point::kSwingFoot, s.q, s.prosthesis_in_stance);
-    EXPECT_LE((model.Position(Point::kSwingFoot, once.q, once.prosthesis_in_stance) + other_foot)
-                  .norm(), 1e-12);
+    EXPECT_LE(
+        (model.Position(Point::kSwingFoot, once.q, once.prosthesis_in_stance) + other_foot).norm(),
+        1e-12);
     EXPECT_LE((model.Position(Point::kHip, once.q, once.prosthesis_in_stance) -
                (model.Position(Point::kHip, s.q, s.prosthesis_in_stance) - other_foot))
-                  .norm(), 1e-12);
+                  .norm(),
+              1e-12);
   }
 }
 
@@ -131,8 +133,8 @@ TEST(ImpactTest, OldStanceFootPushedDownIsFlagged) {
   pre.qd << -1.998, -2.908, 0.8796, 1.727, -2.385;
   const ImpactResult r = ApplyImpact(model, pre);
   EXPECT_TRUE(r.normal_impulse_positive);
-  EXPECT_FALSE(r.old_stance_lifts_off) << "old foot velocity "
-                                       << r.old_stance_foot_velocity.transpose();
+  EXPECT_FALSE(r.old_stance_lifts_off)
+      << "old foot velocity " << r.old_stance_foot_velocity.transpose();
   EXPECT_FALSE(r.admissible());
 }
 

@@ -64,7 +64,8 @@ TEST(ModelScalarTest, DynamicsDerivativesMatchFiniteDifferences) {
     for (int r = 0; r < 5; ++r) {
       ASSERT_NEAR(d.coriolis[r].value(), ref.coriolis[r], 1e-12);
       ASSERT_NEAR(d.gravity[r].value(), ref.gravity[r], 1e-12);
-      for (int c = 0; c < 5; ++c) ASSERT_NEAR(d.mass_matrix(r, c).value(), ref.mass_matrix(r, c), 1e-12);
+      for (int c = 0; c < 5; ++c)
+        ASSERT_NEAR(d.mass_matrix(r, c).value(), ref.mass_matrix(r, c), 1e-12);
     }
     for (int k = 0; k < 10; ++k) {
       Vec5 dq = Vec5::Zero(), dqd = Vec5::Zero();

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "support/biped_fixtures.h"
 #include "triprtd/common/check.h"
@@ -48,8 +48,8 @@ TEST(ModelTest, KineticEnergyEqualsSumOfLinkEnergiesFromFiniteDifferences) {
       // along the motion q(t) = q + t q̇: independent of the Jacobians and of M.
       const Vec2 v = DirectionalDerivative(
           [&](const Vec5& x) { return model.Position(LinkCom(link), x, pis); }, q, qd, 1e-5);
-      const Vec5 w = DirectionalDerivative(
-          [&](const Vec5& x) { return BipedModel::LinkAngles(x); }, q, qd, 1e-5);
+      const Vec5 w = DirectionalDerivative([&](const Vec5& x) { return BipedModel::LinkAngles(x); },
+                                           q, qd, 1e-5);
       link_energy += 0.5 * model.link_mass(link, pis) * v.squaredNorm() +
                      0.5 * model.link_inertia(link, pis) * w[l] * w[l];
     }
@@ -105,8 +105,7 @@ TEST(ModelTest, JacobiansMatchFiniteDifferences) {
       const Mat2x5 j = model.Jacobian(point, q, pis);
       for (int c = 0; c < kNq; ++c) {
         const Vec2 fd = DirectionalDerivative(
-            [&](const Vec5& x) { return model.Position(point, x, pis); }, q,
-            Vec5::Unit(c), h);
+            [&](const Vec5& x) { return model.Position(point, x, pis); }, q, Vec5::Unit(c), h);
         // Central difference error ~ h² |P'''| / 6 plus roundoff ~ eps / h.
         ASSERT_LE((j.col(c) - fd).norm(), 1e-8) << "point " << p << " column " << c;
       }
@@ -125,8 +124,7 @@ TEST(ModelTest, JacobianDotTimesVelocityMatchesFiniteDifferences) {
       const Point point = static_cast<Point>(p);
       // d/dt (J(q(t)) q̇) along q(t) = q + t q̇.
       const Vec2 fd = DirectionalDerivative(
-          [&](const Vec5& x) { return (model.Jacobian(point, x, pis) * qd).eval(); }, q, qd,
-          1e-6);
+          [&](const Vec5& x) { return (model.Jacobian(point, x, pis) * qd).eval(); }, q, qd, 1e-6);
       const Vec2 jdqd = model.JacobianDotTimesVelocity(point, q, qd, pis);
       ASSERT_LE((jdqd - fd).norm(), 1e-6 * (1.0 + fd.norm())) << "point " << p;
     }
@@ -166,9 +164,7 @@ TEST(ModelTest, GravityIsGradientOfPotential) {
     Vec5 fd;
     for (int c = 0; c < kNq; ++c) {
       fd[c] = DirectionalDerivative(
-          [&](const Vec5& x) {
-            return Eigen::Matrix<double, 1, 1>(model.PotentialEnergy(x, pis));
-          },
+          [&](const Vec5& x) { return Eigen::Matrix<double, 1, 1>(model.PotentialEnergy(x, pis)); },
           q, Vec5::Unit(c), 1e-6)[0];
     }
     ASSERT_LE((model.Gravity(q, pis) - fd).norm(), 1e-6 * (1.0 + fd.norm()));
@@ -248,7 +244,6 @@ TEST(ModelTest, InvalidParametersThrowNamingTheField) {
   }
 }
 
-
 TEST(ModelTest, LinkAngleMapsAreInverseAndMatchTheExplicitForms) {
   EXPECT_EQ(BipedModel::InverseLinkAngleMap() * BipedModel::LinkAngleMap(), Mat5::Identity());
   Rng rng = MakeRng(10);
@@ -268,8 +263,8 @@ TEST(ModelTest, ForwardDynamicsSolvesTheMassMatrixSystem) {
     const Torques u = UniformVector<4>(&rng, Vec4::Constant(-100), Vec4::Constant(100));
     const bool pis = i % 2 == 0;
     const DynamicsTerms d = model.Dynamics(q, qd, pis);
-    const Vec5 reference = d.mass_matrix.ldlt().solve(BipedModel::InputMatrix() * u -
-                                                      d.coriolis - d.gravity);
+    const Vec5 reference =
+        d.mass_matrix.ldlt().solve(BipedModel::InputMatrix() * u - d.coriolis - d.gravity);
     ASSERT_LE((model.ForwardDynamics(q, qd, u, pis) - reference).norm(),
               1e-9 * (1.0 + reference.norm()));
   }

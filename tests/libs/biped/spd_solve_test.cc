@@ -1,7 +1,7 @@
 #include "spd_solve_internal.h"
 
-#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
+#include <Eigen/Cholesky>
 
 #include "triprtd/common/rng.h"
 

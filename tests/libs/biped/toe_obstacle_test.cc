@@ -44,8 +44,8 @@ TEST(ToeObstacleTest, ConstrainedDynamicsHoldTheToeAndSolveTheEquationsOfMotion)
                           model.JacobianDotTimesVelocity(Point::kSwingFoot, s.q, s.qd, pis).x();
     worst_constraint = std::max(worst_constraint, std::abs(toe_ax));
     // M q̈ + C q̇ + G − B u is exactly the face's generalized force jᵀ λ.
-    const Vec5 residual = model.InverseDynamics(s.q, s.qd, held.qdd, pis) -
-                          BipedModel::InputMatrix() * u;
+    const Vec5 residual =
+        model.InverseDynamics(s.q, s.qd, held.qdd, pis) - BipedModel::InputMatrix() * u;
     const Vec5 face = model.Jacobian(Point::kSwingFoot, s.q, pis).row(0).transpose() * held.force_x;
     worst_balance = std::max(worst_balance, (residual - face).cwiseAbs().maxCoeff());
   }
@@ -68,10 +68,12 @@ TEST(ToeObstacleTest, TheFaceForceBalancesTheAngularMomentumChangeAboutTheStance
     const Torques u = UniformVector<4>(&rng, Torques::Constant(-60), Torques::Constant(60));
     const ToeContactDynamics held = ConstrainedToeDynamics(model, s.q, s.qd, u, pis);
     const double h = 1e-6;
-    const double dh_dt = (MomentumAboutStanceFoot(model, s.q + h * s.qd, s.qd + h * held.qdd, pis) -
-                          MomentumAboutStanceFoot(model, s.q - h * s.qd, s.qd - h * held.qdd, pis)) /
-                         (2 * h);
-    // r × F in the plane: r_x F_y − r_y F_x; gravity (0, −m g) at the COM, the face (λ, 0) at the toe.
+    const double dh_dt =
+        (MomentumAboutStanceFoot(model, s.q + h * s.qd, s.qd + h * held.qdd, pis) -
+         MomentumAboutStanceFoot(model, s.q - h * s.qd, s.qd - h * held.qdd, pis)) /
+        (2 * h);
+    // r × F in the plane: r_x F_y − r_y F_x; gravity (0, −m g) at the COM, the face (λ, 0) at the
+    // toe.
     const Vec2 com = model.Position(Point::kCom, s.q, pis);
     const Vec2 toe = model.Position(Point::kSwingFoot, s.q, pis);
     const double moments = -com.x() * model.total_mass() * g - toe.y() * held.force_x;
@@ -107,12 +109,12 @@ TEST(ToeObstacleTest, TheImpactStopsTheToeInXPushesOnlyAndDissipates) {
                       MomentumAboutStanceFoot(model, pre.q, pre.qd, pis);
     EXPECT_NEAR(dh, -toe.y() * r.impulse_x, 1e-10);
     // The stance foot takes the rest of the linear momentum change.
-    const Vec2 dp = model.total_mass() *
-                    (model.Velocity(Point::kCom, pre.q, r.post.qd, pis) -
-                     model.Velocity(Point::kCom, pre.q, pre.qd, pis));
+    const Vec2 dp = model.total_mass() * (model.Velocity(Point::kCom, pre.q, r.post.qd, pis) -
+                                          model.Velocity(Point::kCom, pre.q, pre.qd, pis));
     EXPECT_LT((dp - (r.stance_impulse + Vec2(r.impulse_x, 0.0))).norm(), 1e-10);
     // Plastic: kinetic energy does not grow.
-    EXPECT_LE(model.KineticEnergy(pre.q, r.post.qd, pis), model.KineticEnergy(pre.q, pre.qd, pis) + 1e-12);
+    EXPECT_LE(model.KineticEnergy(pre.q, r.post.qd, pis),
+              model.KineticEnergy(pre.q, pre.qd, pis) + 1e-12);
   }
   EXPECT_GT(pushed, 50);
   EXPECT_GT(left_alone, 50);

@@ -50,7 +50,8 @@ TEST(BipedParamsTest, UnknownSetListsKnownOnes) {
   Result<BipedParams> p = LoadText(kValidSet, "robot");
   ASSERT_FALSE(p.has_value());
   EXPECT_NE(p.error().message.find("parameter_sets.robot: unknown parameter set"),
-            std::string::npos) << p.error().message;
+            std::string::npos)
+      << p.error().message;
   EXPECT_NE(p.error().message.find("known: demo"), std::string::npos);
 }
 

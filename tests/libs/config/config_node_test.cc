@@ -59,8 +59,9 @@ TEST(ConfigTest, WrongTypeAndRangeAreReported) {
 
 TEST(ConfigTest, UnknownKeysAreRejectedWithTheAllowedList) {
   const ConfigNode root = Load("mas: 1\nlength: 2\n");
-  const std::string message =
-      ErrorOf(root, [](const ConfigNode& n) { n.RejectUnknownKeys({"mass", "length"}); });
+  const std::string message = ErrorOf(root, [](const ConfigNode& n) {
+    n.RejectUnknownKeys({"mass", "length"});
+  });
   EXPECT_NE(message.find("mas: unknown key"), std::string::npos) << message;
   EXPECT_NE(message.find("mass, length"), std::string::npos) << message;
 }
@@ -69,8 +70,8 @@ TEST(ConfigTest, UnknownKeysAreRejectedWithTheAllowedList) {
 // (found by the config fuzzers; their seed tests/fixtures/fuzz/simulate_sequence_key.yaml).
 TEST(ConfigTest, AKeyThatIsASequenceOrMappingIsRefused) {
   const ConfigNode root = Load("model: {params_file: p.yaml, [1.5, 2]: x}\n{a: 1}: 2\n");
-  std::string message =
-      ErrorOf(root, [](const ConfigNode& n) { n.Child("model").RejectUnknownKeys({"params_file"}); });
+  std::string message = ErrorOf(
+      root, [](const ConfigNode& n) { n.Child("model").RejectUnknownKeys({"params_file"}); });
   EXPECT_NE(message.find("test.yaml:1: model: a key must be a name"), std::string::npos) << message;
   message = ErrorOf(root, [](const ConfigNode& n) { (void)n.Keys(); });
   EXPECT_NE(message.find("test.yaml:2: a key must be a name"), std::string::npos) << message;
@@ -92,12 +93,15 @@ TEST(ConfigNodeTest, SequenceEntriesNameTheirIndexAndDumpIsStable) {
   ASSERT_EQ(list.Size(), 2u);
   EXPECT_TRUE(list.Entry(1).IsMap());
   EXPECT_EQ(list.Entry(1).GetString("name"), "b");
-  const std::string error = ErrorOf(list.Entry(1), [](const ConfigNode& n) { (void)n.GetStringsOr("args", "quote it"); });
-  EXPECT_NE(error.find("test.yaml:3: services[1].args: entry 1: expected a string (quote it)"), std::string::npos)
+  const std::string error =
+      ErrorOf(list.Entry(1), [](const ConfigNode& n) { (void)n.GetStringsOr("args", "quote it"); });
+  EXPECT_NE(error.find("test.yaml:3: services[1].args: entry 1: expected a string (quote it)"),
+            std::string::npos)
       << error;
   EXPECT_EQ(list.Entry(0).GetStringsOr("args"), std::vector<std::string>{}) << "absent: empty";
-  EXPECT_NE(ErrorOf(list, [](const ConfigNode& n) { (void)n.Entry(2); }).find("services: has no entry 2"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(list, [](const ConfigNode& n) { (void)n.Entry(2); }).find("services: has no entry 2"),
+      std::string::npos);
   EXPECT_EQ(root.Child("services").Dump(), list.Dump()) << "the same node emits the same text";
   EXPECT_EQ(Load("a: 1\n").Dump(), "a: 1");
 }

@@ -89,7 +89,8 @@ TEST(GaitOptimizerTest, InfeasibleTorqueBoundGivesAClearNoGaitReport) {
   Result<GaitSolution> solution = OptimizeGait(model, design, testing::SeedGuess(model));
   ASSERT_FALSE(solution.has_value());
   EXPECT_NE(solution.error().message.find("no gait found for step length 0.44 m"),
-            std::string::npos) << solution.error().message;
+            std::string::npos)
+      << solution.error().message;
   EXPECT_NE(solution.error().message.find("Ipopt status"), std::string::npos);
 }
 

@@ -52,8 +52,8 @@ TEST(HzdTranscriptionTest, ConstraintsAreImpactInvariant) {
   const biped::BipedModel model(biped::RabbitParams());
   GaitDesign design;
   design.step_length = 0.44;
-  const internal::Transcription<double> t =
-      internal::Transcribe<double>(model, design, internal::PackDecision(testing::SeedGuess(model)));
+  const internal::Transcription<double> t = internal::Transcribe<double>(
+      model, design, internal::PackDecision(testing::SeedGuess(model)));
   const Gait gait = internal::GaitFromTranscription(design, t);
   const GaitReference pre = gait.ReferenceAt(gait.theta_minus);
   biped::BipedState x_minus;

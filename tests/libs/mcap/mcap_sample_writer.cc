@@ -31,10 +31,8 @@ int main(int argc, char** argv) {
   fast.zstd_level = -5;
   fast.chunk_size = 4 * 1024;
   const Sample samples[] = {
-      {"sample_zstd.mcap", zstd_small, 5000},
-      {"sample_raw.mcap", raw_small, 5000},
-      {"sample_big_chunks.mcap", zstd_default, 20000},
-      {"sample_fast_level.mcap", fast, 3000},
+      {"sample_zstd.mcap", zstd_small, 5000},          {"sample_raw.mcap", raw_small, 5000},
+      {"sample_big_chunks.mcap", zstd_default, 20000}, {"sample_fast_level.mcap", fast, 3000},
       {"sample_no_messages.mcap", zstd_small, 0},
   };
   nlohmann::json expected = nlohmann::json::object();
@@ -48,12 +46,9 @@ int main(int argc, char** argv) {
     std::map<std::string, std::uint64_t> topics;
     for (const auto& m : written->messages) ++topics[written->channels[m.channel_id].topic];
     expected[s.file] = {
-        {"messages", written->messages.size()},
-        {"channels", written->channels.size()},
-        {"schemas", written->schemas.size()},
-        {"chunks", written->statistics.chunk_count},
-        {"metadata", written->metadata.size()},
-        {"topics", topics},
+        {"messages", written->messages.size()}, {"channels", written->channels.size()},
+        {"schemas", written->schemas.size()},   {"chunks", written->statistics.chunk_count},
+        {"metadata", written->metadata.size()}, {"topics", topics},
     };
   }
   std::ofstream(dir / "expected.json") << expected.dump(2) << "\n";

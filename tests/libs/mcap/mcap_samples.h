@@ -20,7 +20,7 @@ struct WrittenSample {
   std::vector<Channel> channels;  ///< by id
   std::vector<Message> messages;
   std::vector<Metadata> metadata;
-  Statistics statistics;          ///< Writer::statistics() after Close
+  Statistics statistics;  ///< Writer::statistics() after Close
 };
 
 inline Result<WrittenSample> WriteSample(const std::filesystem::path& path,
@@ -79,8 +79,10 @@ inline Result<WrittenSample> WriteSample(const std::filesystem::path& path,
     m.log_time_ns = t;
     m.publish_time_ns = t - rng() % 50'000;
     const int c = size_class(rng);
-    const std::size_t size = c < 3 ? 0 : c < 90 ? 4 + rng() % 300 : c < 99 ? 1000 + rng() % 3000
-                                                                             : 20'000;
+    const std::size_t size = c < 3    ? 0
+                             : c < 90 ? 4 + rng() % 300
+                             : c < 99 ? 1000 + rng() % 3000
+                                      : 20'000;
     m.data.resize(size);
     for (std::size_t k = 0; k < size; ++k) {
       // CDR-ish: a 4-byte encapsulation header, then slowly varying words with noise, so that

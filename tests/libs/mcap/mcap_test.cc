@@ -190,9 +190,8 @@ TEST(McapRoundTripTest, VisitorStopsEarly) {
   auto reader = Reader::Open(dir / "a.mcap");
   ASSERT_TRUE(reader.has_value());
   int seen = 0;
-  auto ok = reader->ForEachMessage([&](const Channel&, const Schema*, const Message&) {
-    return ++seen < 10;
-  });
+  auto ok = reader->ForEachMessage(
+      [&](const Channel&, const Schema*, const Message&) { return ++seen < 10; });
   EXPECT_TRUE(ok.has_value());
   EXPECT_EQ(seen, 10);
   std::filesystem::remove_all(dir);
@@ -312,8 +311,8 @@ std::vector<HandChunk> CheckLayout(const std::vector<std::uint8_t>& file, bool c
     EXPECT_EQ(c + compressed_size, chunk_start + chunk_length);
     std::vector<std::uint8_t> records(uncompressed_size);
     if (compressed) {
-      const std::size_t n = ZSTD_decompress(records.data(), records.size(), file.data() + c,
-                                            compressed_size);
+      const std::size_t n =
+          ZSTD_decompress(records.data(), records.size(), file.data() + c, compressed_size);
       EXPECT_EQ(n, uncompressed_size) << ZSTD_getErrorName(n);
     } else {
       std::copy_n(file.begin() + c, uncompressed_size, records.begin());
@@ -406,8 +405,9 @@ TEST(McapWriterTest, DestroyedWithoutCloseLeavesATruncatedPartFile) {
     ASSERT_TRUE(writer.has_value());
     auto channel = writer->AddChannel(0, "log/text", "json");
     for (std::uint32_t i = 0; i < 100; ++i) {
-      ASSERT_TRUE(writer->Write({*channel, i, 1000 + i, 1000 + i, std::vector<std::uint8_t>(200, 1)})
-                      .has_value());
+      ASSERT_TRUE(
+          writer->Write({*channel, i, 1000 + i, 1000 + i, std::vector<std::uint8_t>(200, 1)})
+              .has_value());
     }
   }
   EXPECT_FALSE(std::filesystem::exists(path));
@@ -631,17 +631,20 @@ TEST(McapReaderTest, RandomMutationsNeverCrash) {
         case 0: bytes[at] = static_cast<std::uint8_t>(rng()); break;
         case 1: bytes[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8)); break;
         case 2:  // a run of 0xFF: huge lengths
-          for (std::size_t k = at; k < std::min(bytes.size(), at + 1 + rng() % 8); ++k) bytes[k] = 0xFF;
+          for (std::size_t k = at; k < std::min(bytes.size(), at + 1 + rng() % 8); ++k)
+            bytes[k] = 0xFF;
           break;
         default:  // cut or drop a piece
           bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(at),
-                      bytes.begin() + static_cast<std::ptrdiff_t>(std::min(bytes.size(), at + 1 + rng() % 16)));
+                      bytes.begin() +
+                          static_cast<std::ptrdiff_t>(std::min(bytes.size(), at + 1 + rng() % 16)));
           if (bytes.empty()) bytes.push_back(0);
           break;
       }
     }
     for (bool tolerant : {false, true}) {
-      ASSERT_NO_THROW((void)ReadEverything(bytes, {.allow_truncated = tolerant})) << "trial " << trial;
+      ASSERT_NO_THROW((void)ReadEverything(bytes, {.allow_truncated = tolerant}))
+          << "trial " << trial;
     }
   }
 }
@@ -720,34 +723,34 @@ std::vector<std::uint8_t> HandFile(const std::function<void(Builder*)>& body) {
   Builder f;
   f.Magic();
   f.Record(0x01, Content([](Builder* c) {
-    c->Str("");
-    c->Str("hand");
-  }));
+             c->Str("");
+             c->Str("hand");
+           }));
   body(&f);
   f.Record(0x0F, Content([](Builder* c) { c->Le(0, 4); }));
   f.Record(0x02, Content([](Builder* c) {
-    c->Le(0, 8);  // summary_start: no summary
-    c->Le(0, 8);
-    c->Le(0, 4);
-  }));
+             c->Le(0, 8);  // summary_start: no summary
+             c->Le(0, 8);
+             c->Le(0, 4);
+           }));
   f.Magic();
   return f.b;
 }
 
 void SchemaAndChannel(Builder* f) {
   f->Record(0x03, Content([](Builder* c) {
-    c->Le(1, 2);
-    c->Str("S");
-    c->Str("omgidl");
-    c->Str("struct S {};");
-  }));
+              c->Le(1, 2);
+              c->Str("S");
+              c->Str("omgidl");
+              c->Str("struct S {};");
+            }));
   f->Record(0x04, Content([](Builder* c) {
-    c->Le(3, 2);  // channel 3
-    c->Le(1, 2);
-    c->Str("rt/s");
-    c->Str("cdr");
-    c->Le(0, 4);
-  }));
+              c->Le(3, 2);  // channel 3
+              c->Le(1, 2);
+              c->Str("rt/s");
+              c->Str("cdr");
+              c->Le(0, 4);
+            }));
 }
 
 std::vector<std::uint8_t> MessageContent(std::uint16_t channel, std::uint64_t t) {
@@ -799,7 +802,8 @@ TEST(McapReaderTest, MessageOnAnUnknownChannelIsAnError) {
   auto read = ReadAll(*reader);
   ASSERT_FALSE(read.has_value());
   EXPECT_NE(read.error().message.find("channel id 7"), std::string::npos) << read.error().message;
-  EXPECT_NE(read.error().message.find("offset " + std::to_string(message_offset)), std::string::npos)
+  EXPECT_NE(read.error().message.find("offset " + std::to_string(message_offset)),
+            std::string::npos)
       << read.error().message;
 }
 
@@ -808,14 +812,14 @@ TEST(McapReaderTest, AbsurdChunkSizesAreRefusedBeforeAllocating) {
     const auto file = HandFile([&](Builder* f) {
       SchemaAndChannel(f);
       f->Record(0x06, Content([&](Builder* c) {
-        c->Le(0, 8);
-        c->Le(0, 8);
-        c->Le(declared, 8);  // uncompressed_size
-        c->Le(0, 4);
-        c->Str("zstd");
-        c->Le(3, 8);
-        c->Le(0, 3);  // 3 bytes of "zstd" records
-      }));
+                  c->Le(0, 8);
+                  c->Le(0, 8);
+                  c->Le(declared, 8);  // uncompressed_size
+                  c->Le(0, 4);
+                  c->Str("zstd");
+                  c->Le(3, 8);
+                  c->Le(0, 3);  // 3 bytes of "zstd" records
+                }));
     });
     auto reader = Reader::FromBytes(file, "hand.mcap");
     ASSERT_TRUE(reader.has_value());
@@ -831,7 +835,8 @@ TEST(McapReaderTest, ErrorsNameTheFile) {
   ASSERT_FALSE(missing.has_value());
   EXPECT_NE(missing.error().message.find("/nonexistent_dir_for_mcap_test/x.mcap"),
             std::string::npos);
-  auto not_mcap = Reader::FromBytes({'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd'}, "x.txt");
+  auto not_mcap =
+      Reader::FromBytes({'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd'}, "x.txt");
   ASSERT_FALSE(not_mcap.has_value());
   EXPECT_NE(not_mcap.error().message.find("x.txt: not an MCAP file"), std::string::npos)
       << not_mcap.error().message;

@@ -47,7 +47,8 @@ TEST(OnlineArbiterCoreTest, LowestCostWinsAndTiesGoToTheLowestIndex) {
     int expected;
   };
   // 7 cheaper beyond the tolerance; 7 within the tolerance either way; 5 cheaper.
-  for (const Case& c : {Case{0.2, 0.1, 7}, Case{0.2, 0.2 + 5e-13, 5}, Case{0.2, 0.2 - 5e-13, 5}, Case{0.1, 0.2, 5}}) {
+  for (const Case& c : {Case{0.2, 0.1, 7}, Case{0.2, 0.2 + 5e-13, 5}, Case{0.2, 0.2 - 5e-13, 5},
+                        Case{0.1, 0.2, 5}}) {
     const std::uint64_t id = arbiter.Begin(1, 0.0);
     for (int i = 0; i < kN; ++i) {
       const bool feasible = i == 2 || i == 5 || i == 7;
@@ -112,7 +113,8 @@ TEST(OnlineArbiterCoreTest, DuplicatesAndAnswersForAnotherWorkersKpAreRejected) 
   early_impostor.worker_id = 7;
   const AcceptResult a = arbiter.Offer(early_impostor, 0.005);
   EXPECT_EQ(a.outcome, OfferOutcome::kMalformed);
-  EXPECT_NE(a.reason.find("worker_id 7 does not own K_p subinterval 3"), std::string::npos) << a.reason;
+  EXPECT_NE(a.reason.find("worker_id 7 does not own K_p subinterval 3"), std::string::npos)
+      << a.reason;
   ASSERT_TRUE(arbiter.Offer(Result(id, 4, true, 0.3), 0.01).accepted());
   // The same K̄p from another worker, with a better cost: refused.
   PlanResultData other = Result(id, 4, true, 0.0);
@@ -339,8 +341,9 @@ TEST(OnlineArbiterCoreTest, RandomScenariosDecideFromTheValidResultsAlone) {
   Rng rng = MakeRng(2024);
   auto chance = [&](double p) { return UniformScalar(&rng, 0.0, 1.0) < p; };
   auto pick = [&](int n) { return std::min(n - 1, static_cast<int>(UniformScalar(&rng, 0.0, n))); };
-  const planner::PlanStatus not_feasible[] = {planner::PlanStatus::kInfeasible, planner::PlanStatus::kEmptyConstraintSet,
-                                              planner::PlanStatus::kDeadline, planner::PlanStatus::kBadInput};
+  const planner::PlanStatus not_feasible[] = {
+      planner::PlanStatus::kInfeasible, planner::PlanStatus::kEmptyConstraintSet,
+      planner::PlanStatus::kDeadline, planner::PlanStatus::kBadInput};
   ArbiterCore arbiter(kN, kDeadline);
   std::uint64_t offered = 0, valid_total = 0, recoveries = 0;
   for (int scenario = 0; scenario < 1000; ++scenario) {
@@ -407,7 +410,8 @@ TEST(OnlineArbiterCoreTest, RandomScenariosDecideFromTheValidResultsAlone) {
       }
     }
     std::shuffle(arrivals.begin(), arrivals.end(), rng);  // ties in time in any order
-    std::stable_sort(arrivals.begin(), arrivals.end(), [](const Arrival& a, const Arrival& b) { return a.t < b.t; });
+    std::stable_sort(arrivals.begin(), arrivals.end(),
+                     [](const Arrival& a, const Arrival& b) { return a.t < b.t; });
     const ArbiterStats before = arbiter.stats();
     for (const Arrival& a : arrivals) arbiter.Offer(a.r, a.t);
     offered += arrivals.size();
@@ -423,11 +427,13 @@ TEST(OnlineArbiterCoreTest, RandomScenariosDecideFromTheValidResultsAlone) {
     ASSERT_EQ(d.feasible, e.feasible) << "scenario " << scenario;
     ASSERT_EQ(d.missing, kN - e.received) << "scenario " << scenario;
     ASSERT_EQ(d.statuses, e.statuses) << "scenario " << scenario;
-    ASSERT_EQ(after.accepted - before.accepted, static_cast<std::uint64_t>(e.received)) << "scenario " << scenario;
+    ASSERT_EQ(after.accepted - before.accepted, static_cast<std::uint64_t>(e.received))
+        << "scenario " << scenario;
     if (!e.recovery) {
       const std::string want = e.received == 0 ? "no results"
-                               : e.received == kN ? "no feasible subproblem"
-                                                  : "deadline: " + std::to_string(e.received) + "/10 results";
+                               : e.received == kN
+                                   ? "no feasible subproblem"
+                                   : "deadline: " + std::to_string(e.received) + "/10 results";
       ASSERT_EQ(d.reason, want) << "scenario " << scenario;
     }
     valid_total += e.received;
@@ -444,8 +450,8 @@ TEST(OnlineArbiterCoreTest, RandomScenariosDecideFromTheValidResultsAlone) {
   EXPECT_GT(s.malformed, 0u);
   testing::ReportMeasured("results offered", static_cast<double>(offered));
   testing::ReportMeasured("recoveries (of 1000)", static_cast<double>(recoveries));
-  std::cout << "[ measured ] stale " << s.stale << ", duplicate " << s.duplicate << ", late " << s.late
-            << ", malformed " << s.malformed << std::endl;
+  std::cout << "[ measured ] stale " << s.stale << ", duplicate " << s.duplicate << ", late "
+            << s.late << ", malformed " << s.malformed << std::endl;
 }
 
 }  // namespace
@@ -469,7 +475,8 @@ TEST(OnlineArbiterCoreTest, SettledDecisionsEqualTheDecisionWithEveryResult) {
     }
     std::vector<int> order(kN);
     for (int i = 0; i < kN; ++i) order[i] = i;
-    for (int i = kN - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(UniformScalar(&rng, 0.0, i + 1.0)) % (i + 1)]);
+    for (int i = kN - 1; i > 0; --i)
+      std::swap(order[i], order[static_cast<int>(UniformScalar(&rng, 0.0, i + 1.0)) % (i + 1)]);
     ArbiterCore all(kN, kDeadline), settled(kN, kDeadline);
     const std::uint64_t a = all.Begin(1, 0.0), b = settled.Begin(1, 0.0);
     std::optional<Decision> first;

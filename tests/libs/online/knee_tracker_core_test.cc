@@ -45,12 +45,14 @@ class KneeTrackerCoreTest : public ::testing::Test {
     return steps;
   }
   static config::OfflineConfig Config() {
-    Result<config::OfflineConfig> c = config::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
+    Result<config::OfflineConfig> c =
+        config::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
     if (!c) throw std::runtime_error(c.error().message);
     return *c;
   }
   static gait::Gait Gait() {
-    Result<std::vector<gait::Gait>> g = gait::LoadGaitLibrary(testing::FixtureDir() / "gait_0439.json");
+    Result<std::vector<gait::Gait>> g =
+        gait::LoadGaitLibrary(testing::FixtureDir() / "gait_0439.json");
     if (!g) throw std::runtime_error(g.error().message);
     return (*g)[0];
   }
@@ -139,7 +141,8 @@ TEST_F(KneeTrackerCoreTest, ACommandForTheNominalKneeIsFollowedAndNamed) {
   const KneeTorqueData t = core_.Torque(State(0.3, 30));
   EXPECT_EQ(t.source, TorqueSource::kNominalCommanded);
   EXPECT_EQ(t.applied_request_id, 30u);
-  EXPECT_EQ(t.torque_nm, core_.Torque(State(0.3, 31)).torque_nm) << "the same nominal knee as without a command";
+  EXPECT_EQ(t.torque_nm, core_.Torque(State(0.3, 31)).torque_nm)
+      << "the same nominal knee as without a command";
 }
 
 }  // namespace

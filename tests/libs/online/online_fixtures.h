@@ -17,21 +17,24 @@ namespace triprtd::testing {
 inline std::filesystem::path FixtureDir() { return SourceDir() / "tests" / "fixtures"; }
 
 inline std::vector<stumble::StepLengthFit> FixtureFits() {
-  Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(FixtureDir() / "fits_rabbit.json");
+  Result<std::vector<stumble::StepLengthFit>> fits =
+      stumble::LoadFits(FixtureDir() / "fits_rabbit.json");
   if (!fits) throw std::runtime_error(fits.error().message);
   return *fits;
 }
 
 inline std::vector<targetset::TargetSet> FixtureTargetSets() {
-  Result<std::vector<targetset::TargetSet>> sets = targetset::LoadTargetSets(FixtureDir() / "targetsets_rabbit.json");
+  Result<std::vector<targetset::TargetSet>> sets =
+      targetset::LoadTargetSets(FixtureDir() / "targetsets_rabbit.json");
   if (!sets) throw std::runtime_error(sets.error().message);
   return *sets;
 }
 
 /// Shared, never destroyed (tests hold references into it).
 inline const online::PlanningContext& FixtureContext() {
-  static const online::PlanningContext* context = new online::PlanningContext(
-      online::PlanningContext::FromParts(biped::RabbitParams(), FixtureFits(), FixtureTargetSets()));
+  static const online::PlanningContext* context =
+      new online::PlanningContext(online::PlanningContext::FromParts(
+          biped::RabbitParams(), FixtureFits(), FixtureTargetSets()));
   return *context;
 }
 

@@ -25,17 +25,21 @@ fs::path FreshBundle(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(testing::FixtureDir() / "fits_rabbit.json", dir / stumble::kFitFileName);
-  fs::copy_file(testing::FixtureDir() / "targetsets_rabbit.json", dir / targetset::kTargetSetFileName);
+  fs::copy_file(testing::FixtureDir() / "targetsets_rabbit.json",
+                dir / targetset::kTargetSetFileName);
   bundle::Manifest m;
   m.config_hash = bundle::Sha256Hex("online test");
   EXPECT_TRUE(bundle::AddFile(dir, stumble::kFitFileName, stumble::kFitFileFormatVersion, &m));
-  EXPECT_TRUE(bundle::AddFile(dir, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion, &m));
+  EXPECT_TRUE(bundle::AddFile(dir, targetset::kTargetSetFileName,
+                              targetset::kTargetSetFileFormatVersion, &m));
   EXPECT_TRUE(bundle::WriteManifest(dir, m));
   return dir;
 }
 
-void AddReachTable(const fs::path& dir, const std::vector<stumble::StepLengthFit>& fits, bool list_it) {
-  ASSERT_TRUE(reach::SaveReachTable(dir / reach::kReachFileName, "online test", reach::BuildReachTable(fits)));
+void AddReachTable(const fs::path& dir, const std::vector<stumble::StepLengthFit>& fits,
+                   bool list_it) {
+  ASSERT_TRUE(reach::SaveReachTable(dir / reach::kReachFileName, "online test",
+                                    reach::BuildReachTable(fits)));
   if (!list_it) return;
   Result<bundle::Manifest> m = bundle::ReadManifest(dir);
   ASSERT_TRUE(m);
@@ -43,10 +47,13 @@ void AddReachTable(const fs::path& dir, const std::vector<stumble::StepLengthFit
   ASSERT_TRUE(bundle::WriteManifest(dir, *m));
 }
 
-std::string ErrorOf(const Result<PlanningContext>& r) { return r ? std::string("(loaded)") : r.error().message; }
+std::string ErrorOf(const Result<PlanningContext>& r) {
+  return r ? std::string("(loaded)") : r.error().message;
+}
 
 TEST(OnlinePlanningContextTest, LoadsABundleWithoutReachJson) {
-  Result<PlanningContext> context = PlanningContext::Load(FreshBundle("plain"), biped::RabbitParams());
+  Result<PlanningContext> context =
+      PlanningContext::Load(FreshBundle("plain"), biped::RabbitParams());
   ASSERT_TRUE(context) << context.error().message;
   EXPECT_EQ(context->step_lengths(), 10);
   EXPECT_EQ(context->reach().step_lengths(), 10);
@@ -123,7 +130,8 @@ TEST(OnlinePlanningContextTest, FromPartsChecksThatThePartsAgree) {
   std::vector<targetset::TargetSet> shifted = targets;
   shifted[3].step_length += 0.01;
   EXPECT_THROW(PlanningContext::FromParts(biped::RabbitParams(), fits, shifted), ContractViolation);
-  EXPECT_THROW(PlanningContext::FromParts(biped::RabbitParams(), fits, targets, 0), ContractViolation);
+  EXPECT_THROW(PlanningContext::FromParts(biped::RabbitParams(), fits, targets, 0),
+               ContractViolation);
   EXPECT_NO_THROW(PlanningContext::FromParts(biped::RabbitParams(), fits, targets));
 }
 

@@ -37,17 +37,18 @@ TEST(OnlinePredictorTest, OracleReturnsTheTrialsSubinterval) {
 TEST(OnlinePredictorTest, OracleRefusesAnInconsistentTruth) {
   const OraclePredictor oracle;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(oracle.Predict(1, 1, {0.75, {0.1, 0.2}}));      // k_h outside its subinterval
+  EXPECT_FALSE(oracle.Predict(1, 1, {0.75, {0.1, 0.2}}));  // k_h outside its subinterval
   EXPECT_FALSE(oracle.Predict(1, 1, {nan, {0.1, 0.2}}));
-  EXPECT_FALSE(oracle.Predict(1, 1, {0.15, {0.2, 0.1}}));      // inverted
-  EXPECT_FALSE(oracle.Predict(1, 1, {1.05, {1.0, 1.1}}));      // beyond [0, 1]
+  EXPECT_FALSE(oracle.Predict(1, 1, {0.15, {0.2, 0.1}}));  // inverted
+  EXPECT_FALSE(oracle.Predict(1, 1, {1.05, {1.0, 1.1}}));  // beyond [0, 1]
   Result<HumanPredictionData> bad = oracle.Predict(1, 1, {nan, {0.1, 0.2}});
   EXPECT_NE(bad.error().message.find("truth.k_h"), std::string::npos);
 }
 
 TEST(OnlinePredictorTest, NoisyMissRateWidthAndRangeAreAsConfigured) {
-  for (const auto& [width, miss_rate] : {std::pair{0.1, 0.05}, std::pair{0.2, 0.3}, std::pair{0.45, 0.5},
-                                         std::pair{0.1, 0.0}, std::pair{0.05, 1.0}, std::pair{1.0, 0.0}}) {
+  for (const auto& [width, miss_rate] :
+       {std::pair{0.1, 0.05}, std::pair{0.2, 0.3}, std::pair{0.45, 0.5}, std::pair{0.1, 0.0},
+        std::pair{0.05, 1.0}, std::pair{1.0, 0.0}}) {
     const NoisyPredictor noisy(width, miss_rate, 77);
     Rng truth_rng = MakeRng(5);
     const int n = 10000;
@@ -55,8 +56,11 @@ TEST(OnlinePredictorTest, NoisyMissRateWidthAndRangeAreAsConfigured) {
     double worst_width = 0.0, worst_miss_gap = 1.0;
     for (int k = 0; k < n; ++k) {
       // Truths everywhere, ends included.
-      const double k_h = k % 100 == 0 ? 0.0 : k % 100 == 1 ? 1.0 : UniformScalar(&truth_rng, 0.0, 1.0);
-      Result<HumanPredictionData> p = noisy.Predict(static_cast<std::uint64_t>(k + 1), 9, {k_h, {}});
+      const double k_h = k % 100 == 0   ? 0.0
+                         : k % 100 == 1 ? 1.0
+                                        : UniformScalar(&truth_rng, 0.0, 1.0);
+      Result<HumanPredictionData> p =
+          noisy.Predict(static_cast<std::uint64_t>(k + 1), 9, {k_h, {}});
       ASSERT_TRUE(p) << p.error().message;
       ASSERT_GE(p->kh_lo, 0.0);
       ASSERT_LE(p->kh_hi, 1.0);
@@ -73,7 +77,8 @@ TEST(OnlinePredictorTest, NoisyMissRateWidthAndRangeAreAsConfigured) {
     std::ostringstream name;
     name << "miss rate at width " << width << ", configured " << miss_rate;
     testing::ReportMeasured(name.str(), rate);
-    EXPECT_LE(std::abs(rate - miss_rate), 3.0 * sigma + 1e-12) << "width " << width << " miss_rate " << miss_rate;
+    EXPECT_LE(std::abs(rate - miss_rate), 3.0 * sigma + 1e-12)
+        << "width " << width << " miss_rate " << miss_rate;
     EXPECT_LE(worst_width, 1e-12);
     if (misses > 0) {
       EXPECT_GE(worst_miss_gap, NoisyPredictor::kMissGap * (1 - 1e-6));

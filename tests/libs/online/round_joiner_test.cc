@@ -33,12 +33,15 @@ struct Prediction {
 
 using Joiner = RoundJoiner<Event, Prediction>;
 
-Joiner Make(double timeout_s = 3.0, std::size_t max_pending = 64) { return Joiner({timeout_s, max_pending, 1024}); }
+Joiner Make(double timeout_s = 3.0, std::size_t max_pending = 64) {
+  return Joiner({timeout_s, max_pending, 1024});
+}
 
 TEST(RoundJoinerTest, JoinsEitherOrderAndStartsTheOldestFirst) {
   Joiner j = Make();
   std::vector<JoinNotice> n;
-  EXPECT_EQ(j.OfferPrediction({2, 20}, "", 0.0, &n).taken, JoinOffer::kHeld);  // round 2's prediction first
+  EXPECT_EQ(j.OfferPrediction({2, 20}, "", 0.0, &n).taken,
+            JoinOffer::kHeld);  // round 2's prediction first
   EXPECT_EQ(j.OfferEvent({1, 10, 3}, "", 0.1, &n).taken, JoinOffer::kHeld);
   EXPECT_TRUE(j.NeedsPrediction());
   EXPECT_FALSE(j.NextRound()) << "neither round is complete";
@@ -85,7 +88,8 @@ TEST(RoundJoinerTest, AMalformedEventIsAnsweredWithTheHeldPredictionsMidKh) {
   EXPECT_EQ(n[0].reason, "bad StumbleEvent: q0_rad[1]: not finite");
   EXPECT_EQ(j.pending(), 0u);
   EXPECT_TRUE(j.Answered(7));
-  EXPECT_EQ(j.OfferEvent({7, 3, 2}, "", 0.2, &n).taken, JoinOffer::kRepeat) << "answered: a good copy starts nothing";
+  EXPECT_EQ(j.OfferEvent({7, 3, 2}, "", 0.2, &n).taken, JoinOffer::kRepeat)
+      << "answered: a good copy starts nothing";
 }
 
 TEST(RoundJoinerTest, APredictionForAnotherTrialIsMalformedAndItsEventFallsBack) {

@@ -27,7 +27,9 @@ std::string Where(int s, int ih, int ip) {
   return out.str();
 }
 
-bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 class OnlineWorkerCoreTest : public ::testing::Test {
  protected:
@@ -48,15 +50,20 @@ class OnlineWorkerCoreTest : public ::testing::Test {
   }
   planner::PlanResult Reference(const PlanRequestData& r, const reach::Subinterval& kp,
                                 const planner::Cost& cost) const {
-    const reach::HeelStrikeSet set = *experiment_reach_.Compose(r.step_length_index, r.q0, {r.kh_lo, r.kh_hi}, kp);
-    return planner::PlanSubproblem(set, context_.target(r.step_length_index), cost, planner::ExactSolver());
+    const reach::HeelStrikeSet set =
+        *experiment_reach_.Compose(r.step_length_index, r.q0, {r.kh_lo, r.kh_hi}, kp);
+    return planner::PlanSubproblem(set, context_.target(r.step_length_index), cost,
+                                   planner::ExactSolver());
   }
 };
 
-void ExpectSameDecision(const PlanResultData& got, const planner::PlanResult& want, const std::string& where) {
+void ExpectSameDecision(const PlanResultData& got, const planner::PlanResult& want,
+                        const std::string& where) {
   EXPECT_EQ(got.status, want.status) << where;
-  EXPECT_TRUE(SameBits(got.kp_star, want.k_p)) << where << ": k_p " << got.kp_star << " vs " << want.k_p;
-  EXPECT_TRUE(SameBits(got.margin, want.margin)) << where << ": margin " << got.margin << " vs " << want.margin;
+  EXPECT_TRUE(SameBits(got.kp_star, want.k_p))
+      << where << ": k_p " << got.kp_star << " vs " << want.k_p;
+  EXPECT_TRUE(SameBits(got.margin, want.margin))
+      << where << ": margin " << got.margin << " vs " << want.margin;
   EXPECT_TRUE(SameBits(got.cost, want.cost)) << where;
   EXPECT_EQ(got.detail, want.detail) << where;
 }
@@ -81,7 +88,8 @@ TEST_F(OnlineWorkerCoreTest, EqualsPlanSubproblemBitForBitOnEverySubproblem) {
           ++feasible;
           EXPECT_GT(got.margin, 0.0);
           bool inside = false;
-          for (const auto& [lo, hi] : got.feasible_set) inside |= got.kp_star > lo && got.kp_star < hi;
+          for (const auto& [lo, hi] : got.feasible_set)
+            inside |= got.kp_star > lo && got.kp_star < hi;
           EXPECT_TRUE(inside) << where;
         }
         ++compared;
@@ -100,8 +108,10 @@ TEST_F(OnlineWorkerCoreTest, FeasibleSetIsThePlannersExactSet) {
       const WorkerCore worker(context_, ip, reach::UniformSubinterval(ip, kSubintervals));
       const PlanRequestData request = Request(s, 4);
       const PlanResultData got = worker.Handle(request);
-      const reach::HeelStrikeSet set = *experiment_reach_.Compose(s, request.q0, {request.kh_lo, request.kh_hi}, worker.kp());
-      planner::ConstraintPolytope xc = planner::PontryaginDifference(context_.target(s), set.buffer);
+      const reach::HeelStrikeSet set =
+          *experiment_reach_.Compose(s, request.q0, {request.kh_lo, request.kh_hi}, worker.kp());
+      planner::ConstraintPolytope xc =
+          planner::PontryaginDifference(context_.target(s), set.buffer);
       if (xc.empty()) {
         EXPECT_EQ(got.status, planner::PlanStatus::kEmptyConstraintSet);
         EXPECT_TRUE(got.feasible_set.empty());
@@ -121,7 +131,8 @@ TEST_F(OnlineWorkerCoreTest, FeasibleSetIsThePlannersExactSet) {
 TEST_F(OnlineWorkerCoreTest, OtherCostsEqualPlanSubproblemToo) {
   int feasible = 0;
   for (int s : {2, 7}) {
-    const planner::Cost work = planner::Cost::KneeWork(context_.fits()[s].joints[biped::kStanceKnee]);
+    const planner::Cost work =
+        planner::Cost::KneeWork(context_.fits()[s].joints[biped::kStanceKnee]);
     for (int ih = 0; ih < kSubintervals; ++ih) {
       for (int ip = 0; ip < kSubintervals; ++ip) {
         const WorkerCore worker(context_, ip, reach::UniformSubinterval(ip, kSubintervals));
@@ -129,7 +140,9 @@ TEST_F(OnlineWorkerCoreTest, OtherCostsEqualPlanSubproblemToo) {
         request.cost_kind = planner::Cost::Kind::kPreferred;
         request.preferred_kp = 0.42;
         const PlanResultData preferred = worker.Handle(request);
-        ExpectSameDecision(preferred, Reference(request, worker.kp(), planner::Cost::Preferred(0.42)), "preferred");
+        ExpectSameDecision(preferred,
+                           Reference(request, worker.kp(), planner::Cost::Preferred(0.42)),
+                           "preferred");
         request.cost_kind = planner::Cost::Kind::kKneeWork;
         const PlanResultData knee = worker.Handle(request);
         ExpectSameDecision(knee, Reference(request, worker.kp(), work), "knee work");
@@ -154,7 +167,8 @@ TEST_F(OnlineWorkerCoreTest, BadInputIsAStatusNamingTheField) {
     mutate(r);
     cases.push_back({field, r});
   };
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
   add("q0[2]", [&](PlanRequestData& r) { r.q0[2] = nan; });
   add("q0[0]", [&](PlanRequestData& r) { r.q0[0] = inf; });
   add("kh_lo", [&](PlanRequestData& r) { r.kh_lo = nan; });
@@ -185,7 +199,8 @@ TEST_F(OnlineWorkerCoreTest, BadInputIsAStatusNamingTheField) {
     PlanResultData got;
     ASSERT_NO_THROW(got = worker.Handle(c.request)) << c.field;
     EXPECT_EQ(got.status, planner::PlanStatus::kBadInput) << c.field;
-    EXPECT_EQ(got.detail.rfind(c.field, 0), 0u) << "detail \"" << got.detail << "\" should start with " << c.field;
+    EXPECT_EQ(got.detail.rfind(c.field, 0), 0u)
+        << "detail \"" << got.detail << "\" should start with " << c.field;
     EXPECT_EQ(got.request_id, good.request_id);
     EXPECT_EQ(got.worker_id, 3);
     EXPECT_TRUE(got.feasible_set.empty());
@@ -198,7 +213,8 @@ TEST_F(OnlineWorkerCoreTest, ConstructionRejectsBadConfiguration) {
   EXPECT_THROW(WorkerCore(context_, -1, {0.0, 0.1}), ContractViolation);
   EXPECT_THROW(WorkerCore(context_, 0, {0.5, 0.4}), ContractViolation);
   EXPECT_THROW(WorkerCore(context_, 0, {-0.1, 0.1}), ContractViolation);
-  EXPECT_THROW(WorkerCore(context_, 0, {0.9, std::numeric_limits<double>::quiet_NaN()}), ContractViolation);
+  EXPECT_THROW(WorkerCore(context_, 0, {0.9, std::numeric_limits<double>::quiet_NaN()}),
+               ContractViolation);
 }
 
 TEST_F(OnlineWorkerCoreTest, IpoptAnswersLieInTheReportedFeasibleSet) {
@@ -218,7 +234,8 @@ TEST_F(OnlineWorkerCoreTest, IpoptAnswersLieInTheReportedFeasibleSet) {
         }
         ASSERT_TRUE(got.feasible()) << got.detail;
         bool inside = false;
-        for (const auto& [lo, hi] : got.feasible_set) inside |= got.kp_star >= lo && got.kp_star <= hi;
+        for (const auto& [lo, hi] : got.feasible_set)
+          inside |= got.kp_star >= lo && got.kp_star <= hi;
         EXPECT_TRUE(inside) << "s" << s << " ih" << ih << " ip" << ip << " k_p " << got.kp_star;
         EXPECT_GT(got.margin, 0.0);
         EXPECT_GT(got.solve_us, 0.0);
@@ -235,7 +252,8 @@ TEST_F(OnlineWorkerCoreTest, IpoptAnswersLieInTheReportedFeasibleSet) {
 // the first feasible K̄p in order, with the same k_p* and margin.
 TEST_F(OnlineWorkerCoreTest, WorkersAndArbiterReproduceTheInProcessExperiment) {
   std::vector<WorkerCore> workers;
-  for (int ip = 0; ip < kSubintervals; ++ip) workers.emplace_back(context_, ip, reach::UniformSubinterval(ip, kSubintervals));
+  for (int ip = 0; ip < kSubintervals; ++ip)
+    workers.emplace_back(context_, ip, reach::UniformSubinterval(ip, kSubintervals));
   ArbiterCore arbiter(kSubintervals, 0.1);
   int recoveries = 0;
   double now = 0.0;
@@ -246,7 +264,8 @@ TEST_F(OnlineWorkerCoreTest, WorkersAndArbiterReproduceTheInProcessExperiment) {
       int index = -1;
       double k_p = 0, margin = 0;
       for (int ip = 0; ip < kSubintervals && !feasible; ++ip) {
-        const planner::PlanResult e = Reference(Request(s, ih), reach::UniformSubinterval(ip, kSubintervals), planner::Cost::Zero());
+        const planner::PlanResult e = Reference(
+            Request(s, ih), reach::UniformSubinterval(ip, kSubintervals), planner::Cost::Zero());
         if (e.feasible()) {
           feasible = true;
           index = ip;

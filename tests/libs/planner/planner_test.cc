@@ -22,7 +22,8 @@ class PlannerTest : public ::testing::Test {
   static void SetUpTestSuite() {
     const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
     Result<std::vector<stumble::StepLengthFit>> fits = stumble::LoadFits(dir / "fits_rabbit.json");
-    Result<std::vector<targetset::TargetSet>> sets = targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
+    Result<std::vector<targetset::TargetSet>> sets =
+        targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
     ASSERT_TRUE(fits) << fits.error().message;
     ASSERT_TRUE(sets) << sets.error().message;
     fits_ = new std::vector<stumble::StepLengthFit>(*fits);
@@ -60,7 +61,8 @@ TEST_F(PlannerTest, PontryaginDifferencePlusBufferStaysInTheTarget) {
       Eigen::Vector2d x = Eigen::Vector2d::Zero();
       for (int i = 0; i < w.size(); ++i) x += w[i] * xc.vertices[i];
       Eigen::VectorXd beta(set.buffer.g.cols());
-      for (int j = 0; j < beta.size(); ++j) beta[j] = UniformScalar(&rng, -1.0, 1.0) > 0 ? 1.0 : -1.0;
+      for (int j = 0; j < beta.size(); ++j)
+        beta[j] = UniformScalar(&rng, -1.0, 1.0) > 0 ? 1.0 : -1.0;
       const Eigen::Vector2d b = set.buffer.c + set.buffer.g * beta;  // buffer vertices
       worst = std::max(worst, (*targets_)[s].target.SignedDistance(x + b));
       ++checked;
@@ -112,7 +114,9 @@ TEST_F(PlannerTest, FeasiblePlansKeepEverySampledHeelStrikeInsideTheTarget) {
         ++feasible;
         EXPECT_GT(plan.margin, 0.0);
         for (int m = 0; m < 20; ++m) {
-          const double k_h = m == 0 ? set.k_h.lo : m == 1 ? set.k_h.hi : UniformScalar(&rng, set.k_h.lo, set.k_h.hi);
+          const double k_h = m == 0   ? set.k_h.lo
+                             : m == 1 ? set.k_h.hi
+                                      : UniformScalar(&rng, set.k_h.lo, set.k_h.hi);
           const Eigen::Vector2d p = targetset::TargetCoordinates(
               model_, (*fits_)[s].onset_state.q + (*fits_)[s].Offset(1.0, k_h, plan.k_p),
               (*fits_)[s].VelocityPerTau(1.0, k_h, plan.k_p), true);
@@ -233,18 +237,22 @@ TEST_F(PlannerTest, IpoptsDerivativesMatchFiniteDifferences) {
         Number grad = 0;
         ASSERT_TRUE(nlp.eval_grad_f(1, &k, true, &grad));
         const double fd_grad = (f(k + h) - f(k - h)) / (2 * h);
-        worst_gradient = std::max(worst_gradient, std::abs(grad - fd_grad) / std::max(1.0, std::abs(fd_grad)));
+        worst_gradient =
+            std::max(worst_gradient, std::abs(grad - fd_grad) / std::max(1.0, std::abs(fd_grad)));
         const std::vector<Number> j = jac(k), g_plus = g(k + h), g_minus = g(k - h);
         const std::vector<Number> j_plus = jac(k + h), j_minus = jac(k - h);
         double fd_hessian = 2 * cost.q2 * 0.7;  // obj_factor 0.7: the cost's part is exact
         for (Index i = 0; i < m; ++i) {
           const double fd_j = (g_plus[i] - g_minus[i]) / (2 * h);
-          worst_jacobian = std::max(worst_jacobian, std::abs(j[i] - fd_j) / std::max(1.0, std::abs(fd_j)));
+          worst_jacobian =
+              std::max(worst_jacobian, std::abs(j[i] - fd_j) / std::max(1.0, std::abs(fd_j)));
           fd_hessian += lambda[i] * (j_plus[i] - j_minus[i]) / (2 * h);
         }
         Number hessian = 0;
-        ASSERT_TRUE(nlp.eval_h(1, &k, true, 0.7, m, lambda.data(), true, 1, nullptr, nullptr, &hessian));
-        worst_hessian = std::max(worst_hessian, std::abs(hessian - fd_hessian) / std::max(1.0, std::abs(fd_hessian)));
+        ASSERT_TRUE(
+            nlp.eval_h(1, &k, true, 0.7, m, lambda.data(), true, 1, nullptr, nullptr, &hessian));
+        worst_hessian = std::max(
+            worst_hessian, std::abs(hessian - fd_hessian) / std::max(1.0, std::abs(fd_hessian)));
         ++points;
       }
     }
@@ -289,14 +297,16 @@ TEST_F(PlannerTest, BadInputReturnsStatuses) {
   EXPECT_FALSE(none.detail.empty());
   IpoptSettings zero;
   zero.deadline = 0.0;
-  const PlanResult no_time = PlanSubproblem(set, (*targets_)[3].target, Cost::Zero(), IpoptSolver(zero));
+  const PlanResult no_time =
+      PlanSubproblem(set, (*targets_)[3].target, Cost::Zero(), IpoptSolver(zero));
   EXPECT_EQ(no_time.status, PlanStatus::kBadInput);
   EXPECT_NE(no_time.detail.find("deadline"), std::string::npos);
   // An infeasible K̄h (every K̄p) is a status, not a crash: the widest K_h at the longest step.
   int infeasible = 0;
   for (int ip = 0; ip < 10; ++ip) {
-    infeasible += PlanSubproblem(Set(9, 9, ip), (*targets_)[9].target, Cost::Zero(), exact).status ==
-                  PlanStatus::kInfeasible;
+    infeasible +=
+        PlanSubproblem(Set(9, 9, ip), (*targets_)[9].target, Cost::Zero(), exact).status ==
+        PlanStatus::kInfeasible;
   }
   testing::ReportMeasured("infeasible K_p subproblems at step 9, K_h 9", infeasible);
   EXPECT_THROW(Cost::Preferred(1.5), ContractViolation);

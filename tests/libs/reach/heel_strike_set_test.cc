@@ -61,7 +61,8 @@ TEST_F(HeelStrikeSetTest, ContainsEverySampledHeelStrike) {
               k_h = (m & 1) ? kh.hi : kh.lo;
               k_p = (m & 2) ? kp.hi : kp.lo;
             }
-            const ContainmentCheck c = CheckContainment(*set, k_h, k_p, Exact(model_, reach.fit(s), q0, k_h, k_p));
+            const ContainmentCheck c =
+                CheckContainment(*set, k_h, k_p, Exact(model_, reach.fit(s), q0, k_h, k_p));
             outside_xr += !c.in_xr;
             outside_split += !c.in_split;
             ++samples;
@@ -93,8 +94,9 @@ TEST_F(HeelStrikeSetTest, ReportsTightnessPerStepLength) {
         Eigen::Vector2d smin = Eigen::Vector2d::Constant(1e9), smax = -smin;
         for (int a = 0; a <= 8; ++a) {
           for (int b = 0; b <= 8; ++b) {
-            const Eigen::Vector2d p = Exact(model_, reach.fit(s), q0, kh.lo + a * (kh.hi - kh.lo) / 8,
-                                            kp.lo + b * (kp.hi - kp.lo) / 8);
+            const Eigen::Vector2d p =
+                Exact(model_, reach.fit(s), q0, kh.lo + a * (kh.hi - kh.lo) / 8,
+                      kp.lo + b * (kp.hi - kp.lo) / 8);
             smin = smin.cwiseMin(p);
             smax = smax.cwiseMax(p);
           }
@@ -103,8 +105,9 @@ TEST_F(HeelStrikeSetTest, ReportsTightnessPerStepLength) {
       }
     }
     std::sort(ratios.begin(), ratios.end());
-    testing::ReportMeasured("step " + std::to_string(s) + " interval width / sampled extent, median",
-                            ratios[ratios.size() / 2]);
+    testing::ReportMeasured(
+        "step " + std::to_string(s) + " interval width / sampled extent, median",
+        ratios[ratios.size() / 2]);
     testing::ReportMeasured("step " + std::to_string(s) + " interval width / sampled extent, max",
                             ratios.back());
     EXPECT_GE(ratios.front(), 1.0 - 1e-9);  // an enclosure is never narrower than the samples
@@ -137,15 +140,20 @@ TEST_F(HeelStrikeSetTest, BadRequestsAreErrorsThatNameTheProblem) {
   const HeelStrikeReach reach(model_, *fits_);
   const biped::Vec5 q0 = reach.fit(0).onset_state.q;
   const Subinterval ok{0.1, 0.2};
-  auto message = [](const Result<HeelStrikeSet>& r) { return r ? std::string() : r.error().message; };
+  auto message = [](const Result<HeelStrikeSet>& r) {
+    return r ? std::string() : r.error().message;
+  };
   EXPECT_NE(message(reach.Compose(0, q0, {-0.1, 0.2}, ok)).find("K_h"), std::string::npos);
-  EXPECT_NE(message(reach.Compose(0, q0, ok, {0.9, 1.2})).find("not inside [0, 1]"), std::string::npos);
+  EXPECT_NE(message(reach.Compose(0, q0, ok, {0.9, 1.2})).find("not inside [0, 1]"),
+            std::string::npos);
   EXPECT_NE(message(reach.Compose(0, q0, {0.5, 0.4}, ok)).find("inverted"), std::string::npos);
   biped::Vec5 nan_q0 = q0;
   nan_q0[2] = NAN;
   EXPECT_NE(message(reach.Compose(0, nan_q0, ok, ok)).find("q_h3_swing_hip"), std::string::npos);
-  EXPECT_NE(message(reach.Compose(10, q0, ok, ok)).find("unknown step-length index 10"), std::string::npos);
-  EXPECT_NE(message(reach.Compose(-1, q0, ok, ok)).find("unknown step-length index"), std::string::npos);
+  EXPECT_NE(message(reach.Compose(10, q0, ok, ok)).find("unknown step-length index 10"),
+            std::string::npos);
+  EXPECT_NE(message(reach.Compose(-1, q0, ok, ok)).find("unknown step-length index"),
+            std::string::npos);
   // A subinterval off the uniform grid is computed on the spot and still sound.
   Result<HeelStrikeSet> odd = reach.Compose(0, q0, {0.13, 0.37}, {0.52, 0.58});
   ASSERT_TRUE(odd) << odd.error().message;
@@ -154,7 +162,8 @@ TEST_F(HeelStrikeSetTest, BadRequestsAreErrorsThatNameTheProblem) {
 
 TEST_F(HeelStrikeSetTest, TableRoundTripsThroughReachJsonAndDamageIsNamed) {
   const ReachTable table = BuildReachTable(*fits_, 10);
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "triprtd_reach_test.json";
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "triprtd_reach_test.json";
   ASSERT_TRUE(SaveReachTable(file, "hash", table));
   Result<ReachTable> loaded = LoadReachTable(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
@@ -162,8 +171,10 @@ TEST_F(HeelStrikeSetTest, TableRoundTripsThroughReachJsonAndDamageIsNamed) {
   // The loaded table composes the same set as the one built in memory.
   const HeelStrikeReach built(model_, *fits_, table), read(model_, *fits_, *loaded);
   const biped::Vec5 q0 = fits_->at(4).onset_state.q;
-  const HeelStrikeSet a = *built.Compose(4, q0, UniformSubinterval(2, 10), UniformSubinterval(7, 10));
-  const HeelStrikeSet b = *read.Compose(4, q0, UniformSubinterval(2, 10), UniformSubinterval(7, 10));
+  const HeelStrikeSet a =
+      *built.Compose(4, q0, UniformSubinterval(2, 10), UniformSubinterval(7, 10));
+  const HeelStrikeSet b =
+      *read.Compose(4, q0, UniformSubinterval(2, 10), UniformSubinterval(7, 10));
   EXPECT_LT((a.xr.c - b.xr.c).norm(), 1e-15);
   EXPECT_LT((a.xr.g - b.xr.g).norm(), 1e-15);
   EXPECT_LT((a.xr.gi - b.xr.gi).norm(), 1e-15);

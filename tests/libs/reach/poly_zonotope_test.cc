@@ -19,13 +19,15 @@ constexpr int kSamples = 2000;
 using Factors = std::map<FactorId, double>;
 
 PolyZonotope RandomPz(Rng* rng, int n, const std::vector<FactorId>& ids, int h, int q) {
-  PolyZonotope z = PolyZonotope::Point(UniformVector<2>(rng, Eigen::Vector2d::Constant(-1), Eigen::Vector2d::Constant(1)).head(n));
+  PolyZonotope z = PolyZonotope::Point(
+      UniformVector<2>(rng, Eigen::Vector2d::Constant(-1), Eigen::Vector2d::Constant(1)).head(n));
   z.ids = ids;
   z.g.resize(n, h);
   z.e.resize(static_cast<int>(ids.size()), h);
   for (int i = 0; i < h; ++i) {
     for (int r = 0; r < n; ++r) z.g(r, i) = UniformScalar(rng, -1.0, 1.0);
-    for (size_t k = 0; k < ids.size(); ++k) z.e(static_cast<int>(k), i) = static_cast<int>(UniformScalar(rng, 0.0, 3.999));
+    for (size_t k = 0; k < ids.size(); ++k)
+      z.e(static_cast<int>(k), i) = static_cast<int>(UniformScalar(rng, 0.0, 3.999));
   }
   z.gi.resize(n, q);
   for (int j = 0; j < q; ++j) {
@@ -114,7 +116,8 @@ TEST(PolyZonotope, ProductsContainTheProductsOfSamples) {
     const PolyZonotope ux = Multiply(RotationOf(u), x), sx = ScalarTimes(s, x);
     for (int k = 0; k < kSamples / 10; ++k) {
       const Factors f = RandomFactors(&rng, kIds);
-      const Eigen::VectorXd uv = Sample(&rng, u, f), xv = Sample(&rng, x, f), sv = Sample(&rng, s, f);
+      const Eigen::VectorXd uv = Sample(&rng, u, f), xv = Sample(&rng, x, f),
+                            sv = Sample(&rng, s, f);
       Eigen::Matrix2d r;
       r << uv[0], -uv[1], uv[1], uv[0];
       EXPECT_TRUE(InSet(ux, f, r * xv));
@@ -197,7 +200,8 @@ TEST(PolyZonotope, SplitAndEvaluationInTheDecisionFactor) {
     Eigen::VectorXd d;
     EvaluateIn(split.poly, 2, a, &d);
     const double h = 1e-6;
-    const Eigen::VectorXd fd = (EvaluateIn(split.poly, 2, a + h) - EvaluateIn(split.poly, 2, a - h)) / (2 * h);
+    const Eigen::VectorXd fd =
+        (EvaluateIn(split.poly, 2, a + h) - EvaluateIn(split.poly, 2, a - h)) / (2 * h);
     worst = std::max(worst, (fd - d).norm());
   }
   testing::ReportMeasured("poly gradient vs central difference", worst);
@@ -211,7 +215,8 @@ TEST(PolyZonotope, ZonotopeVerticesBoundTheSamples) {
   const std::vector<Eigen::Vector2d> v = Vertices2d(z);
   // Convex, counter-clockwise polygon containing every sample, each vertex on the boundary.
   for (size_t i = 0; i < v.size(); ++i) {
-    const Eigen::Vector2d e1 = v[(i + 1) % v.size()] - v[i], e2 = v[(i + 2) % v.size()] - v[(i + 1) % v.size()];
+    const Eigen::Vector2d e1 = v[(i + 1) % v.size()] - v[i],
+                          e2 = v[(i + 2) % v.size()] - v[(i + 1) % v.size()];
     EXPECT_GE(e1.x() * e2.y() - e1.y() * e2.x(), -1e-12);
     EXPECT_TRUE(Contains2d(z, v[i], 1e-9));
   }

@@ -29,7 +29,8 @@ class ObstacleCatch : public ::testing::Test {
   StumbleOutcome Planned() const {
     const double k = 5.0 / 9.0;
     return SimulateStumble(model_, gait_, config_,
-                           StumbleSpec::Planned(k, KneeVelocityPlan{4.0 - 6.5 * k, -2.0 + k}), run_);
+                           StumbleSpec::Planned(k, KneeVelocityPlan{4.0 - 6.5 * k, -2.0 + k}),
+                           run_);
   }
   const biped::BipedModel model_{biped::RabbitParams()};
   gait::Gait gait_;
@@ -129,7 +130,8 @@ TEST_F(ObstacleCatch, ATripPitchesTheTrunkForwardAndTheToeIsLiftedOverTheFace) {
 TEST_F(ObstacleCatch, TheLibraryPlanRecoversAndTheNominalKneeFalls) {
   run_.sample_interval = 0.0;
   EXPECT_TRUE(Planned().recovered) << Planned().failure;
-  const StumbleOutcome nominal = SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(5.0 / 9.0), run_);
+  const StumbleOutcome nominal =
+      SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(5.0 / 9.0), run_);
   EXPECT_FALSE(nominal.recovered);
   EXPECT_NE(nominal.failure_phase, FailurePhase::kNone);
 }
@@ -162,7 +164,8 @@ TEST(ObstacleConfig, BadSettingsAreRefusedNamingTheKey) {
     ToeCatchController controller(model, *gait, tall, StumbleSpec::Nominal(0.5));
     ADD_FAILURE() << "a face above the hip was accepted";
   } catch (const ContractViolation& e) {
-    EXPECT_NE(std::string(e.what()).find("obstacle_height_above_toe"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("obstacle_height_above_toe"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("above the hip"), std::string::npos) << e.what();
   }
 }

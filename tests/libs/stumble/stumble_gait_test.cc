@@ -16,7 +16,6 @@
 #include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set.h"
-#include "triprtd/targetset/target_set.h"
 
 namespace triprtd::stumble {
 namespace {
@@ -39,8 +38,10 @@ class StumbleOnGait : public ::testing::Test {
 TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
   StumbleRunSettings run;
   run.sample_interval = 0.001;
-  const KneeVelocityPlan plan{5.0 / 9.0, 2.0 / 9.0};  // the library's plan at this step length, k = 5/9
-  const StumbleOutcome caught = SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(5.0 / 9.0, plan), run);
+  const KneeVelocityPlan plan{5.0 / 9.0,
+                              2.0 / 9.0};  // the library's plan at this step length, k = 5/9
+  const StumbleOutcome caught =
+      SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(5.0 / 9.0, plan), run);
   ASSERT_TRUE(caught.completed_stumble_step) << caught.failure;
   const auto theta_at = [&](double s) {
     return gait_.theta_plus + s * (gait_.theta_minus - gait_.theta_plus);
@@ -61,11 +62,13 @@ TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
   // Against the unperturbed step: the foot the nominal controller would have carried forward.
   ToeCatchConfig free_foot = config_;
   free_foot.hold_torque_limit = 1e-9;
-  const StumbleOutcome free_run = SimulateStumble(model_, gait_, free_foot, StumbleSpec::Planned(5.0 / 9.0, plan), run);
+  const StumbleOutcome free_run =
+      SimulateStumble(model_, gait_, free_foot, StumbleSpec::Planned(5.0 / 9.0, plan), run);
   double free_travel = 0.0;
   for (const biped::Sample& s : free_run.result.samples) {
     if (s.t < free_run.times.onset || s.t > free_run.times.release) continue;
-    free_travel = std::max(free_travel, (model_.Position(Point::kSwingFoot, s.x.q, true) - caught_at).norm());
+    free_travel =
+        std::max(free_travel, (model_.Position(Point::kSwingFoot, s.x.q, true) - caught_at).norm());
   }
   // The torque-limited hold slows the foot but does not pin it: at the library's 5.6 N·m the
   // foot still moves most of its uncaught distance (a pinning hold admits no recovery here;
@@ -78,11 +81,15 @@ TEST_F(StumbleOnGait, CatchStartsAndEndsAtItsPhasesAndSlowsTheCaughtFoot) {
 TEST_F(StumbleOnGait, LibraryPlanRecoversAndTheNominalKneeDoesNot) {
   StumbleRunSettings run;
   run.friction_utilisation = 0.9;  // as the library (deploy/config/offline.yaml)
-  const StumbleOutcome planned = SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(5.0 / 9.0, KneeVelocityPlan{5.0 / 9.0, 2.0 / 9.0}), run);
+  const StumbleOutcome planned =
+      SimulateStumble(model_, gait_, config_,
+                      StumbleSpec::Planned(5.0 / 9.0, KneeVelocityPlan{5.0 / 9.0, 2.0 / 9.0}), run);
   EXPECT_TRUE(planned.recovered) << planned.failure;
-  const StumbleOutcome nominal = SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(5.0 / 9.0), run);
+  const StumbleOutcome nominal =
+      SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(5.0 / 9.0), run);
   EXPECT_FALSE(nominal.recovered);
-  EXPECT_THROW(SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(1.2), run), ContractViolation);
+  EXPECT_THROW(SimulateStumble(model_, gait_, config_, StumbleSpec::Nominal(1.2), run),
+               ContractViolation);
   EXPECT_THROW(FinalSwingConfiguration(model_, gait_, config_, -0.1), ContractViolation);
 }
 
@@ -90,16 +97,18 @@ TEST_F(StumbleOnGait, AKneeReferenceIsTrackedLikeTheEquivalentPlan) {
   // A constant-velocity plan and the same reference given as a function must give the same run.
   const double v = 0.4;
   StumbleRunSettings run;
-  const StumbleOutcome planned =
-      SimulateStumble(model_, gait_, config_, StumbleSpec::Planned(0.5, KneeVelocityPlan{v, v}), run);
+  const StumbleOutcome planned = SimulateStumble(
+      model_, gait_, config_, StumbleSpec::Planned(0.5, KneeVelocityPlan{v, v}), run);
   auto start = std::make_shared<std::pair<double, double>>(-1.0, 0.0);  // onset time, knee angle
   const StumbleOutcome tracked = SimulateStumble(
       model_, gait_, config_,
-      StumbleSpec::Tracking(0.5, [start, v](double t, const biped::BipedState& x, double* rate) {
-        if (start->first < 0) *start = {t, x.q[biped::kStanceKnee]};  // first call: the catch
-        *rate = v;
-        return start->second + v * (t - start->first);
-      }),
+      StumbleSpec::Tracking(0.5,
+                            [start, v](double t, const biped::BipedState& x, double* rate) {
+                              if (start->first < 0)
+                                *start = {t, x.q[biped::kStanceKnee]};  // first call: the catch
+                              *rate = v;
+                              return start->second + v * (t - start->first);
+                            }),
       run);
   ASSERT_TRUE(planned.completed_stumble_step) << planned.failure;
   EXPECT_EQ(planned.recovered, tracked.recovered);
@@ -131,9 +140,11 @@ TEST(TargetSetLabels, CountSlipsDuringTheStumbleStep) {
   for (int i = 0; i <= 5; ++i) {
     for (int j = 0; j <= 5; ++j) {
       const double k_h = i / 5.0, k_p = j / 5.0;
-      if (!targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, heel_strike_only).success) continue;
+      if (!targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, heel_strike_only).success)
+        continue;
       ++checked;
-      const targetset::LabelledSample b = targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, with_step);
+      const targetset::LabelledSample b =
+          targetset::LabelSample(model, (*gaits)[0], fit, k_h, k_p, with_step);
       if (b.success) continue;
       ++flipped;
       EXPECT_NE(b.failure.find("stumble step with this knee"), std::string::npos) << b.failure;
@@ -156,9 +167,11 @@ TEST_F(StumbleOnGait, FinalConfigurationsSpanTheBaseOfSupport) {
   biped::Vec5 q = gait_.ReferenceAt(gait_.theta_minus).q;
   auto reach = [&](double swing_hip) {
     q[biped::kSwingHip] = swing_hip;
-    return model_.Position(Point::kSwingFoot, q, true).x() - model_.Position(Point::kHip, q, true).x();
+    return model_.Position(Point::kSwingFoot, q, true).x() -
+           model_.Position(Point::kHip, q, true).x();
   };
-  EXPECT_NEAR(reach(wide.swing_hip) - reach(narrow.swing_hip), 0.5 * (wide.step_length - narrow.step_length), 1e-9);
+  EXPECT_NEAR(reach(wide.swing_hip) - reach(narrow.swing_hip),
+              0.5 * (wide.step_length - narrow.step_length), 1e-9);
 }
 
 // A small library (4 configurations, 7×7 knee grid) is enough to exercise the search, the fits
@@ -177,7 +190,8 @@ class SmallLibrary : public StumbleOnGait {
 
 TEST_F(SmallLibrary, SearchFindsRecoveringPlansAndTheFitReproducesThem) {
   ASSERT_EQ(recoveries_.trials.size(), 4u);
-  for (const RecoveryTrial& t : recoveries_.trials) EXPECT_TRUE(t.outcome.recovered) << t.k << ": " << t.outcome.failure;
+  for (const RecoveryTrial& t : recoveries_.trials)
+    EXPECT_TRUE(t.outcome.recovered) << t.k << ": " << t.outcome.failure;
   Result<StepLengthFit> fit = FitStepLength(model_, recoveries_);
   ASSERT_TRUE(fit) << fit.error().message;
   EXPECT_EQ(fit->fit_trials, (std::vector<int>{0, 3}));
@@ -207,7 +221,8 @@ TEST_F(SmallLibrary, SearchFindsRecoveringPlansAndTheFitReproducesThem) {
   // State velocity: the τ-derivative of the fitted position times dτ/dt (central differences).
   const double h = 1e-6;
   for (double tau : {0.2, 0.8}) {
-    const biped::Vec5 fd = (fit->Offset(tau + h, 0.4, 0.6) - fit->Offset(tau - h, 0.4, 0.6)) / (2 * h);
+    const biped::Vec5 fd =
+        (fit->Offset(tau + h, 0.4, 0.6) - fit->Offset(tau - h, 0.4, 0.6)) / (2 * h);
     EXPECT_LT((fd * fit->TauRate(tau, 0.4) - fit->StateAt(tau, 0.4, 0.6).qd).norm(), 1e-6);
   }
   EXPECT_THROW(fit->Offset(0.5, 1.6, 0.5), ContractViolation);
@@ -222,11 +237,13 @@ TEST_F(SmallLibrary, SearchFindsRecoveringPlansAndTheFitReproducesThem) {
   const targetset::Point2 point = targetset::TargetCoordinates(
       model_, q0 + fit->Offset(0.9, 0.4, 0.6), fit->VelocityPerTau(0.9, 0.4, 0.6), true);
   EXPECT_NEAR(point.y(), (com_x(0.9 + h) - com_x(0.9 - h)) / (2 * h), 1e-6);
-  EXPECT_THROW(targetset::LabelSample(model_, gait_, *fit, 1.5, 0.5, targetset::TargetSetSettings{}),
-               ContractViolation);
+  EXPECT_THROW(
+      targetset::LabelSample(model_, gait_, *fit, 1.5, 0.5, targetset::TargetSetSettings{}),
+      ContractViolation);
 
   // fits.json round trip; a damaged file is refused with its name.
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "triprtd_fits_test.json";
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "triprtd_fits_test.json";
   ASSERT_TRUE(SaveFits(file, "hash", {*fit}));
   Result<std::vector<StepLengthFit>> loaded = LoadFits(file);
   ASSERT_TRUE(loaded) << loaded.error().message;

@@ -29,7 +29,8 @@ TEST(SwingLegInverseKinematics, PutsTheFootOnReachableTargets) {
     q_target[biped::kSwingHip] += UniformScalar(&rng, -0.1, 0.1);
     q_target[biped::kSwingKnee] = -0.2 - 0.7 * UniformScalar(&rng, 0.0, 1.0);
     const biped::Vec2 foot = model.Position(Point::kSwingFoot, q_target, true);
-    const SwingLegReference ref = SwingLegInverseKinematics(model, x, foot, Eigen::Vector2d::Zero());
+    const SwingLegReference ref =
+        SwingLegInverseKinematics(model, x, foot, Eigen::Vector2d::Zero());
     ASSERT_TRUE(ref.reachable);
     biped::Vec5 q = x.q;
     q[biped::kSwingHip] = ref.q[0];

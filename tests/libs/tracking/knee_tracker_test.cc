@@ -121,7 +121,8 @@ TEST_F(KneeTrackerTest, EnvelopeAdmitsTheLibraryAndRefusesTighterLimitsNamingThe
     for (int i = 0; i <= 10; ++i) {
       tight = {};
       tight.q_max = q_max - 0.01;
-      const Result<void> r = KneeTracker(gait_, {}, tight).Admit(KneeTrajectory(fit_, 0.5, i / 10.0));
+      const Result<void> r =
+          KneeTracker(gait_, {}, tight).Admit(KneeTrajectory(fit_, 0.5, i / 10.0));
       if (!r) {
         refused = true;
         EXPECT_NE(r.error().message.find("knee angle"), std::string::npos) << r.error().message;
@@ -168,7 +169,8 @@ TEST_F(KneeTrackerTest, EachEnvelopeLimitRefusesOnItsOwnNamingIt) {
   q_min.q_min = lowest.value + 0.01;
   q_max.q_max = highest.value - 0.01;
   rate_max.rate_max = fastest.value - 0.01;
-  for (const Case& c : {Case{"q_min", q_min, lowest.k_p, "knee angle"}, Case{"q_max", q_max, highest.k_p, "knee angle"},
+  for (const Case& c : {Case{"q_min", q_min, lowest.k_p, "knee angle"},
+                        Case{"q_max", q_max, highest.k_p, "knee angle"},
                         Case{"rate_max", rate_max, fastest.k_p, "knee rate"}}) {
     SCOPED_TRACE(c.limit);
     const KneeTracker tracker(gait_, {}, c.envelope);

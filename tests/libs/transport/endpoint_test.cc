@@ -3,9 +3,9 @@
 #include <chrono>
 #include <optional>
 #include <set>
+#include <string>
 #include <thread>
 #include <vector>
-#include <string>
 
 #include <gtest/gtest.h>
 
@@ -69,11 +69,13 @@ TEST(TransportEndpointTest, RefusesAnUnknownQosProfileNamingIt) {
   Participant a = MakeParticipant(factory);
   auto writer = Writer<KneeTorque>::Create(a, {.topic = "", .qos_profile = "no_such_qos"});
   ASSERT_FALSE(writer);
-  EXPECT_NE(writer.error().message.find("no_such_qos"), std::string::npos) << writer.error().message;
+  EXPECT_NE(writer.error().message.find("no_such_qos"), std::string::npos)
+      << writer.error().message;
   EXPECT_NE(writer.error().message.find("KneeTorque"), std::string::npos) << writer.error().message;
   auto reader = Reader<KneeTorque>::Create(a, {.topic = "", .qos_profile = "no_such_qos"});
   ASSERT_FALSE(reader);
-  EXPECT_NE(reader.error().message.find("no_such_qos"), std::string::npos) << reader.error().message;
+  EXPECT_NE(reader.error().message.find("no_such_qos"), std::string::npos)
+      << reader.error().message;
 }
 
 // Fast DDS 2.9 would send a sequence beyond its bound: the check is the Writer's.
@@ -88,8 +90,10 @@ TEST(TransportEndpointTest, RefusesASequenceBeyondItsIdlBound) {
   result.feasible(std::vector<Interval>(17));  // sequence<Interval, 16>
   auto refused = writer->Write(result);
   ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find("feasible has 17 > 16"), std::string::npos) << refused.error().message;
-  EXPECT_NE(refused.error().message.find("PlanResult"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("feasible has 17 > 16"), std::string::npos)
+      << refused.error().message;
+  EXPECT_NE(refused.error().message.find("PlanResult"), std::string::npos)
+      << refused.error().message;
 }
 
 TEST(TransportEndpointTest, EndpointsOfOneParticipantShareTheTopic) {
@@ -154,7 +158,8 @@ TEST(TransportEndpointTest, PlanResultsOfDifferentWorkersAreSeparateInstances) {
   }
   std::set<uint32_t> workers;
   const auto deadline = std::chrono::steady_clock::now() + kTimeout;
-  while (static_cast<int>(workers.size()) < kWorkers && std::chrono::steady_clock::now() < deadline) {
+  while (static_cast<int>(workers.size()) < kWorkers &&
+         std::chrono::steady_clock::now() < deadline) {
     reader->WaitFor(std::chrono::milliseconds(100));
     for (const PlanResult& r : reader->Take()) workers.insert(r.worker_id());
   }

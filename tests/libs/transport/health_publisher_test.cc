@@ -31,7 +31,8 @@ std::optional<Health> WaitForHealth(Reader<Health>& reader, Predicate done,
 }
 
 HealthOptions Options(std::chrono::milliseconds period) {
-  return HealthOptions{.service = "test_service", .instance = "instance_1", .period = period, .endpoint = {}};
+  return HealthOptions{
+      .service = "test_service", .instance = "instance_1", .period = period, .endpoint = {}};
 }
 
 TEST(TransportHealthTest, PublishesStartingThenPeriodicHeartbeats) {
@@ -66,16 +67,19 @@ TEST(TransportHealthTest, StateChangesAndErrorsArePublishedAtOnce) {
   Participant b = MakeParticipant(factory);
   auto reader = Reader<Health>::Create(b);
   ASSERT_TRUE(reader);
-  auto health = HealthPublisher::Create(a, Options(std::chrono::hours(1)));  // no heartbeat in the test
+  auto health =
+      HealthPublisher::Create(a, Options(std::chrono::hours(1)));  // no heartbeat in the test
   ASSERT_TRUE(health);
   ASSERT_TRUE((*health)->writer().WaitForMatched(1, kTimeout));
   (*health)->SetState(HEALTH_OK, "ready");
-  auto ok = WaitForHealth(*reader, [](const Health& h) { return h.state() == HEALTH_OK; }, 2s);
+  auto ok = WaitForHealth(
+      *reader, [](const Health& h) { return h.state() == HEALTH_OK; }, 2s);
   ASSERT_TRUE(ok);
   EXPECT_EQ(ok->message(), "ready");
   EXPECT_EQ(ok->errors(), 0u);
   (*health)->ReportError(std::string(300, 'e'));  // longer than string<256>: cut, not lost
-  auto error = WaitForHealth(*reader, [](const Health& h) { return h.errors() == 1; }, 2s);
+  auto error = WaitForHealth(
+      *reader, [](const Health& h) { return h.errors() == 1; }, 2s);
   ASSERT_TRUE(error);
   EXPECT_EQ(error->state(), HEALTH_OK);
   EXPECT_EQ(error->message().size(), 256u);
@@ -108,7 +112,8 @@ TEST(TransportHealthTest, PublishesStoppingWhenDestroyed) {
     ASSERT_TRUE(health);
     ASSERT_TRUE((*health)->writer().WaitForMatched(1, kTimeout));
     // Reliable delivery of the last sample before the writer goes away.
-    ASSERT_TRUE(WaitForHealth(*reader, [](const Health& h) { return h.state() == HEALTH_STARTING; }));
+    ASSERT_TRUE(
+        WaitForHealth(*reader, [](const Health& h) { return h.state() == HEALTH_STARTING; }));
   }
   EXPECT_TRUE(WaitForHealth(*reader, [](const Health& h) { return h.state() == HEALTH_STOPPING; }));
 }

@@ -7,10 +7,10 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <gtest/gtest.h>
 
 #include "support/dds_fixtures.h"
 
@@ -22,7 +22,9 @@ using testing::dds::MakeParticipant;
 using testing::dds::ProfilesFile;
 using testing::dds::TestDomainId;
 
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST(TransportParticipantTest, CreatesEveryParticipantProfileOfTheProjectFile) {
   const ParticipantFactory factory = LoadProfiles();
@@ -40,9 +42,11 @@ TEST(TransportParticipantTest, LoadingTheSameFileTwiceIsFine) {
   ASSERT_TRUE(ParticipantFactory::Load({ProfilesFile()}));
 }
 
-TEST(TransportParticipantTest, DefaultProfilesFileIsTheSourceTreeOneUnlessTheEnvironmentSaysOtherwise) {
+TEST(TransportParticipantTest,
+     DefaultProfilesFileIsTheSourceTreeOneUnlessTheEnvironmentSaysOtherwise) {
   unsetenv("TRIPRTD_DDS_PROFILES");
-  EXPECT_TRUE(DefaultProfilesFile().string().ends_with("deploy/dds/profiles.xml")) << DefaultProfilesFile();
+  EXPECT_TRUE(DefaultProfilesFile().string().ends_with("deploy/dds/profiles.xml"))
+      << DefaultProfilesFile();
   EXPECT_TRUE(std::filesystem::exists(DefaultProfilesFile())) << DefaultProfilesFile();
   setenv("TRIPRTD_DDS_PROFILES", "/somewhere/site.xml", 1);
   EXPECT_EQ(DefaultProfilesFile(), "/somewhere/site.xml");
@@ -53,13 +57,16 @@ TEST(TransportParticipantTest, RefusesAnUnknownProfileNamingItAndTheFile) {
   const ParticipantFactory factory = LoadProfiles();
   auto participant = factory.Create("no_such_profile", TestDomainId());
   ASSERT_FALSE(participant);
-  EXPECT_TRUE(Contains(participant.error().message, "no_such_profile")) << participant.error().message;
-  EXPECT_TRUE(Contains(participant.error().message, ProfilesFile().string())) << participant.error().message;
+  EXPECT_TRUE(Contains(participant.error().message, "no_such_profile"))
+      << participant.error().message;
+  EXPECT_TRUE(Contains(participant.error().message, ProfilesFile().string()))
+      << participant.error().message;
 }
 
 TEST(TransportParticipantTest, RefusesAMalformedFileNamingIt) {
   const auto file = testing::dds::WriteTempFile(
-      "malformed.xml", "<?xml version=\"1.0\"?>\n<dds><profiles><participant profile_name=\"x\">\n");
+      "malformed.xml",
+      "<?xml version=\"1.0\"?>\n<dds><profiles><participant profile_name=\"x\">\n");
   auto factory = ParticipantFactory::Load({ProfilesFile(), file});
   ASSERT_FALSE(factory);
   EXPECT_TRUE(Contains(factory.error().message, file.string())) << factory.error().message;
@@ -69,7 +76,8 @@ TEST(TransportParticipantTest, RefusesAMalformedFileNamingIt) {
 TEST(TransportParticipantTest, RefusesAnUnknownElementNamingTheFile) {
   const auto file = testing::dds::WriteTempFile(
       "unknown_element.xml",
-      "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
+      "<?xml version=\"1.0\"?>\n<dds "
+      "xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
       "<profiles><participant profile_name=\"typo_profile\"><rtps><useBuiltinTransport>false"
       "</useBuiltinTransport></rtps></participant></profiles></dds>\n");
   auto factory = ParticipantFactory::Load({file});
@@ -81,7 +89,8 @@ TEST(TransportParticipantTest, RefusesAnUnknownElementNamingTheFile) {
 TEST(TransportParticipantTest, RefusesAMissingFileNamingIt) {
   auto factory = ParticipantFactory::Load({"/nonexistent_for_triprtd/profiles.xml"});
   ASSERT_FALSE(factory);
-  EXPECT_TRUE(Contains(factory.error().message, "/nonexistent_for_triprtd/profiles.xml")) << factory.error().message;
+  EXPECT_TRUE(Contains(factory.error().message, "/nonexistent_for_triprtd/profiles.xml"))
+      << factory.error().message;
 }
 
 TEST(TransportParticipantTest, RefusesADomainIdOutOfRange) {
@@ -146,7 +155,8 @@ TEST(TransportParticipantTest, SixteenLoopbackParticipantsDiscoverEachOther) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Participant> participants;
   for (int i = 0; i < kCount; ++i) participants.push_back(MakeParticipant(factory));
-  for (const Participant& p : participants) ASSERT_TRUE(p.WaitForPeers(kCount - 1, testing::dds::kTimeout));
+  for (const Participant& p : participants)
+    ASSERT_TRUE(p.WaitForPeers(kCount - 1, testing::dds::kTimeout));
   testing::dds::ReportMeasured(
       "loopback_discovery_16_participants_ms",
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -180,12 +190,14 @@ TEST(TransportParticipantTest, ShmParticipantsDiscoverEachOther) {
   const std::vector<PeerInfo> peers = a.peers();
   ASSERT_EQ(peers.size(), 1u);
   ASSERT_FALSE(peers[0].metatraffic_unicast.empty());
-  for (const std::string& locator : peers[0].metatraffic_unicast) EXPECT_TRUE(Contains(locator, "SHM")) << locator;
+  for (const std::string& locator : peers[0].metatraffic_unicast)
+    EXPECT_TRUE(Contains(locator, "SHM")) << locator;
 }
 
 // The template is valid once filled in: here with loopback as "the network".
 TEST(TransportParticipantTest, MultiHostTemplateWorksWhenFilledIn) {
-  std::string text = testing::dds::Slurp(testing::dds::SourceDir() / "deploy" / "dds" / "multi_host.xml.in");
+  std::string text =
+      testing::dds::Slurp(testing::dds::SourceDir() / "deploy" / "dds" / "multi_host.xml.in");
   ASSERT_TRUE(Contains(text, "@HOST_ADDRESS@"));
   ASSERT_TRUE(Contains(text, "@PEER_ADDRESS@"));
   text = testing::dds::ReplaceAll(text, "@HOST_ADDRESS@", "127.0.0.1");
@@ -204,24 +216,27 @@ TEST(TransportParticipantTest, MultiHostTemplateWorksWhenFilledIn) {
 // Filled with dummy paths the security template must parse and carry the three plugins;
 // creating a participant needs real certificates (the security issue).
 TEST(TransportParticipantTest, SecurityTemplateParsesWithThePlugins) {
-  std::string text = testing::dds::Slurp(testing::dds::SourceDir() / "deploy" / "dds" / "security.xml.in");
-  for (const char* placeholder : {"@IDENTITY_CA@", "@IDENTITY_CERT@", "@PRIVATE_KEY@", "@PERMISSIONS_CA@",
-                                  "@GOVERNANCE@", "@PERMISSIONS@"}) {
+  std::string text =
+      testing::dds::Slurp(testing::dds::SourceDir() / "deploy" / "dds" / "security.xml.in");
+  for (const char* placeholder : {"@IDENTITY_CA@", "@IDENTITY_CERT@", "@PRIVATE_KEY@",
+                                  "@PERMISSIONS_CA@", "@GOVERNANCE@", "@PERMISSIONS@"}) {
     ASSERT_TRUE(Contains(text, placeholder)) << placeholder;
     text = testing::dds::ReplaceAll(text, placeholder, "/nonexistent/security/file.pem");
   }
   const auto file = testing::dds::WriteTempFile("security.xml", text);
   ASSERT_TRUE(ParticipantFactory::Load({ProfilesFile(), file}));
   eprosima::fastdds::dds::DomainParticipantQos qos;
-  ASSERT_EQ(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
-                "secure_loopback_udp", qos),
+  ASSERT_EQ(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
+                ->get_participant_qos_from_profile("secure_loopback_udp", qos),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   std::map<std::string, std::string> properties;
-  for (const auto& property : qos.properties().properties()) properties[property.name()] = property.value();
+  for (const auto& property : qos.properties().properties())
+    properties[property.name()] = property.value();
   EXPECT_EQ(properties["dds.sec.auth.plugin"], "builtin.PKI-DH");
   EXPECT_EQ(properties["dds.sec.access.plugin"], "builtin.Access-Permissions");
   EXPECT_EQ(properties["dds.sec.crypto.plugin"], "builtin.AES-GCM-GMAC");
-  EXPECT_EQ(properties["dds.sec.auth.builtin.PKI-DH.identity_ca"], "file:///nonexistent/security/file.pem");
+  EXPECT_EQ(properties["dds.sec.auth.builtin.PKI-DH.identity_ca"],
+            "file:///nonexistent/security/file.pem");
   std::filesystem::remove(file);
 }
 

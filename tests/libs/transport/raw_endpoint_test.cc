@@ -5,10 +5,10 @@
 #include <optional>
 #include <vector>
 
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include "sample_values.h"
 #include "support/dds_fixtures.h"
@@ -55,10 +55,12 @@ TYPED_TEST(RawEndpointTypedTest, RawReaderReceivesTheSerializedBytes) {
   EXPECT_EQ(got->payload, TypedBytes(sent));
   // The source timestamp is the writer's clock: within a minute of now.
   const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch()).count();
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
   EXPECT_LT(std::abs(now_ns - got->source_timestamp_ns), std::int64_t{60'000'000'000});
   EXPECT_LT(std::abs(now_ns - got->reception_timestamp_ns), std::int64_t{60'000'000'000});
-  EXPECT_GE(got->reception_timestamp_ns, got->source_timestamp_ns - 1'000'000);  // same clock, 1 ms slack
+  EXPECT_GE(got->reception_timestamp_ns,
+            got->source_timestamp_ns - 1'000'000);  // same clock, 1 ms slack
 }
 
 // Raw writer → typed reader: the sample decodes to what was serialized.
@@ -163,7 +165,8 @@ TEST(RawEndpointTest, RawAndTypedEndpointsCannotShareAParticipant) {
   ASSERT_TRUE(typed);
   auto raw = RawReader::Create(p, "Health");
   ASSERT_FALSE(raw);
-  EXPECT_NE(raw.error().message.find("cannot share a participant"), std::string::npos) << raw.error().message;
+  EXPECT_NE(raw.error().message.find("cannot share a participant"), std::string::npos)
+      << raw.error().message;
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 namespace triprtd::testing::dds {
 
 /// The nine wire types, for typed test suites.
-using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction, PlanRequest, PlanResult,
-                                   KneeCommand, KneeTorque, Health>;
+using WireTypes = ::testing::Types<SensorState, StumbleEvent, TrialOutcome, HumanPrediction,
+                                   PlanRequest, PlanResult, KneeCommand, KneeTorque, Health>;
 
 /// `sample` serialised by fastddsgen's own TopicDataType: the bytes on the wire.
 template <typename T>

@@ -45,7 +45,8 @@ std::map<std::string, DocumentedTopic> TopicTable(const std::string& path) {
     }
     DocumentedTopic t;
     const auto open = cells[2].find('`'), close = cells[2].find('`', open + 1);
-    if (open != std::string::npos && close != std::string::npos) t.qos_profile = cells[2].substr(open + 1, close - open - 1);
+    if (open != std::string::npos && close != std::string::npos)
+      t.qos_profile = cells[2].substr(open + 1, close - open - 1);
     t.keyed = cells[3] != "—";
     EXPECT_FALSE(rows.contains(cells[0])) << path << ": " << cells[0] << " documented twice";
     rows[cells[0]] = t;
@@ -67,7 +68,8 @@ TEST(TransportTopicDocsTest, TheIdlReadmesTopicTableIsTheCodesTopicList) {
     EXPECT_EQ(it->second.keyed, t.keyed) << path << ": " << name << "'s key column";
     documented.erase(it);
   }
-  for (const auto& [name, row] : documented) ADD_FAILURE() << path << ": " << name << " is documented but no topic";
+  for (const auto& [name, row] : documented)
+    ADD_FAILURE() << path << ": " << name << " is documented but no topic";
 }
 
 }  // namespace

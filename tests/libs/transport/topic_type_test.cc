@@ -51,7 +51,8 @@ TEST(TransportCheckedTopicDataTypeTest, ABooleanByteOtherThanZeroOrOneIsRefused)
   ASSERT_TRUE(type->serialize(&in, &payload));
   ASSERT_EQ(payload.data[4 + 24], 1);
   payload.data[4 + 24] = 2;
-  EXPECT_THROW(KneeTorquePubSubType().deserialize(&payload, &out), std::exception);  // why it exists
+  EXPECT_THROW(KneeTorquePubSubType().deserialize(&payload, &out),
+               std::exception);  // why it exists
   bool ok = true;
   EXPECT_NO_THROW(ok = type->deserialize(&payload, &out));
   EXPECT_FALSE(ok);

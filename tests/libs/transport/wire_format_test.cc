@@ -83,7 +83,8 @@ TEST(TransportWireTest, BoundedSequenceTableMatchesTheIdl) {
   const std::regex strukt(R"(struct\s+(\w+)\s*\{([^}]*)\})");
   const std::regex sequence(R"(sequence<[^,>]+,\s*(\d+)\s*>\s+(\w+)\s*;)");
   for (std::string_view type_name : idl::SchemaTypeNames()) {
-    const std::string text = std::regex_replace(std::string(idl::SchemaText(type_name)), comment, "");
+    const std::string text =
+        std::regex_replace(std::string(idl::SchemaText(type_name)), comment, "");
     for (std::sregex_iterator s(text.begin(), text.end(), strukt), end; s != end; ++s) {
       if ("triprtd::" + (*s)[1].str() != type_name) continue;
       const std::string body = (*s)[2].str();

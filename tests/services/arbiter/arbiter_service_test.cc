@@ -30,7 +30,9 @@ using testing::services::TakeMatching;
 
 constexpr int kN = 10;
 
-bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 /// A stand-in worker: answers PlanRequests with WorkerCore's results for the subintervals in
 /// `kp`, after `delay`, for request id + `id_offset` (−1: as if for the previous round).
@@ -42,7 +44,8 @@ class Responder {
         results_(*transport::Writer<PlanResult>::Create(p)),
         delay_(delay),
         id_offset_(id_offset) {
-    for (int i : kp) cores_.emplace_back(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN));
+    for (int i : kp)
+      cores_.emplace_back(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN));
     poll_ = std::make_unique<PollThread>([this] { Poll(); });
   }
   ~Responder() { poll_.reset(); }
@@ -57,7 +60,8 @@ class Responder {
       online::PlanRequestData r = planner_worker::FromWire(w);
       for (const online::WorkerCore& core : cores_) {
         online::PlanResultData result = core.Handle(r);
-        result.request_id = static_cast<std::uint64_t>(static_cast<std::int64_t>(w.request_id()) + id_offset_);
+        result.request_id =
+            static_cast<std::uint64_t>(static_cast<std::int64_t>(w.request_id()) + id_offset_);
         EXPECT_TRUE(results_.Write(planner_worker::ToWire(result, r.solver)));
       }
     }
@@ -72,12 +76,14 @@ class Responder {
 };
 
 /// What ArbiterCore decides from the ten WorkerCores' results for (event, prediction).
-online::Decision Reference(const StumbleEvent& e, const HumanPrediction& p, double deadline_s, const std::set<int>& kp) {
+online::Decision Reference(const StumbleEvent& e, const HumanPrediction& p, double deadline_s,
+                           const std::set<int>& kp) {
   online::ArbiterCore core(kN, deadline_s);
   core.Begin(e.request_id(), e.trial_id(), 0.0);
   arbiter::RequestSettings settings;
   settings.deadline_s = deadline_s;
-  const online::PlanRequestData request = planner_worker::FromWire(arbiter::MakePlanRequest(e, p, settings));
+  const online::PlanRequestData request =
+      planner_worker::FromWire(arbiter::MakePlanRequest(e, p, settings));
   for (int i = kN - 1; i >= 0; --i) {
     if (!kp.contains(i)) continue;
     const online::WorkerCore worker(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN));
@@ -95,7 +101,8 @@ std::set<int> AllSubintervals() {
 class ArbiterServiceTest : public ::testing::Test {
  protected:
   void StartArbiter(double deadline_s, double pending_timeout_s = 3.0) {
-    auto health = transport::HealthPublisher::Create(arbiter_side_, testing::services::HealthFor("arbiter", "arbiter"));
+    auto health = transport::HealthPublisher::Create(
+        arbiter_side_, testing::services::HealthFor("arbiter", "arbiter"));
     ASSERT_TRUE(health) << health.error().message;
     health_ = std::move(*health);
     ArbiterService::Settings settings;
@@ -121,20 +128,23 @@ class ArbiterServiceTest : public ::testing::Test {
   // Ten PlannerWorkerService objects, each polled on its own thread (exact solver: no Ipopt).
   void StartWorkers() {
     for (int i = 0; i < kN; ++i) {
-      auto worker = PlannerWorkerService::Create(testing::FixtureContext(), workers_side_, nullptr, {i, kN, {}, {}});
+      auto worker = PlannerWorkerService::Create(testing::FixtureContext(), workers_side_, nullptr,
+                                                 {i, kN, {}, {}});
       ASSERT_TRUE(worker) << worker.error().message;
       workers_.push_back(std::move(*worker));
     }
     for (auto& w : workers_) {
       PlannerWorkerService* worker = w.get();
-      worker_polls_.push_back(std::make_unique<PollThread>([worker] { worker->Poll(std::chrono::milliseconds(10)); }));
+      worker_polls_.push_back(
+          std::make_unique<PollThread>([worker] { worker->Poll(std::chrono::milliseconds(10)); }));
     }
   }
   // Waits until the arbiter and the `writers` workers or responders have matched each other,
   // on both sides: a reliable sample sent before the reader has matched its writer is only
   // repaired at the next heartbeat, seconds later.
   void WaitForWorkers(int writers) {
-    ASSERT_TRUE(arbiter_->requests().WaitForMatched(writers + 1, dds::kTimeout));  // + the driver's reader
+    ASSERT_TRUE(
+        arbiter_->requests().WaitForMatched(writers + 1, dds::kTimeout));  // + the driver's reader
     ASSERT_TRUE(arbiter_->results().WaitForMatched(writers, dds::kTimeout));
     for (const auto& w : workers_) {
       ASSERT_TRUE(w->requests().WaitForMatched(1, dds::kTimeout));
@@ -152,8 +162,10 @@ class ArbiterServiceTest : public ::testing::Test {
     responders_.clear();
   }
 
-  std::optional<KneeCommand> Command(std::uint64_t id, std::chrono::nanoseconds timeout = dds::kTimeout) {
-    return TakeMatching<KneeCommand>(*commands_, [&](const KneeCommand& c) { return c.request_id() == id; }, timeout);
+  std::optional<KneeCommand> Command(std::uint64_t id,
+                                     std::chrono::nanoseconds timeout = dds::kTimeout) {
+    return TakeMatching<KneeCommand>(
+        *commands_, [&](const KneeCommand& c) { return c.request_id() == id; }, timeout);
   }
   void Send(const StumbleEvent& e, const HumanPrediction& p, bool prediction_first = false) {
     if (prediction_first) {
@@ -190,7 +202,8 @@ void ExpectCommandIs(const KneeCommand& c, const online::Decision& want, const S
   EXPECT_EQ(c.valid_until_tick(), std::numeric_limits<std::uint64_t>::max()) << where;
   if (want.recovery()) {
     EXPECT_EQ(c.mode(), KNEE_RECOVERY) << where << ": " << c.reason().to_string();
-    EXPECT_TRUE(SameBits(c.kp_star(), want.kp_star)) << where << ": " << c.kp_star() << " vs " << want.kp_star;
+    EXPECT_TRUE(SameBits(c.kp_star(), want.kp_star))
+        << where << ": " << c.kp_star() << " vs " << want.kp_star;
     EXPECT_EQ(c.kp_subinterval(), want.kp_index) << where;
     EXPECT_TRUE(SameBits(c.margin_m(), want.margin)) << where;
     EXPECT_EQ(c.kh_model(), 0.5 * (p.kh_lo() + p.kh_hi())) << where;
@@ -220,7 +233,8 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
       const auto t0 = std::chrono::steady_clock::now();
       Send(e, p, /*prediction_first=*/rounds % 3 == 1);
       const std::optional<KneeCommand> c = Command(id);
-      round_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      round_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       const std::string where = "s" + std::to_string(s) + " ih" + std::to_string(ih);
       ASSERT_TRUE(c) << where;
       const online::Decision want = Reference(e, p, kDeadline, AllSubintervals());
@@ -231,7 +245,8 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
   }
   // The PlanRequests carried the event's id, q0 and step, the prediction's K̄h, the flags.
   const std::optional<PlanRequest> last = TakeMatching<PlanRequest>(
-      *plan_requests_, [](const PlanRequest& r) { return r.request_id() == 1099; }, std::chrono::seconds(1));
+      *plan_requests_, [](const PlanRequest& r) { return r.request_id() == 1099; },
+      std::chrono::seconds(1));
   ASSERT_TRUE(last);
   EXPECT_EQ(last->step_length_index(), 9);
   EXPECT_EQ(last->q0_rad(), FixtureEvent(1099, 99, 9, 9).q0_rad());
@@ -251,8 +266,10 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
   EXPECT_GT(recoveries, 0);
   EXPECT_LT(recoveries, 100);
   dds::ReportMeasured("recoveries of 100", recoveries);
-  dds::ReportMeasured("round (event -> command) median [ms]", testing::services::Quantile(round_ms, 0.5));
-  dds::ReportMeasured("round (event -> command) p99 [ms]", testing::services::Quantile(round_ms, 0.99));
+  dds::ReportMeasured("round (event -> command) median [ms]",
+                      testing::services::Quantile(round_ms, 0.5));
+  dds::ReportMeasured("round (event -> command) p99 [ms]",
+                      testing::services::Quantile(round_ms, 0.99));
 }
 
 TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
@@ -266,7 +283,8 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
     Send(e, FixturePrediction(10, 1, 4));
     const std::optional<KneeCommand> c = Command(10);
     ASSERT_TRUE(c);
-    EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kDeadline);
+    EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              kDeadline);
     EXPECT_EQ(c->mode(), KNEE_FALLBACK);
     EXPECT_EQ(c->reason().to_string(), "no results");
   }
@@ -278,7 +296,9 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
         arbiter::MakePlanRequest(FixtureEvent(1, 1, step, kh), FixturePrediction(1, 1, kh), {}));
     std::set<int> out;
     for (int i = 0; i < kN; ++i) {
-      if (online::WorkerCore(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN)).Handle(r).feasible()) {
+      if (online::WorkerCore(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN))
+              .Handle(r)
+              .feasible()) {
         out.insert(i);
       }
     }
@@ -298,8 +318,10 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
   }
   responders_.push_back(std::make_unique<Responder>(workers_side_, infeasible));
   // The feasible ones answer too late, and someone answers every request as the previous one.
-  responders_.push_back(std::make_unique<Responder>(workers_side_, feasible, std::chrono::milliseconds(1200)));
-  responders_.push_back(std::make_unique<Responder>(workers_side_, AllSubintervals(), std::chrono::milliseconds(0), -1));
+  responders_.push_back(
+      std::make_unique<Responder>(workers_side_, feasible, std::chrono::milliseconds(1200)));
+  responders_.push_back(std::make_unique<Responder>(workers_side_, AllSubintervals(),
+                                                    std::chrono::milliseconds(0), -1));
   WaitForWorkers(3);
   {
     const StumbleEvent e = FixtureEvent(20, 2, s, ih);
@@ -310,13 +332,15 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
     const online::Decision want = Reference(e, p, kDeadline, infeasible);
     ASSERT_FALSE(want.recovery());
     ExpectCommandIs(*c, want, e, p, "partial");
-    EXPECT_EQ(c->reason().to_string(), "deadline: " + std::to_string(infeasible.size()) + "/10 results");
+    EXPECT_EQ(c->reason().to_string(),
+              "deadline: " + std::to_string(infeasible.size()) + "/10 results");
   }
   // The late answers arrive after the decision; the "previous round" answers were stale.
   // Poll from this thread from now on, so its statistics can be read between polls.
   poll_.reset();
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(4);
-  while (arbiter_->stats().after_decision < feasible.size() && std::chrono::steady_clock::now() < until) {
+  while (arbiter_->stats().after_decision < feasible.size() &&
+         std::chrono::steady_clock::now() < until) {
     arbiter_->Poll(std::chrono::milliseconds(10));
   }
   EXPECT_EQ(arbiter_->stats().after_decision, feasible.size());
@@ -354,7 +378,8 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
   std::optional<KneeCommand> c = Command(40);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->mode(), KNEE_FALLBACK);
-  EXPECT_NE(c->reason().to_string().find("q0_rad[2]"), std::string::npos) << c->reason().to_string();
+  EXPECT_NE(c->reason().to_string().find("q0_rad[2]"), std::string::npos)
+      << c->reason().to_string();
   EXPECT_EQ(c->trial_id(), 4u);
   // An inverted K̄h, the prediction first.
   HumanPrediction p = FixturePrediction(41, 5, 2);
@@ -364,7 +389,8 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
   c = Command(41);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->mode(), KNEE_FALLBACK);
-  EXPECT_NE(c->reason().to_string().find("kh_lo > kh_hi"), std::string::npos) << c->reason().to_string();
+  EXPECT_NE(c->reason().to_string().find("kh_lo > kh_hi"), std::string::npos)
+      << c->reason().to_string();
   // K̄h outside [0, 1].
   p = FixturePrediction(42, 6, 2);
   p.kh_hi(1.5);
@@ -377,7 +403,8 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
   c = Command(43);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->mode(), KNEE_FALLBACK);
-  EXPECT_NE(c->reason().to_string().find("no HumanPrediction"), std::string::npos) << c->reason().to_string();
+  EXPECT_NE(c->reason().to_string().find("no HumanPrediction"), std::string::npos)
+      << c->reason().to_string();
   // None of them reached the workers.
   EXPECT_TRUE(plan_requests_->Take().empty());
   poll_.reset();
@@ -405,7 +432,8 @@ TEST(ArbiterServiceWireTest, ChecksNameTheFieldAndReasonsFitTheIdlBound) {
   EXPECT_EQ(arbiter::Malformation(p), "");
   p.kh_lo(-0.1);
   EXPECT_TRUE(arbiter::Malformation(p).starts_with("kh_lo"));
-  const KneeCommand c = arbiter::FallbackCommand(1, 2, 3, std::numeric_limits<double>::quiet_NaN(), std::string(300, 'r'));
+  const KneeCommand c = arbiter::FallbackCommand(1, 2, 3, std::numeric_limits<double>::quiet_NaN(),
+                                                 std::string(300, 'r'));
   EXPECT_EQ(c.reason().size(), arbiter::kMaxReasonBytes);
   EXPECT_EQ(c.kh_model(), 0.0);
   PlanResult w;

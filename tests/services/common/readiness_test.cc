@@ -83,15 +83,19 @@ TEST_F(ReadinessTest, NeedsParseAndBadEntriesAreNamed) {
 }
 
 TEST_F(ReadinessTest, WaitsForEveryServiceToSayOkAndNamesThoseThatDoNot) {
-  auto a = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("arbiter", "arbiter_0"));
-  auto w0 = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("planner_worker", "w0"));
-  auto w1 = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("planner_worker", "w1"));
+  auto a = transport::HealthPublisher::Create(service_side_,
+                                              testing::services::HealthFor("arbiter", "arbiter_0"));
+  auto w0 = transport::HealthPublisher::Create(
+      service_side_, testing::services::HealthFor("planner_worker", "w0"));
+  auto w1 = transport::HealthPublisher::Create(
+      service_side_, testing::services::HealthFor("planner_worker", "w1"));
   ASSERT_TRUE(a && w0 && w1);
   const std::vector<HealthyNeed> needs{{"arbiter", 1}, {"planner_worker", 2}};
   // All STARTING: not ready, and the error says who and what was seen.
   Result<void> starting = WaitForHealthy(driver_, needs, 1500ms);
   ASSERT_FALSE(starting);
-  EXPECT_NE(starting.error().message.find("arbiter (need 1 serving, seen: arbiter_0 STARTING)"), std::string::npos)
+  EXPECT_NE(starting.error().message.find("arbiter (need 1 serving, seen: arbiter_0 STARTING)"),
+            std::string::npos)
       << starting.error().message;
   EXPECT_NE(starting.error().message.find("planner_worker (need 2 serving"), std::string::npos)
       << starting.error().message;
@@ -111,8 +115,10 @@ TEST_F(ReadinessTest, WaitsForEveryServiceToSayOkAndNamesThoseThatDoNot) {
 }
 
 TEST_F(ReadinessTest, ReadyKeepsAnEarlierErrorMessage) {
-  auto clean = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("a", "a"));
-  auto hurt = transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("b", "b"));
+  auto clean =
+      transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("a", "a"));
+  auto hurt =
+      transport::HealthPublisher::Create(service_side_, testing::services::HealthFor("b", "b"));
   ASSERT_TRUE(clean && hurt);
   AnnounceReady(clean->get(), "serving A");
   EXPECT_EQ((*clean)->last().state(), HEALTH_OK);

@@ -25,7 +25,8 @@ class HumanPredictionServiceTest : public testing::services::OneServiceTest {
  protected:
   void Start(std::unique_ptr<online::HumanPredictor> predictor) {
     ASSERT_NO_FATAL_FAILURE(StartHealth("human_prediction", "human_prediction"));
-    auto service = HumanPredictionService::Create(std::move(predictor), service_side_, health_.get());
+    auto service =
+        HumanPredictionService::Create(std::move(predictor), service_side_, health_.get());
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
     service_->SetReady();
@@ -39,10 +40,12 @@ class HumanPredictionServiceTest : public testing::services::OneServiceTest {
   }
   void TearDown() override { poll_.reset(); }
 
-  std::optional<HumanPrediction> Predict(const StumbleEvent& e, std::chrono::nanoseconds timeout = dds::kTimeout) {
+  std::optional<HumanPrediction> Predict(const StumbleEvent& e,
+                                         std::chrono::nanoseconds timeout = dds::kTimeout) {
     EXPECT_TRUE(events_->Write(e));
     return TakeMatching<HumanPrediction>(
-        *predictions_, [&](const HumanPrediction& p) { return p.request_id() == e.request_id(); }, timeout);
+        *predictions_, [&](const HumanPrediction& p) { return p.request_id() == e.request_id(); },
+        timeout);
   }
 
   std::unique_ptr<HumanPredictionService> service_;
@@ -77,7 +80,8 @@ TEST_F(HumanPredictionServiceTest, NoisyAnswersWhatNoisyPredictorAnswers) {
     e.truth_kh(e.truth_kh_lo() + 0.03 * (k % 3));
     const std::optional<HumanPrediction> p = Predict(e);
     ASSERT_TRUE(p) << k;
-    const auto want = reference.Predict(e.request_id(), e.trial_id(), human_prediction::TruthFromWire(e));
+    const auto want =
+        reference.Predict(e.request_id(), e.trial_id(), human_prediction::TruthFromWire(e));
     ASSERT_TRUE(want) << want.error().message;
     EXPECT_EQ(p->kh_lo(), want->kh_lo) << k;
     EXPECT_EQ(p->kh_hi(), want->kh_hi) << k;

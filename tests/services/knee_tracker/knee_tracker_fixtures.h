@@ -17,12 +17,14 @@ inline constexpr int kStep = 5;  // 0.439 m, the step length of the fixture gait
 // for step length 5 and only used by it here.
 inline Bundle FixtureBundle() {
   Bundle b;
-  Result<config::OfflineConfig> config = config::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
+  Result<config::OfflineConfig> config =
+      config::LoadOfflineConfig(testing::SourceDir() / "deploy/config/offline.yaml");
   EXPECT_TRUE(config) << config.error().message;
   b.config = *config;
   b.planning = std::make_unique<online::PlanningContext>(online::PlanningContext::FromParts(
       biped::RabbitParams(), testing::FixtureFits(), testing::FixtureTargetSets()));
-  Result<std::vector<gait::Gait>> gaits = gait::LoadGaitLibrary(testing::FixtureDir() / "gait_0439.json");
+  Result<std::vector<gait::Gait>> gaits =
+      gait::LoadGaitLibrary(testing::FixtureDir() / "gait_0439.json");
   EXPECT_TRUE(gaits);
   for (int i = 0; i < 10; ++i) b.gaits.push_back((*gaits)[0]);
   return b;

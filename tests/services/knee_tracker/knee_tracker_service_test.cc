@@ -30,7 +30,8 @@ class KneeTrackerServiceTest : public testing::services::OneServiceTest {
  protected:
   void SetUp() override {
     ASSERT_NO_FATAL_FAILURE(StartHealth("knee_tracker", "knee_tracker"));
-    auto service = KneeTrackerService::Create(bundle_, service_side_, health_.get(), {kCommandWait, {}});
+    auto service =
+        KneeTrackerService::Create(bundle_, service_side_, health_.get(), {kCommandWait, {}});
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
     auto states = transport::Writer<SensorState>::Create(driver_);
@@ -49,12 +50,14 @@ class KneeTrackerServiceTest : public testing::services::OneServiceTest {
 
   SensorState State(std::uint64_t tick) const {
     const stumble::StepLengthFit& fit = bundle_.planning->fits()[kStep];
-    return ToSensorState(fit.StateAt(0.3 + 0.01 * static_cast<double>(tick), 0.45, 0.5), 1, tick, 0.01, kRequest);
+    return ToSensorState(fit.StateAt(0.3 + 0.01 * static_cast<double>(tick), 0.45, 0.5), 1, tick,
+                         0.01, kRequest);
   }
   // Lockstep, as the simulator does: one state, then its torque.
   std::optional<KneeTorque> Tick(std::uint64_t tick) {
     EXPECT_TRUE(states_->Write(State(tick)));
-    return TakeMatching<KneeTorque>(*torques_, [&](const KneeTorque& t) { return t.tick() == tick; });
+    return TakeMatching<KneeTorque>(*torques_,
+                                    [&](const KneeTorque& t) { return t.tick() == tick; });
   }
 
   Bundle bundle_ = FixtureBundle();
@@ -72,11 +75,15 @@ TEST_F(KneeTrackerServiceTest, AMissingCommandIsWaitedForOnceThenTheKneeGoesOnNo
   for (int i = 0; i < kTicks; ++i) {
     const std::optional<KneeTorque> got = Tick(static_cast<std::uint64_t>(i));
     ASSERT_TRUE(got) << "no torque for tick " << i;
-    const online::KneeTorqueData want = nominal.Torque(knee_wire::FromWire(State(static_cast<std::uint64_t>(i))));
+    const online::KneeTorqueData want =
+        nominal.Torque(knee_wire::FromWire(State(static_cast<std::uint64_t>(i))));
     EXPECT_EQ(want.source, online::TorqueSource::kNominalNoCommand);
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(got->torque_nm()), std::bit_cast<std::uint64_t>(want.torque_nm)) << i;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got->torque_nm()),
+              std::bit_cast<std::uint64_t>(want.torque_nm))
+        << i;
   }
-  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // One wait, one error: waiting on every tick would take kTicks × 0.3 s = 3 s and count 10.
   EXPECT_EQ(health_->last().errors(), 1u) << health_->last().message().to_string();
   EXPECT_NE(health_->last().message().to_string().find("request 77"), std::string::npos);

@@ -1,8 +1,8 @@
 // PlannerWorkerService in process over DDS (loopback UDP, a test-unique domain): it answers
 // every request of the fixtures with WorkerCore's decision, bit for bit; malformed requests
 // come back PLAN_BAD_INPUT naming the field, counted on Health, and the worker keeps serving.
-#include "wire_status.h"
 #include "planner_worker_service.h"
+#include "wire_status.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -41,14 +41,17 @@ using testing::services::TakeMatching;
 constexpr int kWorker = 4;
 constexpr int kN = 10;
 
-bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 class PlannerWorkerServiceTest : public testing::services::OneServiceTest {
  protected:
   void SetUp() override {
     ASSERT_NO_FATAL_FAILURE(StartHealth("planner_worker", "worker_4"));
-    auto service = PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
-                                                {kWorker, kN, {}, {}, messaging_only_});
+    auto service =
+        PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
+                                     {kWorker, kN, {}, {}, messaging_only_});
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
     service_->SetReady();
@@ -69,7 +72,8 @@ class PlannerWorkerServiceTest : public testing::services::OneServiceTest {
   // Writes `request` and waits for its result.
   std::optional<PlanResult> RoundTrip(const PlanRequest& request) {
     EXPECT_TRUE(requests_->Write(request));
-    return TakeMatching<PlanResult>(*results_, [&](const PlanResult& r) { return r.request_id() == request.request_id(); });
+    return TakeMatching<PlanResult>(
+        *results_, [&](const PlanResult& r) { return r.request_id() == request.request_id(); });
   }
 
   bool messaging_only_ = false;  // set by a derived fixture before SetUp
@@ -81,15 +85,18 @@ class PlannerWorkerServiceTest : public testing::services::OneServiceTest {
 
 TEST_F(PlannerWorkerServiceTest, AnswersEveryFixtureRequestWithWorkerCoresDecision) {
   EXPECT_EQ(health_->last().state(), HEALTH_OK);
-  const online::WorkerCore reference(testing::FixtureContext(), kWorker, reach::UniformSubinterval(kWorker, kN));
+  const online::WorkerCore reference(testing::FixtureContext(), kWorker,
+                                     reach::UniformSubinterval(kWorker, kN));
   std::vector<double> round_trip_us;
   int feasible = 0, compared = 0;
   for (int s = 0; s < testing::FixtureContext().step_lengths(); ++s) {
     for (int ih = 0; ih < kN; ++ih) {
-      const PlanRequest request = FixtureRequest(1000 + static_cast<std::uint64_t>(10 * s + ih), 7, s, ih);
+      const PlanRequest request =
+          FixtureRequest(1000 + static_cast<std::uint64_t>(10 * s + ih), 7, s, ih);
       const auto t0 = std::chrono::steady_clock::now();
       const std::optional<PlanResult> got = RoundTrip(request);
-      round_trip_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      round_trip_us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       ASSERT_TRUE(got) << "no result for s" << s << " ih" << ih;
       const online::PlanResultData want = reference.Handle(planner_worker::FromWire(request));
       const std::string where = "s" + std::to_string(s) + " ih" + std::to_string(ih);
@@ -107,7 +114,8 @@ TEST_F(PlannerWorkerServiceTest, AnswersEveryFixtureRequestWithWorkerCoresDecisi
         EXPECT_TRUE(SameBits(got->feasible()[i].lo(), want.feasible_set[i].first)) << where;
         EXPECT_TRUE(SameBits(got->feasible()[i].hi(), want.feasible_set[i].second)) << where;
       }
-      EXPECT_GE(got->total_us(), got->reach_us() + got->constraint_us() + got->solve_us() - 1e-6) << where;
+      EXPECT_GE(got->total_us(), got->reach_us() + got->constraint_us() + got->solve_us() - 1e-6)
+          << where;
       feasible += got->status() == PLAN_FEASIBLE;
       ++compared;
     }
@@ -134,11 +142,19 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
       {"q0[4]", [](PlanRequest& r) { r.q0_rad()[4] = std::numeric_limits<double>::infinity(); }},
       {"kh_lo", [&](PlanRequest& r) { r.kh_lo(nan); }},
       {"kh_hi", [](PlanRequest& r) { r.kh_hi(1.5); }},
-      {"kh_lo > kh_hi", [](PlanRequest& r) { r.kh_lo(0.6); r.kh_hi(0.4); }},
+      {"kh_lo > kh_hi",
+       [](PlanRequest& r) {
+         r.kh_lo(0.6);
+         r.kh_hi(0.4);
+       }},
       {"step_length_index", [](PlanRequest& r) { r.step_length_index(10); }},
       {"step_length_index", [](PlanRequest& r) { r.step_length_index(-1); }},
       {"deadline_s", [](PlanRequest& r) { r.deadline_s(0.0); }},
-      {"preferred_kp", [&](PlanRequest& r) { r.cost(COST_PREFERRED); r.preferred_kp(nan); }},
+      {"preferred_kp",
+       [&](PlanRequest& r) {
+         r.cost(COST_PREFERRED);
+         r.preferred_kp(nan);
+       }},
       {"cost_kind", [](PlanRequest& r) { r.cost(static_cast<CostKind>(7)); }},
       {"solver", [](PlanRequest& r) { r.solver(static_cast<SolverKind>(9)); }},
   };
@@ -149,12 +165,14 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
     const std::optional<PlanResult> got = RoundTrip(request);
     ASSERT_TRUE(got) << c.field;
     EXPECT_EQ(got->status(), PLAN_BAD_INPUT) << c.field;
-    EXPECT_TRUE(got->detail().to_string().starts_with(c.field)) << c.field << ": " << got->detail().to_string();
+    EXPECT_TRUE(got->detail().to_string().starts_with(c.field))
+        << c.field << ": " << got->detail().to_string();
     EXPECT_EQ(got->worker_id(), static_cast<std::uint32_t>(kWorker));
   }
   // Each one counted on Health, with the field in the message; the state stays OK.
   EXPECT_EQ(health_->last().errors(), cases.size());
-  EXPECT_NE(health_->last().message().to_string().find("solver"), std::string::npos) << health_->last().message().to_string();
+  EXPECT_NE(health_->last().message().to_string().find("solver"), std::string::npos)
+      << health_->last().message().to_string();
   EXPECT_EQ(health_->last().state(), HEALTH_OK);
   // And the worker still serves.
   const std::optional<PlanResult> good = RoundTrip(FixtureRequest(++id, 3, 2, 5));
@@ -173,7 +191,8 @@ class PlannerWorkerMessagingOnlyTest : public PlannerWorkerServiceTest {
 };
 
 TEST_F(PlannerWorkerMessagingOnlyTest, AnswersEveryRequestDeadlineWithoutPlanning) {
-  const online::WorkerCore reference(testing::FixtureContext(), kWorker, reach::UniformSubinterval(kWorker, kN));
+  const online::WorkerCore reference(testing::FixtureContext(), kWorker,
+                                     reach::UniformSubinterval(kWorker, kN));
   int would_be_feasible = 0;
   for (int ih = 0; ih < kN; ++ih) {
     const PlanRequest request = FixtureRequest(2000 + static_cast<std::uint64_t>(ih), 9, 3, ih);
@@ -184,7 +203,8 @@ TEST_F(PlannerWorkerMessagingOnlyTest, AnswersEveryRequestDeadlineWithoutPlannin
     EXPECT_EQ(got->worker_id(), static_cast<std::uint32_t>(kWorker));
     EXPECT_TRUE(got->feasible().empty());
     EXPECT_EQ(got->reach_us(), 0.0);
-    EXPECT_NE(got->detail().to_string().find("--messaging-only"), std::string::npos) << got->detail().to_string();
+    EXPECT_NE(got->detail().to_string().find("--messaging-only"), std::string::npos)
+        << got->detail().to_string();
   }
   poll_.reset();
   EXPECT_GT(would_be_feasible, 0) << "pick fixture requests of which some are feasible";
@@ -196,9 +216,11 @@ TEST(PlannerWorkerServiceCreateTest, RefusesAWorkerIdOutsideTheSubintervals) {
   const transport::ParticipantFactory factory = dds::LoadProfiles();
   const transport::Participant p = dds::MakeParticipant(factory);
   for (const auto& [id, n] : {std::pair{10, 10}, std::pair{-1, 10}, std::pair{0, 0}}) {
-    auto service = PlannerWorkerService::Create(testing::FixtureContext(), p, nullptr, {id, n, {}, {}});
+    auto service =
+        PlannerWorkerService::Create(testing::FixtureContext(), p, nullptr, {id, n, {}, {}});
     ASSERT_FALSE(service) << id << "/" << n;
-    EXPECT_NE(service.error().message.find(n < 1 ? "--subintervals" : "--worker-id"), std::string::npos)
+    EXPECT_NE(service.error().message.find(n < 1 ? "--subintervals" : "--worker-id"),
+              std::string::npos)
         << service.error().message;
   }
 }
@@ -222,7 +244,8 @@ TEST(PlannerWorkerServiceWireTest, LongFeasibleSetsAndDetailsFitTheIdlBounds) {
 // every fit's gait index to exist; the worker does not use the gaits).
 std::filesystem::path FixtureBundle() {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("triprtd_worker_bundle_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("triprtd_worker_bundle_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path fixtures = testing::FixtureDir();
@@ -236,7 +259,8 @@ std::filesystem::path FixtureBundle() {
   bundle::Manifest m;
   m.config_hash = bundle::Sha256Hex("planner worker service test");
   EXPECT_TRUE(bundle::AddFile(dir, stumble::kFitFileName, stumble::kFitFileFormatVersion, &m));
-  EXPECT_TRUE(bundle::AddFile(dir, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion, &m));
+  EXPECT_TRUE(bundle::AddFile(dir, targetset::kTargetSetFileName,
+                              targetset::kTargetSetFileFormatVersion, &m));
   EXPECT_TRUE(bundle::AddFile(dir, gait::kGaitFileName, gait::kGaitFileFormatVersion, &m));
   EXPECT_TRUE(bundle::WriteManifest(dir, m));
   return dir;
@@ -263,9 +287,9 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
     // Only async-signal-safe calls between fork and exec.
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0 || dup2(fd, STDERR_FILENO) < 0) _exit(127);
-    execl(TRIPRTD_PLANNER_WORKER_BINARY, TRIPRTD_PLANNER_WORKER_BINARY, "--worker-id", "2", "--subintervals", "10",
-          "--bundle", bundle_dir.c_str(), "--config", config.c_str(), "--domain", domain.c_str(), "--profiles",
-          profiles.c_str(), static_cast<char*>(nullptr));
+    execl(TRIPRTD_PLANNER_WORKER_BINARY, TRIPRTD_PLANNER_WORKER_BINARY, "--worker-id", "2",
+          "--subintervals", "10", "--bundle", bundle_dir.c_str(), "--config", config.c_str(),
+          "--domain", domain.c_str(), "--profiles", profiles.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   // Whatever fails below, the child does not outlive the test.
@@ -281,10 +305,12 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
   } reaper{pid, &reaped};
   constexpr auto kStartTimeout = std::chrono::seconds(20);
   const auto until = std::chrono::steady_clock::now() + kStartTimeout;
-  while (dds::Slurp(log).find("serving") == std::string::npos && std::chrono::steady_clock::now() < until) {
+  while (dds::Slurp(log).find("serving") == std::string::npos &&
+         std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_NE(dds::Slurp(log).find("serving K_p [0.200000, 0.300000] as worker 2"), std::string::npos) << dds::Slurp(log);
+  ASSERT_NE(dds::Slurp(log).find("serving K_p [0.200000, 0.300000] as worker 2"), std::string::npos)
+      << dds::Slurp(log);
   {
     const transport::ParticipantFactory factory = dds::LoadProfiles();
     const transport::Participant driver = dds::MakeParticipant(factory);
@@ -299,14 +325,16 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
     std::optional<PlanResult> got;
     for (int attempt = 0; attempt < 10 && !got; ++attempt) {
       ASSERT_TRUE(requests->Write(request));
-      got = TakeMatching<PlanResult>(*results, [](const PlanResult& r) { return r.request_id() == 77; },
-                                     std::chrono::seconds(1));
+      got = TakeMatching<PlanResult>(
+          *results, [](const PlanResult& r) { return r.request_id() == 77; },
+          std::chrono::seconds(1));
     }
     ASSERT_TRUE(got) << dds::Slurp(log);
     EXPECT_EQ(got->worker_id(), 2u);
     EXPECT_EQ(got->kp_lo(), 0.2);
     const online::WorkerCore reference(*loaded->planning, 2, reach::UniformSubinterval(2, 10));
-    EXPECT_EQ(got->status(), PlanStatusToWire(reference.Handle(planner_worker::FromWire(request)).status));
+    EXPECT_EQ(got->status(),
+              PlanStatusToWire(reference.Handle(planner_worker::FromWire(request)).status));
   }
   ASSERT_EQ(kill(pid, SIGTERM), 0);
   int status = 0;

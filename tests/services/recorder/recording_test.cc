@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path ScratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("triprtd_recording_" + std::to_string(getpid()) + "_" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("triprtd_recording_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -31,7 +32,8 @@ std::vector<std::uint8_t> Payload(int i, std::size_t size = 24) {
   std::vector<std::uint8_t> p(size);
   p[0] = 0;
   p[1] = 1;  // CDR little endian
-  for (std::size_t k = 4; k < size; ++k) p[k] = static_cast<std::uint8_t>(i * 31 + static_cast<int>(k));
+  for (std::size_t k = 4; k < size; ++k)
+    p[k] = static_cast<std::uint8_t>(i * 31 + static_cast<int>(k));
   return p;
 }
 
@@ -50,18 +52,19 @@ ReadBack Read(const fs::path& file) {
   auto info = reader->ReadInfo();
   EXPECT_TRUE(info) << info.error().message;
   if (info) out.info = *info;
-  auto ok = reader->ForEachMessage([&](const mcap::Channel& c, const mcap::Schema* s, const mcap::Message& m) {
-    EXPECT_NE(s, nullptr);
-    if (s != nullptr) {
-      EXPECT_EQ(s->encoding, "omgidl");
-      EXPECT_EQ(s->data, idl::SchemaText(s->name)) << "schema text of " << s->name;
-    }
-    EXPECT_EQ(c.message_encoding, "cdr");
-    out.topics.push_back(c.topic);
-    out.payloads.push_back(m.data);
-    out.log_times.push_back(m.log_time_ns);
-    return true;
-  });
+  auto ok = reader->ForEachMessage(
+      [&](const mcap::Channel& c, const mcap::Schema* s, const mcap::Message& m) {
+        EXPECT_NE(s, nullptr);
+        if (s != nullptr) {
+          EXPECT_EQ(s->encoding, "omgidl");
+          EXPECT_EQ(s->data, idl::SchemaText(s->name)) << "schema text of " << s->name;
+        }
+        EXPECT_EQ(c.message_encoding, "cdr");
+        out.topics.push_back(c.topic);
+        out.payloads.push_back(m.data);
+        out.log_times.push_back(m.log_time_ns);
+        return true;
+      });
   EXPECT_TRUE(ok) << ok.error().message;
   return out;
 }
@@ -94,7 +97,8 @@ TEST(RecordingTest, OneFileHoldsEveryMessageWithSchemasChannelsAndMetadata) {
   EXPECT_EQ(back.info.metadata[0].name, "triprtd");
   EXPECT_EQ(back.info.metadata[0].entries.at("bundle_id"), "abc");
   ASSERT_EQ(back.info.channels.size(), 2u);
-  for (const auto& c : back.info.channels) EXPECT_EQ(c.metadata.at("dds_type"), "triprtd::" + c.topic);
+  for (const auto& c : back.info.channels)
+    EXPECT_EQ(c.metadata.at("dds_type"), "triprtd::" + c.topic);
   fs::remove_all(dir);
 }
 
@@ -109,7 +113,8 @@ TEST(RecordingTest, SplitsBySizeIntoSelfContainedFiles) {
   auto rec = Recording::Open(o);
   ASSERT_TRUE(rec);
   const int n = 2000;
-  for (int i = 0; i < n; ++i) ASSERT_TRUE(rec->Write(i % 2 ? kHealth : kTorque, Payload(i, 64), 1000 + i, 0));
+  for (int i = 0; i < n; ++i)
+    ASSERT_TRUE(rec->Write(i % 2 ? kHealth : kTorque, Payload(i, 64), 1000 + i, 0));
   ASSERT_TRUE(rec->Close());
   ASSERT_GT(rec->files().size(), 3u);
   std::vector<std::vector<std::uint8_t>> all;
@@ -155,7 +160,8 @@ TEST(RecordingTest, CreatesTheDirectoryOrNamesWhyNot) {
   o.out = dir / "a" / "b" / "run.mcap" / "x" / "run.mcap";
   auto refused = Recording::Open(o);
   ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find("cannot create the directory"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("cannot create the directory"), std::string::npos)
+      << refused.error().message;
   fs::remove_all(dir);
 }
 
@@ -165,7 +171,8 @@ TEST(RecordingTest, UnknownTypeIsAContractViolation) {
   o.out = dir / "run.mcap";
   auto rec = Recording::Open(o);
   ASSERT_TRUE(rec);
-  EXPECT_THROW((void)rec->Write({"X", "triprtd::NoSuchType", "q"}, Payload(0), 1, 1), std::invalid_argument);
+  EXPECT_THROW((void)rec->Write({"X", "triprtd::NoSuchType", "q"}, Payload(0), 1, 1),
+               std::invalid_argument);
   fs::remove_all(dir);
 }
 

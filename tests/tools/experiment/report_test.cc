@@ -23,7 +23,8 @@ TEST(ExperimentReportTest, JsonCountsEveryTrialByCauseAndOnlyPlannedFallsAsUnsou
   EXPECT_EQ(j["trial_causes"]["transport"], 1);
   int sum = 0;
   for (const auto& [cause, n] : j["trial_causes"].items()) sum += n.get<int>();
-  EXPECT_EQ(sum, j["trials"].get<int>() + j["audit_trials"].get<int>()) << "the causes add up to the trials";
+  EXPECT_EQ(sum, j["trials"].get<int>() + j["audit_trials"].get<int>())
+      << "the causes add up to the trials";
   EXPECT_EQ(j["unsound_plans"], 1) << "the transport trial's plan is not unsound";
   EXPECT_EQ(j["feasible_k_h"], 2);
   EXPECT_EQ(j["per_k_h"][1]["trials"][0]["cause"], "transport");
@@ -34,8 +35,9 @@ TEST(ExperimentReportTest, MarkdownListsEveryFailedTrialWithItsCause) {
   const std::string md = ReportMarkdown(Synthetic(), settings);
   EXPECT_NE(md.find("| 2 / 1 / 1 / 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("**unsound plans**"), std::string::npos);
-  for (const char* cause : {"fell_planned: fell_planned for the test", "transport: transport for the test",
-                            "fell_nominal_or_fallback: fell_nominal_or_fallback for the test"}) {
+  for (const char* cause :
+       {"fell_planned: fell_planned for the test", "transport: transport for the test",
+        "fell_nominal_or_fallback: fell_nominal_or_fallback for the test"}) {
     EXPECT_NE(md.find(cause), std::string::npos) << cause << "\n" << md;
   }
 }

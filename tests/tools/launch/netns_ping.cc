@@ -59,7 +59,8 @@ int Run(const Options& o) {
   auto factory = transport::ParticipantFactory::Load(files);
   if (!factory) return std::fprintf(stderr, "netns_ping: %s\n", factory.error().message.c_str()), 2;
   auto participant = factory->Create(o.profile, o.domain);
-  if (!participant) return std::fprintf(stderr, "netns_ping: %s\n", participant.error().message.c_str()), 2;
+  if (!participant)
+    return std::fprintf(stderr, "netns_ping: %s\n", participant.error().message.c_str()), 2;
   const auto timeout = std::chrono::milliseconds(o.timeout_ms);  // match or first sample
   if (o.role == "writer") {
     auto writer = transport::Writer<KneeTorque>::Create(*participant);
@@ -69,7 +70,8 @@ int Run(const Options& o) {
     while (!writer->WaitForMatched(1, std::chrono::milliseconds(100))) {
       if (stop != nullptr && stop->stop_requested()) return 0;
       if (Clock::now() >= end) {
-        std::fprintf(stderr, "netns_ping %s: no reader matched within %d ms\n", o.instance.c_str(), o.timeout_ms);
+        std::fprintf(stderr, "netns_ping %s: no reader matched within %d ms\n", o.instance.c_str(),
+                     o.timeout_ms);
         return 1;
       }
     }
@@ -82,7 +84,8 @@ int Run(const Options& o) {
       if (!writer->Write(sample)) std::fprintf(stderr, "netns_ping: write failed\n");
     };
     write();
-    std::printf("netns_ping %s: sent tick=42 (pid %d)\n", o.instance.c_str(), static_cast<int>(getpid()));
+    std::printf("netns_ping %s: sent tick=42 (pid %d)\n", o.instance.c_str(),
+                static_cast<int>(getpid()));
     std::fflush(stdout);
     Hold(o, stop.get(), write);
     return 0;
@@ -98,7 +101,8 @@ int Run(const Options& o) {
       std::printf("netns_ping %s: received tick=%llu (pid %d)\n", o.instance.c_str(),
                   static_cast<unsigned long long>(s.tick()), static_cast<int>(getpid()));
       for (const transport::PeerInfo& peer : participant->peers()) {
-        for (const std::string& locator : peer.metatraffic_unicast) std::printf("  peer locator %s\n", locator.c_str());
+        for (const std::string& locator : peer.metatraffic_unicast)
+          std::printf("  peer locator %s\n", locator.c_str());
       }
       std::fflush(stdout);
       Hold(o, stop.get(), [] {});
@@ -118,12 +122,15 @@ int main(int argc, char** argv) {
   app.add_option("--profiles", o.profiles, "Fast DDS XML profiles file");
   app.add_option("--extra-profiles", o.extra_profiles, "More XML files, loaded after --profiles");
   app.add_option("--profile", o.profile, "Participant profile")->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0u, transport::kMaxDomainId));
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0u, transport::kMaxDomainId));
   app.add_option("--bundle", o.bundle, "Ignored (the services' common flag)");
   app.add_option("--config", o.config, "Ignored (the services' common flag)");
   app.add_option("--instance", o.instance, "Name in the output");
-  app.add_option("--timeout-ms", o.timeout_ms, "Wait for a match / a sample [ms]")->capture_default_str();
-  app.add_option("--hold-ms", o.hold_ms, "Stay alive afterwards [ms]; < 0: until a signal")->capture_default_str();
+  app.add_option("--timeout-ms", o.timeout_ms, "Wait for a match / a sample [ms]")
+      ->capture_default_str();
+  app.add_option("--hold-ms", o.hold_ms, "Stay alive afterwards [ms]; < 0: until a signal")
+      ->capture_default_str();
   app.add_flag("--ignore-sigterm", o.ignore_sigterm, "Ignore SIGTERM (only SIGKILL ends it)");
   CLI11_PARSE(app, argc, argv);
   return Run(o);

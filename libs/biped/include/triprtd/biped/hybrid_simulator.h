@@ -78,13 +78,13 @@ const char* ToString(FallReason reason);
 
 /// Limits that define a fall.
 struct FallCriteria {
-  double min_hip_height = 0.45;        ///< [m]
-  double max_torso_angle = 1.2;        ///< |q_h1| limit [rad]
-  double phase_rate_min = 0.0;         ///< fall if θ̇ ≤ this after guard_min_step_time [rad/s]
-  double scuff_depth = 1e-4;           ///< swing-foot penetration counted as a scuff [m]
-  double nominal_step_time = 1.0;      ///< [s]
-  double max_step_time_factor = 3.0;   ///< step time limit = factor × nominal
-  bool check_stance_contact = true;    ///< single-support GRF unilateral and in the friction cone
+  double min_hip_height = 0.45;       ///< [m]
+  double max_torso_angle = 1.2;       ///< |q_h1| limit [rad]
+  double phase_rate_min = 0.0;        ///< fall if θ̇ ≤ this after guard_min_step_time [rad/s]
+  double scuff_depth = 1e-4;          ///< swing-foot penetration counted as a scuff [m]
+  double nominal_step_time = 1.0;     ///< [s]
+  double max_step_time_factor = 3.0;  ///< step time limit = factor × nominal
+  bool check_stance_contact = true;   ///< single-support GRF unilateral and in the friction cone
   /// Fraction of μ the stance foot may use before it counts as slipping, (0, 1]: < 1 asks for
   /// a friction margin (a recovery that slips at 0.99 μ is not a robust recovery).
   double friction_utilisation = 1.0;
@@ -95,19 +95,19 @@ struct FallCriteria {
 };
 
 struct SimulatorConfig {
-  int max_steps = 10;              ///< stop after this many impacts
-  double max_time = 20.0;          ///< [s]
+  int max_steps = 10;      ///< stop after this many impacts
+  double max_time = 20.0;  ///< [s]
   /// Integrator tolerances. At 1e-7 the heel-strike state of a controlled step differs from a
   /// 1e-13 reference by ~4e-8 (tested), far below the 1e-4 gait checks, at ~70 % of the cost
   /// of 1e-8; stages that differentiate the step map numerically should tighten them.
-  double rel_tol = 1e-7;           ///< integrator relative tolerance
-  double abs_tol = 1e-7;           ///< integrator absolute tolerance
-  double initial_dt = 1e-3;        ///< [s]
-  double max_dt = 1e-2;            ///< bounds the guard bracket width [s]
-  double min_dt = 1e-12;           ///< smaller steps mean the integrator failed [s]
-  double guard_tolerance = 1e-10;  ///< |swing-foot height| at the located event [m]
+  double rel_tol = 1e-7;              ///< integrator relative tolerance
+  double abs_tol = 1e-7;              ///< integrator absolute tolerance
+  double initial_dt = 1e-3;           ///< [s]
+  double max_dt = 1e-2;               ///< bounds the guard bracket width [s]
+  double min_dt = 1e-12;              ///< smaller steps mean the integrator failed [s]
+  double guard_tolerance = 1e-10;     ///< |swing-foot height| at the located event [m]
   double guard_min_step_time = 0.05;  ///< guard masked this long after each impact [s]
-  double sample_interval = 0.0;    ///< > 0: record samples at this interval [s]
+  double sample_interval = 0.0;       ///< > 0: record samples at this interval [s]
   FallCriteria fall;
 
   /// Throws ContractViolation naming the bad field.
@@ -134,18 +134,18 @@ struct Event {
 struct StepRecord {
   int index = 0;
   bool prosthesis_in_stance = true;
-  double start_time = 0;       ///< [s]
-  double end_time = 0;         ///< heel strike (or abort) time [s]
+  double start_time = 0;  ///< [s]
+  double end_time = 0;    ///< heel strike (or abort) time [s]
   double duration() const { return end_time - start_time; }
-  BipedState start_state;      ///< post-impact state that began the step
-  BipedState pre_impact;       ///< state at heel strike
-  BipedState post_impact;      ///< relabelled post-impact state
-  double guard_residual = 0;   ///< swing-foot height at the located event [m]
-  double step_length = 0;      ///< swing-foot x relative to the stance foot at impact [m]
-  Vec2 impulse = Vec2::Zero(); ///< impact impulse on the new stance foot [N·s]
+  BipedState start_state;       ///< post-impact state that began the step
+  BipedState pre_impact;        ///< state at heel strike
+  BipedState post_impact;       ///< relabelled post-impact state
+  double guard_residual = 0;    ///< swing-foot height at the located event [m]
+  double step_length = 0;       ///< swing-foot x relative to the stance foot at impact [m]
+  Vec2 impulse = Vec2::Zero();  ///< impact impulse on the new stance foot [N·s]
   bool impact_admissible = false;
-  double min_normal_force = 0; ///< smallest stance GRF normal seen at accepted steps [N]
-  double max_abs_torque = 0;   ///< [N·m]
+  double min_normal_force = 0;  ///< smallest stance GRF normal seen at accepted steps [N]
+  double max_abs_torque = 0;    ///< [N·m]
 };
 
 /// A dense-output sample of the trajectory.
@@ -163,20 +163,20 @@ struct ObstacleRecord {
   bool placed = false;
   int step_index = 0;
   ObstacleFace face;
-  int impacts = 0;                ///< the catch, plus one per second catch below the top
-  double first_impact_time = 0;   ///< [s]
-  double impulse_x = 0;           ///< Λ of the first impact [N·s], ≤ 0
+  int impacts = 0;                     ///< the catch, plus one per second catch below the top
+  double first_impact_time = 0;        ///< [s]
+  double impulse_x = 0;                ///< Λ of the first impact [N·s], ≤ 0
   Vec2 stance_impulse = Vec2::Zero();  ///< the stance foot's share of it (t, n) [N·s]
-  double contact_time = 0;        ///< time the toe spent against the face [s]
+  double contact_time = 0;             ///< time the toe spent against the face [s]
   /// Over the accepted integrator points in contact:
-  double max_drift = 0;           ///< max |x_toe − face.x| [m]
+  double max_drift = 0;                                           ///< max |x_toe − face.x| [m]
   double max_force_x = -std::numeric_limits<double>::infinity();  ///< largest λx [N] (≤ 0)
   double min_force_x = std::numeric_limits<double>::infinity();   ///< strongest push [N]
   double min_stance_normal = std::numeric_limits<double>::infinity();   ///< [N]
   double max_stance_normal = -std::numeric_limits<double>::infinity();  ///< [N]
-  double max_friction_ratio = 0;  ///< stance |Ft|/Fn [-]
-  double release_time = std::numeric_limits<double>::quiet_NaN();  ///< last left the face [s]
-  bool cleared = false;           ///< the toe passed above the top edge
+  double max_friction_ratio = 0;                                        ///< stance |Ft|/Fn [-]
+  double release_time = std::numeric_limits<double>::quiet_NaN();       ///< last left the face [s]
+  bool cleared = false;  ///< the toe passed above the top edge
   double cleared_time = std::numeric_limits<double>::quiet_NaN();  ///< when it did [s]
 };
 
@@ -188,7 +188,7 @@ struct SimulationResult {
   std::vector<StepRecord> steps;  ///< completed steps (impacts), plus an aborted one on a fall
   std::vector<Event> events;
   std::vector<Sample> samples;
-  ObstacleRecord obstacle;        ///< the trip obstacle, if a controller placed one
+  ObstacleRecord obstacle;  ///< the trip obstacle, if a controller placed one
   BipedState final_state;
   double final_time = 0;
   double final_stance_foot_x = 0;

@@ -41,10 +41,10 @@ ImpactVelocityT<T> ImpactVelocityMap(const BipedModel& model, const Eigen::Matri
 
 /// Everything the impact produced, before and after relabelling.
 struct ImpactResult {
-  BipedState post;               ///< relabelled post-impact state (new stance leg)
-  Vec7 qe_dot_plus;              ///< extended post-impact velocity, old labels
-  Vec2 impulse;                  ///< F₂ on the new stance foot: (tangential, normal) [N·s]
-  Vec2 old_stance_foot_velocity; ///< after impact [m/s]
+  BipedState post;                ///< relabelled post-impact state (new stance leg)
+  Vec7 qe_dot_plus;               ///< extended post-impact velocity, old labels
+  Vec2 impulse;                   ///< F₂ on the new stance foot: (tangential, normal) [N·s]
+  Vec2 old_stance_foot_velocity;  ///< after impact [m/s]
   bool normal_impulse_positive = false;
   bool within_friction_cone = false;  ///< |F₂,t| ≤ μ F₂,n
   bool old_stance_lifts_off = false;  ///< old stance foot moves upward after impact

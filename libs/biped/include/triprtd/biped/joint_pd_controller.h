@@ -17,11 +17,11 @@ namespace triprtd::biped {
 void ValidatePdGains(const Vec4& kp, const Vec4& kd, double torque_limit, std::string_view owner);
 
 struct JointPdConfig {
-  Vec4 kp = Vec4::Constant(300.0);          ///< [N·m/rad]
-  Vec4 kd = Vec4::Constant(30.0);           ///< [N·m·s/rad]
-  Vec4 reference_offset = Vec4::Zero();     ///< [rad]
-  Vec4 reference_slope = Vec4::Zero();      ///< [rad/rad]
-  double torque_limit = 100.0;              ///< [N·m]
+  Vec4 kp = Vec4::Constant(300.0);       ///< [N·m/rad]
+  Vec4 kd = Vec4::Constant(30.0);        ///< [N·m·s/rad]
+  Vec4 reference_offset = Vec4::Zero();  ///< [rad]
+  Vec4 reference_slope = Vec4::Zero();   ///< [rad/rad]
+  double torque_limit = 100.0;           ///< [N·m]
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };

@@ -76,7 +76,8 @@ class BipedModel {
   /// Every point is Σ_j c_j e(φ_j) with e(φ) = (sin φ, −cos φ) and φ = A q the link angles;
   /// this returns the row c (per link, in the order of Link) — what set-based kinematics
   /// (the reachable sets) compose.
-  Eigen::Matrix<double, 1, kNumLinks> PointCoefficients(Point point, bool prosthesis_in_stance) const {
+  Eigen::Matrix<double, 1, kNumLinks> PointCoefficients(Point point,
+                                                        bool prosthesis_in_stance) const {
     return coefficients(point, prosthesis_in_stance);
   }
   Vec2 Position(Point point, const Vec5& q, bool prosthesis_in_stance) const;

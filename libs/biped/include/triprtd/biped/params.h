@@ -23,8 +23,8 @@ struct LinkParams {
 /// but its own mass, COM and inertia.
 struct BipedParams {
   std::string name = "rabbit";
-  double gravity = 9.81;               ///< [m/s²]
-  double friction_coefficient = 0.6;   ///< Coulomb μ at the feet [-]
+  double gravity = 9.81;              ///< [m/s²]
+  double friction_coefficient = 0.6;  ///< Coulomb μ at the feet [-]
   LinkParams torso{12.0, 0.625, 0.24, 1.33};
   LinkParams femur{6.8, 0.4, 0.11, 0.47};
   LinkParams tibia{3.2, 0.4, 0.24, 0.20};

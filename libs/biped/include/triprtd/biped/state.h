@@ -15,9 +15,9 @@
 
 namespace triprtd::biped {
 
-inline constexpr int kNq = 5;  ///< generalized coordinates
-inline constexpr int kNx = 10; ///< state dimension
-inline constexpr int kNu = 4;  ///< actuated joints (all but the torso)
+inline constexpr int kNq = 5;   ///< generalized coordinates
+inline constexpr int kNx = 10;  ///< state dimension
+inline constexpr int kNu = 4;   ///< actuated joints (all but the torso)
 
 using Vec2 = Eigen::Vector2d;
 using Vec4 = Eigen::Matrix<double, 4, 1>;

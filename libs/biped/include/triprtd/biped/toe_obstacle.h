@@ -37,10 +37,10 @@ Vec2 StanceReactionWithToeForce(const BipedModel& model, const Vec5& q, const Ve
 
 /// The plastic impact of the toe on the face.
 struct ToeImpactResult {
-  BipedState post;           ///< the toe's x-velocity is 0 after it
-  double impulse_x = 0;      ///< Λ on the toe [N·s], ≤ 0 (0 when the toe was not moving in)
-  Vec2 stance_impulse = Vec2::Zero();  ///< on the stance foot (tangential, normal) [N·s]
-  bool stance_not_pulled = false;      ///< stance normal impulse ≥ 0
+  BipedState post;       ///< the toe's x-velocity is 0 after it
+  double impulse_x = 0;  ///< Λ on the toe [N·s], ≤ 0 (0 when the toe was not moving in)
+  Vec2 stance_impulse = Vec2::Zero();        ///< on the stance foot (tangential, normal) [N·s]
+  bool stance_not_pulled = false;            ///< stance normal impulse ≥ 0
   bool stance_within_friction_cone = false;  ///< |P_t| ≤ μ P_n
   bool admissible() const { return stance_not_pulled && stance_within_friction_cone; }
 };

@@ -15,7 +15,7 @@ inline constexpr int kManifestFormatVersion = 1;
 inline constexpr const char* kManifestName = "manifest.json";
 
 struct FileEntry {
-  std::string sha256;   ///< lowercase hex
+  std::string sha256;  ///< lowercase hex
   std::uintmax_t bytes = 0;
   int format_version = 0;  ///< of the file's own format
 };

@@ -21,14 +21,14 @@ namespace internal {
 }  // namespace internal
 
 /// Throws ContractViolation with `message` unless `condition` holds.
-#define TRIPRTD_THROW_UNLESS(condition, message)                                        \
-  do {                                                                                  \
-    if (!(condition)) {                                                                 \
-      std::ostringstream triprtd_msg_;                                                  \
-      triprtd_msg_ << message;                                                          \
+#define TRIPRTD_THROW_UNLESS(condition, message)                                            \
+  do {                                                                                      \
+    if (!(condition)) {                                                                     \
+      std::ostringstream triprtd_msg_;                                                      \
+      triprtd_msg_ << message;                                                              \
       ::triprtd::internal::ThrowContractViolation(#condition, triprtd_msg_.str(), __FILE__, \
-                                                  __LINE__);                            \
-    }                                                                                   \
+                                                  __LINE__);                                \
+    }                                                                                       \
   } while (false)
 
 /// Throws unless every entry of `values` is finite; `what` names the quantity and

@@ -11,6 +11,7 @@ namespace triprtd::config {
 
 /// Loads parameter set `set_name` from `file`. Errors name the file, line and key; an unknown
 /// set lists the ones that exist.
-Result<biped::BipedParams> LoadBipedParams(const std::filesystem::path& file, std::string_view set_name);
+Result<biped::BipedParams> LoadBipedParams(const std::filesystem::path& file,
+                                           std::string_view set_name);
 
 }  // namespace triprtd::config

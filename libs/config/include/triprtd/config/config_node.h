@@ -6,8 +6,8 @@
 /// `Result` at the loader's public boundary, so callers see errors as values. yaml-cpp stays
 /// inside this library: nothing that includes this header sees it.
 
-#include <filesystem>
 #include <cstddef>
+#include <filesystem>
 #include <initializer_list>
 #include <memory>
 #include <optional>

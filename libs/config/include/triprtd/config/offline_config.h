@@ -26,12 +26,12 @@ struct StumbleScenario {
   stumble::ToeCatchConfig shortest, longest;
   double friction_utilisation = 0.9;  ///< [-], (0, 1]
   bool strict_contact = true;
-  stumble::FitSettings fits;          ///< how the eq. (9) fits weigh the heel strike
+  stumble::FitSettings fits;  ///< how the eq. (9) fits weigh the heel strike
 };
 
 struct OfflineConfig {
-  std::filesystem::path file;         ///< the config file itself
-  std::string text;                   ///< its content
+  std::filesystem::path file;  ///< the config file itself
+  std::string text;            ///< its content
   /// Each top-level section re-emitted by yaml-cpp (comments and layout dropped): a stage
   /// hashes only the sections it reads, so editing `stumbles:` does not re-solve the gaits.
   std::map<std::string, std::string> section_text;
@@ -40,7 +40,7 @@ struct OfflineConfig {
   std::filesystem::path seed_simulation;
   double step_length_min = 0.30, step_length_max = 0.55;
   int step_length_count = 10;
-  gait::GaitDesign design;            ///< step_length is set per gait
+  gait::GaitDesign design;  ///< step_length is set per gait
   gait::AnalysisSettings analysis;
 
   // ---- stumbles ----

@@ -3,10 +3,10 @@
 /// K̄h subinterval, solve the 10 K̄p subproblems one after another (exact path, and Ipopt for
 /// comparison), take the first feasible answer in K̄p order as k_p* (the paper: "any feasible";
 /// measured: picking the largest heel-strike margin instead gave 16 unsound plans, not 5 — the
-/// margin in X_T says nothing about slipping during the step), and simulate stumbles on the full model for sampled k_h
-/// — the simulated human of the stumble library recovering toward k_h, the prosthetic knee
-/// tracking q̃_p(τ; k_p*) through the phase θ (eq. 8) — against the nominal knee. An audit
-/// simulates more k_h (both ends of K̄h included) for every plan, and an oracle searches a k_p
+/// margin in X_T says nothing about slipping during the step), and simulate stumbles on the full
+/// model for sampled k_h — the simulated human of the stumble library recovering toward k_h, the
+/// prosthetic knee tracking q̃_p(τ; k_p*) through the phase θ (eq. 8) — against the nominal knee. An
+/// audit simulates more k_h (both ends of K̄h included) for every plan, and an oracle searches a k_p
 /// grid for every K̄h to tell how many K̄h some k_p would have saved.
 
 #include <cstdint>
@@ -27,11 +27,11 @@
 namespace triprtd::experiment {
 
 struct ExperimentSettings {
-  int subintervals = 10;        ///< K_h and K_p are split into this many
-  int sampled_k_h = 3;          ///< per feasible K̄h (the paper's count)
-  int audit_k_h = 20;           ///< per feasible K̄h, endpoints included, >= 2
-  int oracle_grid = 21;         ///< k_p values of the oracle per K̄h (0 = no oracle)
-  bool ipopt = true;            ///< also solve every subproblem with Ipopt
+  int subintervals = 10;  ///< K_h and K_p are split into this many
+  int sampled_k_h = 3;    ///< per feasible K̄h (the paper's count)
+  int audit_k_h = 20;     ///< per feasible K̄h, endpoints included, >= 2
+  int oracle_grid = 21;   ///< k_p values of the oracle per K̄h (0 = no oracle)
+  bool ipopt = true;      ///< also solve every subproblem with Ipopt
   planner::IpoptSettings ipopt_settings;
   std::uint64_t seed = 1;
   stumble::StumbleRunSettings trial;  ///< judged at the full μ (friction_utilisation 1)
@@ -60,8 +60,8 @@ struct StepLengthInputs {
 /// nominal or the fallback (no recovery plan applied); kTransport: the plan reached the knee
 /// late or not at all, or the lockstep failed (a deployment's cause; never in process).
 enum class TrialCause { kRecovered, kFellPlanned, kFellNominal, kTransport };
-inline constexpr TrialCause kTrialCauses[] = {TrialCause::kRecovered, TrialCause::kFellPlanned, TrialCause::kFellNominal,
-                                              TrialCause::kTransport};
+inline constexpr TrialCause kTrialCauses[] = {TrialCause::kRecovered, TrialCause::kFellPlanned,
+                                              TrialCause::kFellNominal, TrialCause::kTransport};
 /// "recovered", "fell_planned", "fell_nominal_or_fallback", "transport" (the reports' keys).
 std::string_view ToString(TrialCause cause);
 
@@ -74,11 +74,11 @@ struct TrialRun {
 
 struct Trial {
   double k_h = 0;
-  bool audit = false;            ///< an audit sample (else one of the sampled k_h)
+  bool audit = false;  ///< an audit sample (else one of the sampled k_h)
   bool trip_rtd_recovered = false;
   TrialCause cause = TrialCause::kFellPlanned;  ///< of the TRIP-RTD run
-  bool nominal_recovered = false;  ///< only simulated for the sampled k_h
-  std::string failure;           ///< of the TRIP-RTD run, if it did not recover
+  bool nominal_recovered = false;               ///< only simulated for the sampled k_h
+  std::string failure;                          ///< of the TRIP-RTD run, if it did not recover
 };
 
 struct KhResult {
@@ -86,16 +86,16 @@ struct KhResult {
   double step_length = 0;
   reach::Subinterval k_h;
   bool feasible = false;
-  int k_p_index = -1;            ///< the subproblem whose answer was used
+  int k_p_index = -1;  ///< the subproblem whose answer was used
   double k_p = 0, margin = 0;
   std::vector<planner::PlanStatus> exact_status, ipopt_status;  ///< per K̄p
   std::vector<double> exact_us, ipopt_us;                       ///< per K̄p: reach + X_C + solve
   double exact_total_us = 0, ipopt_total_us = 0;                ///< the 10 in sequence
-  int ipopt_outside_exact = 0;   ///< Ipopt answers outside the exact feasible set
-  int ipopt_missed = 0;          ///< Ipopt infeasible where the exact set is not (no deadline)
+  int ipopt_outside_exact = 0;  ///< Ipopt answers outside the exact feasible set
+  int ipopt_missed = 0;         ///< Ipopt infeasible where the exact set is not (no deadline)
   int ipopt_deadlines = 0;
   std::vector<Trial> trials;
-  bool unsound = false;          ///< feasible, and some k_h fell with the planned knee applied on time
+  bool unsound = false;  ///< feasible, and some k_h fell with the planned knee applied on time
   bool oracle_feasible = false;  ///< some grid k_p recovers every sampled k_h
 };
 
@@ -108,12 +108,13 @@ struct ExperimentResult {
 /// The stumble of one TRIP-RTD trial: the library's human recovering toward k_h, the knee
 /// tracking q̃_p(τ; k_p) through θ (tracking::KneeTracker, sampled at in.knee.tick), timed by
 /// k_h_model (the middle of K̄h). `in`'s fit and gait must outlive the returned spec.
-stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model, double k_p);
+stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model,
+                                    double k_p);
 
 /// TripRtdStumble simulated in this process (the knee applied exactly): recovered, or fell
 /// with the planned knee.
-TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
-                        double k_h_model, const stumble::StumbleRunSettings& run);
+TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h,
+                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run);
 
 /// Where the protocol's two online parts run. Empty members mean in this process: the 10
 /// subproblems one after another (exact, and Ipopt beside it if settings.ipopt), and the
@@ -124,7 +125,9 @@ struct ExperimentBackends {
   /// r.step / r.k_h (and the Ipopt fields, if it solves with Ipopt too).
   std::function<void(const StepLengthInputs& in, const biped::Vec5& q0, KhResult* r)> plan;
   /// One TRIP-RTD trial with the plan k_p: how it ended, and why.
-  std::function<TrialRun(const StepLengthInputs& in, int step, double k_h, double k_p, double k_h_model)> trial;
+  std::function<TrialRun(const StepLengthInputs& in, int step, double k_h, double k_p,
+                         double k_h_model)>
+      trial;
   std::string where = "in process";  ///< for the report's title
 };
 
@@ -137,8 +140,8 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
 
 /// The in-process planning of one K̄h (the default ExperimentBackends::plan), exposed so the
 /// deployment's decisions can be compared with it.
-void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in, const biped::Vec5& q0,
-                   const ExperimentSettings& settings, KhResult* r);
+void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in,
+                   const biped::Vec5& q0, const ExperimentSettings& settings, KhResult* r);
 
 /// Timing statistics for the reports (nearest-rank median and p99) [the values' unit].
 struct Stats {
@@ -151,11 +154,11 @@ Stats StatsOf(std::vector<double> values);
 /// it beside the paper's numbers).
 struct ExperimentSummary {
   int k_h = 0, feasible = 0, oracle = 0, certified_and_oracle = 0;
-  int trials = 0, rtd = 0, nominal = 0;   ///< sampled k_h: trials, TRIP-RTD and nominal successes
-  int audits = 0, audit_ok = 0;           ///< audit k_h: trials, successes
-  int unsound = 0;                        ///< feasible K̄h with a fall with the planned knee
+  int trials = 0, rtd = 0, nominal = 0;  ///< sampled k_h: trials, TRIP-RTD and nominal successes
+  int audits = 0, audit_ok = 0;          ///< audit k_h: trials, successes
+  int unsound = 0;                       ///< feasible K̄h with a fall with the planned knee
   int ipopt_outside = 0, ipopt_missed = 0, deadlines = 0;
-  std::map<TrialCause, int> causes;       ///< every TRIP-RTD trial, sampled and audit
+  std::map<TrialCause, int> causes;                ///< every TRIP-RTD trial, sampled and audit
   Stats exact_sub, ipopt_sub, exact_kh, ipopt_kh;  ///< planning time [µs]
   int Count(TrialCause cause) const;
   /// Certified K̄h among the oracle-feasible ones (0 without any).

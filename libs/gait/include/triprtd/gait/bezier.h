@@ -49,7 +49,8 @@ BezierPoint<T, Rows> EvaluateBezier(const Eigen::Matrix<T, Rows, Cols>& alpha, d
   for (int k = 1; k < m; ++k) out.d_ds += (alpha.col(k + 1) - alpha.col(k)) * (m * b1[k]);
   out.d2_ds2 = (alpha.col(2) - 2.0 * alpha.col(1) + alpha.col(0)) * (m * (m - 1) * b2[0]);
   for (int k = 1; k < m - 1; ++k) {
-    out.d2_ds2 += (alpha.col(k + 2) - 2.0 * alpha.col(k + 1) + alpha.col(k)) * (m * (m - 1) * b2[k]);
+    out.d2_ds2 +=
+        (alpha.col(k + 2) - 2.0 * alpha.col(k + 1) + alpha.col(k)) * (m * (m - 1) * b2[k]);
   }
   return out;
 }

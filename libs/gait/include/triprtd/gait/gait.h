@@ -19,24 +19,24 @@ using Alpha = Eigen::Matrix<double, 4, kBezierDegree + 1>;  ///< rows: q_h2, q_h
 
 /// The desired posture and its phase derivatives at one phase value.
 struct GaitReference {
-  double s = 0;                      ///< normalised phase [-]
-  biped::Vec5 q;                     ///< q_d(θ) [rad]
-  biped::Vec5 dq_dtheta;             ///< dq_d/dθ [rad/rad]
-  biped::Vec5 d2q_dtheta2;           ///< d²q_d/dθ² [rad/rad²]
+  double s = 0;             ///< normalised phase [-]
+  biped::Vec5 q;            ///< q_d(θ) [rad]
+  biped::Vec5 dq_dtheta;    ///< dq_d/dθ [rad/rad]
+  biped::Vec5 d2q_dtheta2;  ///< d²q_d/dθ² [rad/rad²]
 };
 
 struct Gait {
-  double step_length = 0;   ///< [m]
+  double step_length = 0;  ///< [m]
   Alpha alpha = Alpha::Zero();
-  double theta_plus = 0;    ///< θ just after impact [rad]
-  double theta_minus = 0;   ///< θ at heel strike [rad]
-  double zeta_minus = 0;    ///< θ̇²/2 at heel strike [rad²/s²]
-  double zeta_plus = 0;     ///< θ̇²/2 just after impact [rad²/s²]
+  double theta_plus = 0;   ///< θ just after impact [rad]
+  double theta_minus = 0;  ///< θ at heel strike [rad]
+  double zeta_minus = 0;   ///< θ̇²/2 at heel strike [rad²/s²]
+  double zeta_plus = 0;    ///< θ̇²/2 just after impact [rad²/s²]
   /// Zero-dynamics Poincaré multiplier dζ⁻_{k+1}/dζ⁻_k (< 1: the orbit is stable on the
   /// constraint surface).
   double zero_dynamics_multiplier = 0;
-  double cost = 0;          ///< ∫‖u‖² dt / step length [N²·m·s]
-  double step_time = 0;     ///< [s]
+  double cost = 0;       ///< ∫‖u‖² dt / step length [N²·m·s]
+  double step_time = 0;  ///< [s]
   /// Nominal torques at the phase grid s_i = i/(n−1), for feedforward [N·m].
   std::vector<biped::Torques> feedforward;
 

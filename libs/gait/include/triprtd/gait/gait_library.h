@@ -21,7 +21,7 @@ Result<GaitGuess> GuessFromSimulatedStep(const biped::SimulationResult& result, 
 struct GaitEntry {
   double step_length = 0;
   bool ok = false;
-  std::string error;          ///< why no gait was found or a check failed (empty if ok)
+  std::string error;  ///< why no gait was found or a check failed (empty if ok)
   SolveReport report;
   Gait gait;
   GaitAnalysis analysis;

@@ -20,12 +20,12 @@ namespace triprtd::gait {
 
 /// What Ipopt reported for one solve.
 struct SolveReport {
-  std::string status;         ///< Ipopt's ApplicationReturnStatus / SolverReturn, as text
+  std::string status;  ///< Ipopt's ApplicationReturnStatus / SolverReturn, as text
   bool converged = false;
   int iterations = 0;
   double max_constraint_violation = 0;  ///< max over rows, in constraint units
-  double cpu_time = 0;        ///< [s]
-  double wall_time = 0;       ///< [s]
+  double cpu_time = 0;                  ///< [s]
+  double wall_time = 0;                 ///< [s]
 };
 
 struct GaitSolution {

@@ -12,8 +12,8 @@ namespace triprtd::gait {
 struct PhaseControllerConfig {
   biped::Vec4 kp = biped::Vec4::Constant(1500.0);  ///< [N·m/rad]
   biped::Vec4 kd = biped::Vec4::Constant(60.0);    ///< [N·m·s/rad]
-  double torque_limit = 100.0;                      ///< [N·m]
-  bool feedforward = true;                          ///< add the gait's nominal torque
+  double torque_limit = 100.0;                     ///< [N·m]
+  bool feedforward = true;                         ///< add the gait's nominal torque
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };

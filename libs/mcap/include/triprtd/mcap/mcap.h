@@ -32,10 +32,10 @@
 namespace triprtd::mcap {
 
 struct Schema {
-  std::uint16_t id = 0;       ///< > 0
-  std::string name;           ///< fully qualified type, "triprtd::SensorState"
-  std::string encoding;       ///< "omgidl"
-  std::string data;           ///< the schema text
+  std::uint16_t id = 0;  ///< > 0
+  std::string name;      ///< fully qualified type, "triprtd::SensorState"
+  std::string encoding;  ///< "omgidl"
+  std::string data;      ///< the schema text
   bool operator==(const Schema&) const = default;
 };
 
@@ -77,12 +77,12 @@ struct Statistics {
 };
 
 struct WriterOptions {
-  std::string profile;                     ///< Header.profile ("" = none, as for DDS/CDR)
-  std::string library = "triprtd-mcap";    ///< Header.library
-  std::uint64_t chunk_size = 1u << 20;     ///< close a chunk at this many uncompressed bytes
-  bool compress = true;                    ///< zstd chunks ("zstd"); false writes ""
+  std::string profile;                   ///< Header.profile ("" = none, as for DDS/CDR)
+  std::string library = "triprtd-mcap";  ///< Header.library
+  std::uint64_t chunk_size = 1u << 20;   ///< close a chunk at this many uncompressed bytes
+  bool compress = true;                  ///< zstd chunks ("zstd"); false writes ""
   int zstd_level = 3;
-  bool write_summary = true;               ///< false only for tests of summary-less reading
+  bool write_summary = true;  ///< false only for tests of summary-less reading
 };
 
 class Writer {
@@ -99,7 +99,8 @@ class Writer {
 
   /// Returns the new schema id (1, 2, ...). Adding the same (name, encoding, data) again
   /// returns the existing id.
-  Result<std::uint16_t> AddSchema(const std::string& name, const std::string& encoding, const std::string& data);
+  Result<std::uint16_t> AddSchema(const std::string& name, const std::string& encoding,
+                                  const std::string& data);
   /// Returns the new channel id (0, 1, ...). schema_id must have been returned by AddSchema
   /// (or be 0: a channel without a schema, as the spec allows).
   Result<std::uint16_t> AddChannel(std::uint16_t schema_id, const std::string& topic,

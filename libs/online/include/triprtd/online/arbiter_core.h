@@ -47,25 +47,25 @@ struct Decision {
   std::uint64_t request_id = 0;
   std::uint32_t trial_id = 0;
   Mode mode = kFallback;
-  double kp_star = 0;      ///< valid in kRecovery
-  int kp_index = -1;       ///< K̄p subinterval of kp_star (-1 in kFallback)
-  int worker_id = -1;      ///< whose result was taken (-1 in kFallback)
-  double margin = 0;       ///< of kp_star [m]
-  double cost = 0;         ///< φ(kp_star)
-  int received = 0;        ///< accepted results
-  int feasible = 0;        ///< of them feasible
-  int missing = 0;         ///< subintervals without an accepted result
+  double kp_star = 0;  ///< valid in kRecovery
+  int kp_index = -1;   ///< K̄p subinterval of kp_star (-1 in kFallback)
+  int worker_id = -1;  ///< whose result was taken (-1 in kFallback)
+  double margin = 0;   ///< of kp_star [m]
+  double cost = 0;     ///< φ(kp_star)
+  int received = 0;    ///< accepted results
+  int feasible = 0;    ///< of them feasible
+  int missing = 0;     ///< subintervals without an accepted result
   /// Per K̄p subinterval: the accepted result's status, or nullopt if none was accepted.
   std::vector<std::optional<planner::PlanStatus>> statuses;
-  std::string reason;      ///< fallback: why ("no feasible subproblem", "deadline: 7/10 results",
-                           ///< "no results"); recovery: which result and from how many
-  double elapsed_s = 0;    ///< from Begin to Decide [s]
+  std::string reason;    ///< fallback: why ("no feasible subproblem", "deadline: 7/10 results",
+                         ///< "no results"); recovery: which result and from how many
+  double elapsed_s = 0;  ///< from Begin to Decide [s]
   bool recovery() const { return mode == kRecovery; }
 };
 
 struct ArbiterStats {
   std::uint64_t accepted = 0;
-  std::uint64_t stale = 0;      ///< includes Offer after Decide and repeated Decide calls
+  std::uint64_t stale = 0;  ///< includes Offer after Decide and repeated Decide calls
   std::uint64_t duplicate = 0;
   std::uint64_t late = 0;
   std::uint64_t malformed = 0;

@@ -85,7 +85,8 @@ class KneeTrackerCore {
 
   /// `steps`: per step length index. `envelope`: the actuator's limits at every step length;
   /// default: each step's own. Throws ContractViolation for a step without gait or fit.
-  explicit KneeTrackerCore(std::vector<KneeStep> steps, std::optional<tracking::KneeEnvelope> envelope = std::nullopt);
+  explicit KneeTrackerCore(std::vector<KneeStep> steps,
+                           std::optional<tracking::KneeEnvelope> envelope = std::nullopt);
   /// Stores the command under its request id (the last 256 are kept; a repeat replaces it); an
   /// error says why it was rejected (the request then runs on the nominal knee).
   Result<void> Accept(const KneeCommandData& command);

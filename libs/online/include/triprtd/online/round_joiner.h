@@ -53,9 +53,9 @@ template <typename Event, typename Prediction>
 class RoundJoiner {
  public:
   struct Settings {
-    double pending_timeout_s = 3.0;   ///< an unjoined input is dropped after this [s]
-    std::size_t max_pending = 64;     ///< unjoined rounds kept at most (the oldest goes first)
-    std::size_t answered_kept = 1024; ///< round ids remembered as started or answered
+    double pending_timeout_s = 3.0;    ///< an unjoined input is dropped after this [s]
+    std::size_t max_pending = 64;      ///< unjoined rounds kept at most (the oldest goes first)
+    std::size_t answered_kept = 1024;  ///< round ids remembered as started or answered
   };
   struct Joined {
     Event event;
@@ -69,16 +69,19 @@ class RoundJoiner {
   explicit RoundJoiner(Settings settings) : settings_(settings) {}
 
   /// `malformation`: the codec's verdict on the event's fields ("" if usable).
-  JoinOffer OfferEvent(const Event& e, const std::string& malformation, double now_s, std::vector<JoinNotice>* notices) {
+  JoinOffer OfferEvent(const Event& e, const std::string& malformation, double now_s,
+                       std::vector<JoinNotice>* notices) {
     const std::uint64_t id = e.request_id();
-    if (id != 0 && (Answered(id) || (pending_.contains(id) && pending_.at(id).event))) return Repeat();
+    if (id != 0 && (Answered(id) || (pending_.contains(id) && pending_.at(id).event)))
+      return Repeat();
     if (!malformation.empty()) {
       double kh_model = 0.0;
       if (auto it = pending_.find(id); it != pending_.end()) {
         if (it->second.prediction) kh_model = Mid(*it->second.prediction);
         pending_.erase(it);
       }
-      FallBack(id, e.trial_id(), e.step_length_index(), kh_model, "bad StumbleEvent: " + malformation, notices);
+      FallBack(id, e.trial_id(), e.step_length_index(), kh_model,
+               "bad StumbleEvent: " + malformation, notices);
       return {JoinOffer::kMalformed, malformation};
     }
     PendingFor(id, now_s, notices).event = e;
@@ -90,7 +93,8 @@ class RoundJoiner {
   JoinOffer OfferPrediction(const Prediction& p, std::string malformation, double now_s,
                             std::vector<JoinNotice>* notices) {
     const std::uint64_t id = p.request_id();
-    if (id != 0 && (Answered(id) || (pending_.contains(id) && pending_.at(id).prediction))) return Repeat();
+    if (id != 0 && (Answered(id) || (pending_.contains(id) && pending_.at(id).prediction)))
+      return Repeat();
     const auto it = pending_.find(id);
     const Event* event = it != pending_.end() && it->second.event ? &*it->second.event : nullptr;
     if (malformation.empty() && event != nullptr && event->trial_id() != p.trial_id()) {
@@ -143,7 +147,9 @@ class RoundJoiner {
     answered_.push_back(id);
     if (answered_.size() > settings_.answered_kept) answered_.pop_front();
   }
-  bool Answered(std::uint64_t id) const { return std::find(answered_.begin(), answered_.end(), id) != answered_.end(); }
+  bool Answered(std::uint64_t id) const {
+    return std::find(answered_.begin(), answered_.end(), id) != answered_.end();
+  }
 
   /// Some held event still lacks its prediction (what to wait for next).
   bool NeedsPrediction() const {
@@ -166,18 +172,20 @@ class RoundJoiner {
     ++stats_.repeats;
     return {JoinOffer::kRepeat, {}};
   }
-  void FallBack(std::uint64_t id, std::uint32_t trial, std::int32_t step, double kh_model, std::string reason,
-                std::vector<JoinNotice>* notices) {
+  void FallBack(std::uint64_t id, std::uint32_t trial, std::int32_t step, double kh_model,
+                std::string reason, std::vector<JoinNotice>* notices) {
     notices->push_back({JoinNotice::kFallback, id, trial, step, kh_model, std::move(reason)});
     MarkAnswered(id);
   }
   Pending& PendingFor(std::uint64_t id, double now_s, std::vector<JoinNotice>* notices) {
     if (auto it = pending_.find(id); it != pending_.end()) return it->second;
     if (pending_.size() >= settings_.max_pending) {
-      const auto oldest = std::min_element(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) {
-        return a.second.first_seen_s < b.second.first_seen_s;
-      });
-      Drop(oldest, "before " + std::to_string(settings_.max_pending) + " later rounds were waiting", notices);
+      const auto oldest =
+          std::min_element(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) {
+            return a.second.first_seen_s < b.second.first_seen_s;
+          });
+      Drop(oldest, "before " + std::to_string(settings_.max_pending) + " later rounds were waiting",
+           notices);
     }
     Pending& p = pending_[id];
     p.first_seen_s = now_s;
@@ -192,10 +200,13 @@ class RoundJoiner {
     const Pending p = it->second;
     pending_.erase(it);
     if (p.event) {
-      FallBack(id, p.event->trial_id(), p.event->step_length_index(), 0.0, "no HumanPrediction " + why, notices);
+      FallBack(id, p.event->trial_id(), p.event->step_length_index(), 0.0,
+               "no HumanPrediction " + why, notices);
     } else {
-      notices->push_back({JoinNotice::kUnjoinedPrediction, id, p.prediction ? p.prediction->trial_id() : 0u, -1, 0.0,
-                          "HumanPrediction for request " + std::to_string(id) + " without a StumbleEvent " + why});
+      notices->push_back(
+          {JoinNotice::kUnjoinedPrediction, id, p.prediction ? p.prediction->trial_id() : 0u, -1,
+           0.0,
+           "HumanPrediction for request " + std::to_string(id) + " without a StumbleEvent " + why});
     }
   }
 

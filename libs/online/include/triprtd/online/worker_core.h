@@ -30,9 +30,9 @@ struct PlanRequestData {
   std::uint32_t trial_id = 0;
   biped::Vec5 q0 = biped::Vec5::Zero();  ///< onset configuration [rad]
   int step_length_index = 0;
-  double kh_lo = 0, kh_hi = 1;           ///< predicted K̄h ⊆ [0, 1]
+  double kh_lo = 0, kh_hi = 1;  ///< predicted K̄h ⊆ [0, 1]
   planner::Cost::Kind cost_kind = planner::Cost::Kind::kZero;
-  double preferred_kp = 0;               ///< used by Cost::Kind::kPreferred, in [0, 1]
+  double preferred_kp = 0;  ///< used by Cost::Kind::kPreferred, in [0, 1]
   /// Solve budget [s], > 0: Ipopt's max_cpu_time. The exact path (tens of µs) is not cut
   /// short; the arbiter enforces arrival by its own deadline.
   double deadline_s = 0.075;
@@ -43,11 +43,11 @@ struct PlanRequestData {
 struct PlanResultData {
   std::uint64_t request_id = 0;
   int worker_id = 0;
-  double kp_lo = 0, kp_hi = 0;           ///< this worker's K̄p
+  double kp_lo = 0, kp_hi = 0;  ///< this worker's K̄p
   planner::PlanStatus status = planner::PlanStatus::kBadInput;
-  double kp_star = 0;                    ///< valid when feasible
-  double cost = 0;                       ///< φ(kp_star) when feasible
-  double margin = 0;                     ///< min_i −c_i(kp_star) [m], > 0 when feasible
+  double kp_star = 0;  ///< valid when feasible
+  double cost = 0;     ///< φ(kp_star) when feasible
+  double margin = 0;   ///< min_i −c_i(kp_star) [m], > 0 when feasible
   /// The exact {k_p ∈ K̄p : c(k_p) < 0} as disjoint open intervals (empty when X_C is empty).
   std::vector<std::pair<double, double>> feasible_set;
   double reach_us = 0;       ///< composing X_R [µs]

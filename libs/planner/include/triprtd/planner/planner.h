@@ -71,21 +71,21 @@ struct Cost {
 const char* ToString(Cost::Kind kind);
 
 enum class PlanStatus {
-  kFeasible,           ///< k_p with c(k_p) < 0 found
-  kEmptyConstraintSet, ///< X_C is empty: the buffer alone does not fit in X_T
-  kInfeasible,         ///< X_C is not empty but no k_p ∈ K̄p satisfies c < 0
-  kDeadline,           ///< the solver ran out of time
-  kBadInput,           ///< e.g. a non-positive deadline, an empty target set
+  kFeasible,            ///< k_p with c(k_p) < 0 found
+  kEmptyConstraintSet,  ///< X_C is empty: the buffer alone does not fit in X_T
+  kInfeasible,          ///< X_C is not empty but no k_p ∈ K̄p satisfies c < 0
+  kDeadline,            ///< the solver ran out of time
+  kBadInput,            ///< e.g. a non-positive deadline, an empty target set
 };
 const char* ToString(PlanStatus status);
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kBadInput;
-  double k_p = 0;        ///< valid when feasible
-  double margin = 0;     ///< min_i −c_i(k_p) [m] (> 0 when feasible)
+  double k_p = 0;     ///< valid when feasible
+  double margin = 0;  ///< min_i −c_i(k_p) [m] (> 0 when feasible)
   double cost = 0;
   int iterations = 0;
-  std::string detail;    ///< why, when not feasible
+  std::string detail;  ///< why, when not feasible
   bool feasible() const { return status == PlanStatus::kFeasible; }
 };
 
@@ -109,7 +109,7 @@ class ExactSolver final : public Solver {
 };
 
 struct IpoptSettings {
-  double deadline = 0.075;    ///< max_cpu_time [s] (the paper's 75 ms); must be > 0
+  double deadline = 0.075;          ///< max_cpu_time [s] (the paper's 75 ms); must be > 0
   double constraint_margin = 1e-9;  ///< solves c ≤ −margin so the answer is strictly feasible
   int max_iter = 200;
 };

@@ -47,12 +47,13 @@ struct JointSet {
 };
 
 /// The heel-strike set of one joint on a subinterval, in factor `id`.
-JointSet JointHeelStrikeSet(const stumble::JointVelocityFit& fit, const Subinterval& k, FactorId id);
+JointSet JointHeelStrikeSet(const stumble::JointVelocityFit& fit, const Subinterval& k,
+                            FactorId id);
 
 struct HeelStrikeSet {
-  PolyZonotope xr;        ///< X_R ⊂ R² in (κ_h, κ_p) and independent remainders
-  PolyZonotope poly;      ///< X_R,poly(κ_p): the monomials in κ_p alone (and the centre)
-  Zonotope buffer;        ///< everything else, independent of κ_p
+  PolyZonotope xr;    ///< X_R ⊂ R² in (κ_h, κ_p) and independent remainders
+  PolyZonotope poly;  ///< X_R,poly(κ_p): the monomials in κ_p alone (and the centre)
+  Zonotope buffer;    ///< everything else, independent of κ_p
   Subinterval k_h, k_p;
 
   /// X_R,poly at k_p ∈ K̄p (not κ) and its derivative d/dk_p.

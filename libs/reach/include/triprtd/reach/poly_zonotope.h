@@ -23,11 +23,11 @@ using ExponentMatrix = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic>;
 FactorId NewFactorId();
 
 struct PolyZonotope {
-  Eigen::VectorXd c;            ///< centre, n
-  Eigen::MatrixXd g;            ///< dependent generators, n × h
-  ExponentMatrix e;             ///< exponents, p × h (p = ids.size())
-  std::vector<FactorId> ids;    ///< factor ids of the rows of e, strictly increasing
-  Eigen::MatrixXd gi;           ///< independent generators, n × q
+  Eigen::VectorXd c;          ///< centre, n
+  Eigen::MatrixXd g;          ///< dependent generators, n × h
+  ExponentMatrix e;           ///< exponents, p × h (p = ids.size())
+  std::vector<FactorId> ids;  ///< factor ids of the rows of e, strictly increasing
+  Eigen::MatrixXd gi;         ///< independent generators, n × q
 
   int dim() const { return static_cast<int>(c.size()); }
   int dependent() const { return static_cast<int>(g.cols()); }
@@ -58,7 +58,8 @@ PolyZonotope MinkowskiSum(const PolyZonotope& a, const PolyZonotope& b);
 /// {M x}.
 PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z);
 /// ⊇ {M x | M ∈ [lo, hi], x ∈ z}: mid·z ⊕ rad·|z| (the magnitude bound of z boxed).
-PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, const PolyZonotope& z);
+PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi,
+                         const PolyZonotope& z);
 
 /// A matrix polynomial zonotope: C + Σ_i G_i α^E_i + Σ_j GI_j β_j with matrix coefficients,
 /// stored column-major as a PolyZonotope of dimension rows·cols.

@@ -34,19 +34,19 @@ struct KneeSearchSettings {
 struct RecoveryTrial {
   double k = 0;
   KneeVelocityPlan knee;
-  bool interpolated = true;   ///< from the k = 0/1 interpolation (else searched alone)
-  int robustness = 0;         ///< grid cells to the nearest failing plan, at this k
-  StumbleOutcome outcome;     ///< under the plan (samples of the stumble step kept)
-  StumbleOutcome nominal;     ///< the same stumble, nominal phase-based knee
+  bool interpolated = true;  ///< from the k = 0/1 interpolation (else searched alone)
+  int robustness = 0;        ///< grid cells to the nearest failing plan, at this k
+  StumbleOutcome outcome;    ///< under the plan (samples of the stumble step kept)
+  StumbleOutcome nominal;    ///< the same stumble, nominal phase-based knee
 };
 
 struct StepLengthRecoveries {
   int gait_index = 0;
-  double step_length = 0;        ///< the gait's [m]
+  double step_length = 0;             ///< the gait's [m]
   KneeVelocityPlan plan_k0, plan_k1;  ///< the interpolation endpoints
-  int least_robustness = 0;      ///< over the k_j at the chosen endpoints (0: none worked)
-  int grid_recovering = 0;       ///< grid plans that recovered, summed over the k_j
-  int grid_plans = 0;            ///< grid plans simulated
+  int least_robustness = 0;           ///< over the k_j at the chosen endpoints (0: none worked)
+  int grid_recovering = 0;            ///< grid plans that recovered, summed over the k_j
+  int grid_plans = 0;                 ///< grid plans simulated
   std::vector<RecoveryTrial> trials;
 };
 

@@ -27,8 +27,8 @@ struct AffineInK {
 
 struct StepLengthFit {
   int gait_index = 0;
-  double step_length = 0;                 ///< the gait's [m]
-  biped::BipedState onset_state;          ///< q0 and q̇0 at the catch
+  double step_length = 0;         ///< the gait's [m]
+  biped::BipedState onset_state;  ///< q0 and q̇0 at the catch
   std::array<JointVelocityFit, biped::kNq> joints;
   AffineInK catch_duration, after_duration;  ///< [s] against k_h
   std::vector<int> fit_trials, held_out_trials;

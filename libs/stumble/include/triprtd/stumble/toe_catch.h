@@ -19,10 +19,10 @@
 ///   recovery s ≥ release until heel strike (kObstacle: first the toe is lifted over the
 ///            face — the inverse kinematics of a quintic path from the toe to
 ///            lift_clearance above the top edge, over lift_time_fraction of the step time):
-///            the swing hip and knee move by quintic Hermite paths (continuing their velocities at release, arriving at rest) to
-///            final configuration k — the gait's heel-strike swing leg
-///            rotated about the hip so the step is L·(1 + r(2k − 1)) long (k = 0 narrowest,
-///            1 widest base of support) — and hold it until the body falls onto the foot;
+///            the swing hip and knee move by quintic Hermite paths (continuing their velocities at
+///            release, arriving at rest) to final configuration k — the gait's heel-strike swing
+///            leg rotated about the hip so the step is L·(1 + r(2k − 1)) long (k = 0 narrowest, 1
+///            widest base of support) — and hold it until the body falls onto the foot;
 ///   after    every later step: the nominal phase-based controller on all joints.
 /// During catch and recovery the stance hip keeps the torso on the gait's torso reference
 /// (torso righting), and the prosthetic stance knee tracks a reference whose velocity is one
@@ -42,7 +42,6 @@ namespace triprtd::stumble {
 /// What stops the caught foot (see above).
 enum class CatchModel { kObstacle, kTorqueHold };
 const char* ToString(CatchModel model);
-
 
 struct ToeCatchConfig {
   CatchModel catch_model = CatchModel::kObstacle;
@@ -76,8 +75,8 @@ struct ToeCatchConfig {
   /// after at release) ramp linearly over this time instead of stepping [s], >= 0. A step
   /// through the stiff PD is a torque step that the stance foot's friction may not carry.
   double knee_ramp_time = 0.0;
-  double torque_limit = 100;              ///< every joint [N·m]
-  gait::PhaseControllerConfig nominal;    ///< before the catch and after the stumble step
+  double torque_limit = 100;            ///< every joint [N·m]
+  gait::PhaseControllerConfig nominal;  ///< before the catch and after the stumble step
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
@@ -96,9 +95,8 @@ struct FinalConfiguration {
   double step_length = 0;                ///< [m]
 };
 /// Throws ContractViolation for k outside [0, 1].
-FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model,
-                                           const gait::Gait& gait, const ToeCatchConfig& config,
-                                           double k);
+FinalConfiguration FinalSwingConfiguration(const biped::BipedModel& model, const gait::Gait& gait,
+                                           const ToeCatchConfig& config, double k);
 
 /// One stumble: how the prosthetic knee behaves through it.
 struct StumbleSpec {
@@ -144,8 +142,8 @@ class ToeCatchController final : public biped::Controller {
   enum class Mode { kBefore, kCatch, kRecovery, kAfter };
 
   /// `model` and `gait` must outlive the controller.
-  ToeCatchController(const biped::BipedModel& model, const gait::Gait& gait,
-                     ToeCatchConfig config, StumbleSpec spec);
+  ToeCatchController(const biped::BipedModel& model, const gait::Gait& gait, ToeCatchConfig config,
+                     StumbleSpec spec);
 
   biped::Torques Compute(double t, const biped::BipedState& x,
                          const biped::ControlContext& context) override;
@@ -194,9 +192,10 @@ class ToeCatchController final : public biped::Controller {
   double t_swing_ = 0;
   Eigen::Vector2d swing_at_release_ = Eigen::Vector2d::Zero();       // (q_h3, q_h4)
   Eigen::Vector2d swing_rate_at_release_ = Eigen::Vector2d::Zero();  // their rates
-  bool lifted_ = false;                                  // kObstacle: the lift is over
-  double lift_duration_ = 0;                             // [s]
-  Eigen::Vector2d toe_at_release_ = Eigen::Vector2d::Zero(), toe_rate_at_release_ = Eigen::Vector2d::Zero();
+  bool lifted_ = false;                                              // kObstacle: the lift is over
+  double lift_duration_ = 0;                                         // [s]
+  Eigen::Vector2d toe_at_release_ = Eigen::Vector2d::Zero(),
+                  toe_rate_at_release_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d lift_target_ = Eigen::Vector2d::Zero();  // above the face's top
   FinalConfiguration final_;
   double recovery_duration_ = 0;
@@ -214,24 +213,24 @@ enum class FailurePhase { kNone, kCatch, kSwingOver, kImpact, kLaterSteps };
 const char* ToString(FailurePhase phase);
 
 struct StumbleOutcome {
-  biped::SimulationResult result;  ///< the whole run: stumble step, then the nominal steps
+  biped::SimulationResult result;       ///< the whole run: stumble step, then the nominal steps
   bool completed_stumble_step = false;  ///< the stumble step ended in an admissible heel strike
   StumbleTimes times;
-  biped::BipedState onset_state;      ///< at the catch [rad, rad/s]
-  biped::BipedState release_state;    ///< at release (the trunk pitch there: q_h1)
-  biped::BipedState pre_impact;       ///< at the stumble step's heel strike
-  bool recovered = false;             ///< no fall, and back on the gait (below)
+  biped::BipedState onset_state;    ///< at the catch [rad, rad/s]
+  biped::BipedState release_state;  ///< at release (the trunk pitch there: q_h1)
+  biped::BipedState pre_impact;     ///< at the stumble step's heel strike
+  bool recovered = false;           ///< no fall, and back on the gait (below)
   /// Max over the coordinates of |q − q*| [rad] and 0.1·|q̇ − q̇*| [rad/s] at the last
   /// post-impact state, against the gait's fixed point.
   double distance_to_gait = 0;
-  std::string failure;                ///< why it did not recover (empty if it did)
+  std::string failure;  ///< why it did not recover (empty if it did)
   FailurePhase failure_phase = FailurePhase::kNone;
 };
 
 struct StumbleRunSettings {
-  int steps_after = 10;               ///< nominal steps walked after the stumble step
+  int steps_after = 10;                 ///< nominal steps walked after the stumble step
   double convergence_tolerance = 0.02;  ///< distance_to_gait that counts as recovered
-  double sample_interval = 0.0;       ///< > 0: keep samples (for fits and plots) [s]
+  double sample_interval = 0.0;         ///< > 0: keep samples (for fits and plots) [s]
   /// Fraction of μ the stance foot may use during the stumble step and after (see
   /// FallCriteria::friction_utilisation).
   double friction_utilisation = 1.0;

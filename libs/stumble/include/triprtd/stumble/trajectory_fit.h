@@ -24,10 +24,13 @@ inline constexpr int kFitCoefficients = 6;  ///< per piece: 1, k, τ, τ², τ³
 
 /// One joint's fitted velocity polynomials.
 struct JointVelocityFit {
-  Eigen::Matrix<double, kFitCoefficients, 1> during = Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
-  Eigen::Matrix<double, kFitCoefficients, 1> after = Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
+  Eigen::Matrix<double, kFitCoefficients, 1> during =
+      Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
+  Eigen::Matrix<double, kFitCoefficients, 1> after =
+      Eigen::Matrix<double, kFitCoefficients, 1>::Zero();
 
-  /// q̇ᴺ(τ; k) [rad per unit τ]. Throws ContractViolation for τ ∉ [0, 1] or k ∉ [−0.5, 1.5] (k beyond [0, 1] extrapolates).
+  /// q̇ᴺ(τ; k) [rad per unit τ]. Throws ContractViolation for τ ∉ [0, 1] or k ∉ [−0.5, 1.5] (k
+  /// beyond [0, 1] extrapolates).
   double Velocity(double tau, double k) const;
   /// q̃(τ; k) − q̃(0; k) [rad], the exact integral of Velocity.
   double Position(double tau, double k) const;
@@ -55,8 +58,9 @@ struct DisplacementSample {
 /// samples and the displacements fits the heel-strike state that the reachable sets use.
 /// Fails if either piece has fewer samples than coefficients, the samples do not span two
 /// values of k, or a sample is non-finite, outside τ, k ∈ [0, 1], or not of positive weight.
-Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& samples,
-                                          const std::vector<DisplacementSample>& displacements = {});
+Result<JointVelocityFit> FitJointVelocity(
+    const std::vector<VelocitySample>& samples,
+    const std::vector<DisplacementSample>& displacements = {});
 
 /// Maps a piece of physical time to τ: t ∈ [t_onset, t_catch_end] ↦ [0, 0.5],
 /// (t_catch_end, t_strike] ↦ (0.5, 1].

@@ -27,7 +27,7 @@ Point2 TargetCoordinates(const biped::BipedModel& model, const biped::Vec5& q,
                          const biped::Vec5& dq_dtau, bool prosthesis_in_stance);
 
 struct TargetSetSettings {
-  int grid = 21;                        ///< samples per axis of (k_h, k_p), >= 2
+  int grid = 21;  ///< samples per axis of (k_h, k_p), >= 2
   /// The grid spans [−k_extension, 1 + k_extension] on both axes, extrapolating the fits
   /// (affine in k). The paper's X_T, sampled on [0, 1]², has the reach of the edge K̄h on its
   /// boundary, so any over-approximation leaves it (its Sec. V: "infeasible stumbles occurred
@@ -41,12 +41,12 @@ struct TargetSetSettings {
   gait::PhaseControllerConfig nominal;
   double rel_tol = 1e-8, abs_tol = 1e-8;
   /// Also require the stumble step itself to recover: the library's human toward k_h with the
-  /// prosthetic knee tracking q̃_p(τ; k_p) (tracking::TrackedKneeStumble, with `knee`), timed by the middle
-  /// of every one of `subintervals` K_h subintervals that holds k_h — as the planner's trials
-  /// will be. A slip during the step is invisible at heel strike, so without this X_T can hold
-  /// points whose plan slips before it lands (measured: 5 unsound plans of 85 in the experiment).
-  /// Only samples with k_h and k_p in [0, 1] have a stumble step (no human and no planned knee
-  /// exist beyond): extrapolated samples are judged by their walk-on alone.
+  /// prosthetic knee tracking q̃_p(τ; k_p) (tracking::TrackedKneeStumble, with `knee`), timed by the
+  /// middle of every one of `subintervals` K_h subintervals that holds k_h — as the planner's
+  /// trials will be. A slip during the step is invisible at heel strike, so without this X_T can
+  /// hold points whose plan slips before it lands (measured: 5 unsound plans of 85 in the
+  /// experiment). Only samples with k_h and k_p in [0, 1] have a stumble step (no human and no
+  /// planned knee exist beyond): extrapolated samples are judged by their walk-on alone.
   bool check_stumble_step = false;
   int subintervals = 10;
   stumble::ToeCatchConfig toe_catch;        ///< of this step length
@@ -60,16 +60,16 @@ struct LabelledSample {
   double k_h = 0, k_p = 0;
   Point2 point = Point2::Zero();
   bool success = false;
-  std::string failure;           ///< why not (empty on success)
-  double knee_correction = 0;    ///< swing-knee change that put the foot on the ground [rad]
+  std::string failure;         ///< why not (empty on success)
+  double knee_correction = 0;  ///< swing-knee change that put the foot on the ground [rad]
 };
 
 struct TargetSet {
   int gait_index = 0;
   double step_length = 0;
   std::vector<LabelledSample> samples;
-  ConvexPolygon hull;        ///< of the successes
-  ConvexPolygon target;      ///< X_T: the hull with failures cut out
+  ConvexPolygon hull;    ///< of the successes
+  ConvexPolygon target;  ///< X_T: the hull with failures cut out
   ShrinkReport shrink;
   int successes = 0;
 };

@@ -24,17 +24,17 @@ struct KneeEnvelope {
   /// in [0, 1]) span −0.16 … 0.375 rad and 3.3 rad/s (measured, tests/libs/tracking): the
   /// RABBIT-based library straightens the stance knee past 0 during recoveries, more than a
   /// human knee would. At q_max = 0.2 rad, 5 of 92 plans were refused.
-  double q_min = -1.8;       ///< [rad] (flexion is negative)
-  double q_max = 0.45;       ///< [rad] (hyperextension stop)
-  double rate_max = 10.0;    ///< |q̇_p,ref| [rad/s] at the fit's own time scale
-  double torque_max = 100.0; ///< [N·m], the actuator
+  double q_min = -1.8;        ///< [rad] (flexion is negative)
+  double q_max = 0.45;        ///< [rad] (hyperextension stop)
+  double rate_max = 10.0;     ///< |q̇_p,ref| [rad/s] at the fit's own time scale
+  double torque_max = 100.0;  ///< [N·m], the actuator
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
 
 struct KneeTorque {
-  double torque = 0;      ///< [N·m]
-  bool saturated = false; ///< clamped to ±torque_max
+  double torque = 0;       ///< [N·m]
+  bool saturated = false;  ///< clamped to ±torque_max
   KneeReference reference;
 };
 

@@ -15,7 +15,7 @@
 #include "triprtd/common/result.h"
 #include "triprtd/transport/participant.h"
 #include "triprtd/transport/topic_type.h"  // decoding that never throws
-#include "triprtd/transport/topics.h"  // the PubSubTypes, hence a complete TopicDataType
+#include "triprtd/transport/topics.h"      // the PubSubTypes, hence a complete TopicDataType
 
 namespace eprosima::fastdds::dds {
 class DataReader;
@@ -35,9 +35,9 @@ namespace internal {
 /// The type-erased half of Writer<T>; see there.
 class WriterCore {
  public:
-  static Result<std::unique_ptr<WriterCore>> Create(const Participant& participant,
-                                                     std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
-                                                     const std::string& topic, const std::string& qos_profile);
+  static Result<std::unique_ptr<WriterCore>> Create(
+      const Participant& participant, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
+      const std::string& topic, const std::string& qos_profile);
   ~WriterCore();
   WriterCore(const WriterCore&) = delete;
   WriterCore& operator=(const WriterCore&) = delete;
@@ -61,9 +61,9 @@ class WriterCore {
 /// The type-erased half of Reader<T>; see there.
 class ReaderCore {
  public:
-  static Result<std::unique_ptr<ReaderCore>> Create(const Participant& participant,
-                                                     std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
-                                                     const std::string& topic, const std::string& qos_profile);
+  static Result<std::unique_ptr<ReaderCore>> Create(
+      const Participant& participant, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
+      const std::string& topic, const std::string& qos_profile);
   ~ReaderCore();
   ReaderCore(const ReaderCore&) = delete;
   ReaderCore& operator=(const ReaderCore&) = delete;
@@ -97,10 +97,12 @@ class Writer {
  public:
   using Traits = TopicTraits<T>;
 
-  static Result<Writer> Create(const Participant& participant, const EndpointOptions& options = {}) {
-    auto core = internal::WriterCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
-                                             internal::OrDefault(options.topic, Traits::kTopic),
-                                             internal::OrDefault(options.qos_profile, Traits::kQosProfile));
+  static Result<Writer> Create(const Participant& participant,
+                               const EndpointOptions& options = {}) {
+    auto core =
+        internal::WriterCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
+                                     internal::OrDefault(options.topic, Traits::kTopic),
+                                     internal::OrDefault(options.qos_profile, Traits::kQosProfile));
     if (!core) return std::unexpected(core.error());
     return Writer(std::move(*core));
   }
@@ -109,7 +111,8 @@ class Writer {
   /// bound, which fastddsgen 2.3.0 would send unchecked (see BoundsViolation).
   Result<void> Write(const T& sample) {
     if (const std::string violation = BoundsViolation(sample); !violation.empty()) {
-      return Fail("DDS topic '" + core_->topic() + "': sample exceeds the IDL bounds: " + violation);
+      return Fail("DDS topic '" + core_->topic() +
+                  "': sample exceeds the IDL bounds: " + violation);
     }
     return core_->Write(&sample);
   }
@@ -118,10 +121,14 @@ class Writer {
   /// Matched DataReaders right now.
   int matched() const { return core_->matched(); }
   /// Waits until at least `n` DataReaders are matched; false on timeout.
-  bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const { return core_->WaitForMatched(n, timeout); }
+  bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const {
+    return core_->WaitForMatched(n, timeout);
+  }
   /// True once every matched reliable reader has acknowledged every sample written, within
   /// `timeout` (before a writer goes: a deleted writer resends nothing).
-  bool WaitForAcknowledgments(std::chrono::nanoseconds timeout) const { return core_->WaitForAcknowledgments(timeout); }
+  bool WaitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+    return core_->WaitForAcknowledgments(timeout);
+  }
   const std::string& topic() const { return core_->topic(); }
   eprosima::fastdds::dds::DataWriter* get() const { return core_->get(); }
 
@@ -136,10 +143,12 @@ class Reader {
  public:
   using Traits = TopicTraits<T>;
 
-  static Result<Reader> Create(const Participant& participant, const EndpointOptions& options = {}) {
-    auto core = internal::ReaderCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
-                                             internal::OrDefault(options.topic, Traits::kTopic),
-                                             internal::OrDefault(options.qos_profile, Traits::kQosProfile));
+  static Result<Reader> Create(const Participant& participant,
+                               const EndpointOptions& options = {}) {
+    auto core =
+        internal::ReaderCore::Create(participant, MakeCheckedType<typename Traits::PubSubType>(),
+                                     internal::OrDefault(options.topic, Traits::kTopic),
+                                     internal::OrDefault(options.qos_profile, Traits::kQosProfile));
     if (!core) return std::unexpected(core.error());
     return Reader(std::move(*core));
   }
@@ -158,7 +167,9 @@ class Reader {
   /// Matched DataWriters right now.
   int matched() const { return core_->matched(); }
   /// Waits until at least `n` DataWriters are matched; false on timeout.
-  bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const { return core_->WaitForMatched(n, timeout); }
+  bool WaitForMatched(int n, std::chrono::nanoseconds timeout) const {
+    return core_->WaitForMatched(n, timeout);
+  }
   const std::string& topic() const { return core_->topic(); }
   eprosima::fastdds::dds::DataReader* get() const { return core_->get(); }
 

@@ -18,8 +18,8 @@
 namespace triprtd::transport {
 
 struct HealthOptions {
-  std::string service;   ///< e.g. "planner_worker" (≤ 64 bytes, the IDL bound)
-  std::string instance;  ///< e.g. "worker_3" (≤ 64 bytes)
+  std::string service;                     ///< e.g. "planner_worker" (≤ 64 bytes, the IDL bound)
+  std::string instance;                    ///< e.g. "worker_3" (≤ 64 bytes)
   std::chrono::milliseconds period{1000};  ///< heartbeat period [ms], > 0
   EndpointOptions endpoint;                ///< defaults: topic "Health", profile "health"
 };

@@ -81,7 +81,8 @@ class ParticipantFactory {
   const std::vector<std::filesystem::path>& files() const { return files_; }
 
  private:
-  explicit ParticipantFactory(std::vector<std::filesystem::path> files) : files_(std::move(files)) {}
+  explicit ParticipantFactory(std::vector<std::filesystem::path> files)
+      : files_(std::move(files)) {}
   std::vector<std::filesystem::path> files_;
 };
 

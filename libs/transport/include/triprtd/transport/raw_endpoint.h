@@ -29,7 +29,7 @@ struct TopicInfo {
   std::string_view qos_profile;     ///< the services' endpoint profile
   std::string_view record_profile;  ///< data_reader profile the recorder uses (keep all)
   std::string_view replay_profile;  ///< data_writer profile replay uses (keep all, blocking)
-  bool keyed = false;               ///< the type has @key members: DDS orders samples only per instance
+  bool keyed = false;  ///< the type has @key members: DDS orders samples only per instance
 };
 
 /// Every topic of topics.h, in a fixed order.
@@ -39,7 +39,7 @@ const TopicInfo* FindTopic(std::string_view topic);
 
 /// A serialized sample as it crossed the wire.
 struct RawSample {
-  std::vector<std::uint8_t> payload;   ///< CDR, encapsulation header first
+  std::vector<std::uint8_t> payload;        ///< CDR, encapsulation header first
   std::int64_t source_timestamp_ns = 0;     ///< the writer's timestamp (Unix time)
   std::int64_t reception_timestamp_ns = 0;  ///< when this reader received it (Unix time)
 };

@@ -26,7 +26,8 @@ class CheckedTopicDataType final : public eprosima::fastdds::dds::TopicDataType 
   std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override;
   void* createData() override;
   void deleteData(void* data) override;
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5 = false) override;
   bool is_bounded() const override;
   bool is_plain() const override;
   bool construct_sample(void* memory) const override;

@@ -28,12 +28,12 @@ inline constexpr std::string_view kHealthQos = "health";
 template <typename T>
 struct TopicTraits;
 
-#define TRIPRTD_TOPIC(Type, qos)                              \
-  template <>                                                 \
-  struct TopicTraits<::triprtd::Type> {                       \
-    using PubSubType = ::triprtd::Type##PubSubType;           \
-    static constexpr std::string_view kTopic = #Type;         \
-    static constexpr std::string_view kQosProfile = qos;      \
+#define TRIPRTD_TOPIC(Type, qos)                         \
+  template <>                                            \
+  struct TopicTraits<::triprtd::Type> {                  \
+    using PubSubType = ::triprtd::Type##PubSubType;      \
+    static constexpr std::string_view kTopic = #Type;    \
+    static constexpr std::string_view kQosProfile = qos; \
   }
 
 // Lockstep co-simulation: the simulator waits for the torque of every tick, so a lost state
@@ -65,7 +65,7 @@ TRIPRTD_TOPIC(Health, kHealthQos);
 struct BoundedSequence {
   std::string_view type;  ///< fully qualified, "triprtd::PlanResult"
   std::string_view member;
-  std::size_t bound;      ///< N of sequence<T, N>
+  std::size_t bound;  ///< N of sequence<T, N>
 };
 
 inline constexpr BoundedSequence kBoundedSequences[] = {
@@ -81,7 +81,8 @@ inline std::string BoundsViolation(const PlanResult& s) {
   constexpr std::size_t kBound = kBoundedSequences[0].bound;
   static_assert(kBoundedSequences[0].member == "feasible");
   if (s.feasible().size() <= kBound) return {};
-  return "feasible has " + std::to_string(s.feasible().size()) + " > " + std::to_string(kBound) + " elements";
+  return "feasible has " + std::to_string(s.feasible().size()) + " > " + std::to_string(kBound) +
+         " elements";
 }
 
 }  // namespace triprtd::transport
