@@ -10,6 +10,7 @@
 #include "dds_link.h"
 #include "dds_report.h"
 #include "deployment_report.h"
+#include "protocol_options.h"
 #include "readiness.h"
 #include "real_time_study.h"
 #include "report.h"
@@ -45,22 +46,13 @@ void AddDriverOptions(CLI::App& app, DriverOptions* o) {
   app.add_option(
       "--await-healthy", o->await_healthy,
       "Before the first round, wait until Health shows these services serving (they say OK once "
-      "their "
-      "inputs have a writer): service[*count],... (default: arbiter,human_prediction,knee_tracker,"
+      "their inputs have a writer): service[*count],... (default: "
+      "arbiter,human_prediction,knee_tracker,"
       "planner_worker*WORKERS, and recorder*RECORDERS with --recorders; empty: do not wait)");
   app.add_option("--workers", o->link.workers, "Planner workers, one per K_p subinterval")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")
-      ->capture_default_str()
-      ->check(CLI::Range(2, 1000));
-  app.add_option("--oracle-grid", o->settings.oracle_grid,
-                 "k_p values of the oracle per K_h (0: none; simulated in this process)")
-      ->capture_default_str();
-  app.add_option("--seed", o->settings.seed, "Seed of the sampled k_h")->capture_default_str();
+  experiment::AddProtocolOptions(app, &o->settings, "0: none; simulated in this process");
   app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -12,6 +12,7 @@
 #define TRIPRTD_PLOT_DIR "tools/plot"
 #endif
 
+#include "protocol_options.h"
 #include "report.h"
 #include "report_plots.h"
 #include "triprtd/biped/params.h"
@@ -45,19 +46,10 @@ void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--bundle", o->bundle_dir, "Artifact bundle directory")->capture_default_str();
   app.add_option("--out", o->out_dir, "Folder for report.json and report.md")
       ->capture_default_str();
-  app.add_option("--sampled", o->settings.sampled_k_h, "Sampled k_h per feasible K_h")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--audit", o->settings.audit_k_h, "Audit k_h per feasible K_h (ends included)")
-      ->capture_default_str()
-      ->check(CLI::Range(2, 1000));
-  app.add_option("--oracle-grid", o->settings.oracle_grid,
-                 "k_p values of the oracle per K_h (0: none)")
-      ->capture_default_str();
+  experiment::AddProtocolOptions(app, &o->settings, "0: none");
   app.add_option("--deadline", o->settings.ipopt_settings.deadline,
                  "Ipopt deadline per subproblem [s]")
       ->capture_default_str();
-  app.add_option("--seed", o->settings.seed, "Seed of the sampled k_h")->capture_default_str();
   app.add_flag("--no-ipopt", o->no_ipopt, "Skip the Ipopt comparison");
   app.add_flag("--no-plots", o->no_plots, "Skip Fig. 2b and Fig. 3");
   app.add_option("--plot-dir", o->plot_dir, "Folder of the gnuplot scripts")->capture_default_str();
