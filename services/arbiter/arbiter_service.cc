@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "readiness.h"
+#include "triprtd/common/check.h"
 
 namespace triprtd::services {
 namespace {
@@ -214,6 +215,7 @@ void ArbiterService::StartNextRound() {
 }
 
 void ArbiterService::FinishRound(double now_s) {
+  TRIPRTD_THROW_UNLESS(round_.has_value(), "ArbiterService::FinishRound: no round is open");
   const online::Decision d = core_.Decide(now_s);
   const Round& r = *round_;
   std::string reason;

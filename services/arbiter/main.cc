@@ -10,7 +10,9 @@
 #include "arbiter_service.h"
 #include "service_support.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace triprtd;
   const std::string name = "arbiter";
   CLI::App app{
@@ -71,4 +73,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return triprtd::services::Guarded("triprtd_arbiter", [&] { return Run(argc, argv); });
 }

@@ -48,8 +48,8 @@ Result<ServiceRuntime> StartService(const ServiceOptions& options, const std::st
   if (!factory) return std::unexpected(factory.error());
   Result<transport::Participant> participant = factory->Create(options.profile, options.domain);
   if (!participant) return std::unexpected(participant.error());
-  rt.factory = *factory;
-  rt.participant = std::move(*participant);
+  rt.factory = std::make_unique<transport::ParticipantFactory>(std::move(*factory));
+  rt.participant = std::make_unique<transport::Participant>(std::move(*participant));
   transport::HealthOptions health;
   health.service = service;
   health.instance = options.instance.empty() ? service : options.instance;

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,11 +43,26 @@ struct ServiceOptions {
 void AddServiceOptions(CLI::App& app, ServiceOptions* options, bool bundle_options = true);
 
 /// A running service's DDS side. Destroy in reverse order of creation (members are).
+/// A service's main() body with every exception that escapes it turned into one line on
+/// stderr and exit status 1 (no std::terminate, so the launcher sees a status, not a core).
+template <typename Body>
+int Guarded(const char* name, Body&& body) noexcept {
+  try {
+    return body();
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: %s\n", name, error.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: an exception that is not a std::exception\n", name);
+  }
+  return 1;
+}
+
+/// Every member is set when StartService succeeds (pointers, not optionals: there is no
+/// half-started runtime to test for).
 struct ServiceRuntime {
-  std::optional<transport::ParticipantFactory>
-      factory;  ///< the loaded profiles, for more participants
+  std::unique_ptr<transport::ParticipantFactory> factory;  ///< the profiles, for more participants
   std::unique_ptr<transport::StopSignal> stop;
-  std::optional<transport::Participant> participant;
+  std::unique_ptr<transport::Participant> participant;
   std::unique_ptr<transport::HealthPublisher> health;
 };
 

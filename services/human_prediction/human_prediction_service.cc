@@ -12,7 +12,7 @@ namespace triprtd::services {
 
 Result<std::unique_ptr<HumanPredictionService>> HumanPredictionService::Create(
     std::unique_ptr<online::HumanPredictor> predictor, const transport::Participant& participant,
-    transport::HealthPublisher* health, Settings settings) {
+    transport::HealthPublisher* health, const Settings& settings) {
   if (predictor == nullptr) return Fail("human_prediction: no predictor");
   auto events = transport::Reader<StumbleEvent>::Create(participant, settings.events);
   if (!events) return std::unexpected(events.error());

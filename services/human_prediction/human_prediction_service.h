@@ -30,7 +30,7 @@ class HumanPredictionService {
   /// `health` (may be null) must outlive the service.
   static Result<std::unique_ptr<HumanPredictionService>> Create(
       std::unique_ptr<online::HumanPredictor> predictor, const transport::Participant& participant,
-      transport::HealthPublisher* health, Settings settings = {});
+      transport::HealthPublisher* health, const Settings& settings = {});
 
   /// Sets Health OK, then serves until `stop` is requested; logs a summary at the end.
   void Run(transport::StopSignal& stop);

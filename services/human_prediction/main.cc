@@ -10,7 +10,9 @@
 #include "human_prediction_service.h"
 #include "service_support.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace triprtd;
   const std::string name = "human_prediction";
   CLI::App app{"TRIP-RTD human prediction: predicts K_h for each StumbleEvent (oracle or noisy)"};
@@ -58,4 +60,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return triprtd::services::Guarded("triprtd_human_prediction", [&] { return Run(argc, argv); });
 }

@@ -53,6 +53,7 @@ KneeTorque ToWire(const online::KneeTorqueData& t) {
 std::vector<online::KneeStep> StepsOf(const Bundle& bundle) {
   std::vector<online::KneeStep> steps;
   const auto& fits = bundle.planning->fits();
+  steps.reserve(fits.size());
   for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
     steps.push_back({&bundle.GaitOf(s), &fits[s],
                      config::KneeTrackingFor(bundle.config, fits[s].step_length),

@@ -7,7 +7,9 @@
 #include "service_support.h"
 #include "triprtd/common/check.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace triprtd;
   CLI::App app{
       "TRIP-RTD knee tracker: tracks the commanded stance-knee trajectory (eq. 8) inside a safety "
@@ -58,4 +60,10 @@ int main(int argc, char** argv) {
                options.profile, bundle->planning->step_lengths());
   (*service)->Run(*rt->stop);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return triprtd::services::Guarded("triprtd_knee_tracker", [&] { return Run(argc, argv); });
 }

@@ -9,7 +9,9 @@
 #include "planner_worker_service.h"
 #include "service_support.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using namespace triprtd;
   const std::string name = "planner_worker";
   CLI::App app{
@@ -60,4 +62,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return triprtd::services::Guarded("triprtd_planner_worker", [&] { return Run(argc, argv); });
 }

@@ -13,7 +13,7 @@ namespace triprtd::services {
 
 Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(
     const online::PlanningContext& context, const transport::Participant& participant,
-    transport::HealthPublisher* health, Settings settings) {
+    transport::HealthPublisher* health, const Settings& settings) {
   if (settings.subintervals < 1) {
     return Fail("--subintervals: must be >= 1, got " + std::to_string(settings.subintervals));
   }
@@ -32,7 +32,8 @@ Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(
 PlannerWorkerService::PlannerWorkerService(const online::PlanningContext& context,
                                            transport::Reader<PlanRequest> requests,
                                            transport::Writer<PlanResult> results,
-                                           transport::HealthPublisher* health, Settings settings)
+                                           transport::HealthPublisher* health,
+                                           const Settings& settings)
     : core_(context, settings.worker_id,
             reach::UniformSubinterval(settings.worker_id, settings.subintervals)),
       requests_(std::move(requests)),

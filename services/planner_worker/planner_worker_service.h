@@ -36,7 +36,7 @@ class PlannerWorkerService {
   /// outside [0, subintervals) or an endpoint that cannot be created.
   static Result<std::unique_ptr<PlannerWorkerService>> Create(
       const online::PlanningContext& context, const transport::Participant& participant,
-      transport::HealthPublisher* health, Settings settings);
+      transport::HealthPublisher* health, const Settings& settings);
 
   /// Sets Health OK, then serves until `stop` is requested; logs a summary at the end.
   void Run(transport::StopSignal& stop);
@@ -57,7 +57,7 @@ class PlannerWorkerService {
   PlannerWorkerService(const online::PlanningContext& context,
                        transport::Reader<PlanRequest> requests,
                        transport::Writer<PlanResult> results, transport::HealthPublisher* health,
-                       Settings settings);
+                       const Settings& settings);
   void Handle(const PlanRequest& request, std::chrono::steady_clock::time_point taken);
 
   online::WorkerCore core_;

@@ -16,6 +16,7 @@
 #include "recorder_service.h"
 #include "service_support.h"
 #include "triprtd/bundle/manifest.h"
+#include "triprtd/common/file_io.h"
 
 namespace {
 
@@ -150,7 +151,8 @@ Result<void> Record(services::RecorderService& service, services::ServiceRuntime
       "recorder: stopping: {} of {} received samples recorded ({:.1f} MB payload) in {} file(s), "
       "{:.2f} s CPU in "
       "{:.1f} s",
-      total, service.received(), rec.bytes() / 1e6, rec.files().size(), cpu_s, wall_s);
+      total, service.received(), static_cast<double>(rec.bytes()) / 1e6, rec.files().size(), cpu_s,
+      wall_s);
   if (!o.stats_file.empty()) {
     nlohmann::json stats{{"counts", counts},
                          {"recorded", total},
@@ -162,14 +164,14 @@ Result<void> Record(services::RecorderService& service, services::ServiceRuntime
                          {"ok", ran.has_value()},
                          {"log_span_s", rec.log_span_s()},
                          {"topics", per_topic}};
-    std::ofstream(o.stats_file) << stats.dump(2) << "\n";
+    // The tests and the report read it: a file that could not be written fails the run.
+    Result<void> wrote = WriteFileAtomically(o.stats_file, stats.dump(2) + "\n");
+    if (ran && !wrote) return wrote;
   }
   return ran;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   const std::string name = "recorder";
   CLI::App app{
       "TRIP-RTD recorder: records DDS topics (serialized payloads, verbatim) into MCAP files"};
@@ -217,4 +219,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return triprtd::services::Guarded("triprtd_recorder", [&] { return Run(argc, argv); });
 }

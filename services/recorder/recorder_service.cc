@@ -45,7 +45,10 @@ Result<std::vector<const transport::TopicInfo*>> SelectTopics(
       std::string names;
       for (const transport::TopicInfo& t : transport::KnownTopics())
         names.append(" ").append(t.topic);
-      return Fail("--topics '" + pattern + "' matches none of the system's topics:" + names);
+      return Fail(std::string("--topics '")
+                      .append(pattern)
+                      .append("' matches none of the system's topics:")
+                      .append(names));
     }
   }
   return selected;
@@ -72,7 +75,7 @@ struct RecorderService::State {
   std::vector<AwaitedWriters> await;
   std::vector<RecordedTopic> recorded;
   std::vector<transport::RawReader> readers;
-  std::optional<Recording> recording;
+  std::unique_ptr<Recording> recording;  // set by Create
   transport::HealthPublisher* health = nullptr;
   std::uint64_t received = 0;
 
@@ -118,7 +121,7 @@ Result<std::unique_ptr<RecorderService>> RecorderService::Create(
   auto state = std::make_unique<State>();
   state->topics = std::move(topics);
   state->await = std::move(await);
-  state->recording.emplace(std::move(recording));
+  state->recording = std::make_unique<Recording>(std::move(recording));
   state->health = health;
   state->readers.reserve(state->topics.size());
   for (std::size_t i = 0; i < state->topics.size(); ++i) {

@@ -48,7 +48,7 @@ struct Recording::State {
   }
 
   bool FileIsFull(std::uint64_t log_time_ns) const {
-    if (!file_has_messages) return false;
+    if (!file_has_messages || !writer) return false;
     if (options.split_bytes > 0 && writer->bytes_written() >= options.split_bytes) return true;
     return options.split_seconds > 0 &&
            static_cast<double>(log_time_ns - file_first_log_time) * 1e-9 >= options.split_seconds;
@@ -58,6 +58,7 @@ struct Recording::State {
     if (auto it = channels.find(topic.topic); it != channels.end()) return it->second;
     const std::string_view text = idl::SchemaText(topic.type_name);
     TRIPRTD_THROW_UNLESS(!text.empty(), "no embedded IDL schema for type " << topic.type_name);
+    TRIPRTD_THROW_UNLESS(writer.has_value(), "Recording: a channel asked for with no open file");
     auto schema = writer->AddSchema(topic.type_name, "omgidl", std::string(text));
     if (!schema) return std::unexpected(schema.error());
     auto channel = writer->AddChannel(*schema, topic.topic, "cdr",

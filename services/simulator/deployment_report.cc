@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "triprtd/common/check.h"
 #include "triprtd/planner/planner.h"
 
 namespace triprtd::services {
@@ -91,8 +92,9 @@ void CompareWithInProcess(const biped::BipedModel& model,
               ? nullptr
               : &rit->second.results[i];
       const reach::HeelStrikeSet set =
-          *reach.Compose(d.step, in.fit->onset_state.q, d.k_h,
-                         reach::UniformSubinterval(i, settings.subintervals));
+          ValueOrThrow(reach.Compose(d.step, in.fit->onset_state.q, d.k_h,
+                                     reach::UniformSubinterval(i, settings.subintervals)),
+                       "the in-process comparison's reachable set");
       std::vector<std::pair<double, double>> exact;
       planner::ConstraintPolytope xc = planner::PontryaginDifference(in.target->target, set.buffer);
       if (!xc.empty()) exact = planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));

@@ -55,7 +55,8 @@ nlohmann::json SoakMonitor::Json(const std::vector<double>& e2e_us, int window) 
   for (std::size_t at = 0; at < e2e_us.size(); at += static_cast<std::size_t>(window)) {
     const auto end = std::min(e2e_us.size(), at + static_cast<std::size_t>(window));
     const experiment::Stats s =
-        experiment::StatsOf(std::vector<double>(e2e_us.begin() + at, e2e_us.begin() + end));
+        experiment::StatsOf(std::vector<double>(e2e_us.begin() + static_cast<std::ptrdiff_t>(at),
+                                                e2e_us.begin() + static_cast<std::ptrdiff_t>(end)));
     windows.push_back(
         {{"count", s.count}, {"median_us", s.median}, {"p99_us", s.p99}, {"max_us", s.max}});
   }

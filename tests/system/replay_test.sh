@@ -41,11 +41,12 @@ have=$(jq -r .config_hash "$bundle_dir/bundle/manifest.json")
 
 source "$src/tests/support/dds_shm.sh"
 
-# run_system FILE: the launcher on FILE (services + a driver), output in $work/launch.txt.
+# run_system FILE [LAUNCHER ARGS]: the launcher on FILE (services + a driver), output in
+# $work/launch.txt.
 run_system() {
   shm_list >"$work/shm_before"
   local rc=0
-  "$launch" "$1" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
+  "$launch" "$@" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
     --settle-ms 1500 --status-file "$work/status.json" --log-dir "$work/logs" >"$work/launch.txt" 2>&1 || rc=$?
   [ "$rc" -eq 0 ] || { cat "$work/launch.txt"; tail -n 8 "$work"/logs/*.log; fail "launcher exit $rc"; }
   for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
@@ -134,39 +135,21 @@ roundtrip)
     || fail "the re-recorded replay differs"
   grep -q "identical payloads on every topic" "$work/compare.txt" || fail "no comparison" ;;
 record)
-  # The system file's services as they are, its recorder included (into $TRIPRTD_OUT/recordings).
-  export TRIPRTD_OUT="$work"
-  sed '/^driver:/,$d' deploy/system/loopback.yaml | sed "s/^domain: .*/domain: $domain/" >"$work/system.yaml"
-  cat >>"$work/system.yaml" <<YAML
-driver:
-  name: simulator
-  binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "$work/report", --only-step-lengths, "1", --sampled, "1",
-         --audit, "2", --oracle-grid, "0"]
-YAML
-  run_system "$work/system.yaml"
-  r="$work/report/report.json"
+  # The system file's services as they are, its recorder included (into $TRIPRTD_OUT/recordings),
+  # a short experiment as the driver (deploy/system/short_experiment.yaml, step length 1).
+  export TRIPRTD_OUT="$work" TRIPRTD_STEP_LENGTH=1 TRIPRTD_RECORDERS=1
+  run_system deploy/system/loopback.yaml --overlay deploy/system/short_experiment.yaml
+  r="$work/report_short/report.json"
   jq -e '.trip_rtd_successes == .trials and .trials > 0' "$r" >/dev/null || fail "the experiment did not run"
   ln -s "$work/recordings/experiment.mcap" "$work/out.mcap"
   ln -s "$work/recordings/experiment_recorder.json" "$work/recorder.json"
   "$replay" info --json --check "$work/out.mcap" >"$work/info.json"
   # Sent against recorded: exactly what the simulator wrote; at least what it took (it stops
-  # reading a round's PlanResults after a grace period); and what the protocol implies.
-  count_of() { jq "[.[0].channels[] | select(.topic == \"$1\") | .messages] | add // 0" "$work/info.json"; }
-  for topic in $(jq -r ".deployment.messages.written_by_simulator | keys[]" "$r"); do
-    sent=$(jq ".deployment.messages.written_by_simulator.$topic" "$r")
-    [ "$sent" -eq "$(count_of "$topic")" ] || fail "$topic: $sent written, $(count_of "$topic") recorded"
-    echo "$topic: $sent written by the simulator, $(count_of "$topic") recorded"
-  done
-  for topic in $(jq -r ".deployment.messages.taken_by_simulator | keys[]" "$r"); do
-    took=$(jq ".deployment.messages.taken_by_simulator.$topic" "$r")
-    [ "$(count_of "$topic")" -ge "$took" ] || fail "$topic: $took taken by the simulator, $(count_of "$topic") recorded"
-  done
-  rounds=$(jq '.deployment.rounds' "$r")
-  for topic in StumbleEvent HumanPrediction PlanRequest KneeCommand; do
-    [ "$(count_of "$topic")" -eq "$rounds" ] || fail "$topic: $(count_of "$topic") recorded for $rounds planning rounds"
-  done
-  [ "$(count_of PlanResult)" -eq $((10 * rounds)) ] || fail "PlanResult: $(count_of PlanResult) recorded, 10 workers x $rounds rounds"
+  # reading a round's PlanResults after a grace period); and what the protocol implies (one
+  # StumbleEvent per planning round; per StumbleEvent one HumanPrediction, PlanRequest and
+  # KneeCommand; 10 PlanResults per PlanRequest).
+  "$replay" account "$work/out.mcap" --deployment-report "$r" --workers 10 \
+    || fail "the recording does not hold what the deployment sent"
   jq -e '.recorded == .received' "$work/recorder.json" >/dev/null || fail "the recorder lost samples it received"
   if command -v node >/dev/null && [ -d tools/mcap_check/node_modules ]; then
     node tools/mcap_check/mcap_check.mjs "$work/out.mcap" || fail "the reference MCAP reader refuses the recording"

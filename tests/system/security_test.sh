@@ -65,23 +65,16 @@ deploy/security/make_security.sh --out "$sec" --workers "$workers" --days 2 >/de
 deploy/security/make_security.sh --out "$work" >/dev/null 2>&1 && fail "make_security.sh wrote into a foreign folder"
 
 if [ "$case_name" = stack ]; then
-  # The system file's services as they are; a short experiment as the driver. Discovery with
+  # The system file's services as they are; a short experiment as the driver
+  # (overlays/secure_short_experiment.yaml). Discovery with
   # security costs a handshake per pair of the 15 participants (seconds on 2 loaded cores);
   # the simulator waits only for its own matches, so the launcher settles 5 s first (else the
   # first round can miss the prediction → arbiter match and fall back).
   export TRIPRTD_OUT="$work" TRIPRTD_SECURITY="$sec"
-  sed '/^driver:/,$d' deploy/system/loopback_secure.yaml >"$work/system.yaml"
-  cat >>"$work/system.yaml" <<YAML
-driver:
-  name: simulator
-  binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "$work/report", --compare-in-process, --only-step-lengths, "1",
-         --sampled, "1", --audit, "2", --oracle-grid, "0"]
-  extra_profiles: ["$sec/simulator/secure.xml"]
-YAML
   mkdir -p "$work/logs"
   rc=0
-  "$build/tools/launch/triprtd_launch" "$work/system.yaml" --domain "$domain" --bundle "$bundle_dir/bundle" \
+  "$build/tools/launch/triprtd_launch" deploy/system/loopback_secure.yaml \
+    --overlay tests/system/overlays/secure_short_experiment.yaml --domain "$domain" --bundle "$bundle_dir/bundle" \
     --config "$bundle_dir/offline.yaml" --settle-ms 5000 --status-file "$work/status.json" \
     --log-dir "$work/logs" >"$work/launch.txt" 2>&1 || rc=$?
   [ "$rc" -eq 0 ] || { cat "$work/launch.txt"; tail -n 8 "$work"/logs/*.log; fail "launcher exit $rc"; }

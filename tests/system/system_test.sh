@@ -34,29 +34,15 @@ netns)
 *) fail "unknown case $case_name" ;;
 esac
 
-# The system file with the driver's run shortened and its report in the scratch folder: the
-# file's services as they are, its driver block replaced.
-args='[--workers, "10", --out, '"$work/report"', --sampled, "1", --audit, "2", --oracle-grid, "0", --compare-in-process, --discovery-timeout-s, "30"]'
-if [ "$case_name" = realtime ]; then
-  args='[--workers, "10", --out, '"$work/report"', --real-time-only, --real-time-latencies, "0", "100", --only-step-lengths, "1", --discovery-timeout-s, "30"]'
-fi
-sed '/^driver:/,$d' "$system" >"$work/system.yaml"
-{
-  echo "driver:"
-  echo "  name: simulator"
-  echo "  binary: triprtd_simulator"
-  echo "  args: $args"
-  if [ "$case_name" = netns ]; then
-    echo '  netns: ${TRIPRTD_NETNS_B:-triprtd_b}'
-    echo '  extra_profiles: ["${TRIPRTD_NETNS_DIR:-out/netns}/multi_host_b.xml"]'
-  fi
-} >>"$work/system.yaml"
+# The system file's services as they are, its driver replaced by a shortened run with the report
+# in the scratch folder (overlays/<case>_driver.yaml).
+overlay="tests/system/overlays/${case_name}_driver.yaml"
 mkdir -p "$work/logs"
 source "$src/tests/support/dds_shm.sh"
 shm_list >"$work/shm_before"
 
 set +e
-"$bin" "$work/system.yaml" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
+"$bin" "$system" --overlay "$overlay" --domain "$domain" --bundle "$bundle_dir/bundle" --config "$bundle_dir/offline.yaml" \
   --status-file "$work/status.json" --log-dir "$work/logs" >"$work/launch.txt" 2>&1
 rc=$?
 set -e

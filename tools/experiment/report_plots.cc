@@ -5,6 +5,7 @@
 
 #include "plot.h"
 #include "trajectory_writer.h"
+#include "triprtd/common/check.h"
 
 namespace triprtd::experiment {
 namespace {
@@ -46,6 +47,7 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
   const std::filesystem::path target = plots / "fig2b_target.csv", uni = plots / "fig2b_union.csv",
                               chosen = plots / "fig2b_chosen.csv";
+  bool written = false;
   {
     std::ofstream t(target), u(uni), c(chosen);
     t << "x,y\n";
@@ -54,8 +56,9 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
     WritePolygon(t, in.target->target.vertices);
     for (int ip = 0; ip < settings.subintervals; ++ip) {
       const reach::HeelStrikeSet set =
-          *reach.Compose(pick->step, in.fit->onset_state.q, pick->k_h,
-                         reach::UniformSubinterval(ip, settings.subintervals));
+          ValueOrThrow(reach.Compose(pick->step, in.fit->onset_state.q, pick->k_h,
+                                     reach::UniformSubinterval(ip, settings.subintervals)),
+                       "Fig. 2b's reachable set");
       WritePolygon(u, reach::Vertices2d(reach::ToZonotope(set.xr)));
       u << "\n";
       if (ip == pick->k_p_index) {
@@ -64,6 +67,10 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
                             reach::SliceAtPoint(set.xr, reach::kProsthesisFactor, kappa))));
       }
     }
+    t.close();
+    u.close();
+    c.close();
+    written = t && u && c;
   }
   char title[160];
   std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f",
@@ -74,9 +81,12 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
                            "; chosen=" + simulate::GnuplotQuote(chosen.string()) + "; outfile=" +
                            simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
                            "; plottitle=" + simulate::GnuplotQuote(title);
-  if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, plot_dir / "reachable_sets.gp",
-                                                    plots / "gnuplot.log");
-      !ran) {
+  if (!written) {
+    std::printf("    warning: fig2b_reachable_sets.png not drawn: cannot write its data in %s\n",
+                plots.c_str());
+  } else if (Result<void> ran = simulate::RunGnuplotScript(
+                 "gnuplot", vars, plot_dir / "reachable_sets.gp", plots / "gnuplot.log");
+             !ran) {
     std::printf("    warning: fig2b_reachable_sets.png not drawn: %s\n",
                 ran.error().message.c_str());
   }

@@ -41,8 +41,15 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain for every service (replaces the file's)")
       ->check(CLI::Range(0u, 232u));
   std::optional<std::string> bundle, config_file;
+  std::vector<std::string> load_without;
   app.add_option("--bundle", bundle, "Artifact bundle for every service (replaces the file's)");
   app.add_option("--config", config_file, "Offline config for every service (replaces the file's)");
+  std::vector<std::string> overlays;
+  app.add_option("--overlay", overlays,
+                 "System-file overlay (services and/or driver) applied after the file: a service "
+                 "of the same name is replaced, a new one added, the driver replaced (repeatable)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--without", load_without, "Leave out this service or the driver (repeatable)");
   app.add_option("--bin-dir", bin_dirs,
                  "Folder searched for service binaries before $PATH (repeatable; default: every "
                  "folder of " TRIPRTD_BUILD_DIR "/services and " TRIPRTD_BUILD_DIR "/tools)");
@@ -75,6 +82,8 @@ int main(int argc, char** argv) {
   load.domain = domain;
   load.bundle = bundle;
   load.config = config_file;
+  load.overlays.assign(overlays.begin(), overlays.end());
+  load.without = load_without;
   load.default_profiles = TRIPRTD_DEFAULT_DDS_PROFILES;
   if (bin_dirs.empty()) {
     load.bin_dirs = DefaultBinDirs(TRIPRTD_BUILD_DIR);

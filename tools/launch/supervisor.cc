@@ -3,11 +3,13 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -56,6 +58,12 @@ class Supervisor {
     }
   }
 
+  ~Supervisor() {
+    if (signal_fd_ >= 0) close(signal_fd_);
+  }
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
+
   int Run();
 
  private:
@@ -64,10 +72,24 @@ class Supervisor {
   bool Start(ProcessRecord* p);
   Event Watch(std::optional<Clock::time_point> until);
   std::vector<ProcessRecord*> Reap();
+  const Clock::time_point started_ = Clock::now();
   void SnapshotShm();
   bool Stop();
   void Status(const std::string& phase, int exit_code = 0) {
-    WriteStatusFile(options_.status_file, StatusJson(config_, processes_, phase, exit_code));
+    nlohmann::json status = StatusJson(config_, processes_, phase, exit_code);
+    if (phase == "stopped") {
+      // What the run cost: the wall time since the launcher started and the CPU of every
+      // process it reaped (RUSAGE_CHILDREN counts their reaped descendants too), so a benchmark
+      // of a whole system needs no shell arithmetic.
+      rusage children{};
+      getrusage(RUSAGE_CHILDREN, &children);
+      const auto seconds = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+      };
+      status["wall_s"] = std::chrono::duration<double>(Clock::now() - started_).count();
+      status["children_cpu_s"] = seconds(children.ru_utime) + seconds(children.ru_stime);
+    }
+    WriteStatusFile(options_.status_file, status);
   }
   bool AnyRunning(bool services_only) const {
     for (const ProcessRecord& p : processes_) {
@@ -100,8 +122,12 @@ bool Supervisor::Start(ProcessRecord* p) {
   }
   const int null_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
   int error_pipe[2];
-  if (pipe2(error_pipe, O_CLOEXEC) != 0)
-    return Say(std::string("pipe: ") + std::strerror(errno)), false;
+  if (pipe2(error_pipe, O_CLOEXEC) != 0) {
+    const int error = errno;
+    if (log_fd >= 0) close(log_fd);
+    if (null_fd >= 0) close(null_fd);
+    return Say(std::string("pipe: ") + std::strerror(error)), false;
+  }
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {

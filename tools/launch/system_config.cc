@@ -195,6 +195,71 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system,
   return s;
 }
 
+// `list`'s entries into c.services: a name already there is a duplicate in the system file
+// itself, and replaces the entry in place in an overlay.
+void AddServices(const ConfigNode& list, SystemConfig& c, const LoadOptions& options,
+                 bool replace) {
+  if (!list.IsSequence()) list.Throw("", "expected a list of services");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < list.Size(); ++i) {
+    const ConfigNode entry = list.Entry(i);
+    if (!entry.IsMap()) entry.Throw("", "expected a mapping with name and binary");
+    ServiceSpec s = ParseService(entry, c, options, false);
+    if (!seen.insert(s.name).second) entry.Throw("name", "duplicate service name '" + s.name + "'");
+    if (c.driver && c.driver->name == s.name)
+      entry.Throw("name", "duplicate name '" + s.name + "' (also the driver)");
+    const auto same = std::find_if(c.services.begin(), c.services.end(),
+                                   [&](const ServiceSpec& o) { return o.name == s.name; });
+    if (same == c.services.end()) {
+      c.services.push_back(std::move(s));
+    } else if (replace) {
+      *same = std::move(s);
+    } else {
+      entry.Throw("name", "duplicate service name '" + s.name + "'");
+    }
+  }
+}
+
+void SetDriver(const ConfigNode& node, SystemConfig& c, const LoadOptions& options) {
+  if (!node.IsMap()) node.Throw("", "expected a mapping with name and binary");
+  ServiceSpec s = ParseService(node, c, options, true);
+  for (const ServiceSpec& service : c.services) {
+    if (service.name == s.name)
+      node.Throw("name", "duplicate name '" + s.name + "' (also a service)");
+  }
+  c.driver = std::move(s);
+}
+
+void ApplyOverlay(const fs::path& file, SystemConfig& c, const LoadOptions& options) {
+  Result<ConfigNode> overlay = ConfigNode::LoadFile(file);
+  if (!overlay) throw ConfigError(overlay.error().message);
+  if (!overlay->IsMap()) {
+    throw ConfigError(file.string() + ": an overlay is a mapping with services and/or driver");
+  }
+  overlay->RejectUnknownKeys({"services", "driver"});
+  if (std::optional<ConfigNode> list = overlay->OptionalChild("services")) {
+    AddServices(*list, c, options, /*replace=*/true);
+  }
+  if (std::optional<ConfigNode> driver = overlay->OptionalChild("driver")) {
+    SetDriver(*driver, c, options);
+  }
+}
+
+void Remove(const std::string& name, SystemConfig& c) {
+  if (c.driver && c.driver->name == name) {
+    c.driver.reset();
+    return;
+  }
+  const auto erased =
+      std::erase_if(c.services, [&](const ServiceSpec& s) { return s.name == name; });
+  if (erased > 0) return;
+  std::string names;
+  for (const ServiceSpec& s : c.services) names += (names.empty() ? "" : ", ") + s.name;
+  if (c.driver) names += (names.empty() ? "" : ", ") + c.driver->name + " (driver)";
+  throw ConfigError(c.file.string() + ": --without " + name +
+                    ": no service or driver of that name (there are: " + names + ")");
+}
+
 ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool driver) {
   ProcessSpec p;
   p.service = s.name;
@@ -258,22 +323,13 @@ Result<SystemConfig> LoadSystemConfig(const fs::path& file, const LoadOptions& o
 
     const ConfigNode list = root->Child("services");
     if (list.Size() == 0) list.Throw("", "expected a non-empty list");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < list.Size(); ++i) {
-      const ConfigNode entry = list.Entry(i);
-      if (!entry.IsMap()) entry.Throw("", "expected a mapping with name and binary");
-      ServiceSpec s = ParseService(entry, c, options, false);
-      if (!names.insert(s.name).second)
-        entry.Throw("name", "duplicate service name '" + s.name + "'");
-      c.services.push_back(std::move(s));
-    }
-    if (std::optional<ConfigNode> driver = root->OptionalChild("driver")) {
-      if (!driver->IsMap()) driver->Throw("", "expected a mapping with name and binary");
-      ServiceSpec s = ParseService(*driver, c, options, true);
-      if (names.contains(s.name))
-        driver->Throw("name", "duplicate name '" + s.name + "' (also a service)");
-      c.driver = std::move(s);
-    }
+    AddServices(list, c, options, /*replace=*/false);
+    if (std::optional<ConfigNode> driver = root->OptionalChild("driver"))
+      SetDriver(*driver, c, options);
+    for (const fs::path& overlay : options.overlays) ApplyOverlay(overlay, c, options);
+    for (const std::string& name : options.without) Remove(name, c);
+    if (c.services.empty())
+      throw ConfigError(file.string() + ": --without left no service to start");
     return c;
   });
 }

@@ -46,10 +46,18 @@ struct LoadOptions {
   std::optional<std::string> bundle, config;    ///< --bundle, --config: replace the file's
   std::vector<std::filesystem::path> bin_dirs;  ///< searched before PATH
   std::filesystem::path default_profiles;       ///< when the file names none
+  /// --overlay: files with `services:` and/or `driver:` applied in order after the system
+  /// file: a service of a name already there replaces that entry in place, a new one is
+  /// appended, a driver replaces the driver. One committed system file then serves variants
+  /// (a short experiment, a different recorder) without copies or text edits.
+  std::vector<std::filesystem::path> overlays;
+  /// --without: services (or the driver) left out by name, after the overlays.
+  std::vector<std::string> without;
 };
 
-/// Reads and validates `file`. Relative paths (files, binaries with a '/') are taken from the
-/// current directory and made absolute. Errors are one line "file:line: key: message".
+/// Reads and validates `file` (then the overlays, then --without). Relative paths (files, binaries
+/// with a '/') are taken from the current directory and made absolute. Errors are one line
+/// "file:line: key: message".
 Result<SystemConfig> LoadSystemConfig(const std::filesystem::path& file,
                                       const LoadOptions& options);
 

@@ -7,6 +7,7 @@
 
 #include "plot.h"
 #include "simulate_config.h"
+#include "stage_support.h"
 #include "trajectory_writer.h"
 #include "triprtd/biped/impact.h"
 #include "triprtd/biped/params.h"
@@ -61,9 +62,8 @@ Result<gait::GaitGuess> Seed(const biped::BipedModel& model, const OfflineConfig
 }
 
 // Report table (Markdown) of the stage.
-void WriteReport(const std::filesystem::path& file, const std::vector<gait::GaitEntry>& entries,
-                 double wall_time) {
-  std::ofstream out(file);
+std::string GaitReport(const std::vector<gait::GaitEntry>& entries, double wall_time) {
+  std::ostringstream out;
   out << "# Gait library\n\n"
       << "| step length [m] | ok | Ipopt status | iterations | solve [s] | max violation | "
          "spectral radius | one step from the gait: ‖P(x)−x‖ | step time [s] | max abs(u) [N·m] | "
@@ -92,6 +92,7 @@ void WriteReport(const std::filesystem::path& file, const std::vector<gait::Gait
     if (!e.ok) out << "\n- " << e.error;
   }
   out << "\n\nTotal wall time " << wall_time << " s.\n";
+  return out.str();
 }
 
 // Per gait: the fixed-point step simulated and drawn (stick figure, joint angles and torques
@@ -104,7 +105,10 @@ void Plot(const biped::BipedModel& model, const gait::GaitEntry& e, const Offlin
   Result<biped::SimulationResult> step =
       gait::SimulatePeriod(model, e.gait, e.analysis.fixed_point, 1, settings);
   if (step) {
-    (void)simulate::WriteTrajectoryCsv(dir / "trajectory.csv", model, *step);
+    if (Result<void> wrote = simulate::WriteTrajectoryCsv(dir / "trajectory.csv", model, *step);
+        !wrote) {
+      std::printf("    warning: %s\n", wrote.error().message.c_str());
+    }
     simulate::PlotOptions plot;
     plot.plot_dir = options.plot_dir;
     plot.strobe_interval = 0.05;
@@ -126,6 +130,7 @@ void Plot(const biped::BipedModel& model, const gait::GaitEntry& e, const Offlin
     csv << "\n";
   }
   csv.close();
+  if (!csv) std::printf("    warning: %s: cannot be written\n", (dir / "profile.csv").c_str());
   std::string plot_dir = options.plot_dir.string();
   if (!plot_dir.empty() && plot_dir.back() != '/') plot_dir += '/';
   char title[64];
@@ -211,7 +216,7 @@ int RunGaitStage(const OfflineConfig& config, const StageOptions& options) {
     return 1;
   }
   const std::filesystem::path report = options.bundle_dir / "gaits.md";
-  WriteReport(report, entries, wall);
+  if (int rc = WriteReportFile(report, GaitReport(entries, wall))) return rc;
   int failed = 0;
   for (const gait::GaitEntry& e : entries) failed += e.ok ? 0 : 1;
   if (options.plots) {

@@ -107,7 +107,7 @@ int RunReachStage(const OfflineConfig& config, const StageOptions& options) {
   const double wall = Since(start);
   md << "\nBuilt in " << Fixed(build_time, 3) << " s; checked in " << Fixed(wall - build_time, 2)
      << " s.\n";
-  std::ofstream(options.bundle_dir / "reach.md") << md.str();
+  if (int rc = WriteReportFile(options.bundle_dir / "reach.md", md.str())) return rc;
   std::printf(
       "reach: %d step lengths x %dx%d subintervals x 5 joints; %ld sampled heel strikes, %ld "
       "outside; %.2f s; wrote %s, %s\n",

@@ -86,7 +86,7 @@ int RunSeverityStudy(const OfflineConfig& config, const StageOptions& options,
   }
   md << phases.str() << "\nWall time " << Fixed(Since(start), 1) << " s.\n";
   const std::filesystem::path file = options.bundle_dir / "severity.md";
-  std::ofstream(file) << md.str();
+  if (int rc = WriteReportFile(file, md.str())) return rc;
   std::printf("severity: %d cells, %.1f s; wrote %s\n", cells, Since(start), file.c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "triprtd/biped/params.h"
+#include "triprtd/common/file_io.h"
 #include "triprtd/config/biped_params.h"
 #include "triprtd/stumble/stumble_io.h"
 
@@ -81,6 +82,14 @@ int Record(const StageOptions& options, const std::string& name, int version) {
   if (Result<void> added = bundle::AddFile(options.bundle_dir, name, version, &*manifest);
       !added || !bundle::WriteManifest(options.bundle_dir, *manifest)) {
     std::fprintf(stderr, "triprtd_offline: cannot update the bundle manifest\n");
+    return 1;
+  }
+  return 0;
+}
+
+int WriteReportFile(const std::filesystem::path& file, const std::string& text) {
+  if (Result<void> wrote = WriteFileAtomically(file, text); !wrote) {
+    std::fprintf(stderr, "triprtd_offline: %s\n", wrote.error().message.c_str());
     return 1;
   }
   return 0;

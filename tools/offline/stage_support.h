@@ -36,6 +36,10 @@ std::optional<int> BeginStage(const char* stage, const OfflineConfig& config,
 /// Records `name` with its checksum in the manifest; returns an exit code (0 or 1).
 int Record(const StageOptions& options, const std::string& name, int version);
 
+/// Writes a stage's report (Markdown) atomically; returns an exit code (0, or 1 after saying
+/// which file could not be written).
+int WriteReportFile(const std::filesystem::path& file, const std::string& text);
+
 /// Runs work(i) for i in [0, n) on up to hardware_concurrency threads.
 void ParallelFor(int n, const std::function<void(int)>& work);
 

@@ -259,7 +259,7 @@ int RunStumbleStage(const OfflineConfig& config, const StageOptions& options) {
      << " of the same stumbles.\n\nWall time " << Fixed(wall, 1) << " s.\n";
   if (!failures.str().empty()) md << "\nNot recovered:\n" << failures.str();
   md << CatchSummary(*in->model, config, library);
-  std::ofstream(options.bundle_dir / "stumbles.md") << md.str();
+  if (int rc = WriteReportFile(options.bundle_dir / "stumbles.md", md.str())) return rc;
 
   if (options.plots && !library.empty()) {
     const int mid = n / 2;
@@ -332,7 +332,7 @@ int RunFitStage(const OfflineConfig& config, const StageOptions& options) {
     return 1;
   }
   if (int rc = Record(options, stumble::kFitFileName, stumble::kFitFileFormatVersion)) return rc;
-  std::ofstream(options.bundle_dir / "fits.md") << md.str();
+  if (int rc = WriteReportFile(options.bundle_dir / "fits.md", md.str())) return rc;
   std::printf("fits: %zu of %zu step lengths fitted, %.2f s; wrote %s, %s\n", fits.size(),
               library->size(), wall, file.c_str(), (options.bundle_dir / "fits.md").c_str());
   return fits.size() == library->size() ? 0 : 3;
@@ -434,7 +434,7 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
   if (int rc =
           Record(options, targetset::kTargetSetFileName, targetset::kTargetSetFileFormatVersion))
     return rc;
-  std::ofstream(options.bundle_dir / "targetsets.md") << md.str();
+  if (int rc = WriteReportFile(options.bundle_dir / "targetsets.md", md.str())) return rc;
   if (options.plots) {
     const std::filesystem::path dir = options.bundle_dir / "plots" / "targetsets";
     std::filesystem::create_directories(dir);
@@ -455,6 +455,13 @@ int RunTargetSetStage(const OfflineConfig& config, const StageOptions& options) 
         for (const targetset::Point2& v : s.target.vertices) h << v.x() << "," << v.y() << "\n";
         if (!s.target.vertices.empty())
           h << s.target.vertices[0].x() << "," << s.target.vertices[0].y() << "\n";
+        out.close();
+        h.close();
+        if (!out || !h) {
+          std::printf("    warning: %s not drawn: %s or %s cannot be written\n", name,
+                      samples.c_str(), hull.c_str());
+          continue;
+        }
       }
       const std::string title = "X_T, step length " + Fixed(s.step_length, 3) + " m";
       const std::string vars =

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "recorded_messages.h"
+#include "report_command.h"
 #include "triprtd/mcap/mcap.h"
 #include "triprtd/transport/participant.h"
 #include "triprtd/transport/raw_endpoint.h"
@@ -130,51 +131,16 @@ int RunCompare(const std::string& a, const std::string& b, const std::vector<std
   if (!ra) return Refuse(ra.error().message);
   auto rb = replay::LoadRecordedMessages({b}, selection);
   if (!rb) return Refuse(rb.error().message);
-  using Payloads = std::vector<std::vector<std::uint8_t>>;
-  struct Side {
-    std::map<std::string, Payloads> payloads;
-    std::map<std::string, bool> keyed;
-  };
-  const auto by_topic = [](const replay::RecordedMessages& r) {
-    Side out;
-    for (const auto& m : r.messages) {
-      const replay::RecordedTopic& t = r.topics[static_cast<std::size_t>(m.topic)];
-      out.payloads[t.name].push_back(m.payload);
-      out.keyed[t.name] = t.keyed;
-    }
-    return out;
-  };
-  Side sa = by_topic(*ra);
-  Side sb = by_topic(*rb);
-  std::map<std::string, bool> names;
-  for (const auto& [t, k] : sa.keyed) names[t] = k;
-  for (const auto& [t, k] : sb.keyed) names[t] = names[t] || k;
   bool same = true;
   std::printf("%-16s %10s %10s  %s\n", "topic", "messages A", "messages B", "payloads");
-  for (const auto& [topic, keyed] : names) {
-    Payloads& va = sa.payloads[topic];
-    Payloads& vb = sb.payloads[topic];
-    if (keyed) {
-      // Any total order will do; by size, then bytes (std::vector's own operator< trips a
-      // false -Wstringop-overread in g++ 12).
-      const auto less = [](const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
-        if (x.size() != y.size()) return x.size() < y.size();
-        for (std::size_t i = 0; i < x.size(); ++i) {
-          if (x[i] != y[i]) return x[i] < y[i];
-        }
-        return false;
-      };
-      std::sort(va.begin(), va.end(), less);
-      std::sort(vb.begin(), vb.end(), less);
-    }
-    const auto [ia, ib] = std::mismatch(va.begin(), va.end(), vb.begin(), vb.end());
-    const bool equal = ia == va.end() && ib == vb.end();
-    same &= equal;
-    const std::string verdict = equal
-                                    ? (keyed ? "identical (keyed: compared as a set)" : "identical")
-                                : keyed ? "differ (as a set)"
-                                        : "differ from message " + std::to_string(ia - va.begin());
-    std::printf("%-16s %10zu %10zu  %s\n", topic.c_str(), va.size(), vb.size(), verdict.c_str());
+  for (const replay::TopicComparison& t : replay::ComparePayloads(*ra, *rb)) {
+    same &= t.equal;
+    const std::string verdict =
+        t.equal   ? (t.keyed ? "identical (keyed: compared as a set)" : "identical")
+        : t.keyed ? "differ (as a set)"
+                  : "differ from message " + std::to_string(t.first_difference);
+    std::printf("%-16s %10zu %10zu  %s\n", t.topic.c_str(), t.messages_a, t.messages_b,
+                verdict.c_str());
   }
   std::printf("%s\n", same ? "identical payloads on every topic" : "recordings differ");
   return same ? 0 : 1;
@@ -276,7 +242,8 @@ int RunPlay(const PlayOptions& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, or describes them"};
+      "TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, describes and "
+      "compares them, and accounts for what a deployment run sent"};
   app.require_subcommand(1);
 
   CLI::App* info =
@@ -343,6 +310,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0u, transport::kMaxDomainId));
 
+  const replay::ReportCommands reports(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -354,5 +323,6 @@ int main(int argc, char** argv) {
   }
   if (info->parsed()) return RunInfo(info_files, json, allow_truncated, check);
   if (compare->parsed()) return RunCompare(compare_a, compare_b, compare_topics);
+  if (std::optional<int> status = reports.RunParsed()) return *status;
   return RunPlay(o);
 }

@@ -14,22 +14,12 @@ small="$build/tests/system/small_bundle"
 work="$(mktemp -d)"
 mkdir -p "$work/logs"
 trap 'rm -rf "$work"' EXIT
-# Step length 1, K_h index 5 (feasible on the small bundle): 1 sampled and 2 audit trials.
-# The system file's services, its recorder replaced by one that leaves Health out.
-sed '/^driver:/,$d' deploy/system/loopback.yaml |
-  awk '/^  - name: recorder/{skip=1; next} skip && /^(  - name:|driver:)/{skip=0} !skip' >"$work/system.yaml"
-cat >>"$work/system.yaml" <<YAML
-  - name: recorder
-    binary: triprtd_recorder
-    args: [--out, "$work/replay_stumble.mcap", --overwrite, --topics, "(?!Health).*", --stats-file, "$work/recorder.json",
-           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
-driver:
-  name: simulator
-  binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "$work/report", --only-step-lengths, "1", --only-k-h, "5", --sampled, "1",
-         --audit, "2", --oracle-grid, "0"]
-YAML
-"$build/tools/launch/triprtd_launch" "$work/system.yaml" --domain $((150 + $$ % 50))  \
+# The system file's services with the fixture's recorder and driver (fixture_overlay.yaml), on
+# a DDS domain no test holds (tests/support/dds_domain.sh).
+source tests/support/dds_domain.sh
+triprtd_allocate_domains 1
+TRIPRTD_FIXTURE_DIR="$work" "$build/tools/launch/triprtd_launch" deploy/system/loopback.yaml \
+  --overlay tools/replay/fixture_overlay.yaml --domain "$domain" \
   --bundle "$small/bundle" --config "$small/offline.yaml" --settle-ms 1500 --log-dir "$work/logs" >"$work/launch.txt" 2>&1 \
   || { cat "$work/launch.txt"; tail -n 5 "$work"/logs/*.log; exit 1; }
 jq -e '.feasible_k_h == 1 and .trip_rtd_successes == .trials' "$work/report/report.json" >/dev/null \

@@ -88,4 +88,51 @@ double DueSeconds(const RecordedMessages& recording, const RecordedMessage& m, d
   return static_cast<double>(m.log_time_ns - first) * 1e-9 / rate;
 }
 
+std::vector<TopicComparison> ComparePayloads(const RecordedMessages& a, const RecordedMessages& b) {
+  using Payloads = std::vector<const std::vector<std::uint8_t>*>;
+  struct Side {
+    std::map<std::string, Payloads> payloads;
+    std::map<std::string, bool> keyed;
+  };
+  const auto by_topic = [](const RecordedMessages& r) {
+    Side out;
+    for (const RecordedMessage& m : r.messages) {
+      const RecordedTopic& t = r.topics[static_cast<std::size_t>(m.topic)];
+      out.payloads[t.name].push_back(&m.payload);
+      out.keyed[t.name] = t.keyed;
+    }
+    return out;
+  };
+  Side sa = by_topic(a);
+  Side sb = by_topic(b);
+  std::map<std::string, bool> names;
+  for (const auto& [t, k] : sa.keyed) names[t] = k;
+  for (const auto& [t, k] : sb.keyed) names[t] = names[t] || k;
+  // Any total order will do for the multisets; by size, then bytes (std::vector's own
+  // operator< trips a false -Wstringop-overread in g++ 12).
+  const auto less = [](const std::vector<std::uint8_t>* x, const std::vector<std::uint8_t>* y) {
+    if (x->size() != y->size()) return x->size() < y->size();
+    for (std::size_t i = 0; i < x->size(); ++i) {
+      if ((*x)[i] != (*y)[i]) return (*x)[i] < (*y)[i];
+    }
+    return false;
+  };
+  const auto same = [](const std::vector<std::uint8_t>* x, const std::vector<std::uint8_t>* y) {
+    return *x == *y;
+  };
+  std::vector<TopicComparison> out;
+  for (const auto& [topic, keyed] : names) {
+    Payloads& va = sa.payloads[topic];
+    Payloads& vb = sb.payloads[topic];
+    if (keyed) {
+      std::sort(va.begin(), va.end(), less);
+      std::sort(vb.begin(), vb.end(), less);
+    }
+    const auto [ia, ib] = std::mismatch(va.begin(), va.end(), vb.begin(), vb.end(), same);
+    out.push_back({topic, keyed, va.size(), vb.size(), ia == va.end() && ib == vb.end(),
+                   static_cast<std::size_t>(ia - va.begin())});
+  }
+  return out;
+}
+
 }  // namespace triprtd::replay

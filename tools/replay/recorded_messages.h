@@ -47,4 +47,17 @@ Result<RecordedMessages> LoadRecordedMessages(const std::vector<std::filesystem:
 /// When message `m` is due, relative to the first selected message [s], at `rate` (> 0).
 double DueSeconds(const RecordedMessages& recording, const RecordedMessage& m, double rate);
 
+/// One topic of two recordings compared payload by payload.
+struct TopicComparison {
+  std::string topic;
+  bool keyed = false;  ///< compared as a multiset (DDS orders a keyed topic per instance only)
+  std::size_t messages_a = 0, messages_b = 0;
+  bool equal = false;
+  std::size_t first_difference = 0;  ///< unkeyed and not equal: index of the first mismatch
+};
+
+/// Per topic (every topic of either side, by name), whether the payloads are byte for byte
+/// the same: in order for an unkeyed topic, as a multiset for a keyed one.
+std::vector<TopicComparison> ComparePayloads(const RecordedMessages& a, const RecordedMessages& b);
+
 }  // namespace triprtd::replay

@@ -474,6 +474,7 @@ class Run {
   Vec2 ToeAt(const BipedState& s) const { return model_.Position(Point::kSwingFoot, s.q, pis_); }
   bool ToeAtFace(const BipedState& s) const {
     const Vec2 toe = ToeAt(s);
+    if (!face_) return false;  // no obstacle in this step: nothing to be at
     return toe.x() >= face_->x - 1e-9 && toe.y() < face_->top;
   }
   BipedState StateAt(double t) {
@@ -580,7 +581,7 @@ class Run {
 
   void LogContact(const BipedState& s, double toe_force, const Vec2& stance_reaction) {
     ObstacleRecord& r = result_.obstacle;
-    r.max_drift = std::max(r.max_drift, std::abs(ToeAt(s).x() - face_->x));
+    if (face_) r.max_drift = std::max(r.max_drift, std::abs(ToeAt(s).x() - face_->x));
     r.max_force_x = std::max(r.max_force_x, toe_force);
     r.min_force_x = std::min(r.min_force_x, toe_force);
     r.min_stance_normal = std::min(r.min_stance_normal, stance_reaction.y());

@@ -11,7 +11,7 @@ Result<void> WriteFileAtomically(const std::filesystem::path& file, std::string_
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Fail(tmp.string() + ": cannot write");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
+    out.close();  // flushes; a failed close is a failed write (a full disk shows up here)
     if (!out) return Fail(tmp.string() + ": write failed");
   }
   std::error_code ec;

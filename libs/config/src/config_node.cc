@@ -37,13 +37,15 @@ Result<ConfigNode> ConfigNode::LoadFile(const std::filesystem::path& path) {
 }
 
 Result<ConfigNode> ConfigNode::LoadString(std::string_view text, std::string source_name) {
+  // Parsed before source_name is moved from: the error message needs it.
+  YAML::Node yaml;
   try {
-    return ConfigNode(std::make_shared<const Node>(Node{YAML::Load(std::string(text))}),
-                      source_name, "");
+    yaml = YAML::Load(std::string(text));
   } catch (const YAML::Exception& error) {
     return Fail(source_name + ":" + std::to_string(error.mark.line + 1) +
                 ": not valid YAML: " + error.msg);
   }
+  return ConfigNode(std::make_shared<const Node>(Node{yaml}), std::move(source_name), "");
 }
 
 std::string ConfigNode::KeyPath(std::string_view key) const {
@@ -178,7 +180,7 @@ std::string ConfigNode::GetString(std::string_view key) const {
 }
 
 std::string ConfigNode::GetStringOr(std::string_view key, std::string fallback) const {
-  return Has(key) ? GetString(key) : fallback;
+  return Has(key) ? GetString(key) : std::move(fallback);
 }
 
 std::vector<double> ConfigNode::GetDoubles(std::string_view key, int expected_size) const {
@@ -238,7 +240,7 @@ std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
   if (path.is_absolute()) return path;
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) return path;
-  const std::filesystem::path beside = config_file.parent_path() / path;
+  std::filesystem::path beside = config_file.parent_path() / path;
   if (std::filesystem::exists(beside, ec)) return beside;
   return path;
 }

@@ -54,16 +54,14 @@ TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& 
   return out;
 }
 
-namespace {}  // namespace
-
 Stats StatsOf(std::vector<double> v) {
   Stats s;
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
   s.count = static_cast<int>(v.size());
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
   s.median = v[v.size() / 2];
-  s.p99 = v[static_cast<size_t>(0.99 * (v.size() - 1))];
+  s.p99 = v[static_cast<size_t>(0.99 * static_cast<double>(v.size() - 1))];
   s.max = v.back();
   return s;
 }
@@ -87,7 +85,8 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
   for (int ip = 0; ip < n; ++ip) {
     const reach::Subinterval kp = reach::UniformSubinterval(ip, n);
     auto t0 = Clock::now();
-    const reach::HeelStrikeSet set = *reach.Compose(s, q0, r.k_h, kp);
+    const reach::HeelStrikeSet set =
+        ValueOrThrow(reach.Compose(s, q0, r.k_h, kp), "PlanInProcess: the reachable set");
     const planner::PlanResult e =
         planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
     r.exact_us.push_back(MicrosSince(t0));
@@ -100,7 +99,8 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
     }
     if (settings.ipopt) {
       t0 = Clock::now();
-      const reach::HeelStrikeSet set2 = *reach.Compose(s, q0, r.k_h, kp);
+      const reach::HeelStrikeSet set2 =
+          ValueOrThrow(reach.Compose(s, q0, r.k_h, kp), "PlanInProcess: the reachable set");
       const planner::PlanResult i =
           planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
       r.ipopt_us.push_back(MicrosSince(t0));
@@ -178,6 +178,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
 
       // Sampled k_h (the paper's 3) with TRIP-RTD and the nominal knee, and the audit.
       std::vector<double> sampled;
+      sampled.reserve(static_cast<size_t>(settings.sampled_k_h));
       for (int m = 0; m < settings.sampled_k_h; ++m)
         sampled.push_back(UniformScalar(&rng, r.k_h.lo, r.k_h.hi));
       if (r.feasible) {
@@ -203,11 +204,9 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       // Oracle: does some k_p on a grid recover every sampled k_h?
       for (int g = 0; g < settings.oracle_grid && !r.oracle_feasible; ++g) {
         const double k_p = static_cast<double>(g) / (settings.oracle_grid - 1);
-        bool all = true;
-        for (double k_h : sampled) {
-          if (!(all = Recovers(model, in, k_h, k_p, r.k_h.mid(), settings.trial, nullptr))) break;
-        }
-        r.oracle_feasible = all;
+        r.oracle_feasible = std::all_of(sampled.begin(), sampled.end(), [&](double k_h) {
+          return Recovers(model, in, k_h, k_p, r.k_h.mid(), settings.trial, nullptr);
+        });
       }
       out.k_h.push_back(std::move(r));
       if (progress) {

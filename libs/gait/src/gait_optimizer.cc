@@ -218,6 +218,7 @@ void GaitDesign::Validate() const {
 std::vector<double> StepLengths(double lo, double hi, int n) {
   TRIPRTD_THROW_UNLESS(n >= 1 && lo > 0 && hi >= lo, "StepLengths: bad range");
   std::vector<double> out;
+  out.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) out.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
   return out;
 }

@@ -102,10 +102,10 @@ Transcription<T> Transcribe(const biped::BipedModel& model, const GaitDesign& de
   using std::sqrt;
   Transcription<T> out;
   const int n = design.grid_intervals;
-  const T theta_minus = z[0];
+  const T& theta_minus = z[0];
   AlphaT<T> alpha;
   for (int c = 2; c <= kBezierDegree; ++c) alpha.col(c) = z.template segment<4>(1 + 4 * (c - 2));
-  const T zeta_minus = z[kNumDecision - 1];
+  const T& zeta_minus = z[kNumDecision - 1];
   const Vec4T<T> a5 = alpha.col(kBezierDegree);
   const Vec4T<T> a4 = alpha.col(kBezierDegree - 1);
 

@@ -54,7 +54,7 @@ Result<void> DecompressZstd(Bytes input, std::uint64_t uncompressed_size,
   }
   // A zstd block expands at most to 128 KiB from 4 bytes (an RLE block); anything claiming more
   // than that ratio cannot be right and is refused before the output is allocated.
-  constexpr std::uint64_t kMaxRatio = 32 * 1024;
+  constexpr std::uint64_t kMaxRatio = 32ULL * 1024;
   if (uncompressed_size > input.size() * kMaxRatio) {
     why << "uncompressed_size " << uncompressed_size << " is impossible for " << input.size()
         << " bytes of zstd data";

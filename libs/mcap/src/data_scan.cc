@@ -247,6 +247,7 @@ class Scanner {
   }
 
   void FinishChunk() {
+    if (!pending_chunk_) return;  // every caller checks first; nothing to finish otherwise
     visitor_->OnChunk(*pending_chunk_);
     pending_chunk_.reset();
   }

@@ -238,7 +238,7 @@ Result<Writer> Writer::Open(const std::filesystem::path& path, WriterOptions opt
   }
   // Small records (Schema, Channel, Metadata, MessageIndex, chunk prefixes) are buffered so
   // that they do not cost a syscall each; whole chunks go straight through.
-  constexpr std::size_t kFileBuffer = 256 * 1024;
+  constexpr std::size_t kFileBuffer = std::size_t{256} * 1024;
   state->file_buffer = std::make_unique<char[]>(kFileBuffer);
   std::setvbuf(state->file, state->file_buffer.get(), _IOFBF, kFileBuffer);
   if (state->options.compress) state->zstd.emplace(state->options.zstd_level);

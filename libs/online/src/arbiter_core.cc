@@ -181,11 +181,11 @@ bool ArbiterCore::Complete() const {
 bool ArbiterCore::Settled() const {
   if (!open()) return false;
   if (Complete()) return true;
-  for (size_t j = 0; j < results_.size(); ++j) {
-    if (!results_[j]) return false;  // a missing index below any winner could take it
-    if (!results_[j]->feasible()) continue;
+  for (const std::optional<PlanResultData>& r : results_) {
+    if (!r) return false;  // a missing index below any winner could take it
+    if (!r->feasible()) continue;
     // The first feasible index in order: it wins for good only at cost 0.
-    return results_[j]->cost == 0.0;
+    return r->cost == 0.0;
   }
   return false;
 }
@@ -209,12 +209,13 @@ Decision ArbiterCore::Decide(double now_s) {
   d.statuses.assign(kp_.size(), std::nullopt);
   double best_cost = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < results_.size(); ++i) {
-    if (!results_[i]) continue;
+    const std::optional<PlanResultData>& r = results_[i];
+    if (!r) continue;
     ++d.received;
-    d.statuses[i] = results_[i]->status;
-    if (results_[i]->feasible()) {
+    d.statuses[i] = r->status;
+    if (r->feasible()) {
       ++d.feasible;
-      best_cost = std::min(best_cost, results_[i]->cost);
+      best_cost = std::min(best_cost, r->cost);
     }
   }
   d.missing = subintervals() - d.received;

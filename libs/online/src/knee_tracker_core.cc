@@ -103,7 +103,8 @@ KneeTorqueData KneeTrackerCore::Torque(const KneeTick& t) {
       (t.tick < stored->command.valid_from_tick || t.tick > stored->command.valid_until_tick)) {
     why = TorqueSource::kNominalStale;
     ++stats_.stale_ticks;
-  } else if (stored && !stored->rejected && stored->command.mode == KneeMode::kRecovery) {
+  } else if (stored && !stored->rejected && stored->command.mode == KneeMode::kRecovery &&
+             stored->trajectory) {  // an accepted recovery command always has one
     const tracking::KneeTorque k = trackers_[step].Torque(*stored->trajectory, t.x);
     out.torque_nm = k.torque;
     out.saturated = k.saturated;

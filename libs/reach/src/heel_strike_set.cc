@@ -172,7 +172,7 @@ ReachTable BuildReachTable(const std::vector<stumble::StepLengthFit>& fits, int 
 }
 
 HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
-                                 std::vector<stumble::StepLengthFit> fits, int subintervals,
+                                 const std::vector<stumble::StepLengthFit>& fits, int subintervals,
                                  ComposeSettings settings)
     : HeelStrikeReach(model, fits, BuildReachTable(fits, subintervals), settings) {}
 
@@ -226,9 +226,10 @@ Result<HeelStrikeSet> HeelStrikeReach::Compose(int step_length_index, const bipe
 ContainmentCheck CheckContainment(const HeelStrikeSet& set, double k_h, double k_p,
                                   const Eigen::Vector2d& point) {
   ContainmentCheck out;
-  Eigen::VectorXd values(set.xr.ids.size());
+  Eigen::VectorXd values(static_cast<Eigen::Index>(set.xr.ids.size()));
   for (size_t k = 0; k < set.xr.ids.size(); ++k) {
-    values[k] = set.xr.ids[k] == kHumanFactor ? set.k_h.Factor(k_h) : set.k_p.Factor(k_p);
+    values[static_cast<Eigen::Index>(k)] =
+        set.xr.ids[k] == kHumanFactor ? set.k_h.Factor(k_h) : set.k_p.Factor(k_p);
   }
   const Eigen::VectorXd dependent = set.xr.Evaluate(values);
   Zonotope remainder{Eigen::Vector2d::Zero(), set.xr.gi};

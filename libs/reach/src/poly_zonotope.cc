@@ -195,7 +195,7 @@ PolyZonotope Compact(PolyZonotope z) {
   for (int k = 0; k < h; ++k) {
     if ((g.col(k).array() == 0.0).all()) continue;
     keep_cols.push_back(k);
-    for (int r = 0; r < p; ++r) used[r] |= e(r, k) != 0;
+    for (int r = 0; r < p; ++r) used[r] = static_cast<char>(used[r] || e(r, k) != 0);
   }
   PolyZonotope out;
   out.c = z.c;
@@ -311,7 +311,7 @@ PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, in
   if (z.dependent() > max_dependent) {
     std::vector<char> keep_row(z.ids.size());
     for (size_t k = 0; k < z.ids.size(); ++k) {
-      keep_row[k] = std::find(keep.begin(), keep.end(), z.ids[k]) != keep.end();
+      keep_row[k] = static_cast<char>(std::find(keep.begin(), keep.end(), z.ids[k]) != keep.end());
     }
     std::vector<int> candidates;
     for (int i = 0; i < z.dependent(); ++i) {

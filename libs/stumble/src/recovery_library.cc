@@ -26,7 +26,7 @@ struct PlanGrid {
 
 void ComputeRobustness(PlanGrid* grid) {
   const int n = grid->n;
-  grid->robustness.assign(n * n, 0);
+  grid->robustness.assign(static_cast<size_t>(n) * n, 0);
   std::vector<std::pair<int, int>> failures;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -98,12 +98,13 @@ StepLengthRecoveries BuildRecoveries(const biped::BipedModel& model, const gait:
     g.n = search.grid;
     g.v_min = search.velocity_min;
     g.step = (search.velocity_max - search.velocity_min) / (search.grid - 1);
-    g.ok.assign(g.n * g.n, 0);
+    g.ok.assign(static_cast<size_t>(g.n) * g.n, 0);
     for (int a = 0; a < g.n; ++a) {
       for (int b = 0; b < g.n; ++b) {
         const StumbleSpec spec =
             StumbleSpec::Planned(k_of(j), KneeVelocityPlan{g.Speed(a), g.Speed(b)});
-        g.ok[a * g.n + b] = SimulateStumble(model, gait, config, spec, grid_run).recovered;
+        g.ok[a * g.n + b] =
+            static_cast<char>(SimulateStumble(model, gait, config, spec, grid_run).recovered);
         out.grid_recovering += g.ok[a * g.n + b];
         ++out.grid_plans;
       }

@@ -18,12 +18,13 @@ TimeNormalisation NormalisationOf(const StumbleTimes& times) {
 
 // Least squares of y ≈ c0 + c1 k.
 AffineInK FitAffine(const std::vector<double>& k, const std::vector<double>& y) {
-  Eigen::MatrixXd a(k.size(), 2);
-  Eigen::VectorXd b(k.size());
-  for (size_t i = 0; i < k.size(); ++i) {
+  const auto n = static_cast<Eigen::Index>(k.size());
+  Eigen::MatrixXd a(n, 2);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
     a(i, 0) = 1.0;
-    a(i, 1) = k[i];
-    b[i] = y[i];
+    a(i, 1) = k[static_cast<size_t>(i)];
+    b[i] = y[static_cast<size_t>(i)];
   }
   const Eigen::Vector2d c = a.colPivHouseholderQr().solve(b);
   return {c[0], c[1]};
@@ -163,7 +164,8 @@ Result<StepLengthFit> FitStepLength(const biped::BipedModel& model,
         ++count;
       }
     }
-    for (int i = 0; i < biped::kNq; ++i) (*out)[i] = count ? std::sqrt(sum[i] / count) : 0.0;
+    for (int i = 0; i < biped::kNq; ++i)
+      (*out)[i] = count ? std::sqrt(sum[i] / static_cast<double>(count)) : 0.0;
   };
   rms_over(fit.fit_trials, &fit.fit_rms);
   rms_over(fit.held_out_trials, &fit.held_out_rms);

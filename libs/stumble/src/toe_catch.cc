@@ -98,7 +98,7 @@ ToeCatchController::ToeCatchController(const biped::BipedModel& model, const gai
     : model_(model),
       gait_(gait),
       config_(std::move(config)),
-      spec_(spec),
+      spec_(std::move(spec)),
       nominal_(gait, config_.nominal) {
   config_.Validate();
   final_ = FinalSwingConfiguration(model_, gait_, config_, spec_.k);
@@ -211,15 +211,15 @@ bool ToeCatchController::GuardEnabled(double, const BipedState&, const ControlCo
 
 namespace {
 
-// The quintic Hermite path over [0, T] from (p0, v0, zero acceleration) to (p1, v1, zero
-// acceleration), at time t' = t − start; past T it continues at the rate v1.
-double HermitePath(double t_rel, double T, double p0, double v0, double p1, double v1,
+// The quintic Hermite path over [0, duration] from (p0, v0, zero acceleration) to (p1, v1, zero
+// acceleration), at time t' = t − start; past duration it continues at the rate v1.
+double HermitePath(double t_rel, double duration, double p0, double v0, double p1, double v1,
                    double* rate) {
-  if (t_rel >= T) {
+  if (t_rel >= duration) {
     *rate = v1;
-    return p1 + v1 * (t_rel - T);
+    return p1 + v1 * (t_rel - duration);
   }
-  const double sigma = std::max(t_rel, 0.0) / T;
+  const double sigma = std::max(t_rel, 0.0) / duration;
   const double s2 = sigma * sigma, s3 = s2 * sigma, s4 = s3 * sigma, s5 = s4 * sigma;
   const double h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5;  // position at 0
   const double h1 = sigma - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;  // rate at 0
@@ -227,8 +227,8 @@ double HermitePath(double t_rel, double T, double p0, double v0, double p1, doub
   const double dh0 = -30.0 * s2 + 60.0 * s3 - 30.0 * s4;
   const double dh1 = 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4;
   const double dh4 = -12.0 * s2 + 28.0 * s3 - 15.0 * s4;
-  *rate = (p0 - p1) * dh0 / T + v0 * dh1 + v1 * dh4;
-  return p0 * h0 + v0 * T * h1 + p1 * (1.0 - h0) + v1 * T * h4;
+  *rate = (p0 - p1) * dh0 / duration + v0 * dh1 + v1 * dh4;
+  return p0 * h0 + v0 * duration * h1 + p1 * (1.0 - h0) + v1 * duration * h4;
 }
 
 // The displacement over `elapsed` of a rate that ramps linearly from v0 to v1 over `ramp`
@@ -246,6 +246,8 @@ double RampedTravel(double elapsed, double ramp, double v0, double v1, double* r
 }  // namespace
 
 double ToeCatchController::KneeReference(double t, double* rate) const {
+  TRIPRTD_THROW_UNLESS(spec_.knee.has_value(),
+                       "ToeCatchController::KneeReference: the stumble has no knee plan");
   const KneeVelocityPlan& plan = *spec_.knee;
   const double ramp = config_.knee_ramp_time;
   // From the knee's own rate at the catch to plan.during, and at release to plan.after.

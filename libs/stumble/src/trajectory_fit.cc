@@ -94,7 +94,7 @@ Result<JointVelocityFit> FitJointVelocity(const std::vector<VelocitySample>& sam
   }
   // Columns: the 6 coefficients of the catch piece, then the 6 of the piece after it.
   const int rows = static_cast<int>(samples.size() + displacements.size());
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, 2 * kFitCoefficients);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, Eigen::Index{2} * kFitCoefficients);
   Eigen::VectorXd y(rows);
   int r = 0;
   for (const VelocitySample& s : samples) {

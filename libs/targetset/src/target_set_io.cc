@@ -30,10 +30,11 @@ ConvexPolygon PolygonFrom(const json& j, const std::string& what) {
     throw std::runtime_error(what + ": half-plane count does not match the vertices");
   }
   for (size_t i = 0; i < h.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
     const double a1 = h[i].at(0).get<double>(), a2 = h[i].at(1).get<double>(),
                  b = h[i].at(2).get<double>();
-    if (std::abs(std::hypot(a1, a2) - 1.0) > 1e-9 || std::abs(a1 - p.a(i, 0)) > 1e-9 ||
-        std::abs(a2 - p.a(i, 1)) > 1e-9 || std::abs(b - p.b[i]) > 1e-9) {
+    if (std::abs(std::hypot(a1, a2) - 1.0) > 1e-9 || std::abs(a1 - p.a(r, 0)) > 1e-9 ||
+        std::abs(a2 - p.a(r, 1)) > 1e-9 || std::abs(b - p.b[r]) > 1e-9) {
       throw std::runtime_error(what + ": half-plane " + std::to_string(i) +
                                " disagrees with the vertices");
     }

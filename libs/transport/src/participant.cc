@@ -186,7 +186,8 @@ Result<dds::Subscriber*> ParticipantCore::subscriber() {
 
 Result<dds::Topic*> ParticipantCore::AcquireTopic(const std::string& name,
                                                   std::unique_ptr<dds::TopicDataType> type) {
-  const std::type_index data_type(typeid(*type));
+  const dds::TopicDataType& instance = *type;
+  const std::type_index data_type(typeid(instance));
   dds::TypeSupport support(type.release());
   std::lock_guard lock(entities_mutex_);
   auto it = topics_.find(name);
@@ -233,6 +234,7 @@ void ParticipantCore::ReleaseTopic(dds::Topic* topic) {
 std::vector<PeerInfo> ParticipantCore::peers() const {
   std::lock_guard lock(peers_mutex_);
   std::vector<PeerInfo> out;
+  out.reserve(peers_.size());
   for (const auto& [guid, peer] : peers_) out.push_back(peer);
   return out;
 }

@@ -5,7 +5,7 @@ add_executable(netns_ping netns_ping.cc)
 target_link_libraries(netns_ping PRIVATE triprtd::transport CLI11::CLI11)
 triprtd_apply_warnings(netns_ping)
 
-foreach(case validate driver crash keep sigkill signal orphans shm)
+foreach(case validate driver crash keep sigkill signal orphans shm overlay)
   add_test(NAME tools.launch.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh $<TARGET_FILE:triprtd_launch>
             $<TARGET_FILE:netns_ping> ${case}

@@ -225,6 +225,45 @@ EOF
   done
   all_gone "$work/status.json"
   ;;
+overlay)
+  # One system file, variants by overlay and --without (no copies, no text edits).
+  base=$(system base <<< "services: [$SLEEPER, {name: keeper, binary: bash, args: [-c, \"exec sleep 1\"]}]
+driver: {name: runner, binary: bash, args: [-c, \"exit 0\"]}")
+  cat > "$work/over.yaml" <<'YAML'
+services:
+  - {name: sleeper, binary: bash, args: [-c, "echo replaced"]}
+  - {name: added, binary: bash, args: [-c, "echo added"]}
+driver: {name: other_runner, binary: bash, args: [-c, "echo driver replaced"]}
+YAML
+  launch "$base" --overlay "$work/over.yaml" --dry-run
+  [[ $rc == 0 ]] || fail "overlay dry run: $(cat "$work/err.txt")"
+  cat "$work/out.txt"
+  # The replaced service keeps its place (first) and takes the overlay's count (1) and args.
+  [[ $(awk '{print $1}' "$work/out.txt" | tr '\n' ' ') == "sleeper_0 keeper_0 added_0 other_runner_0 " ]] \
+    || fail "overlay order/instances: $(awk '{print $1}' "$work/out.txt" | tr '\n' ' ')"
+  grep -q "^sleeper_0 .* echo replaced " "$work/out.txt" || fail "the service was not replaced"
+  grep -q "echo driver replaced .*\[driver\]$" "$work/out.txt" || fail "the driver was not replaced"
+  launch "$base" --overlay "$work/over.yaml" --without keeper --without other_runner --dry-run
+  [[ $rc == 0 ]] || fail "--without dry run: $(cat "$work/err.txt")"
+  [[ $(awk '{print $1}' "$work/out.txt" | tr '\n' ' ') == "sleeper_0 added_0 " ]] \
+    || fail "--without: $(awk '{print $1}' "$work/out.txt" | tr '\n' ' ')"
+  # Refusals name what is wrong, in one line.
+  refused() {  # <text> <launcher args...>
+    local text=$1; shift
+    launch "$@"
+    [[ $rc == 2 && $(wc -l < "$work/err.txt") == 1 ]] || fail "exit $rc, expected one line and 2: $(cat "$work/err.txt")"
+    grep -qF -- "$text" "$work/err.txt" || fail "error does not say '$text': $(cat "$work/err.txt")"
+    echo "refused: $(cat "$work/err.txt")"
+  }
+  refused "--without nobody: no service or driver of that name (there are: sleeper, keeper, runner (driver))" \
+    "$base" --without nobody --dry-run
+  echo "servics: []" > "$work/bad_over.yaml"
+  refused "$work/bad_over.yaml:1: servics: unknown key" "$base" --overlay "$work/bad_over.yaml" --dry-run
+  echo "services: [{name: runner, binary: bash}]" > "$work/dup_over.yaml"
+  refused "$work/dup_over.yaml:1: services[0].name: duplicate name 'runner' (also the driver)" \
+    "$base" --overlay "$work/dup_over.yaml" --dry-run
+  refused "--without left no service" "$base" --without sleeper --without keeper --dry-run
+  ;;
 *) fail "unknown case $case_name" ;;
 esac
 echo "PASS: $case_name"

@@ -4,3 +4,7 @@ add_test(NAME tools.replay.cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_cli_test.sh $<TARGET_FILE:triprtd_replay>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.replay.cli PROPERTIES TIMEOUT 60 LABELS replay)
+
+triprtd_cc_test(NAME tools_replay_record_report_test
+  SRCS record_report_test.cc
+  DEPS triprtd_record_report)

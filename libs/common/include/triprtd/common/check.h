@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+
+#include "triprtd/common/result.h"
 
 namespace triprtd {
 
@@ -25,7 +28,8 @@ namespace internal {
   do {                                                                                      \
     if (!(condition)) {                                                                     \
       std::ostringstream triprtd_msg_;                                                      \
-      triprtd_msg_ << message;                                                              \
+      /* `message` is a stream expression ("a " << x): parentheses would break it */        \
+      triprtd_msg_ << message; /* NOLINT(bugprone-macro-parentheses) */                     \
       ::triprtd::internal::ThrowContractViolation(#condition, triprtd_msg_.str(), __FILE__, \
                                                   __LINE__);                                \
     }                                                                                       \
@@ -45,6 +49,15 @@ void ThrowUnlessFinite(const Vector& values, std::string_view what,
       throw ContractViolation(msg.str());
     }
   }
+}
+
+/// The value of a Result that the caller's own contract guarantees (an index it made, an
+/// interval it built): throws ContractViolation naming `what` and the error instead of
+/// dereferencing an error, which would be undefined behaviour.
+template <typename T>
+T ValueOrThrow(Result<T>&& result, std::string_view what) {
+  if (!result) throw ContractViolation(std::string(what) + ": " + result.error().message);
+  return std::move(*result);
 }
 
 }  // namespace triprtd

@@ -38,7 +38,7 @@ inline std::array<double, 9> Bernstein(int degree, double s) {
 template <typename T, int Rows, int Cols>
 BezierPoint<T, Rows> EvaluateBezier(const Eigen::Matrix<T, Rows, Cols>& alpha, double s) {
   static_assert(Cols >= 3 && Cols <= 9, "Bézier degree must be in [2, 8]");
-  constexpr int m = Cols - 1;
+  const int m = Cols - 1;  // the degree M of the comment above
   const auto b0 = internal::Bernstein(m, s);
   const auto b1 = internal::Bernstein(m - 1, s);
   const auto b2 = internal::Bernstein(m - 2, s);
@@ -59,7 +59,7 @@ BezierPoint<T, Rows> EvaluateBezier(const Eigen::Matrix<T, Rows, Cols>& alpha, d
 template <int Rows, int Cols>
 Eigen::Matrix<double, Rows, Cols> FitBezier(const Eigen::VectorXd& s,
                                             const Eigen::Matrix<double, Rows, Eigen::Dynamic>& y) {
-  constexpr int m = Cols - 1;
+  const int m = Cols - 1;  // the degree M of the comment above
   Eigen::MatrixXd basis(s.size(), Cols);
   for (int i = 0; i < s.size(); ++i) {
     const auto b = internal::Bernstein(m, s[i]);

@@ -77,7 +77,7 @@ class RoundJoiner {
     if (!malformation.empty()) {
       double kh_model = 0.0;
       if (auto it = pending_.find(id); it != pending_.end()) {
-        if (it->second.prediction) kh_model = Mid(*it->second.prediction);
+        if (const std::optional<Prediction>& held = it->second.prediction) kh_model = Mid(*held);
         pending_.erase(it);
       }
       FallBack(id, e.trial_id(), e.step_length_index(), kh_model,
@@ -96,7 +96,10 @@ class RoundJoiner {
     if (id != 0 && (Answered(id) || (pending_.contains(id) && pending_.at(id).prediction)))
       return Repeat();
     const auto it = pending_.find(id);
-    const Event* event = it != pending_.end() && it->second.event ? &*it->second.event : nullptr;
+    const Event* event = nullptr;
+    if (it != pending_.end()) {
+      if (const std::optional<Event>& held = it->second.event) event = &*held;
+    }
     if (malformation.empty() && event != nullptr && event->trial_id() != p.trial_id()) {
       malformation = "trial_id: " + std::to_string(p.trial_id()) + ", the StumbleEvent's is " +
                      std::to_string(event->trial_id());

@@ -91,7 +91,7 @@ ReachTable BuildReachTable(const std::vector<stumble::StepLengthFit>& fits, int 
 class HeelStrikeReach {
  public:
   /// `model` must outlive this.
-  HeelStrikeReach(const biped::BipedModel& model, std::vector<stumble::StepLengthFit> fits,
+  HeelStrikeReach(const biped::BipedModel& model, const std::vector<stumble::StepLengthFit>& fits,
                   int subintervals = 10, ComposeSettings settings = {});
   /// From a stored table (the bundle's reach.json); `fits` serve off-grid subintervals. Throws
   /// ContractViolation if the table and the fits disagree in step lengths.

@@ -1,0 +1,8 @@
+# Overlay for system_test.sh (case loopback; netns has netns_driver.yaml): the driver's run
+# shortened (1 sampled + 2 audit trials per feasible K_h, no oracle grid), every decision
+# compared with the in-process planner, the report into ${TRIPRTD_OUT}/report.
+driver:
+  name: simulator
+  binary: triprtd_simulator
+  args: [--workers, "10", --out, "${TRIPRTD_OUT}/report", --sampled, "1", --audit, "2", --oracle-grid, "0",
+         --compare-in-process, --discovery-timeout-s, "30"]
