@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "triprtd/biped/phase.h"
+#include "triprtd/experiment/landing.h"
 #include "wire_state.h"
 #include "wire_status.h"
 
@@ -275,6 +276,7 @@ experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs
     run.cause =
         o.recovered ? experiment::TrialCause::kRecovered : experiment::TrialCause::kFellPlanned;
     run.failure = o.failure;
+    run.landing = experiment::LandingPoint(model_, o);
   } catch (const TransportFailure& e) {
     run.cause = experiment::TrialCause::kTransport;
     run.failure = std::string("transport: ") + e.what();

@@ -16,13 +16,14 @@ DeploymentSummary Summarise(const DdsExperimentLink& link,
   std::vector<double> latency;
   for (const auto& [key, round] : link.rounds()) {
     ++s.rounds;
-    if (!round.command) {
+    const std::optional<KneeCommand>& command = round.command;
+    if (!command) {
       ++s.missing_commands;
       s.requests_without_command.push_back(round.request_id);
       continue;
     }
     latency.push_back(round.event_to_command_us);
-    s.fallbacks += round.command->mode() != KNEE_RECOVERY;
+    s.fallbacks += command->mode() != KNEE_RECOVERY;
     for (const auto& r : round.results) s.missing_results += !r;
   }
   s.event_to_command_us = StatsOf(latency);
@@ -40,6 +41,7 @@ void CompareWithInProcess(const biped::BipedModel& model,
                           const DdsExperimentLink& link, const experiment::ExperimentResult& result,
                           DeploymentSummary* summary) {
   std::vector<stumble::StepLengthFit> fits;
+  fits.reserve(steps.size());
   for (const auto& in : steps) fits.push_back(*in.fit);
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
   experiment::ExperimentSettings exact_only = settings;
@@ -77,6 +79,13 @@ void CompareWithInProcess(const biped::BipedModel& model,
           experiment::TrialInProcess(model, in, t.k_h, d.k_p, d.k_h.mid(), settings.trial);
       ++summary->trials_compared;
       summary->trial_outcomes_equal += here.cause == t.cause;
+      const bool same_landing =
+          here.landing.has_value() == t.landing.has_value() &&
+          (!here.landing || !t.landing || (t.landing->point - *here.landing).norm() <= 1e-9);
+      summary->landings_equal += same_landing;
+      if (!same_landing)
+        note(where.str() + " k_h " + std::to_string(t.k_h) +
+             ": the heel strike differs from the in-process one");
       if (here.cause != t.cause) {
         note(where.str() + " k_h " + std::to_string(t.k_h) + ": deployment " +
              std::string(experiment::ToString(t.cause)) + " (" + t.failure + "), in process " +

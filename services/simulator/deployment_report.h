@@ -30,6 +30,9 @@ struct DeploymentSummary {
   int decisions_compared = 0, decisions_equal = 0;
   int subproblems_compared = 0, feasible_sets_equal = 0;
   int trials_compared = 0, trial_outcomes_equal = 0;  ///< cause per trial, for equal decisions
+  /// Of those trials, the ones whose heel strike (experiment::LandingPoint) is the in-process
+  /// one to 1e-9, or that had none in both.
+  int landings_equal = 0;
   double max_kp_difference = 0, max_interval_difference = 0;
   std::vector<std::string> mismatches;  ///< the first few, described
 };

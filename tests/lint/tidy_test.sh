@@ -19,10 +19,19 @@ mapfile -t units < <(jq -r '.[].file' "$build/compile_commands.json" | grep -E "
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 start=$(date +%s)
-printf '%s\n' "${units[@]}" | xargs -P "${JOBS:-2}" -I{} sh -c \
-  '"$0" -p "$1" --quiet --extra-arg=-std=c++2b --extra-arg=-D__cpp_concepts=202002L \
-     --extra-arg=-Wno-macro-redefined "$2" > "$3/$(echo "$2" | tr / _).log" 2>&1' \
-  "$tidy" "$build" {} "$out"
+# Each unit under a time limit, retried once after a hang or a crash (tidy_unit.sh); a unit
+# not checked to the end — killed, crashed, timed out, or the code did not compile — fails the
+# test, never an empty log read as clean.
+printf '%s\n' "${units[@]}" | xargs -P "${JOBS:-2}" -I{} sh "$(dirname "$0")/tidy_unit.sh" \
+  "$tidy" "$build" {} "$out" "${TIDY_UNIT_TIMEOUT_S:-300}"
+for note in retried_units degraded_units; do
+  [[ -s $out/$note ]] && sed "s|^$root/|$note: |" "$out/$note"
+done
+if [[ -s $out/failed_units ]]; then
+  sed "s|^$root/||" "$out/failed_units"
+  echo "FAIL: $(wc -l < "$out/failed_units") translation units were not checked to the end"
+  exit 1
+fi
 findings=$(cat "$out"/*.log | grep -E '^/.*: (warning|error): ' | sort -u)
 n=$(grep -c . <<< "$findings")
 echo "clang-tidy: ${#units[@]} translation units in $(( $(date +%s) - start )) s"

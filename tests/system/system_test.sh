@@ -101,6 +101,8 @@ check '.deployment.missing_commands == 0' "rounds without a KneeCommand"
 c='.deployment.comparison_with_in_process'
 check "$c.trials_compared == (.trials + .audit_trials) and $c.trial_outcomes_equal == $c.trials_compared" \
   "trial outcomes differ from the in-process simulation: $(jq -c "$c | {trials_compared, trial_outcomes_equal}" "$r")"
+check "$c.landings_equal == $c.trials_compared and .landing.trials > 0" \
+  "heel strikes differ from the in-process simulation: $(jq -c "$c | {trials_compared, landings_equal}" "$r")"
 jq -e "$c.decisions_compared == 20 and $c.decisions_equal == 20" "$r" >/dev/null \
   || { evidence; fail "decisions differ from the in-process planner: $(jq -c "$c" "$r")"; }
 jq -e "$c.max_kp_difference <= 1e-9" "$r" >/dev/null || fail "k_p* differs by more than 1e-9"

@@ -28,6 +28,7 @@ nlohmann::json DeploymentJson(const services::DeploymentSummary& s) {
             {"feasible_sets_equal", s.feasible_sets_equal},
             {"trials_compared", s.trials_compared},
             {"trial_outcomes_equal", s.trial_outcomes_equal},
+            {"landings_equal", s.landings_equal},
             {"max_kp_difference", s.max_kp_difference},
             {"max_interval_end_difference", s.max_interval_difference},
             {"mismatches", s.mismatches}}}};
@@ -61,7 +62,8 @@ std::string DeploymentMarkdown(const services::DeploymentSummary& s) {
        << " subproblems with the same status and exact feasible set (largest interval-end "
           "difference "
        << s.max_interval_difference << "); " << s.trial_outcomes_equal << " / " << s.trials_compared
-       << " trials of those K̄h with the same outcome and cause as simulated in process.\n";
+       << " trials of those K̄h with the same outcome and cause as simulated in process, "
+       << s.landings_equal << " with the same heel strike.\n";
     for (const std::string& m : s.mismatches) md << "- " << m << "\n";
   }
   return md.str();

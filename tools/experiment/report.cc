@@ -23,12 +23,20 @@ nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettin
   for (const KhResult& r : result.k_h) {
     nlohmann::json trials = nlohmann::json::array();
     for (const Trial& tr : r.trials) {
+      nlohmann::json landing = nullptr;
+      if (tr.landing) {
+        landing = {{"point", {tr.landing->point.x(), tr.landing->point.y()}},
+                   {"planned", {tr.landing->planned.x(), tr.landing->planned.y()}},
+                   {"target_distance", tr.landing->target_distance},
+                   {"reach_distance", tr.landing->reach_distance}};
+      }
       trials.push_back({{"k_h", tr.k_h},
                         {"audit", tr.audit},
                         {"trip_rtd_recovered", tr.trip_rtd_recovered},
                         {"cause", ToString(tr.cause)},
                         {"nominal_recovered", tr.nominal_recovered},
-                        {"failure", tr.failure}});
+                        {"failure", tr.failure},
+                        {"landing", landing}});
     }
     per.push_back({{"step_length", r.step_length},
                    {"k_h", {r.k_h.lo, r.k_h.hi}},
@@ -60,6 +68,22 @@ nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettin
           {"audit_successes", t.audit_ok},
           {"unsound_plans", t.unsound},
           {"trial_causes", causes},
+          {"landing",
+           {{"trials", t.landing.trials},
+            {"in_reach_at_plan", t.landing.in_reach},
+            {"in_target", t.landing.in_target},
+            {"max_outside_reach_at_plan", t.landing.max_outside_reach},
+            {"max_outside_target", t.landing.max_outside_target},
+            {"fell_planned_in_target", t.landing.fell_in_target},
+            {"fell_planned_outside_target", t.landing.fell_outside_target},
+            {"error_x_m",
+             {{"median", t.landing.error_x.median},
+              {"p99", t.landing.error_x.p99},
+              {"max", t.landing.error_x.max}}},
+            {"error_y_m_per_tau",
+             {{"median", t.landing.error_y.median},
+              {"p99", t.landing.error_y.p99},
+              {"max", t.landing.error_y.max}}}}},
           {"oracle_feasible_k_h", t.oracle},
           {"certified_over_oracle", t.CertifiedOverOracle()},
           {"ipopt_outside_exact", t.ipopt_outside},
@@ -146,6 +170,35 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
                   s.p99, s.max);
     md << line;
   }
+  const LandingSummary& l = t.landing;
+  const auto percent = [&](int n) { return l.trials > 0 ? 100.0 * n / l.trials : 0.0; };
+  md << "\n## Where the trials land\n\n"
+     << "The guarantee is about the desired trajectory: at k_p* its heel strike lies in "
+        "X_R(k_p*; K̄h) ⊂ X_T for every k_h of K̄h. A trial tracks it with a sampled-data knee "
+        "controller (tracking error) and a human who is the library's simulated human, not the "
+        "fit (fit error), so its heel strike — in X_T's coordinates (p_sw,x − p_com,x, v_com,x "
+        "per unit τ, τ timed by the trial's own catch and strike) — can lie elsewhere. "
+        "Distances are signed (< 0 inside), Euclidean in that plane.\n\n"
+     << "| TRIP-RTD trials with a heel strike | in X_R(k_p*; K̄h) | in X_T | largest distance "
+        "outside X_R / X_T | fell_planned inside / outside X_T |\n|---|---|---|---|---|\n";
+  std::snprintf(line, sizeof line, "| %d | %d (%.1f %%) | %d (%.1f %%) | %.4f / %.4f | %d / %d |\n",
+                l.trials, l.in_reach, percent(l.in_reach), l.in_target, percent(l.in_target),
+                l.max_outside_reach, l.max_outside_target, l.fell_in_target, l.fell_outside_target);
+  md << line;
+  char paragraph[1536];
+  std::snprintf(
+      paragraph, sizeof paragraph,
+      "\nThe trial's heel strike against the desired trajectory's (the fit at the trial's "
+      "k_h and k_p*, the point X_R encloses): |Δ(p_sw,x − p_com,x)| median %.4f m, p99 "
+      "%.4f, max %.4f; |Δv_com,x per unit τ| median %.4f m, p99 %.4f, max %.4f. "
+      "X_R(k_p*; K̄h) is as thin as the fit's spread over K̄h, so an error of this size "
+      "puts a landing outside it. X_T's samples are fit states too (targetset/target_set.h), "
+      "so a landing outside X_T by less than the fits' heel-strike error (fits.md) says more "
+      "about the fit than about X_T; the trial's cause (the walk on) is the verdict. Fig. 2b "
+      "draws both point sets for one K̄h.\n",
+      l.error_x.median, l.error_x.p99, l.error_x.max, l.error_y.median, l.error_y.p99,
+      l.error_y.max);
+  md << paragraph;
   md << "\nTrials that did not recover (step length, K̄h, k_p*, k_h, cause and why; only "
         "fell_planned is unsound):\n\n";
   for (const KhResult& r : result.k_h) {

@@ -46,7 +46,8 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   for (const StepLengthInputs& s : steps) fits.push_back(*s.fit);
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
   const std::filesystem::path target = plots / "fig2b_target.csv", uni = plots / "fig2b_union.csv",
-                              chosen = plots / "fig2b_chosen.csv";
+                              chosen = plots / "fig2b_chosen.csv",
+                              landings = plots / "fig2b_landings.csv";
   bool written = false;
   {
     std::ofstream t(target), u(uni), c(chosen);
@@ -61,26 +62,33 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
                        "Fig. 2b's reachable set");
       WritePolygon(u, reach::Vertices2d(reach::ToZonotope(set.xr)));
       u << "\n";
-      if (ip == pick->k_p_index) {
-        const double kappa = set.k_p.Factor(pick->k_p);
-        WritePolygon(c, reach::Vertices2d(reach::ToZonotope(
-                            reach::SliceAtPoint(set.xr, reach::kProsthesisFactor, kappa))));
-      }
+      if (ip == pick->k_p_index) WritePolygon(c, ReachAtPlan(set, pick->k_p));
+    }
+    // Where this K̄h's trials landed, and where their desired trajectories would have.
+    std::ofstream l(landings);
+    l << "x,y,planned_x,planned_y\n";
+    for (const Trial& trial : pick->trials) {
+      if (!trial.landing) continue;
+      l << trial.landing->point.x() << "," << trial.landing->point.y() << ","
+        << trial.landing->planned.x() << "," << trial.landing->planned.y() << "\n";
     }
     t.close();
     u.close();
     c.close();
-    written = t && u && c;
+    l.close();
+    written = t && u && c && l;
   }
   char title[160];
   std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f",
                 pick->step_length, pick->k_h.lo, pick->k_h.hi, pick->k_p);
-  const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) +
-                           "; target=" + simulate::GnuplotQuote(target.string()) +
-                           "; union=" + simulate::GnuplotQuote(uni.string()) +
-                           "; chosen=" + simulate::GnuplotQuote(chosen.string()) + "; outfile=" +
-                           simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
-                           "; plottitle=" + simulate::GnuplotQuote(title);
+  const std::string vars =
+      "dir=" + simulate::GnuplotQuote(scripts) +
+      "; target=" + simulate::GnuplotQuote(target.string()) +
+      "; union=" + simulate::GnuplotQuote(uni.string()) +
+      "; chosen=" + simulate::GnuplotQuote(chosen.string()) +
+      "; landings=" + simulate::GnuplotQuote(landings.string()) +
+      "; outfile=" + simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
+      "; plottitle=" + simulate::GnuplotQuote(title);
   if (!written) {
     std::printf("    warning: fig2b_reachable_sets.png not drawn: cannot write its data in %s\n",
                 plots.c_str());

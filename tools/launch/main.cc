@@ -18,8 +18,61 @@
 #define TRIPRTD_DEFAULT_DDS_PROFILES "deploy/dds/profiles.xml"
 #endif
 
+namespace {
+
+using namespace triprtd::launch;
+
+// The options that change what the system file says: where (domain), with what (bundle, config),
+// which processes (overlays, --without), and where their binaries are.
+struct FileOptions {
+  std::string file;
+  std::optional<std::uint32_t> domain;
+  std::optional<std::string> bundle, config;
+  std::vector<std::string> overlays, without, bin_dirs;
+};
+
+void AddFileOptions(CLI::App& app, FileOptions* o) {
+  app.add_option("system", o->file, "System file (YAML), e.g. deploy/system/loopback.yaml")
+      ->required();
+  app.add_option("--domain", o->domain, "DDS domain for every service (replaces the file's)")
+      ->check(CLI::Range(0u, 232u));
+  app.add_option("--bundle", o->bundle, "Artifact bundle for every service (replaces the file's)");
+  app.add_option("--config", o->config, "Offline config for every service (replaces the file's)");
+  app.add_option("--overlay", o->overlays,
+                 "System-file overlay (services and/or driver) applied after the file: a service "
+                 "of the same name is replaced, a new one added, the driver replaced (repeatable)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--without", o->without, "Leave out this service or the driver (repeatable)");
+  app.add_option("--bin-dir", o->bin_dirs,
+                 "Folder searched for service binaries before $PATH (repeatable; default: every "
+                 "folder of " TRIPRTD_BUILD_DIR "/services and " TRIPRTD_BUILD_DIR "/tools)");
+}
+
+LoadOptions ToLoadOptions(const FileOptions& o) {
+  LoadOptions load;
+  load.domain = o.domain;
+  load.bundle = o.bundle;
+  load.config = o.config;
+  load.overlays.assign(o.overlays.begin(), o.overlays.end());
+  load.without = o.without;
+  load.default_profiles = TRIPRTD_DEFAULT_DDS_PROFILES;
+  load.bin_dirs = o.bin_dirs.empty()
+                      ? DefaultBinDirs(TRIPRTD_BUILD_DIR)
+                      : std::vector<std::filesystem::path>(o.bin_dirs.begin(), o.bin_dirs.end());
+  return load;
+}
+
+void PrintDryRun(const std::vector<ProcessSpec>& processes) {
+  for (const ProcessSpec& p : processes) {
+    std::printf("%-24s %-14s", p.instance.c_str(), p.netns.empty() ? "-" : p.netns.c_str());
+    for (const std::string& a : p.argv) std::printf(" %s", a.c_str());
+    std::printf("%s\n", p.driver ? "   [driver]" : "");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace triprtd::launch;
   // Blocked first thing: the supervisor reads them from a signalfd in its loop, so no handler
   // can run between a fork and its bookkeeping. Children unblock them before exec.
   sigset_t mask;
@@ -29,30 +82,12 @@ int main(int argc, char** argv) {
 
   CLI::App app{
       "TRIP-RTD launcher: starts every service of a system file, watches them, stops them cleanly"};
-  std::string file;
-  std::optional<std::uint32_t> domain;
-  std::vector<std::string> bin_dirs;
+  FileOptions file;
+  AddFileOptions(app, &file);
   std::string on_failure = "stop";
   int settle_ms = 0, stop_timeout_ms = 5000;
   LaunchOptions options;
   bool dry_run = false;
-  app.add_option("system", file, "System file (YAML), e.g. deploy/system/loopback.yaml")
-      ->required();
-  app.add_option("--domain", domain, "DDS domain for every service (replaces the file's)")
-      ->check(CLI::Range(0u, 232u));
-  std::optional<std::string> bundle, config_file;
-  std::vector<std::string> load_without;
-  app.add_option("--bundle", bundle, "Artifact bundle for every service (replaces the file's)");
-  app.add_option("--config", config_file, "Offline config for every service (replaces the file's)");
-  std::vector<std::string> overlays;
-  app.add_option("--overlay", overlays,
-                 "System-file overlay (services and/or driver) applied after the file: a service "
-                 "of the same name is replaced, a new one added, the driver replaced (repeatable)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--without", load_without, "Leave out this service or the driver (repeatable)");
-  app.add_option("--bin-dir", bin_dirs,
-                 "Folder searched for service binaries before $PATH (repeatable; default: every "
-                 "folder of " TRIPRTD_BUILD_DIR "/services and " TRIPRTD_BUILD_DIR "/tools)");
   app.add_option("--on-failure", on_failure,
                  "When a service exits unexpectedly: stop everything, or keep the rest")
       ->check(CLI::IsMember({"stop", "keep"}))
@@ -78,30 +113,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "triprtd_launch: %s (see --help)\n", error.what());
     return 2;
   }
-  LoadOptions load;
-  load.domain = domain;
-  load.bundle = bundle;
-  load.config = config_file;
-  load.overlays.assign(overlays.begin(), overlays.end());
-  load.without = load_without;
-  load.default_profiles = TRIPRTD_DEFAULT_DDS_PROFILES;
-  if (bin_dirs.empty()) {
-    load.bin_dirs = DefaultBinDirs(TRIPRTD_BUILD_DIR);
-  } else {
-    load.bin_dirs.assign(bin_dirs.begin(), bin_dirs.end());
-  }
-  triprtd::Result<SystemConfig> config = LoadSystemConfig(file, load);
+  triprtd::Result<SystemConfig> config = LoadSystemConfig(file.file, ToLoadOptions(file));
   if (!config) {
     std::fprintf(stderr, "triprtd_launch: %s\n", config.error().message.c_str());
     return 2;
   }
   const std::vector<ProcessSpec> processes = ExpandProcesses(*config);
   if (dry_run) {
-    for (const ProcessSpec& p : processes) {
-      std::printf("%-24s %-14s", p.instance.c_str(), p.netns.empty() ? "-" : p.netns.c_str());
-      for (const std::string& a : p.argv) std::printf(" %s", a.c_str());
-      std::printf("%s\n", p.driver ? "   [driver]" : "");
-    }
+    PrintDryRun(processes);
     return 0;
   }
   options.on_failure =

@@ -161,6 +161,7 @@ struct PlayOptions {
   std::vector<std::string> extra_profiles;
   std::string profile = transport::kLoopbackUdpProfile;
   std::uint32_t domain = 0;
+  std::string instance;  ///< a name for logs (the launcher passes one)
 };
 
 int RunPlay(const PlayOptions& o) {
@@ -238,37 +239,10 @@ int RunPlay(const PlayOptions& o) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, describes and "
-      "compares them, and accounts for what a deployment run sent"};
-  app.require_subcommand(1);
-
-  CLI::App* info =
-      app.add_subcommand("info", "List topics, types, message counts, duration and metadata");
-  std::vector<std::string> info_files;
-  bool json = false;
-  bool allow_truncated = false;
-  info->add_option("files", info_files, "MCAP files")->required()->check(CLI::ExistingFile);
-  info->add_flag("--json", json, "print JSON instead of a table");
-  info->add_flag("--allow-truncated", allow_truncated,
-                 "describe a file cut short (e.g. a crashed recorder's .part)");
-  bool check = false;
-  info->add_flag("--check", check, "also read every message, checking chunk and data CRCs");
-
-  CLI::App* compare = app.add_subcommand(
-      "compare", "Compare two recordings' payloads per topic (exit 1 if they differ)");
-  std::string compare_a, compare_b;
-  std::vector<std::string> compare_topics;
-  compare->add_option("a", compare_a, "first MCAP file")->required()->check(CLI::ExistingFile);
-  compare->add_option("b", compare_b, "second MCAP file")->required()->check(CLI::ExistingFile);
-  compare->add_option("--topics", compare_topics,
-                      "only topics fully matching any of these regexes");
-
+// `play`'s options into *out (which must outlive the parse).
+CLI::App* AddPlayCommand(CLI::App& app, PlayOptions* out) {
   CLI::App* play = app.add_subcommand("play", "Publish the recorded payloads on their topics");
-  PlayOptions o;
+  PlayOptions& o = *out;
   play->add_option("files", o.files, "MCAP files, played as one recording")
       ->required()
       ->check(CLI::ExistingFile);
@@ -304,11 +278,45 @@ int main(int argc, char** argv) {
                    "XML profiles file (default: $TRIPRTD_DDS_PROFILES or deploy/dds/profiles.xml)");
   play->add_option("--extra-profiles", o.extra_profiles, "further XML profile files (site files)");
   play->add_option("--profile", o.profile, "participant profile")->capture_default_str();
-  std::string instance;
-  play->add_option("--instance", instance, "a name for logs (the launcher passes one)");
+  play->add_option("--instance", o.instance, "a name for logs (the launcher passes one)");
   play->add_option("--domain", o.domain, "DDS domain id")
       ->capture_default_str()
       ->check(CLI::Range(0u, transport::kMaxDomainId));
+
+  return play;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "TRIP-RTD replay: publishes MCAP recordings back onto their DDS topics, describes and "
+      "compares them, and accounts for what a deployment run sent"};
+  app.require_subcommand(1);
+
+  CLI::App* info =
+      app.add_subcommand("info", "List topics, types, message counts, duration and metadata");
+  std::vector<std::string> info_files;
+  bool json = false;
+  bool allow_truncated = false;
+  info->add_option("files", info_files, "MCAP files")->required()->check(CLI::ExistingFile);
+  info->add_flag("--json", json, "print JSON instead of a table");
+  info->add_flag("--allow-truncated", allow_truncated,
+                 "describe a file cut short (e.g. a crashed recorder's .part)");
+  bool check = false;
+  info->add_flag("--check", check, "also read every message, checking chunk and data CRCs");
+
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare two recordings' payloads per topic (exit 1 if they differ)");
+  std::string compare_a, compare_b;
+  std::vector<std::string> compare_topics;
+  compare->add_option("a", compare_a, "first MCAP file")->required()->check(CLI::ExistingFile);
+  compare->add_option("b", compare_b, "second MCAP file")->required()->check(CLI::ExistingFile);
+  compare->add_option("--topics", compare_topics,
+                      "only topics fully matching any of these regexes");
+
+  PlayOptions o;
+  AddPlayCommand(app, &o);
 
   const replay::ReportCommands reports(app);
 

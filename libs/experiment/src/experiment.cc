@@ -19,12 +19,16 @@ double MicrosSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
+stumble::StumbleOutcome SimulateTripRtd(const biped::BipedModel& model, const StepLengthInputs& in,
+                                        double k_h, double k_p, double k_h_model,
+                                        const stumble::StumbleRunSettings& run) {
+  return stumble::SimulateStumble(model, *in.gait, in.toe_catch,
+                                  TripRtdStumble(in, k_h, k_h_model, k_p), run);
+}
+
 bool Recovers(const biped::BipedModel& model, const StepLengthInputs& in, double k_h, double k_p,
-              double k_h_model, const stumble::StumbleRunSettings& run, std::string* failure) {
-  const stumble::StumbleOutcome o = stumble::SimulateStumble(
-      model, *in.gait, in.toe_catch, TripRtdStumble(in, k_h, k_h_model, k_p), run);
-  if (failure) *failure = o.failure;
-  return o.recovered;
+              double k_h_model, const stumble::StumbleRunSettings& run) {
+  return SimulateTripRtd(model, in, k_h, k_p, k_h_model, run).recovered;
 }
 
 }  // namespace
@@ -46,11 +50,11 @@ stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, doub
 
 TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h,
                         double k_p, double k_h_model, const stumble::StumbleRunSettings& run) {
+  const stumble::StumbleOutcome o = SimulateTripRtd(model, in, k_h, k_p, k_h_model, run);
   TrialRun out;
-  out.cause = Recovers(model, in, k_h, k_p, k_h_model, run, &out.failure)
-                  ? TrialCause::kRecovered
-                  : TrialCause::kFellPlanned;
-  if (out.recovered()) out.failure.clear();
+  out.cause = o.recovered ? TrialCause::kRecovered : TrialCause::kFellPlanned;
+  if (!o.recovered) out.failure = o.failure;
+  out.landing = LandingPoint(model, o);
   return out;
 }
 
@@ -141,14 +145,20 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   ExperimentResult out;
   out.where = backends.where;
   // In process the planned knee is applied exactly: a fall is the plan's.
+  // xr_at_plan: X_R(k_p*; K̄h), where the plan says the heel strike will be.
   const auto run_trial = [&](const StepLengthInputs& in, int step, double k_p, double k_h_model,
-                             Trial* t) {
+                             const std::vector<targetset::Point2>& xr_at_plan, Trial* t) {
     const TrialRun run = backends.trial
                              ? backends.trial(in, step, t->k_h, k_p, k_h_model)
                              : TrialInProcess(model, in, t->k_h, k_p, k_h_model, settings.trial);
     t->cause = run.cause;
     t->trip_rtd_recovered = run.recovered();
     t->failure = run.recovered() ? std::string() : run.failure;
+    if (run.landing) {
+      const targetset::Point2 planned =
+          PlannedLanding(model, *in.fit, in.fit->onset_state.q, t->k_h, k_p);
+      t->landing = LocateLanding(*run.landing, planned, in.target->target, xr_at_plan);
+    }
   };
   int done = 0;
   for (int s = 0; s < static_cast<int>(steps.size()); ++s) {
@@ -182,10 +192,16 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       for (int m = 0; m < settings.sampled_k_h; ++m)
         sampled.push_back(UniformScalar(&rng, r.k_h.lo, r.k_h.hi));
       if (r.feasible) {
+        TRIPRTD_THROW_UNLESS(r.k_p_index >= 0 && r.k_p_index < n,
+                             "RunExperiment: a feasible K_h without its K_p subproblem");
+        const std::vector<targetset::Point2> xr_at_plan = ReachAtPlan(
+            ValueOrThrow(reach.Compose(s, q0, r.k_h, reach::UniformSubinterval(r.k_p_index, n)),
+                         "RunExperiment: the plan's reachable set"),
+            r.k_p);
         for (double k_h : sampled) {
           Trial t;
           t.k_h = k_h;
-          run_trial(in, s, r.k_p, r.k_h.mid(), &t);
+          run_trial(in, s, r.k_p, r.k_h.mid(), xr_at_plan, &t);
           t.nominal_recovered =
               stumble::SimulateStumble(model, *in.gait, in.toe_catch,
                                        stumble::StumbleSpec::Nominal(k_h), settings.trial)
@@ -196,7 +212,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
           Trial t;
           t.audit = true;
           t.k_h = r.k_h.lo + (r.k_h.hi - r.k_h.lo) * m / (settings.audit_k_h - 1);
-          run_trial(in, s, r.k_p, r.k_h.mid(), &t);
+          run_trial(in, s, r.k_p, r.k_h.mid(), xr_at_plan, &t);
           r.trials.push_back(t);
         }
         for (const Trial& t : r.trials) r.unsound |= t.cause == TrialCause::kFellPlanned;
@@ -205,7 +221,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       for (int g = 0; g < settings.oracle_grid && !r.oracle_feasible; ++g) {
         const double k_p = static_cast<double>(g) / (settings.oracle_grid - 1);
         r.oracle_feasible = std::all_of(sampled.begin(), sampled.end(), [&](double k_h) {
-          return Recovers(model, in, k_h, k_p, r.k_h.mid(), settings.trial, nullptr);
+          return Recovers(model, in, k_h, k_p, r.k_h.mid(), settings.trial);
         });
       }
       out.k_h.push_back(std::move(r));
@@ -234,7 +250,7 @@ double ExperimentSummary::CertifiedOverOracle() const {
 
 ExperimentSummary Summarise(const ExperimentResult& result) {
   ExperimentSummary t;
-  std::vector<double> es, is, ek, ik;
+  std::vector<double> es, is, ek, ik, error_x, error_y;
   for (const KhResult& r : result.k_h) {
     ++t.k_h;
     t.feasible += r.feasible;
@@ -246,6 +262,19 @@ ExperimentSummary Summarise(const ExperimentResult& result) {
     t.deadlines += r.ipopt_deadlines;
     for (const Trial& tr : r.trials) {
       ++t.causes[tr.cause];
+      if (tr.landing) {
+        LandingSummary& l = t.landing;
+        ++l.trials;
+        l.in_reach += tr.landing->in_reach();
+        l.in_target += tr.landing->in_target();
+        l.max_outside_reach = std::max(l.max_outside_reach, tr.landing->reach_distance);
+        l.max_outside_target = std::max(l.max_outside_target, tr.landing->target_distance);
+        if (tr.cause == TrialCause::kFellPlanned) {
+          (tr.landing->in_target() ? l.fell_in_target : l.fell_outside_target) += 1;
+        }
+        error_x.push_back(std::abs(tr.landing->point.x() - tr.landing->planned.x()));
+        error_y.push_back(std::abs(tr.landing->point.y() - tr.landing->planned.y()));
+      }
       if (tr.audit) {
         ++t.audits;
         t.audit_ok += tr.trip_rtd_recovered;
@@ -264,6 +293,8 @@ ExperimentSummary Summarise(const ExperimentResult& result) {
   t.ipopt_sub = StatsOf(is);
   t.exact_kh = StatsOf(ek);
   t.ipopt_kh = StatsOf(ik);
+  t.landing.error_x = StatsOf(error_x);
+  t.landing.error_y = StatsOf(error_y);
   return t;
 }
 

@@ -53,3 +53,37 @@ TEST(ExperimentSummaryTest, StatsAreTheMedianAndP99OfTheValues) {
 
 }  // namespace
 }  // namespace triprtd::experiment
+
+namespace triprtd::experiment {
+namespace {
+
+Landing At(double target_distance, double reach_distance, double error) {
+  Landing l;
+  l.point = {0.25 + error, 0.8};
+  l.planned = {0.25, 0.8 - 2 * error};
+  l.target_distance = target_distance;
+  l.reach_distance = reach_distance;
+  return l;
+}
+
+TEST(ExperimentSummaryTest, LandingsAreCountedBySetAndUnsoundOnesByWhereTheyLanded) {
+  ExperimentResult r = testing::Synthetic();
+  // planned_fall: its recovered trial landed inside both sets, its planned fall outside X_T.
+  r.k_h[0].trials[0].landing = At(-0.01, -0.001, 0.001);
+  r.k_h[0].trials[1].landing = At(0.004, 0.02, 0.003);
+  // transport: one landing inside X_T but outside X_R; one trial without a heel strike.
+  r.k_h[1].trials[1].landing = At(-0.002, 0.005, 0.002);
+  const LandingSummary l = Summarise(r).landing;
+  EXPECT_EQ(l.trials, 3);
+  EXPECT_EQ(l.in_reach, 1);
+  EXPECT_EQ(l.in_target, 2);
+  EXPECT_DOUBLE_EQ(l.max_outside_reach, 0.02);
+  EXPECT_DOUBLE_EQ(l.max_outside_target, 0.004);
+  EXPECT_EQ(l.fell_in_target, 0);
+  EXPECT_EQ(l.fell_outside_target, 1);
+  EXPECT_NEAR(l.error_x.max, 0.003, 1e-15);
+  EXPECT_NEAR(l.error_y.median, 0.004, 1e-15);  // of 0.002, 0.004, 0.006
+}
+
+}  // namespace
+}  // namespace triprtd::experiment

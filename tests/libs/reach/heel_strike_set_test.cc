@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "support/biped_fixtures.h"
+#include "support/fit_fixtures.h"
 #include "triprtd/common/rng.h"
 #include "triprtd/reach/reach_io.h"
 #include "triprtd/stumble/stumble_io.h"
@@ -17,19 +18,7 @@
 namespace triprtd::reach {
 namespace {
 
-class HeelStrikeSetTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    Result<std::vector<stumble::StepLengthFit>> fits =
-        stumble::LoadFits(testing::SourceDir() / "tests" / "fixtures" / "fits_rabbit.json");
-    ASSERT_TRUE(fits) << fits.error().message;
-    fits_ = new std::vector<stumble::StepLengthFit>(*fits);
-  }
-  static void TearDownTestSuite() { delete fits_; }
-  static std::vector<stumble::StepLengthFit>* fits_;
-  const biped::BipedModel model_{biped::RabbitParams()};
-};
-std::vector<stumble::StepLengthFit>* HeelStrikeSetTest::fits_ = nullptr;
+class HeelStrikeSetTest : public testing::RabbitFitsTest {};
 
 // The exact heel-strike coordinates of the fitted trajectories from q0.
 Eigen::Vector2d Exact(const biped::BipedModel& model, const stumble::StepLengthFit& fit,

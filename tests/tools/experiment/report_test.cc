@@ -42,5 +42,26 @@ TEST(ExperimentReportTest, MarkdownListsEveryFailedTrialWithItsCause) {
   }
 }
 
+TEST(ExperimentReportTest, LandingsAreReportedPerTrialAndInTheirSection) {
+  ExperimentResult r = Synthetic();
+  Landing outside;  // the unsound trial landed outside X_T
+  outside.point = {0.236, 0.86};
+  outside.planned = {0.241, 0.848};
+  outside.target_distance = 0.0024;
+  outside.reach_distance = 0.011;
+  r.k_h[0].trials[1].landing = outside;
+  const nlohmann::json j = ReportJson(r, ExperimentSettings{});
+  EXPECT_EQ(j["landing"]["trials"], 1);
+  EXPECT_EQ(j["landing"]["fell_planned_outside_target"], 1);
+  EXPECT_DOUBLE_EQ(j["landing"]["max_outside_target"].get<double>(), 0.0024);
+  EXPECT_DOUBLE_EQ(j["per_k_h"][0]["trials"][1]["landing"]["point"][0].get<double>(), 0.236);
+  EXPECT_TRUE(j["per_k_h"][0]["trials"][0]["landing"].is_null());
+  const std::string md = ReportMarkdown(r, ExperimentSettings{});
+  EXPECT_NE(md.find("## Where the trials land"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | 0 (0.0 %) | 0 (0.0 %) | 0.0110 / 0.0024 | 0 / 1 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("max 0.0050"), std::string::npos) << md;  // |Δx| = 0.005
+}
+
 }  // namespace
 }  // namespace triprtd::experiment

@@ -12,10 +12,12 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "triprtd/experiment/landing.h"
 #include "triprtd/gait/gait.h"
 #include "triprtd/planner/planner.h"
 #include "triprtd/reach/heel_strike_set.h"
@@ -69,6 +71,8 @@ std::string_view ToString(TrialCause cause);
 struct TrialRun {
   TrialCause cause = TrialCause::kFellPlanned;
   std::string failure;  ///< why, unless recovered
+  /// The stumble step's heel strike in X_T's coordinates (LandingPoint), when it had one.
+  std::optional<targetset::Point2> landing;
   bool recovered() const { return cause == TrialCause::kRecovered; }
 };
 
@@ -79,6 +83,9 @@ struct Trial {
   TrialCause cause = TrialCause::kFellPlanned;  ///< of the TRIP-RTD run
   bool nominal_recovered = false;               ///< only simulated for the sampled k_h
   std::string failure;                          ///< of the TRIP-RTD run, if it did not recover
+  /// Where the TRIP-RTD run's stumble step landed against X_T and X_R(k_p*; K̄h) (landing.h);
+  /// none when it fell before its heel strike or its backend could not say.
+  std::optional<Landing> landing;
 };
 
 struct KhResult {
@@ -152,6 +159,20 @@ Stats StatsOf(std::vector<double> values);
 
 /// What the reports print, summed over the K̄h of a result (tools/experiment/report.h writes
 /// it beside the paper's numbers).
+/// Where the TRIP-RTD trials landed (sampled and audit, of every feasible K̄h). Distances are
+/// Euclidean in X_T's plane (m and m per unit τ), as X_T's own facets measure them.
+struct LandingSummary {
+  int trials = 0;  ///< trials whose stumble step ended in a heel strike
+  int in_reach = 0, in_target = 0;
+  double max_outside_reach = 0, max_outside_target = 0;  ///< 0 when every landing was inside
+  /// fell_planned trials (the unsound ones) that landed inside / outside X_T: inside, X_T's
+  /// label was wrong for this human; outside, the plan's guarantee did not hold at heel strike.
+  int fell_in_target = 0, fell_outside_target = 0;
+  /// |landing − planned| per coordinate (x: p_sw,x − p_com,x [m]; y: v_com,x per unit τ [m]):
+  /// the desired trajectory against the trial (fit error of the human, knee tracking error).
+  Stats error_x, error_y;
+};
+
 struct ExperimentSummary {
   int k_h = 0, feasible = 0, oracle = 0, certified_and_oracle = 0;
   int trials = 0, rtd = 0, nominal = 0;  ///< sampled k_h: trials, TRIP-RTD and nominal successes
@@ -160,6 +181,7 @@ struct ExperimentSummary {
   int ipopt_outside = 0, ipopt_missed = 0, deadlines = 0;
   std::map<TrialCause, int> causes;                ///< every TRIP-RTD trial, sampled and audit
   Stats exact_sub, ipopt_sub, exact_kh, ipopt_kh;  ///< planning time [µs]
+  LandingSummary landing;
   int Count(TrialCause cause) const;
   /// Certified K̄h among the oracle-feasible ones (0 without any).
   double CertifiedOverOracle() const;
