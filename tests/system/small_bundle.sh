@@ -9,9 +9,10 @@ out="$2"
 src="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$src"
 mkdir -p "$out"
-sed -e 's/step_lengths: {min: 0.30, max: 0.55, count: 10}/step_lengths: {min: 0.30, max: 0.55, count: 2}/' \
-    -e 's/^  grid: 29 /  grid: 9 /' deploy/config/offline.yaml >"$out/offline.yaml"
-grep -q "count: 2" "$out/offline.yaml" && grep -q "^  grid: 9" "$out/offline.yaml" \
+# The project's config with two values replaced, by key (tools/config: a key that is not there
+# is refused, so the derivation cannot silently stop applying).
+"$(dirname "$bin")/../config/triprtd_config" derive deploy/config/offline.yaml \
+  --set gaits.step_lengths.count=2 --set targetsets.grid=9 --out "$out/offline.yaml" \
   || { echo "FAIL: could not derive the small config"; exit 1; }
 for stage in gaits stumbles fits targetsets reach; do
   "$bin" "$stage" --config "$out/offline.yaml" --bundle "$out/bundle" --no-plots >"$out/$stage.log" 2>&1 \

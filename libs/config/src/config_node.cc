@@ -48,6 +48,49 @@ Result<ConfigNode> ConfigNode::LoadString(std::string_view text, std::string sou
   return ConfigNode(std::make_shared<const Node>(Node{yaml}), std::move(source_name), "");
 }
 
+Result<std::string> DeriveConfigText(const std::filesystem::path& base,
+                                     const std::vector<std::string>& sets) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(base, ec))
+    return Fail(base.string() + ": config file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(base.string());
+  } catch (const YAML::Exception& error) {
+    return Fail(base.string() + ":" + std::to_string(error.mark.line + 1) +
+                ": not valid YAML: " + error.msg);
+  }
+  for (const std::string& set : sets) {
+    const std::size_t eq = set.find('=');
+    if (eq == std::string::npos || eq == 0)
+      return Fail("--set '" + set + "': expected key.path=value");
+    const std::string path = set.substr(0, eq);
+    YAML::Node node = root;
+    std::string walked;
+    for (std::size_t at = 0; at <= path.size();) {
+      const std::size_t dot = std::min(path.find('.', at), path.size());
+      const std::string key = path.substr(at, dot - at);
+      if (!walked.empty()) walked += '.';
+      walked += key;
+      if (!node.IsMap() || !node[key])  // const lookup: never adds the key
+        return Fail(base.string()
+                        .append(": ")
+                        .append(walked)
+                        .append(": no such key (--set ")
+                        .append(set)
+                        .append(")"));
+      node.reset(node[key]);  // rebinds; operator= would overwrite the parent's value
+      at = dot + 1;
+    }
+    try {
+      node = YAML::Load(set.substr(eq + 1));
+    } catch (const YAML::Exception& error) {
+      return Fail("--set " + set + ": the value is not valid YAML: " + error.msg);
+    }
+  }
+  return YAML::Dump(root) + "\n";
+}
+
 std::string ConfigNode::KeyPath(std::string_view key) const {
   if (path_.empty()) return std::string(key);
   if (key.empty()) return path_;

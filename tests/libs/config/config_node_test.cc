@@ -1,5 +1,8 @@
 #include "triprtd/config/config_node.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 namespace triprtd::config {
@@ -104,6 +107,39 @@ TEST(ConfigNodeTest, SequenceEntriesNameTheirIndexAndDumpIsStable) {
       std::string::npos);
   EXPECT_EQ(root.Child("services").Dump(), list.Dump()) << "the same node emits the same text";
   EXPECT_EQ(Load("a: 1\n").Dump(), "a: 1");
+}
+
+}  // namespace
+}  // namespace triprtd::config
+
+namespace triprtd::config {
+namespace {
+
+TEST(DeriveConfigTest, ReplacesExistingKeysOnlyAndKeepsTheRest) {
+  const std::filesystem::path base = std::filesystem::temp_directory_path() / "derive_base.yaml";
+  {
+    std::ofstream out(base);
+    out << "gaits:\n  step_lengths: {min: 0.30, max: 0.55, count: 10}  # a comment\n"
+        << "targetsets:\n  grid: 29\n  k_extension: 0.2\n";
+  }
+  Result<std::string> text =
+      DeriveConfigText(base, {"gaits.step_lengths.count=2", "targetsets.grid=9"});
+  ASSERT_TRUE(text) << text.error().message;
+  Result<ConfigNode> derived = ConfigNode::LoadString(*text, "derived");
+  ASSERT_TRUE(derived) << derived.error().message;
+  EXPECT_EQ(derived->Child("gaits").Child("step_lengths").GetInt("count"), 2);
+  EXPECT_DOUBLE_EQ(derived->Child("gaits").Child("step_lengths").GetDouble("max"), 0.55);
+  EXPECT_EQ(derived->Child("targetsets").GetInt("grid"), 9);
+  EXPECT_DOUBLE_EQ(derived->Child("targetsets").GetDouble("k_extension"), 0.2);
+
+  Result<std::string> typo = DeriveConfigText(base, {"targetsets.gird=9"});
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("targetsets.gird: no such key"), std::string::npos)
+      << typo.error().message;
+  EXPECT_FALSE(DeriveConfigText(base, {"targetsets.grid"}));        // no value
+  EXPECT_FALSE(DeriveConfigText(base, {"targetsets.grid=[1, 2"}));  // not YAML
+  EXPECT_FALSE(DeriveConfigText(base.string() + ".missing", {"a=1"}));
+  std::filesystem::remove(base);
 }
 
 }  // namespace

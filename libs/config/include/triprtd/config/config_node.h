@@ -89,6 +89,13 @@ class ConfigNode {
   std::string path_;
 };
 
+/// The YAML file `base` with each "key.path=value" of `sets` applied: the key must exist already
+/// (a typo cannot add a setting nobody reads), the value is parsed as YAML (a number, a list, a
+/// flow map). Errors name the file and the key. For test fixtures derived from a project config
+/// (tests/system/small_bundle.sh) instead of text edits; comments are not kept.
+Result<std::string> DeriveConfigText(const std::filesystem::path& base,
+                                     const std::vector<std::string>& sets);
+
 /// A path from a config file: as given if it exists (paths are written from the repository
 /// root), else relative to the config file's folder.
 std::filesystem::path ResolveConfigPath(const std::filesystem::path& path,
