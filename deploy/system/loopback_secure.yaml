@@ -41,6 +41,6 @@ services:
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT:-out}/report_dds_secure", --compare-in-process,
+  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT:-out}/report_dds_secure", --no-robustness, --compare-in-process,
          --real-time-latencies, "0", "10", "50", "100"]
   extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/simulator/secure.xml"]

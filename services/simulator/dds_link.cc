@@ -73,7 +73,7 @@ Result<std::unique_ptr<DdsExperimentLink>> DdsExperimentLink::Create(
   auto torques = transport::Reader<KneeTorque>::Create(p);
   if (!torques) return std::unexpected(torques.error());
   return std::unique_ptr<DdsExperimentLink>(new DdsExperimentLink(
-      model, settings, std::move(*events), std::move(*states), std::move(*outcomes),
+      model, std::move(settings), std::move(*events), std::move(*states), std::move(*outcomes),
       std::move(*commands), std::move(*results), std::move(*torques)));
 }
 
@@ -85,7 +85,7 @@ DdsExperimentLink::DdsExperimentLink(const biped::BipedModel& model, Settings se
                                      transport::Reader<PlanResult> results,
                                      transport::Reader<KneeTorque> torques)
     : model_(model),
-      settings_(settings),
+      settings_(std::move(settings)),
       events_(std::move(events)),
       states_(std::move(states)),
       outcomes_(std::move(outcomes)),
@@ -123,15 +123,14 @@ Result<void> DdsExperimentLink::WaitForSystem() {
   return {};
 }
 
-void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0,
+void DdsExperimentLink::Plan(const experiment::StepLengthInputs&, const biped::BipedState& onset,
                              experiment::KhResult* r) {
-  Round& round = rounds_[{r->step, r->k_h_index}];
+  Round& round = keep_rounds_ ? rounds_[{r->step, r->k_h_index}] : scratch_round_;
   round = Round{};
+  ++planned_rounds_;
   round.request_id = next_request_id_++;
   round.results.resize(settings_.workers);
   current_ = &round;
-  biped::BipedState onset = in.fit->onset_state;
-  onset.q = q0;
   const StumbleEvent e = ToStumbleEvent(onset, next_trial_id_, round.request_id, r->step, 0.0,
                                         r->k_h.lo, r->k_h.hi, r->k_h.mid());
   const auto t0 = Clock::now();
@@ -171,7 +170,12 @@ void DdsExperimentLink::Plan(const experiment::StepLengthInputs& in, const biped
                                  : planner::PlanStatus::kDeadline);
     r->exact_us.push_back(pr ? pr->reach_us() + pr->constraint_us() + pr->solve_us() : 0.0);
   }
+  // Every worker refused the onset (outside the region the sets hold for).
+  r->refused = std::all_of(r->exact_status.begin(), r->exact_status.end(),
+                           [](auto status) { return status == planner::PlanStatus::kBadInput; });
+  if (r->refused && round.results[0]) r->refusal = round.results[0]->detail().to_string();
   if (!round.command) {
+    ++rounds_without_command_;
     spdlog::error("simulator: no KneeCommand for request {} within {} ms", round.request_id,
                   settings_.plan_timeout.count());
     return;
@@ -248,7 +252,8 @@ double DdsExperimentLink::TorqueAt(std::uint32_t trial_id, std::uint64_t tick, d
 // k_h_model is the experiment's (the middle of K̄h); the tracker follows the command's, which
 // equals it with the oracle predictor and is the prediction's middle otherwise.
 experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs& in, double k_h,
-                                              double k_p) {
+                                              double k_p,
+                                              const experiment::TrialConditions& conditions) {
   experiment::TrialRun run;
   if (!current_ || !current_->command || current_->command->mode() != KNEE_RECOVERY ||
       current_->command->kp_star() != k_p) {
@@ -270,8 +275,10 @@ experiment::TrialRun DdsExperimentLink::Trial(const experiment::StepLengthInputs
       },
       in.knee.tick);
   try {
+    stumble::StumbleRunSettings from = settings_.trial;
+    if (conditions.start) from.start = conditions.start;
     const stumble::StumbleOutcome o =
-        stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, settings_.trial);
+        stumble::SimulateStumble(model_, *in.gait, in.toe_catch, spec, from);
     // Every tick applied the plan (the lockstep saw to it): a fall is the plan's.
     run.cause =
         o.recovered ? experiment::TrialCause::kRecovered : experiment::TrialCause::kFellPlanned;
@@ -365,10 +372,12 @@ DdsExperimentLink::RealTimeOutcome DdsExperimentLink::RealTimeTrial(
 
 experiment::ExperimentBackends DdsExperimentLink::Backends() {
   experiment::ExperimentBackends b;
-  b.plan = [this](const experiment::StepLengthInputs& in, const biped::Vec5& q0,
-                  experiment::KhResult* r) { Plan(in, q0, r); };
+  b.plan = [this](const experiment::StepLengthInputs& in, const biped::BipedState& onset,
+                  experiment::KhResult* r) { Plan(in, onset, r); };
   b.trial = [this](const experiment::StepLengthInputs& in, int, double k_h, double k_p,
-                   double /*k_h_model*/) { return Trial(in, k_h, k_p); };
+                   double /*k_h_model*/, const experiment::TrialConditions& conditions) {
+    return Trial(in, k_h, k_p, conditions);
+  };
   b.where = "DDS deployment, " + std::to_string(settings_.workers) + " planner workers";
   return b;
 }

@@ -72,8 +72,14 @@ class DdsExperimentLink {
   /// Waits until the arbiter, the predictor, the tracker and every worker are matched.
   Result<void> WaitForSystem();
   experiment::ExperimentBackends Backends();
-  /// Keyed by (step, K̄h index).
+  /// Keyed by (step, K̄h index): the rounds planned while kept (KeepRounds, default on).
   const std::map<std::pair<int, int>, Round>& rounds() const { return rounds_; }
+  /// Off: later rounds (the robustness study's, many per K̄h) are not kept in rounds(), so the
+  /// deterministic run's stay what the deployment report compares.
+  void KeepRounds(bool keep) { keep_rounds_ = keep; }
+  /// Every round planned, kept or not, and those of them that got no KneeCommand.
+  int planned_rounds() const { return planned_rounds_; }
+  int rounds_without_command() const { return rounds_without_command_; }
   std::uint64_t ticks() const { return ticks_; }
   /// Samples this process wrote and took, per topic: the "sent" side of the recorder's
   /// nothing-lost check.
@@ -100,9 +106,11 @@ class DdsExperimentLink {
     int resent = 0;        ///< SensorState sent again while the tracker lacked the command
     TorqueSource source = TORQUE_NOMINAL_NO_COMMAND;
   };
-  void Plan(const experiment::StepLengthInputs& in, const biped::Vec5& q0, experiment::KhResult* r);
+  void Plan(const experiment::StepLengthInputs& in, const biped::BipedState& onset,
+            experiment::KhResult* r);
   /// A deterministic trial: every tick waits for a torque that followed the round's command.
-  experiment::TrialRun Trial(const experiment::StepLengthInputs& in, double k_h, double k_p);
+  experiment::TrialRun Trial(const experiment::StepLengthInputs& in, double k_h, double k_p,
+                             const experiment::TrialConditions& conditions);
   /// Sends the tick's SensorState (asking for `request_id`'s command) and returns the tracker's
   /// torque. `lockstep`: a torque computed without that command is not used — the state is sent
   /// again until one is, or tick_timeout; throws TransportFailure then, naming the tick.
@@ -120,6 +128,9 @@ class DdsExperimentLink {
   std::uint64_t next_request_id_;
   std::uint32_t next_trial_id_ = 1;
   std::map<std::pair<int, int>, Round> rounds_;
+  Round scratch_round_;  // the current round when rounds are not kept
+  bool keep_rounds_ = true;
+  int planned_rounds_ = 0, rounds_without_command_ = 0;
   const Round* current_ = nullptr;
   std::uint64_t ticks_ = 0;
   std::vector<double> tick_us_;

@@ -14,11 +14,13 @@ DeploymentSummary Summarise(const DdsExperimentLink& link,
   DeploymentSummary s;
   s.where = result.where;
   std::vector<double> latency;
+  // Every round counts (the robustness study's too, which are not kept); the kept ones — the
+  // deterministic run's, one per K̄h — give the latencies and the fallbacks.
+  s.rounds = link.planned_rounds();
+  s.missing_commands = link.rounds_without_command();
   for (const auto& [key, round] : link.rounds()) {
-    ++s.rounds;
     const std::optional<KneeCommand>& command = round.command;
     if (!command) {
-      ++s.missing_commands;
       s.requests_without_command.push_back(round.request_id);
       continue;
     }

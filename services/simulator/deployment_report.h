@@ -20,7 +20,7 @@ using experiment::StatsOf;
 struct DeploymentSummary {
   std::string where;
   int rounds = 0, missing_commands = 0, fallbacks = 0, missing_results = 0;
-  std::vector<std::uint64_t> requests_without_command;  ///< the rounds missing_commands counts
+  std::vector<std::uint64_t> requests_without_command;  ///< of the kept rounds (the K̄h run)
   LatencyStats event_to_command_us;  ///< StumbleEvent written → KneeCommand read, per round
   LatencyStats tick_round_trip_us;   ///< SensorState written → KneeTorque read, per tick
   std::uint64_t ticks = 0;

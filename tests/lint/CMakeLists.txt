@@ -12,3 +12,6 @@ set_tests_properties(lint.format lint.format_self_test PROPERTIES LABELS lint TI
 add_test(NAME lint.tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tidy_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(lint.tidy PROPERTIES LABELS lint TIMEOUT 1800 SKIP_RETURN_CODE 77 PROCESSORS 2
   ENVIRONMENT "JOBS=2")
+add_test(NAME lint.held_out COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/held_out_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME lint.held_out_self_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/held_out_test.sh --self-test)
+set_tests_properties(lint.held_out lint.held_out_self_test PROPERTIES LABELS lint TIMEOUT 60)

@@ -49,7 +49,7 @@ driver:
   name: simulator
   binary: triprtd_simulator
   args: [--workers, "10", --out, $work/report, --compare-in-process, --only-step-lengths, "1", --sampled, "1",
-         --audit, "2", --oracle-grid, "0", --real-time-latencies, "0",
+         --audit, "2", --oracle-grid, "0", --real-time-latencies, "0", --no-robustness,
          --await-healthy, "arbiter,human_prediction,planner_worker*10,command_delay_bridge"]
 EOF
 mkdir -p "$work/logs"

@@ -56,7 +56,7 @@ driver:
   name: simulator
   binary: triprtd_simulator
   args: [--workers, "10", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
-         --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "20", "50", "100",
+         --no-robustness, --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "20", "50", "100",
          --await-healthy, "arbiter,human_prediction,knee_tracker"]
 EOF
 # (The workers' Health is on domain + 1, out of the simulator's sight: it waits for the rest.)

@@ -106,6 +106,24 @@ check "$c.landings_equal == $c.trials_compared and .landing.trials > 0" \
 jq -e "$c.decisions_compared == 20 and $c.decisions_equal == 20" "$r" >/dev/null \
   || { evidence; fail "decisions differ from the in-process planner: $(jq -c "$c" "$r")"; }
 jq -e "$c.max_kp_difference <= 1e-9" "$r" >/dev/null || fail "k_p* differs by more than 1e-9"
+if [ "$case_name" = loopback ]; then
+  # The robustness study through the deployment decides what it decides in process: the same
+  # protocol and study in one process, every trial (plan, refusal, cause, heel strike) equal.
+  experiment="$(dirname "$bin")/../experiment/triprtd_experiment"
+  "$experiment" --in-process --config "$bundle_dir/offline.yaml" --bundle "$bundle_dir/bundle" --out "$work/in_process" \
+    --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt --no-plots --perturbed-onsets 1 --held-out-k-h 2 \
+    --adversarial-grid 3 --adversarial-refine 1 --adversarial-onsets 3 >"$work/in_process.txt" 2>&1 \
+    || { cat "$work/in_process.txt"; fail "the in-process experiment failed"; }
+  untimed='.robustness | del(.wall_time_s, .adversarial.seconds) | .adversarial.k_h |= map(del(.seconds))'
+  jq -S "$untimed" "$r" >"$work/robust_dds.json"
+  jq -S "$untimed" "$work/in_process/report.json" >"$work/robust_in_process.json"
+  cmp -s "$work/robust_dds.json" "$work/robust_in_process.json" || {
+    diff "$work/robust_dds.json" "$work/robust_in_process.json" | head -n 40
+    fail "the robustness study over DDS differs from the in-process one"; }
+  check '.robustness.perturbed_onsets.summary.trials == 20 and (.robustness.held_out_humans | length) == 5' \
+    "the robustness study did not run its trials"
+  echo "[ measured ] robustness over DDS equals in process: $(jq -c '.robustness | {perturbed: .perturbed_onsets.summary | {trials, planned, refused, unsound}, adversarial_unsound: .adversarial.unsound, wall_time_s}' "$r")"
+fi
 if [ "$case_name" = netns ]; then
   # The workers ran in A, everything else in B.
   jq -e --arg a "$TRIPRTD_NETNS_A" '[.processes[] | select(.service == "planner_worker") | .netns == $a] | all' \

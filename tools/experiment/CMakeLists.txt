@@ -1,6 +1,6 @@
 # The report module: libs/experiment's typed results as report.json and report.md (also the DDS
 # driver's, which adds its deployment section).
-add_library(triprtd_experiment_report STATIC report.cc)
+add_library(triprtd_experiment_report STATIC report.cc robustness_report.cc)
 target_include_directories(triprtd_experiment_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_experiment_report PUBLIC triprtd::experiment nlohmann_json::nlohmann_json)
 triprtd_apply_warnings(triprtd_experiment_report)

@@ -14,6 +14,7 @@
 #include "readiness.h"
 #include "real_time_study.h"
 #include "report.h"
+#include "robustness_report.h"
 #include "service_support.h"
 #include "triprtd/common/file_io.h"
 
@@ -23,6 +24,7 @@ namespace {
 struct DriverOptions {
   services::ServiceOptions service;
   experiment::ExperimentSettings settings;
+  experiment::RobustnessOptions robustness;
   services::DdsExperimentLink::Settings link;
   std::string out_dir = "out/report_dds";
   std::string await_healthy;
@@ -53,6 +55,7 @@ void AddDriverOptions(CLI::App& app, DriverOptions* o) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   experiment::AddProtocolOptions(app, &o->settings, "0: none; simulated in this process");
+  experiment::AddRobustnessOptions(app, &o->robustness);
   app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -134,6 +137,36 @@ Result<void> Write(const std::string& dir, const std::string& name, const std::s
   return WriteFileAtomically(std::filesystem::path(dir) / name, text);
 }
 
+// Thrown from the robustness study's progress when a stop is requested: the run is abandoned.
+struct StopRequested {};
+
+// The robustness study through the same deployment: its rounds are not kept, so the
+// comparison with the in-process planner sees the deterministic run's. None if a stop was
+// requested (the run is abandoned).
+std::optional<experiment::RobustnessResult> RunRobustnessThrough(
+    services::ServiceRuntime& rt, services::DdsExperimentLink& dds, const biped::BipedModel& model,
+    const std::vector<experiment::StepLengthInputs>& steps, const DriverOptions& o,
+    const experiment::ExperimentResult& result) {
+  dds.KeepRounds(false);
+  try {
+    experiment::RobustnessResult robust = experiment::RunRobustness(
+        model, steps, o.settings, o.robustness.settings, result,
+        [&](int done, int total) {
+          if (rt.stop->stop_requested()) throw StopRequested();
+          if (done % 10 == 0 || done == total) {
+            std::printf("  %d/%d robustness units done\n", done, total);
+            std::fflush(stdout);
+          }
+        },
+        dds.Backends());
+    dds.KeepRounds(true);
+    return robust;
+  } catch (const StopRequested&) {
+    spdlog::warn("simulator: stop requested in the robustness study; no report is written");
+    return std::nullopt;
+  }
+}
+
 // The deterministic run (every K̄h, its trials in lockstep) and its report; the exit code (130:
 // interrupted, 1: decisions differ from the in-process planner's).
 Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperimentLink& dds,
@@ -156,6 +189,11 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
       },
       dds.Backends());
   if (interrupted) return 130;
+  std::optional<experiment::RobustnessResult> robust;
+  if (!o.robustness.skip) {
+    robust = RunRobustnessThrough(rt, dds, model, steps, o, result);
+    if (!robust) return 130;
+  }
   DeliverEverything(dds);
   services::DeploymentSummary summary = services::Summarise(dds, result);
   if (o.compare) services::CompareWithInProcess(model, steps, o.settings, dds, result, &summary);
@@ -163,9 +201,13 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
   json["deployment"] = experiment::DeploymentJson(summary);
   if (!real_time.rows.empty())
     json["deployment"]["real_time"] = experiment::RealTimeJson(real_time);
-  const std::string md = experiment::ReportMarkdown(result, o.settings) +
-                         experiment::DeploymentMarkdown(summary) +
-                         experiment::RealTimeMarkdown(real_time);
+  std::string md = experiment::ReportMarkdown(result, o.settings) +
+                   experiment::DeploymentMarkdown(summary) +
+                   experiment::RealTimeMarkdown(real_time);
+  if (robust) {
+    json["robustness"] = experiment::RobustnessJson(*robust, o.robustness.settings);
+    md += experiment::RobustnessMarkdown(*robust, o.robustness.settings);
+  }
   if (Result<void> ok = Write(o.out_dir, "report.json", json.dump(2) + "\n"); !ok)
     return std::unexpected(ok.error());
   if (Result<void> ok = Write(o.out_dir, "report.md", md); !ok) return std::unexpected(ok.error());
@@ -189,6 +231,8 @@ int main(int argc, char** argv) {
   AddDriverOptions(app, &o);
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "simulator")) return *rc;
   o.await_healthy_given = app.count("--await-healthy") > 0;
+  if (Result<void> ok = experiment::ParseHeldOut(&o.robustness); !ok)
+    return services::Refuse("simulator", ok.error().message + " (see --help)");
   o.settings.subintervals = o.link.workers;
   o.link.plan_timeout = std::chrono::milliseconds(o.plan_timeout_ms);
   o.link.tick_timeout = std::chrono::milliseconds(o.tick_timeout_ms);

@@ -15,6 +15,7 @@
 #include "protocol_options.h"
 #include "report.h"
 #include "report_plots.h"
+#include "robustness_report.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/bundle/manifest.h"
 #include "triprtd/common/file_io.h"
@@ -34,6 +35,7 @@ struct Options {
   std::string scenario, plot_dir = TRIPRTD_PLOT_DIR;
   bool in_process = false, no_ipopt = false, no_plots = false;
   experiment::ExperimentSettings settings;
+  experiment::RobustnessOptions robustness;
 };
 
 void AddOptions(CLI::App& app, Options* o) {
@@ -47,6 +49,7 @@ void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--out", o->out_dir, "Folder for report.json and report.md")
       ->capture_default_str();
   experiment::AddProtocolOptions(app, &o->settings, "0: none");
+  experiment::AddRobustnessOptions(app, &o->robustness);
   app.add_option("--deadline", o->settings.ipopt_settings.deadline,
                  "Ipopt deadline per subproblem [s]")
       ->capture_default_str();
@@ -121,9 +124,68 @@ Result<std::unique_ptr<Inputs>> LoadInputs(const Options& o) {
   return in;
 }
 
+// Prints "  done/total WHAT done" every 10 and at the end.
+std::function<void(int, int)> Progress(std::string what) {
+  return [what = std::move(what)](int done, int total) {
+    if (done % 10 == 0 || done == total) {
+      std::printf("  %d/%d %s done\n", done, total, what.c_str());
+      std::fflush(stdout);
+    }
+  };
+}
+
 int Refuse(const std::string& message, int code) {
   std::fprintf(stderr, "triprtd_experiment: %s\n", message.c_str());
   return code;
+}
+
+// Runs the protocol (and the robustness study unless skipped) on the loaded inputs, writes
+// report.json, report.md and the plots; the exit code.
+int RunAndReport(const Options& o, const Inputs& in) {
+  const experiment::ExperimentSettings& settings = o.settings;
+  std::printf(
+      "experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d "
+      "audit k_h, oracle over %d k_p\n",
+      in.steps.size(), settings.subintervals, settings.subintervals,
+      settings.ipopt ? " and Ipopt" : "", settings.sampled_k_h, settings.audit_k_h,
+      settings.oracle_grid);
+  const experiment::ExperimentResult result =
+      experiment::RunExperiment(*in.model, in.steps, settings, Progress("K_h"));
+  std::optional<experiment::RobustnessResult> robust;
+  if (!o.robustness.skip) {
+    const experiment::RobustnessSettings& rs = o.robustness.settings;
+    std::printf(
+        "robustness: %d perturbed onsets per step length, %zu held-out humans, adversarial "
+        "audit over %d + %d k_h and %d onsets per feasible K_h\n",
+        rs.onsets_per_step, rs.held_out.size(), rs.adversarial_grid, rs.adversarial_refine,
+        rs.adversarial_onsets);
+    robust = experiment::RunRobustness(*in.model, in.steps, settings, rs, result,
+                                       Progress("robustness units"));
+  }
+  std::filesystem::create_directories(o.out_dir);
+  const std::filesystem::path json = std::filesystem::path(o.out_dir) / "report.json";
+  const std::filesystem::path md = std::filesystem::path(o.out_dir) / "report.md";
+  nlohmann::json report_json = experiment::ReportJson(result, settings);
+  std::string report = experiment::ReportMarkdown(result, settings);
+  if (robust) {
+    report_json["robustness"] = experiment::RobustnessJson(*robust, o.robustness.settings);
+    report += experiment::RobustnessMarkdown(*robust, o.robustness.settings);
+  }
+  if (Result<void> ok = WriteFileAtomically(json, report_json.dump(1) + "\n"); !ok)
+    return Refuse(ok.error().message, 1);
+  if (Result<void> ok = WriteFileAtomically(md, report); !ok) return Refuse(ok.error().message, 1);
+  if (!o.no_plots) {
+    experiment::MakeReportPlots(*in.model, in.steps, result, settings, o.out_dir, o.plot_dir);
+    if (robust) {
+      experiment::MakeRobustnessPlot(*in.model, in.steps, result, *robust, settings, o.out_dir,
+                                     o.plot_dir);
+    }
+  }
+  std::printf(
+      "%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
+      o.no_plots ? ""
+                 : (", plots in " + (std::filesystem::path(o.out_dir) / "plots").string()).c_str());
+  return 0;
 }
 
 }  // namespace
@@ -141,45 +203,14 @@ int main(int argc, char** argv) {
     return Refuse(std::string(error.what()) + " (see --help)", 2);
   }
   o.settings.ipopt = !o.no_ipopt;
+  if (Result<void> ok = experiment::ParseHeldOut(&o.robustness); !ok)
+    return Refuse(ok.error().message + " (see --help)", 2);
   try {
     Result<std::unique_ptr<Inputs>> in = LoadInputs(o);
     if (!in) return Refuse(in.error().message, 2);
     // Trials are judged at the full μ, under the scenario's contact physics.
     o.settings.trial.strict_contact = (*in)->config.stumble_run.strict_contact;
-    const experiment::ExperimentSettings& settings = o.settings;
-    std::printf(
-        "experiment: %zu step lengths x %d K_h, %d K_p subproblems each (exact%s), %d sampled + %d "
-        "audit k_h, oracle over %d k_p\n",
-        (*in)->steps.size(), settings.subintervals, settings.subintervals,
-        settings.ipopt ? " and Ipopt" : "", settings.sampled_k_h, settings.audit_k_h,
-        settings.oracle_grid);
-    const experiment::ExperimentResult result =
-        experiment::RunExperiment(*(*in)->model, (*in)->steps, settings, [](int done, int total) {
-          if (done % 10 == 0 || done == total) {
-            std::printf("  %d/%d K_h done\n", done, total);
-            std::fflush(stdout);
-          }
-        });
-    std::filesystem::create_directories(o.out_dir);
-    const std::filesystem::path json = std::filesystem::path(o.out_dir) / "report.json";
-    const std::filesystem::path md = std::filesystem::path(o.out_dir) / "report.md";
-    if (Result<void> ok =
-            WriteFileAtomically(json, experiment::ReportJson(result, settings).dump(1) + "\n");
-        !ok) {
-      return Refuse(ok.error().message, 1);
-    }
-    const std::string report = experiment::ReportMarkdown(result, settings);
-    if (Result<void> ok = WriteFileAtomically(md, report); !ok)
-      return Refuse(ok.error().message, 1);
-    if (!o.no_plots)
-      experiment::MakeReportPlots(*(*in)->model, (*in)->steps, result, settings, o.out_dir,
-                                  o.plot_dir);
-    std::printf(
-        "%s\nwrote %s, %s%s\n", report.c_str(), json.c_str(), md.c_str(),
-        o.no_plots
-            ? ""
-            : (", plots in " + (std::filesystem::path(o.out_dir) / "plots").string()).c_str());
-    return 0;
+    return RunAndReport(o, **in);
   } catch (const std::exception& error) {
     return Refuse(error.what(), 1);
   }

@@ -2,10 +2,12 @@
 /// The experiment protocol's flags, the same for triprtd_experiment and the DDS driver.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "triprtd/experiment/experiment.h"
+#include "triprtd/experiment/robustness.h"
 
 namespace triprtd::experiment {
 
@@ -23,6 +25,73 @@ inline void AddProtocolOptions(CLI::App& app, ExperimentSettings* s,
                  "k_p values of the oracle per K_h (" + oracle_note + ")")
       ->capture_default_str();
   app.add_option("--seed", s->seed, "Seed of the sampled k_h")->capture_default_str();
+}
+
+/// The robustness study's flags (robustness.h); `held_out` collects --held-out texts, parsed
+/// by ParseHeldOut after app.parse.
+struct RobustnessOptions {
+  bool skip = false;
+  RobustnessSettings settings;
+  std::vector<std::string> held_out;
+};
+
+inline void AddRobustnessOptions(CLI::App& app, RobustnessOptions* o) {
+  app.add_flag("--no-robustness", o->skip,
+               "Skip the robustness study (perturbed onsets, held-out humans, adversarial audit)");
+  app.add_option("--perturbed-onsets", o->settings.onsets_per_step,
+                 "Perturbed onsets per step length, each tried at every K_h (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--onset-angle", o->settings.perturbation.angle,
+                 "Perturbed start: each angle offset uniformly in +-this [rad]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.19));
+  app.add_option("--onset-velocity", o->settings.perturbation.velocity,
+                 "Perturbed start: each velocity scaled by 1 +- this [-]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.99));
+  app.add_option("--onset-phase", o->settings.perturbation.phase,
+                 "Perturbed onset: the catch's phase s moved by +-this [-]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.49));
+  app.add_option("--onset-steps-before", o->settings.perturbation.steps_before,
+                 "Perturbed start: nominal steps walked before the stumble step (even)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
+  app.add_option("--held-out", o->held_out,
+                 "Held-out human variants, each key=value[,key=value] with keys gains (swing PD "
+                 "scale), delay [s], noise [rad] (default: gains=0.8 gains=1.2 delay=0.02 "
+                 "delay=0.04 noise=0.0262)");
+  app.add_option("--held-out-k-h", o->settings.held_out_k_h,
+                 "k_h per feasible K_h and held-out human (ends included)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  app.add_option("--adversarial-grid", o->settings.adversarial_grid,
+                 "Adversarial audit: first grid of k_h per feasible K_h (0: no audit)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--adversarial-refine", o->settings.adversarial_refine,
+                 "Adversarial audit: k_h added around the worst")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--adversarial-onsets", o->settings.adversarial_onsets,
+                 "Adversarial audit: catch phases tried at the worst k_h (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--robustness-seed", o->settings.seed, "Seed of the perturbations and draws")
+      ->capture_default_str();
+}
+
+/// o->held_out into o->settings.held_out (the defaults if none given); the first bad one fails.
+inline Result<void> ParseHeldOut(RobustnessOptions* o) {
+  if (o->held_out.empty()) return {};
+  o->settings.held_out.clear();
+  for (const std::string& text : o->held_out) {
+    Result<stumble::HumanVariant> v = stumble::ParseHumanVariant(text);
+    if (!v) return Fail("--held-out: " + v.error().message);
+    o->settings.held_out.push_back(*v);
+  }
+  return {};
 }
 
 }  // namespace triprtd::experiment

@@ -1,7 +1,9 @@
 #include "report_plots.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 
 #include "plot.h"
 #include "trajectory_writer.h"
@@ -120,6 +122,88 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
       std::printf("    warning: %s not drawn: %s\n", f.file.c_str(), f.message.c_str());
     }
     std::printf("  %s: %s\n", name, o.recovered ? "recovered" : o.failure.c_str());
+  }
+}
+
+void MakeRobustnessPlot(const biped::BipedModel& model, const std::vector<StepLengthInputs>& steps,
+                        const ExperimentResult& result, const RobustnessResult& robust,
+                        const ExperimentSettings& settings, const std::filesystem::path& dir,
+                        const std::filesystem::path& plot_dir) {
+  // (step, K̄h) → the points: x, y, kind (0 nominal onset, 1 perturbed, 2 held-out, 3 unsound).
+  std::map<std::pair<int, int>, std::vector<Eigen::Vector3d>> points;
+  const auto add = [&](int step, int ih, const std::optional<Landing>& l, bool unsound, int kind) {
+    if (l) points[{step, ih}].emplace_back(l->point.x(), l->point.y(), unsound ? 3 : kind);
+  };
+  for (const RobustTrial& t : robust.perturbed.trials)
+    add(t.step, t.k_h_index, t.landing, t.unsound(), 1);
+  for (const HeldOutRun& h : robust.held_out)
+    for (const RobustTrial& t : h.trials) add(t.step, t.k_h_index, t.landing, t.unsound(), 2);
+  std::vector<const KhResult*> picks;
+  for (const KhResult& r : result.k_h)
+    if (r.feasible && points.contains({r.step, r.k_h_index})) picks.push_back(&r);
+  std::sort(picks.begin(), picks.end(), [&](const KhResult* a, const KhResult* b) {
+    return points[{a->step, a->k_h_index}].size() > points[{b->step, b->k_h_index}].size();
+  });
+  if (picks.size() > 4) picks.resize(4);
+  if (picks.empty()) {
+    std::printf("    warning: no robustness landing on a feasible K_h, no robustness plot\n");
+    return;
+  }
+  std::vector<stumble::StepLengthFit> fits;
+  for (const StepLengthInputs& s : steps) fits.push_back(*s.fit);
+  const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
+  const std::filesystem::path plots = dir / "plots";
+  std::filesystem::create_directories(plots);
+  const std::string prefix = (plots / "robustness").string();
+  std::ofstream titles(prefix + ".titles.txt");
+  bool written = static_cast<bool>(titles);
+  for (std::size_t i = 0; i < picks.size(); ++i) {
+    const KhResult& r = *picks[i];
+    const StepLengthInputs& in = steps[r.step];
+    const std::string f = prefix + "." + std::to_string(i + 1);
+    std::ofstream t(f + ".target.csv"), x(f + ".reach.csv"), p(f + ".points.csv");
+    t << "x,y\n";
+    x << "x,y\n";
+    p << "x,y,kind\n";
+    WritePolygon(t, in.target->target.vertices);
+    WritePolygon(x, ReachAtPlan(ValueOrThrow(reach.Compose(r.step, in.fit->onset_state.q, r.k_h,
+                                                           reach::UniformSubinterval(
+                                                               r.k_p_index, settings.subintervals)),
+                                             "the robustness plot's reachable set"),
+                                r.k_p));
+    for (const Trial& trial : r.trials) {
+      if (trial.landing)
+        p << trial.landing->point.x() << "," << trial.landing->point.y() << ","
+          << (trial.cause == TrialCause::kFellPlanned ? 3 : 0) << "\n";
+    }
+    for (const Eigen::Vector3d& q : points[{r.step, r.k_h_index}])
+      p << q.x() << "," << q.y() << "," << static_cast<int>(q.z()) << "\n";
+    char title[160];
+    std::snprintf(title, sizeof title, "step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f",
+                  r.step_length, r.k_h.lo, r.k_h.hi, r.k_p);
+    titles << title << "\n";
+    t.close();
+    x.close();
+    p.close();
+    written = written && t && x && p;
+  }
+  titles.close();
+  std::string scripts = plot_dir.string();
+  if (!scripts.empty() && scripts.back() != '/') scripts += '/';
+  const std::filesystem::path png = plots / "robustness_landings.png";
+  const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) +
+                           "; prefix=" + simulate::GnuplotQuote(prefix) +
+                           "; titles=" + simulate::GnuplotQuote(prefix + ".titles.txt") +
+                           "; panels=" + std::to_string(picks.size()) +
+                           "; outfile=" + simulate::GnuplotQuote(png.string());
+  if (!written || !titles) {
+    std::printf("    warning: robustness_landings.png not drawn: cannot write its data in %s\n",
+                plots.c_str());
+  } else if (Result<void> ran = simulate::RunGnuplotScript(
+                 "gnuplot", vars, plot_dir / "robustness_landings.gp", plots / "gnuplot.log");
+             !ran) {
+    std::printf("    warning: robustness_landings.png not drawn: %s\n",
+                ran.error().message.c_str());
   }
 }
 

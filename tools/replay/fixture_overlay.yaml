@@ -11,5 +11,5 @@ services:
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_FIXTURE_DIR}/report", --only-step-lengths, "1",
+  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_FIXTURE_DIR}/report", --no-robustness, --only-step-lengths, "1",
          --only-k-h, "5", --sampled, "1", --audit, "2", --oracle-grid, "0"]

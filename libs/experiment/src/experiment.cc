@@ -49,8 +49,11 @@ stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, doub
 }
 
 TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h,
-                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run) {
-  const stumble::StumbleOutcome o = SimulateTripRtd(model, in, k_h, k_p, k_h_model, run);
+                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run,
+                        const TrialConditions& conditions) {
+  stumble::StumbleRunSettings from = run;
+  if (conditions.start) from.start = conditions.start;
+  const stumble::StumbleOutcome o = SimulateTripRtd(model, in, k_h, k_p, k_h_model, from);
   TrialRun out;
   out.cause = o.recovered ? TrialCause::kRecovered : TrialCause::kFellPlanned;
   if (!o.recovered) out.failure = o.failure;
@@ -85,6 +88,13 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
   const planner::IpoptSolver ipopt(settings.ipopt_settings);
   const int n = settings.subintervals;
   const int s = r.step;
+  if (Result<void> in_region = reach.CheckOnset(s, q0); !in_region) {
+    r.refused = true;
+    r.refusal = in_region.error().message;
+    r.exact_status.assign(static_cast<std::size_t>(n), planner::PlanStatus::kBadInput);
+    r.exact_us.assign(static_cast<std::size_t>(n), 0.0);
+    return;
+  }
   // The 10 subproblems one after another, as the paper did.
   for (int ip = 0; ip < n; ++ip) {
     const reach::Subinterval kp = reach::UniformSubinterval(ip, n);
@@ -149,7 +159,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
   const auto run_trial = [&](const StepLengthInputs& in, int step, double k_p, double k_h_model,
                              const std::vector<targetset::Point2>& xr_at_plan, Trial* t) {
     const TrialRun run = backends.trial
-                             ? backends.trial(in, step, t->k_h, k_p, k_h_model)
+                             ? backends.trial(in, step, t->k_h, k_p, k_h_model, {})
                              : TrialInProcess(model, in, t->k_h, k_p, k_h_model, settings.trial);
     t->cause = run.cause;
     t->trip_rtd_recovered = run.recovered();
@@ -181,7 +191,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       r.k_h = reach::UniformSubinterval(ih, n);
       const biped::Vec5& q0 = in.fit->onset_state.q;
       if (backends.plan) {
-        backends.plan(in, q0, &r);
+        backends.plan(in, in.fit->onset_state, &r);
       } else {
         PlanInProcess(reach, in, q0, settings, &r);
       }

@@ -101,6 +101,14 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request) const {
     out.detail = std::move(bad);
     return finish(Clock::now());
   }
+  // Outside the onset region the sets were built and tested for the worker refuses (a plan
+  // there would be a guess); the arbiter then falls back to the nominal knee.
+  if (Result<void> in_region = context_.reach().CheckOnset(request.step_length_index, request.q0);
+      !in_region) {
+    out.status = planner::PlanStatus::kBadInput;
+    out.detail = in_region.error().message;
+    return finish(Clock::now());
+  }
   try {
     const reach::Subinterval kh{request.kh_lo, request.kh_hi};
     Result<reach::HeelStrikeSet> set =

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "triprtd/common/check.h"
@@ -189,6 +190,25 @@ HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
                              << s << " is " << table_.step_lengths[s] << " m in the table, "
                              << fits_[s].step_length << " m in the fits");
   }
+}
+
+Result<void> HeelStrikeReach::CheckOnset(int step_length_index, const biped::Vec5& q0) const {
+  if (step_length_index < 0 || step_length_index >= step_lengths()) {
+    return Fail("unknown step-length index " + std::to_string(step_length_index) + " (have " +
+                std::to_string(step_lengths()) + ")");
+  }
+  if (!q0.allFinite()) return Fail("q0 is not finite");
+  const biped::Vec5 off = (q0 - fits_[step_length_index].onset_state.q).cwiseAbs();
+  int worst = 0;
+  off.maxCoeff(&worst);
+  if (off[worst] <= kOnsetAngleTolerance) return {};
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "q0 outside the onset region: %s is %.2f deg from the step length's onset (the "
+                "reachable sets hold within %.1f deg)",
+                biped::kCoordinateNames[worst], off[worst] * kDeg, kOnsetAngleTolerance * kDeg);
+  return Fail(text);
 }
 
 Result<HeelStrikeSet> HeelStrikeReach::Compose(int step_length_index, const biped::Vec5& q0,

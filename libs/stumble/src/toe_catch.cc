@@ -65,6 +65,11 @@ void ToeCatchConfig::Validate() const {
     TRIPRTD_THROW_UNLESS(std::isfinite(gain) && gain >= 0.0,
                          "ToeCatchConfig: PD gains must be finite and >= 0, got " << gain);
   }
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(reaction_delay) && reaction_delay >= 0.0 && reaction_delay < 1.0,
+      "ToeCatchConfig.reaction_delay must be in [0, 1) s, got " << reaction_delay);
+  TRIPRTD_THROW_UNLESS(std::isfinite(final_hip_offset) && std::isfinite(final_knee_offset),
+                       "ToeCatchConfig: final_hip_offset and final_knee_offset must be finite");
   TRIPRTD_THROW_UNLESS(torque_limit > 0.0 && hold_torque_limit > 0.0,
                        "ToeCatchConfig: torque_limit and hold_torque_limit must be > 0");
   nominal.Validate();
@@ -102,6 +107,8 @@ ToeCatchController::ToeCatchController(const biped::BipedModel& model, const gai
       nominal_(gait, config_.nominal) {
   config_.Validate();
   final_ = FinalSwingConfiguration(model_, gait_, config_, spec_.k);
+  final_.swing_hip += config_.final_hip_offset;
+  final_.swing_knee += config_.final_knee_offset;
   recovery_duration_ = config_.recovery_time_fraction * gait_.step_time;
   lift_duration_ = config_.lift_time_fraction * gait_.step_time;
   if (config_.catch_model == CatchModel::kObstacle) {
@@ -137,7 +144,9 @@ void ToeCatchController::OnStepStart(double, const BipedState&, const ControlCon
 double ToeCatchController::NextSwitchPhase() const {
   switch (mode_) {
     case Mode::kBefore: return PhaseAt(config_.onset_phase);
-    case Mode::kCatch: return PhaseAt(config_.release_phase);
+    case Mode::kCatch:
+      return release_pending_ ? std::numeric_limits<double>::quiet_NaN()
+                              : PhaseAt(config_.release_phase);
     default: return std::numeric_limits<double>::quiet_NaN();
   }
 }
@@ -145,6 +154,7 @@ double ToeCatchController::NextSwitchPhase() const {
 void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const ControlContext&) {
   if (mode_ == Mode::kBefore) {
     mode_ = Mode::kCatch;
+    caught_ = true;
     t_onset_ = t;
     onset_state_ = x;
     knee_at_onset_ = x.q[biped::kStanceKnee];
@@ -155,17 +165,28 @@ void ToeCatchController::OnPhaseSwitch(double t, const BipedState& x, const Cont
       knee_ticks_ = 1;
     }
   } else if (mode_ == Mode::kCatch) {
-    mode_ = Mode::kRecovery;
-    t_release_ = t;
-    release_state_ = x;
-    StartSwing(t, x);
-    toe_at_release_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
-    toe_rate_at_release_ =
-        model_.Velocity(biped::Point::kSwingFoot, x.q, x.qd, x.prosthesis_in_stance);
-    lift_target_ =
-        Eigen::Vector2d(caught_foot_.x(), caught_foot_.y() + config_.obstacle_height_above_toe +
-                                              config_.lift_clearance);
+    if (config_.reaction_delay > 0.0) {
+      release_pending_ = true;  // the human reacts later (OnTimeSwitch)
+      release_at_ = t + config_.reaction_delay;
+    } else {
+      Release(t, x);
+    }
   }
+}
+
+void ToeCatchController::Release(double t, const BipedState& x) {
+  mode_ = Mode::kRecovery;
+  released_ = true;
+  release_pending_ = false;
+  t_release_ = t;
+  release_state_ = x;
+  StartSwing(t, x);
+  toe_at_release_ = model_.Position(biped::Point::kSwingFoot, x.q, x.prosthesis_in_stance);
+  toe_rate_at_release_ =
+      model_.Velocity(biped::Point::kSwingFoot, x.q, x.qd, x.prosthesis_in_stance);
+  lift_target_ =
+      Eigen::Vector2d(caught_foot_.x(), caught_foot_.y() + config_.obstacle_height_above_toe +
+                                            config_.lift_clearance);
 }
 
 void ToeCatchController::StartSwing(double t, const BipedState& x) {
@@ -188,11 +209,15 @@ double ToeCatchController::NextSwitchTime() const {
     const double lift_end = t_release_ + lift_duration_;
     next = std::isnan(next) ? lift_end : std::min(next, lift_end);
   }
+  if (mode_ == Mode::kCatch && release_pending_) {
+    next = std::isnan(next) ? release_at_ : std::min(next, release_at_);
+  }
   return next;
 }
 
 void ToeCatchController::OnTimeSwitch(double t, const BipedState& x, const ControlContext&) {
   constexpr double kSameTime = 1e-12;  // the simulator lands on the requested times exactly
+  if (mode_ == Mode::kCatch && release_pending_ && t >= release_at_ - kSameTime) Release(t, x);
   if (mode_ == Mode::kRecovery && lifting() && t >= t_release_ + lift_duration_ - kSameTime) {
     // The toe is over the face: the swing to the final configuration starts from here.
     lifted_ = true;
@@ -413,16 +438,18 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
   sim.fall.check_stance_contact = settings.strict_contact;
   sim.fall.check_impact_admissibility = settings.strict_contact;
 
-  BipedState x0 = gait.FixedPoint();
+  BipedState x0 = settings.start.value_or(gait.FixedPoint());
+  TRIPRTD_THROW_UNLESS(x0.q.allFinite() && x0.qd.allFinite(),
+                       "StumbleRunSettings.start must be finite");
   x0.prosthesis_in_stance = true;  // the catch happens with the prosthesis in stance
   StumbleOutcome out;
   out.result = biped::Simulate(model, x0, &controller, sim);
 
-  int switches = 0;
-  for (const biped::Event& event : out.result.events) {
-    if (event.kind != biped::EventKind::kPhaseSwitch) continue;
-    (switches++ == 0 ? out.times.onset : out.times.release) = event.time;
-  }
+  // The catch and the release (a held-out human's reaction delay releases on a time switch).
+  const int switches =
+      static_cast<int>(controller.caught()) + static_cast<int>(controller.released());
+  out.times.onset = controller.onset_time();
+  out.times.release = controller.release_time();
   const bool first_step_done = !out.result.steps.empty() && out.result.steps[0].impact_admissible &&
                                !(out.result.fell() && out.result.steps.size() == 1);
   out.completed_stumble_step = switches == 2 && first_step_done;

@@ -195,6 +195,9 @@ TEST_F(OnlineWorkerCoreTest, BadInputIsAStatusNamingTheField) {
     r.preferred_kp = 1.2;
   });
   add("solver", [](PlanRequestData& r) { r.solver = static_cast<PlanRequestData::SolverKind>(5); });
+  // Outside the onset region the reachable sets hold for, the worker refuses.
+  add("q0 outside the onset region",
+      [](PlanRequestData& r) { r.q0[biped::kSwingHip] += 1.1 * reach::kOnsetAngleTolerance; });
   for (const Case& c : cases) {
     PlanResultData got;
     ASSERT_NO_THROW(got = worker.Handle(c.request)) << c.field;

@@ -174,5 +174,31 @@ TEST_F(HeelStrikeSetTest, TableRoundTripsThroughReachJsonAndDamageIsNamed) {
   std::filesystem::remove(file);
 }
 
+// The onset region: every angle within 2° of the fit's onset is accepted, the corners of the
+// box included; a hair beyond on any one joint is refused, naming it and by how much.
+TEST_F(HeelStrikeSetTest, CheckOnsetAcceptsTheTestedRegionAndRefusesOutsideNamingTheJoint) {
+  const HeelStrikeReach reach(model_, *fits_);
+  for (int s : {0, 9}) {
+    const biped::Vec5 q0 = reach.fit(s).onset_state.q;
+    EXPECT_TRUE(reach.CheckOnset(s, q0));
+    EXPECT_TRUE(reach.CheckOnset(s, q0 + biped::Vec5::Constant(0.999 * kOnsetAngleTolerance)));
+    EXPECT_TRUE(reach.CheckOnset(s, q0 - biped::Vec5::Constant(0.999 * kOnsetAngleTolerance)));
+    for (int j = 0; j < biped::kNq; ++j) {
+      biped::Vec5 off = q0;
+      off[j] += (j % 2 ? -1.0 : 1.0) * 1.01 * kOnsetAngleTolerance;
+      const Result<void> refused = reach.CheckOnset(s, off);
+      ASSERT_FALSE(refused) << "joint " << j;
+      EXPECT_NE(refused.error().message.find(biped::kCoordinateNames[j]), std::string::npos)
+          << refused.error().message;
+      EXPECT_NE(refused.error().message.find("2.02 deg"), std::string::npos)
+          << refused.error().message;
+    }
+  }
+  biped::Vec5 nan_q0 = reach.fit(0).onset_state.q;
+  nan_q0[1] = NAN;
+  EXPECT_FALSE(reach.CheckOnset(0, nan_q0));
+  EXPECT_FALSE(reach.CheckOnset(10, reach.fit(0).onset_state.q));
+}
+
 }  // namespace
 }  // namespace triprtd::reach

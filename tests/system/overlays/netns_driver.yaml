@@ -3,7 +3,7 @@
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "${TRIPRTD_OUT}/report", --sampled, "1", --audit, "2", --oracle-grid, "0",
+  args: [--workers, "10", --out, "${TRIPRTD_OUT}/report", --no-robustness, --sampled, "1", --audit, "2", --oracle-grid, "0",
          --compare-in-process, --discovery-timeout-s, "30"]
   netns: ${TRIPRTD_NETNS_B:-triprtd_b}
   extra_profiles: ["${TRIPRTD_NETNS_DIR:-out/netns}/multi_host_b.xml"]

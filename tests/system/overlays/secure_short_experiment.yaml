@@ -5,6 +5,6 @@
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT}/report", --compare-in-process,
+  args: [--workers, "10", --recorders, "1", --out, "${TRIPRTD_OUT}/report", --no-robustness, --compare-in-process,
          --only-step-lengths, "1", --sampled, "1", --audit, "2", --oracle-grid, "0"]
   extra_profiles: ["${TRIPRTD_SECURITY}/simulator/secure.xml"]

@@ -58,7 +58,33 @@ grep -q "is up to date" "$work/log" || { cat "$work/log"; fail "second targetset
 experiment="$2"
 "$experiment" --help | grep -q -- "--in-process" || fail "experiment --help does not list --in-process"
 "$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/bundle" --out "$work/report" \
-  --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt --no-plots >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
+  --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt --no-plots \
+  --perturbed-onsets 2 --held-out-k-h 2 --adversarial-grid 3 --adversarial-refine 1 >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
+# The robustness study (default on): 2 perturbed onsets x 2 step lengths x 10 K_h; every
+# held-out human at every feasible K_h (2 k_h each); one adversarial search per feasible K_h;
+# unsound counted only among planned trials, and the in/outside X_T split within the unsound.
+grep -q "## Robustness" "$work/report/report.md" || fail "report.md has no robustness section"
+python3 - "$work/report/report.json" <<'PY' || fail "report.json's robustness counts do not add up"
+import json, sys
+j = json.load(open(sys.argv[1])); r = j["robustness"]; feasible = j["feasible_k_h"]
+p = r["perturbed_onsets"]; s = p["summary"]
+assert s["trials"] == len(p["trials"]) == 40, s
+assert p["starts"] == 4 + p["walks_fell"], p
+assert s["unsound"] <= s["planned"] <= s["trials"] - s["refused"], s
+assert s["unsound_landed_in_target"] + s["unsound_landed_outside_target"] <= s["unsound"], s
+assert all(t["landing"] is not None for t in p["trials"] if t["planned"] and t["cause"] == "recovered"), "a recovered plan without a heel strike"
+assert all(t["onset_offset_rad"] <= r["settings"]["onset_region_angle_rad"] for t in p["trials"] if t["planned"]), "a plan outside the onset region"
+assert all(not t["planned"] for t in p["trials"] if t["refused"]), "a refused onset was planned"
+assert [h["variant"] for h in r["held_out_humans"]] == ["gains=0.8", "gains=1.2", "delay=0.02", "delay=0.04", "noise=0.0262"]
+for h in r["held_out_humans"]:
+    assert h["summary"]["trials"] == 2 * feasible, h["summary"]
+assert len(r["adversarial"]["k_h"]) == feasible
+# 3 grid points and the refinement's one, unless it lies beyond K_h's end (the worst at an end).
+at_end = lambda c: min(abs(c["worst_k_h"] - 0.1 * c["k_h_index"]), abs(c["worst_k_h"] - 0.1 * (c["k_h_index"] + 1))) < 1e-9
+assert all(c["simulations"] == 4 or (c["simulations"] == 3 and at_end(c)) for c in r["adversarial"]["k_h"]), r["adversarial"]
+PY
+expect_refusal "$experiment" "--held-out: held-out human 'speed=2': unknown key 'speed'" --in-process --config "$work/offline.yaml" \
+  --bundle "$work/bundle" --out "$work/r4" --held-out speed=2
 grep -q "feasible K̄h |" "$work/report/report.md" || { cat "$work/log"; fail "report.md has no feasible count"; }
 python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['k_h_subintervals'] == 20, j['k_h_subintervals']; assert j['trials'] == j['feasible_k_h']" "$work/report/report.json" \
   || fail "report.json does not hold the expected counts"

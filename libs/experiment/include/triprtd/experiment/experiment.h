@@ -101,6 +101,10 @@ struct KhResult {
   int ipopt_outside_exact = 0;  ///< Ipopt answers outside the exact feasible set
   int ipopt_missed = 0;         ///< Ipopt infeasible where the exact set is not (no deadline)
   int ipopt_deadlines = 0;
+  /// The planner refused the onset: q0 outside the region the reachable sets are built and
+  /// tested for (reach::HeelStrikeReach::CheckOnset); every subproblem kBadInput, not feasible.
+  bool refused = false;
+  std::string refusal;
   std::vector<Trial> trials;
   bool unsound = false;  ///< feasible, and some k_h fell with the planned knee applied on time
   bool oracle_feasible = false;  ///< some grid k_p recovers every sampled k_h
@@ -118,10 +122,18 @@ struct ExperimentResult {
 stumble::StumbleSpec TripRtdStumble(const StepLengthInputs& in, double k_h, double k_h_model,
                                     double k_p);
 
+/// What a trial starts from, beyond its step length's inputs (a held-out human is the
+/// trial's in.toe_catch with the variant applied, stumble/human_variant.h).
+struct TrialConditions {
+  /// The stumble step's start (onset.h's PerturbedStart); none: the gait's fixed point.
+  std::optional<biped::BipedState> start;
+};
+
 /// TripRtdStumble simulated in this process (the knee applied exactly): recovered, or fell
 /// with the planned knee.
 TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& in, double k_h,
-                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run);
+                        double k_p, double k_h_model, const stumble::StumbleRunSettings& run,
+                        const TrialConditions& conditions = {});
 
 /// Where the protocol's two online parts run. Empty members mean in this process: the 10
 /// subproblems one after another (exact, and Ipopt beside it if settings.ipopt), and the
@@ -129,11 +141,12 @@ TrialRun TrialInProcess(const biped::BipedModel& model, const StepLengthInputs& 
 /// plugs in the arbiter with its workers, and the knee_tracker in lockstep.
 struct ExperimentBackends {
   /// Fills r.feasible, k_p_index, k_p, margin, exact_status, exact_us and exact_total_us for
-  /// r.step / r.k_h (and the Ipopt fields, if it solves with Ipopt too).
-  std::function<void(const StepLengthInputs& in, const biped::Vec5& q0, KhResult* r)> plan;
-  /// One TRIP-RTD trial with the plan k_p: how it ended, and why.
+  /// r.step / r.k_h from the measured onset state (and the Ipopt fields, if it solves with
+  /// Ipopt too; r.refused where it refused the onset).
+  std::function<void(const StepLengthInputs& in, const biped::BipedState& onset, KhResult* r)> plan;
+  /// One TRIP-RTD trial with the plan k_p (the last one planned): how it ended, and why.
   std::function<TrialRun(const StepLengthInputs& in, int step, double k_h, double k_p,
-                         double k_h_model)>
+                         double k_h_model, const TrialConditions& conditions)>
       trial;
   std::string where = "in process";  ///< for the report's title
 };
@@ -146,7 +159,8 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
                                const ExperimentBackends& backends = {});
 
 /// The in-process planning of one K̄h (the default ExperimentBackends::plan), exposed so the
-/// deployment's decisions can be compared with it.
+/// deployment's decisions can be compared with it. A q0 outside the onset region is refused
+/// (r.refused, every subproblem kBadInput).
 void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in,
                    const biped::Vec5& q0, const ExperimentSettings& settings, KhResult* r);
 

@@ -86,6 +86,12 @@ struct ReachTable {
 /// Builds the table from the fits (human joints in κ_h, the prosthetic knee in κ_p).
 ReachTable BuildReachTable(const std::vector<stumble::StepLengthFit>& fits, int subintervals = 10);
 
+/// The onset region the sets are built and tested for: every joint angle of q0 within this of
+/// the step length's fitted onset (fit.onset_state.q) [rad]. reach_test and reach.md sample q0
+/// in it (110 000 heel strikes, 0 outside X_R); the fits were made from the nominal onset only,
+/// so farther off the sets would be a guess, and the planner refuses (CheckOnset).
+inline constexpr double kOnsetAngleTolerance = 2.0 * 3.14159265358979323846 / 180.0;
+
 /// The online side: joint sets of every step length on `subintervals` uniform subintervals
 /// (precomputed), composed on request. Bad requests are errors, not throws.
 class HeelStrikeReach {
@@ -104,6 +110,11 @@ class HeelStrikeReach {
   /// sets; others are computed on the spot (closed form).
   Result<HeelStrikeSet> Compose(int step_length_index, const biped::Vec5& q0,
                                 const Subinterval& k_h, const Subinterval& k_p) const;
+  /// Fails unless q0 lies in the onset region of the step length (kOnsetAngleTolerance),
+  /// naming the joint farthest off and by how much; also for an unknown step length or a
+  /// non-finite q0. Compose does not check it (tests compose outside on purpose); the
+  /// planner does (online::WorkerCore, experiment::PlanInProcess).
+  Result<void> CheckOnset(int step_length_index, const biped::Vec5& q0) const;
 
  private:
   const biped::BipedModel& model_;

@@ -77,6 +77,11 @@ struct ToeCatchConfig {
   double knee_ramp_time = 0.0;
   double torque_limit = 100;            ///< every joint [N·m]
   gait::PhaseControllerConfig nominal;  ///< before the catch and after the stumble step
+  /// Held-out humans only (human_variant.h; the library, the fits and the labelling of the
+  /// target sets leave both at 0): the release comes this long after s reaches release_phase
+  /// [s], >= 0, and the final configuration is offset by (hip, knee) [rad].
+  double reaction_delay = 0.0;
+  double final_hip_offset = 0.0, final_knee_offset = 0.0;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
@@ -161,6 +166,11 @@ class ToeCatchController final : public biped::Controller {
   std::optional<biped::ObstacleFace> Obstacle() const override;
 
   Mode mode() const { return mode_; }
+  /// Whether the catch / the release has happened, and when [s].
+  bool caught() const { return caught_; }
+  bool released() const { return released_; }
+  double onset_time() const { return t_onset_; }
+  double release_time() const { return t_release_; }
   /// The state at the catch (valid once the catch has begun).
   const biped::BipedState& onset_state() const { return onset_state_; }
   const FinalConfiguration& final_configuration() const { return final_; }
@@ -169,6 +179,7 @@ class ToeCatchController final : public biped::Controller {
 
  private:
   double PhaseAt(double s) const;
+  void Release(double t, const biped::BipedState& x);
   double KneeReference(double t, double* rate) const;
   bool lifting() const { return config_.catch_model == CatchModel::kObstacle && !lifted_; }
   bool world_frame_swing() const { return config_.catch_model == CatchModel::kObstacle; }
@@ -184,6 +195,10 @@ class ToeCatchController final : public biped::Controller {
   gait::PhaseController nominal_;
   Mode mode_ = Mode::kBefore;
   double t_onset_ = 0, t_release_ = 0;
+  bool caught_ = false, released_ = false;
+  // With a reaction delay: s has reached release_phase and the release comes at release_at_.
+  bool release_pending_ = false;
+  double release_at_ = 0;
   double knee_at_onset_ = 0, knee_rate_at_onset_ = 0;
   biped::BipedState onset_state_, release_state_;
   Eigen::Vector2d caught_foot_ = Eigen::Vector2d::Zero();
@@ -238,11 +253,15 @@ struct StumbleRunSettings {
   /// impulses admissible. false only for the "paper physics" comparison (a stance foot held
   /// bilaterally, as in the authors' simulator, which computes no ground force).
   bool strict_contact = true;
+  /// The state the stumble step starts from (post-impact, prosthesis in stance); none: the
+  /// gait's fixed point. Perturbed onsets (experiment/onset.h) start elsewhere.
+  std::optional<biped::BipedState> start;
   double rel_tol = 1e-8, abs_tol = 1e-8;
 };
 
-/// Walks one step of `gait` from its fixed point, catches the toe, recovers per `spec`, then
-/// walks `steps_after` nominal steps. Throws ContractViolation for k ∉ [0, 1] or bad settings.
+/// Walks one step of `gait` from its fixed point (or settings.start), catches the toe, recovers per
+/// `spec`, then walks `steps_after` nominal steps. Throws ContractViolation for k ∉ [0, 1] or bad
+/// settings.
 StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait& gait,
                                const ToeCatchConfig& config, const StumbleSpec& spec,
                                const StumbleRunSettings& settings);
