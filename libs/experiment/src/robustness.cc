@@ -101,8 +101,8 @@ void RunPerturbed(Runner& runner, const biped::BipedModel& model,
     // A start whose walk falls is no onset: drawn again, up to 3 attempts per onset.
     for (int o = 0, attempt = 0; o < rs.onsets_per_step && attempt < 3 * rs.onsets_per_step;
          ++attempt) {
-      Rng rng = MakeRng(rs.seed, 1000 * static_cast<std::uint64_t>(s) +
-                                     static_cast<std::uint64_t>(attempt));
+      Rng rng = MakeRng(rs.seed,
+                        1000 * static_cast<std::uint64_t>(s) + static_cast<std::uint64_t>(attempt));
       ++out->starts;
       Result<biped::BipedState> start = PerturbedStart(model, *in.gait, in.toe_catch.nominal,
                                                        rs.perturbation, settings.trial, &rng);

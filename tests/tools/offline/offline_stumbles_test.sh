@@ -59,7 +59,7 @@ experiment="$2"
 "$experiment" --help | grep -q -- "--in-process" || fail "experiment --help does not list --in-process"
 "$experiment" --in-process --config "$work/offline.yaml" --bundle "$work/bundle" --out "$work/report" \
   --sampled 1 --audit 2 --oracle-grid 0 --no-ipopt --no-plots \
-  --perturbed-onsets 2 --held-out-k-h 2 --adversarial-grid 3 --adversarial-refine 1 >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
+  --perturbed-onsets 2 --held-out-k-h 2 --adversarial-grid 3 --adversarial-refine 1 --adversarial-onsets 3 >"$work/log" 2>&1 || { cat "$work/log"; fail "experiment failed"; }
 # The robustness study (default on): 2 perturbed onsets x 2 step lengths x 10 K_h; every
 # held-out human at every feasible K_h (2 k_h each); one adversarial search per feasible K_h;
 # unsound counted only among planned trials, and the in/outside X_T split within the unsound.
@@ -79,9 +79,13 @@ assert [h["variant"] for h in r["held_out_humans"]] == ["gains=0.8", "gains=1.2"
 for h in r["held_out_humans"]:
     assert h["summary"]["trials"] == 2 * feasible, h["summary"]
 assert len(r["adversarial"]["k_h"]) == feasible
-# 3 grid points and the refinement's one, unless it lies beyond K_h's end (the worst at an end).
+# The k_h search: 3 grid points and the refinement's one, unless it lies beyond K_h's end (the
+# worst at an end); then 3 onsets, each a nominal-knee stumble and, if planned, a trial.
 at_end = lambda c: min(abs(c["worst_k_h"] - 0.1 * c["k_h_index"]), abs(c["worst_k_h"] - 0.1 * (c["k_h_index"] + 1))) < 1e-9
-assert all(c["simulations"] == 4 or (c["simulations"] == 3 and at_end(c)) for c in r["adversarial"]["k_h"]), r["adversarial"]
+for c in r["adversarial"]["k_h"]:
+    o = c["onsets"]; k_h_search = c["simulations"] - 3 - o["planned"]
+    assert k_h_search == 4 or (k_h_search == 3 and at_end(c)), c
+    assert o["refused"] + o["planned"] <= 3 and o["unsound"] <= o["planned"], c
 PY
 expect_refusal "$experiment" "--held-out: held-out human 'speed=2': unknown key 'speed'" --in-process --config "$work/offline.yaml" \
   --bundle "$work/bundle" --out "$work/r4" --held-out speed=2
