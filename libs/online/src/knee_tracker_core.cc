@@ -67,7 +67,7 @@ Result<void> KneeTrackerCore::Accept(const KneeCommandData& c) {
     }
   }
   commands_.erase(c.request_id);  // a re-sent command replaces the old one
-  commands_.emplace(c.request_id, std::move(stored));
+  commands_.emplace(c.request_id, stored);
   if (!why.str().empty()) {
     return Fail("KneeCommand request " + std::to_string(c.request_id) + " rejected: " + why.str());
   }
@@ -91,6 +91,16 @@ KneeTorqueData KneeTrackerCore::Torque(const KneeTick& t) {
     out.source = TorqueSource::kBadState;
     return out;
   }
+  if (t.tick == 0) {  // the catch: where the trial's recovery trajectory starts
+    if (!onsets_.contains(t.trial_id)) {
+      onset_order_.push_back(t.trial_id);
+      if (onset_order_.size() > kKeptCommands) {
+        onsets_.erase(onset_order_.front());
+        onset_order_.pop_front();
+      }
+    }
+    onsets_[t.trial_id] = t.x.q;
+  }
   const auto it = commands_.find(t.request_id);
   const Stored* stored = it == commands_.end() ? nullptr : &it->second;
   const int steps = step_lengths();
@@ -105,7 +115,11 @@ KneeTorqueData KneeTrackerCore::Torque(const KneeTick& t) {
     ++stats_.stale_ticks;
   } else if (stored && !stored->rejected && stored->command.mode == KneeMode::kRecovery &&
              stored->trajectory) {  // an accepted recovery command always has one
-    const tracking::KneeTorque k = trackers_[step].Torque(*stored->trajectory, t.x);
+    const auto onset = onsets_.find(t.trial_id);
+    const tracking::KneeTorque k = trackers_[step].Torque(
+        onset == onsets_.end() ? *stored->trajectory
+                               : stored->trajectory->AnchoredAt(onset->second),
+        t.x);
     out.torque_nm = k.torque;
     out.saturated = k.saturated;
     out.applied_request_id = t.request_id;

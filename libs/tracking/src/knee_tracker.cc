@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "triprtd/biped/phase.h"
@@ -73,22 +75,26 @@ stumble::StumbleSpec TrackedKneeStumble(const stumble::StepLengthFit& fit, const
                        "TrackedKneeStumble: k_h must be in [0, 1], got " << k_h);
   TRIPRTD_THROW_UNLESS(std::isfinite(settings.tick) && settings.tick >= 0.0,
                        "KneeTrackingSettings.tick must be >= 0, got " << settings.tick);
+  // Anchored at the first state the knee sees: the catch (the stumble spec's first call).
+  const auto anchored = std::make_shared<std::optional<KneeTrajectory>>();
   const KneeTrajectory trajectory(fit, k_h_model, k_p);
+  const auto at = [anchored, trajectory](const biped::BipedState& x) -> const KneeTrajectory& {
+    if (!*anchored) anchored->emplace(trajectory.AnchoredAt(x.q));
+    return **anchored;
+  };
   if (settings.tick == 0.0) {
     // Continuous: the toe-catch controller applies feedforward + PD with its own gains.
-    return stumble::StumbleSpec::Tracking(
-        k_h, [trajectory](double, const biped::BipedState& x, double* rate) {
-          const KneeReference r = trajectory.At(x);
-          *rate = r.rate;
-          return r.q;
-        });
+    return stumble::StumbleSpec::Tracking(k_h,
+                                          [at](double, const biped::BipedState& x, double* rate) {
+                                            const KneeReference r = at(x).At(x);
+                                            *rate = r.rate;
+                                            return r.q;
+                                          });
   }
   const KneeTracker tracker(gait, settings.gains, settings.envelope);
   return stumble::StumbleSpec::Sampled(
       k_h,
-      [trajectory, tracker](double, const biped::BipedState& x) {
-        return tracker.Torque(trajectory, x).torque;
-      },
+      [at, tracker](double, const biped::BipedState& x) { return tracker.Torque(at(x), x).torque; },
       settings.tick);
 }
 

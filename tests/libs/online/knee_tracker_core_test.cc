@@ -82,6 +82,26 @@ TEST_F(KneeTrackerCoreTest, RecoveryTorqueIsTheInProcessTrackersToTheBit) {
   }
 }
 
+// The trial's tick 0 is its catch: from then on its recovery trajectory starts at that state
+// (as TrackedKneeStumble anchors it in process); another trial, whose tick 0 this core did not
+// see, tracks the fit's own onset.
+TEST_F(KneeTrackerCoreTest, TheRecoveryStartsFromTheTrialsTickZero) {
+  ASSERT_TRUE(core_.Accept(Recovery(8, 0.5, 0.45)));
+  const tracking::KneeTrackingSettings k = config::KneeTrackingFor(config_, fit().step_length);
+  const tracking::KneeTracker tracker(gait_, k.gains, k.envelope);
+  const tracking::KneeTrajectory trajectory(fit(), 0.45, 0.5);
+  KneeTick catch_tick = State(0.0, 8, 0);
+  catch_tick.x.q += biped::Vec5(0.01, -0.01, 0.02, 0.0, 0.015);
+  (void)core_.Torque(catch_tick);
+  const KneeTick later = State(0.4, 8, 40);
+  EXPECT_EQ(core_.Torque(later).torque_nm,
+            tracker.Torque(trajectory.AnchoredAt(catch_tick.x.q), later.x).torque);
+  KneeTick other = later;
+  other.trial_id = 2;
+  EXPECT_EQ(core_.Torque(other).torque_nm, tracker.Torque(trajectory, other.x).torque);
+  EXPECT_NE(core_.Torque(later).torque_nm, core_.Torque(other).torque_nm);
+}
+
 TEST_F(KneeTrackerCoreTest, MalformedCommandsAreRejectedNamingTheFieldAndGetTheNominalKnee) {
   struct Case {
     KneeCommandData command;

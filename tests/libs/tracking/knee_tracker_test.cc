@@ -61,6 +61,32 @@ TEST_F(KneeTrackerTest, ReferenceOnTheFitsOwnMotionIsTheFit) {
   EXPECT_THROW(KneeTrajectory(fit_, -0.1, 0.5), ContractViolation);
 }
 
+// Anchored at another onset q0, the reference is the fit's motion from q0 (q0 + Δq̃(τ), the
+// trajectory X_R is composed from): along that motion it returns its knee angle at the same
+// τ; anchored at the fit's own onset it is the unanchored trajectory to the bit.
+TEST_F(KneeTrackerTest, AnchoredAtAnOnsetTheReferenceIsTheFitFromThere) {
+  const KneeTrajectory trajectory(fit_, 0.5, 0.3);
+  biped::Vec5 q0 = fit_.onset_state.q;
+  q0 += biped::Vec5(0.01, -0.015, 0.02, -0.01, 0.012);
+  const KneeTrajectory anchored = trajectory.AnchoredAt(q0);
+  const KneeTrajectory same = trajectory.AnchoredAt(fit_.onset_state.q);
+  for (int i = 1; i < 20; ++i) {
+    const double tau = i / 20.0;
+    biped::BipedState x = fit_.StateAt(tau, 0.5, 0.3);
+    EXPECT_EQ(same.At(x).q, trajectory.At(x).q);
+    EXPECT_EQ(same.At(x).rate, trajectory.At(x).rate);
+    x.q = q0 + fit_.Offset(tau, 0.5, 0.3);  // the same motion from q0
+    const KneeReference r = anchored.At(x);
+    EXPECT_NEAR(r.tau, tau, 1e-7);
+    EXPECT_NEAR(r.q, x.q[biped::kStanceKnee], 1e-6);
+    EXPECT_NEAR(anchored.AtTau(tau).q, x.q[biped::kStanceKnee], 1e-12);
+  }
+  EXPECT_NEAR(anchored.AtTau(0.0).q, q0[biped::kStanceKnee], 1e-12);
+  biped::Vec5 bad = q0;
+  bad[0] = NAN;
+  EXPECT_THROW((void)trajectory.AnchoredAt(bad), ContractViolation);
+}
+
 TEST_F(KneeTrackerTest, TorqueIsFeedforwardPlusPdAndSaturates) {
   const KneeTrajectory trajectory(fit_, 0.5, 0.5);
   const KneeTracker tracker(gait_, {1500, 60}, {});

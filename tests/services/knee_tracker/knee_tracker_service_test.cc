@@ -95,6 +95,10 @@ TEST_F(KneeTrackerServiceTest, AMissingCommandIsWaitedForOnceThenTheKneeGoesOnNo
   ASSERT_TRUE(commands_->Write(Recovery(kRequest, 0.5, 0.45)));
   online::KneeTrackerCore with_command(knee_wire::StepsOf(bundle_));
   ASSERT_TRUE(with_command.Accept(knee_wire::FromWire(Recovery(kRequest, 0.5, 0.45))));
+  // The service saw the trial's ticks so far, tick 0 (the catch, where the recovery
+  // trajectory starts) among them: so does this core.
+  for (int i = 0; i < kTicks; ++i)
+    (void)with_command.Torque(knee_wire::FromWire(State(static_cast<std::uint64_t>(i))));
   const auto bits = [](double torque_nm) { return std::bit_cast<std::uint64_t>(torque_nm); };
   // The command and the next states travel on different writers: tick until it has arrived,
   // each tick nominal until then.

@@ -4,8 +4,11 @@
 /// q̃_p(τ; k_p*) with tracking::KneeTracker (the object the in-process experiment uses, so the
 /// torques agree to the bit); a fallback or nominal command, a rejected or unknown one, and
 /// ticks outside a command's validity get the nominal phase-based knee; a non-finite state gets
-/// a passive knee. Commands outside the envelope, with non-finite or out-of-range fields, or an
-/// unknown step length are rejected with a reason naming the field.
+/// a passive knee. A recovery trajectory starts from the trial's onset: the state of its tick 0
+/// (the catch), as the in-process trial anchors it (tracking::TrackedKneeStumble); a trial
+/// whose tick 0 this core did not see tracks the fit's own onset. Commands outside the envelope,
+/// with non-finite or out-of-range fields, or an unknown step length are rejected with a reason
+/// naming the field.
 
 #include <cstdint>
 #include <deque>
@@ -108,6 +111,8 @@ class KneeTrackerCore {
   std::vector<gait::PhaseController> nominal_;   // per step length
   std::map<std::uint64_t, Stored> commands_;
   std::deque<std::uint64_t> order_;
+  std::map<std::uint32_t, biped::Vec5> onsets_;  // per trial id: q at tick 0 (the last 256)
+  std::deque<std::uint32_t> onset_order_;
   Stats stats_;
 };
 

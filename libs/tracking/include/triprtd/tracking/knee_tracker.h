@@ -64,7 +64,8 @@ struct KneeTrackingSettings {
 };
 
 /// The stumble toward the human's k_h with the prosthetic knee tracking q̃_p(τ; k_p) timed by
-/// k_h_model. `fit` and `gait` must outlive the spec. Throws ContractViolation for k outside
+/// k_h_model, anchored at the state of the catch (the knee's first call: KneeTrajectory::
+/// AnchoredAt). `fit` and `gait` must outlive the spec. Throws ContractViolation for k outside
 /// [0, 1] or a negative tick.
 stumble::StumbleSpec TrackedKneeStumble(const stumble::StepLengthFit& fit, const gait::Gait& gait,
                                         double k_h, double k_h_model, double k_p,
