@@ -17,26 +17,27 @@ nlohmann::json StatsJson(const Stats& s) {
 
 }  // namespace
 
+nlohmann::json LandingJson(const std::optional<Landing>& l) {
+  if (!l) return nullptr;
+  return {{"point", {l->point.x(), l->point.y()}},
+          {"planned", {l->planned.x(), l->planned.y()}},
+          {"target_distance", l->target_distance},
+          {"reach_distance", l->reach_distance}};
+}
+
 nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettings& settings) {
   const ExperimentSummary t = Summarise(result);
   nlohmann::json per = nlohmann::json::array();
   for (const KhResult& r : result.k_h) {
     nlohmann::json trials = nlohmann::json::array();
     for (const Trial& tr : r.trials) {
-      nlohmann::json landing = nullptr;
-      if (tr.landing) {
-        landing = {{"point", {tr.landing->point.x(), tr.landing->point.y()}},
-                   {"planned", {tr.landing->planned.x(), tr.landing->planned.y()}},
-                   {"target_distance", tr.landing->target_distance},
-                   {"reach_distance", tr.landing->reach_distance}};
-      }
       trials.push_back({{"k_h", tr.k_h},
                         {"audit", tr.audit},
                         {"trip_rtd_recovered", tr.trip_rtd_recovered},
                         {"cause", ToString(tr.cause)},
                         {"nominal_recovered", tr.nominal_recovered},
                         {"failure", tr.failure},
-                        {"landing", landing}});
+                        {"landing", LandingJson(tr.landing)}});
     }
     per.push_back({{"step_length", r.step_length},
                    {"k_h", {r.k_h.lo, r.k_h.hi}},

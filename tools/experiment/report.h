@@ -12,6 +12,8 @@
 namespace triprtd::experiment {
 
 nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettings& settings);
+/// A trial's landing (landing.h) as the reports write it; null when it had none.
+nlohmann::json LandingJson(const std::optional<Landing>& landing);
 std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSettings& settings);
 
 }  // namespace triprtd::experiment

@@ -8,6 +8,8 @@
 #include <regex>
 #include <sstream>
 
+#include "report.h"
+
 namespace triprtd::experiment {
 namespace {
 
@@ -30,13 +32,6 @@ nlohmann::json CountsJson(const RobustCounts& c) {
 }
 
 nlohmann::json TrialJson(const RobustTrial& t) {
-  nlohmann::json landing = nullptr;
-  if (t.landing) {
-    landing = {{"point", {t.landing->point.x(), t.landing->point.y()}},
-               {"planned", {t.landing->planned.x(), t.landing->planned.y()}},
-               {"target_distance", t.landing->target_distance},
-               {"reach_distance", t.landing->reach_distance}};
-  }
   return {{"step", t.step},
           {"k_h_index", t.k_h_index},
           {"k_h", t.k_h},
@@ -48,7 +43,7 @@ nlohmann::json TrialJson(const RobustTrial& t) {
           {"onset_offset_rad", t.onset_offset},
           {"onset_velocity_offset_rad_s", t.onset_velocity_offset},
           {"failure", t.failure},
-          {"landing", landing}};
+          {"landing", LandingJson(t.landing)}};
 }
 
 // A failure without its numbers ("step 0: inadmissible_contact (stance foot slips (|Ft|/Fn =

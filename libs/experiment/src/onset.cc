@@ -51,15 +51,10 @@ Result<biped::BipedState> PerturbedStart(const biped::BipedModel& model, const g
   }
   if (p.steps_before == 0) return x;
   gait::PhaseController controller(gait, nominal);
-  biped::SimulatorConfig sim;
-  sim.max_steps = p.steps_before;
-  sim.max_time = 3.0 * gait.step_time * p.steps_before;
-  sim.rel_tol = run.rel_tol;
-  sim.abs_tol = run.abs_tol;
-  sim.fall.nominal_step_time = gait.step_time;
-  sim.fall.friction_utilisation = run.friction_utilisation;
-  sim.fall.check_stance_contact = run.strict_contact;
-  sim.fall.check_impact_admissibility = run.strict_contact;
+  stumble::StumbleRunSettings walk_settings = run;
+  walk_settings.sample_interval = 0.0;  // only the end state is wanted
+  const biped::SimulatorConfig sim =
+      stumble::SimulatorConfigFor(gait, walk_settings, p.steps_before);
   const biped::SimulationResult walk = biped::Simulate(model, x, &controller, sim);
   if (walk.fell()) {
     return Fail("perturbed start: the walk before the stumble fell (" +

@@ -410,6 +410,21 @@ FailurePhase PhaseOfFall(const biped::SimulationResult& result, int phase_switch
 
 }  // namespace
 
+biped::SimulatorConfig SimulatorConfigFor(const gait::Gait& gait,
+                                          const StumbleRunSettings& settings, int steps) {
+  biped::SimulatorConfig sim;
+  sim.max_steps = steps;
+  sim.max_time = 3.0 * gait.step_time * steps;
+  sim.rel_tol = settings.rel_tol;
+  sim.abs_tol = settings.abs_tol;
+  sim.sample_interval = settings.sample_interval;
+  sim.fall.nominal_step_time = gait.step_time;
+  sim.fall.friction_utilisation = settings.friction_utilisation;
+  sim.fall.check_stance_contact = settings.strict_contact;
+  sim.fall.check_impact_admissibility = settings.strict_contact;
+  return sim;
+}
+
 StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait& gait,
                                const ToeCatchConfig& config, const StumbleSpec& spec,
                                const StumbleRunSettings& settings) {
@@ -427,16 +442,8 @@ StumbleOutcome SimulateStumble(const biped::BipedModel& model, const gait::Gait&
                          "SimulateStumble: knee_tick must be > 0, got " << spec.knee_tick);
   }
   ToeCatchController controller(model, gait, config, spec);
-  biped::SimulatorConfig sim;
-  sim.max_steps = 1 + settings.steps_after;
+  biped::SimulatorConfig sim = SimulatorConfigFor(gait, settings, 1 + settings.steps_after);
   sim.max_time = (settings.steps_after + 4) * 3.0 * gait.step_time;
-  sim.rel_tol = settings.rel_tol;
-  sim.abs_tol = settings.abs_tol;
-  sim.sample_interval = settings.sample_interval;
-  sim.fall.nominal_step_time = gait.step_time;
-  sim.fall.friction_utilisation = settings.friction_utilisation;
-  sim.fall.check_stance_contact = settings.strict_contact;
-  sim.fall.check_impact_admissibility = settings.strict_contact;
 
   BipedState x0 = settings.start.value_or(gait.FixedPoint());
   TRIPRTD_THROW_UNLESS(x0.q.allFinite() && x0.qd.allFinite(),

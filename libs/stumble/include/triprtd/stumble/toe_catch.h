@@ -259,6 +259,11 @@ struct StumbleRunSettings {
   double rel_tol = 1e-8, abs_tol = 1e-8;
 };
 
+/// The simulator settings of `steps` steps of `gait` under the run's contact physics and
+/// tolerances (each step allowed 3× the gait's step time, plus 4 steps' slack for a stumble).
+biped::SimulatorConfig SimulatorConfigFor(const gait::Gait& gait,
+                                          const StumbleRunSettings& settings, int steps);
+
 /// Walks one step of `gait` from its fixed point (or settings.start), catches the toe, recovers per
 /// `spec`, then walks `steps_after` nominal steps. Throws ContractViolation for k ∉ [0, 1] or bad
 /// settings.
