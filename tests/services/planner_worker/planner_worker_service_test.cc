@@ -155,6 +155,8 @@ TEST_F(PlannerWorkerServiceTest, MalformedRequestsAreAnsweredBadInputNamingTheFi
          r.cost(COST_PREFERRED);
          r.preferred_kp(nan);
        }},
+      // Outside the onset region the reachable sets hold for: refused, not planned.
+      {"q0 outside the onset region", [](PlanRequest& r) { r.q0_rad()[2] += 0.04; }},
       {"cost_kind", [](PlanRequest& r) { r.cost(static_cast<CostKind>(7)); }},
       {"solver", [](PlanRequest& r) { r.solver(static_cast<SolverKind>(9)); }},
   };
