@@ -102,17 +102,34 @@ async function checkIndexed(file) {
 
 async function checkStreamed(file, summaryStart) {
   const bytes = await readFile(file);
-  const reader = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  // includeChunks: each Chunk record comes before its messages, so each chunk's order shows.
+  const reader = new McapStreamReader({ decompressHandlers, validateCrcs: true, includeChunks: true });
   const counts = {};
   const keys = [];
   let dataEnd;
+  let chunks = 0;
+  let lastLogTime = null;  // in the current chunk
   // Feed it in pieces, as a stream would arrive.
   const piece = 64 * 1024;
   for (let at = 0; at < bytes.byteLength; at += piece) {
     reader.append(bytes.subarray(at, Math.min(bytes.byteLength, at + piece)));
     for (let record; (record = reader.nextRecord()); ) {
+      if (record.type === "Chunk") {
+        ++chunks;
+        lastLogTime = null;
+        continue;  // not counted: the records below are what the file holds
+      }
       counts[record.type] = (counts[record.type] ?? 0) + 1;
-      if (record.type === "Message") keys.push(key(record));
+      if (record.type === "Message") {
+        keys.push(key(record));
+        // triprtd::mcap writes every chunk in log-time order (a streaming reader need not sort).
+        if (lastLogTime !== null && record.logTime < lastLogTime) {
+          throw new Error(`chunk ${chunks}: message log_time ${record.logTime} after ${lastLogTime}: not in log-time order`);
+        }
+        lastLogTime = record.logTime;
+      } else if (record.type !== "Schema" && record.type !== "Channel") {
+        lastLogTime = null;  // outside a chunk
+      }
       if (record.type === "DataEnd") dataEnd = record;
     }
   }

@@ -55,6 +55,7 @@ struct Writer::State {
   std::uint64_t chunk_messages = 0;
   std::uint64_t chunk_start_ns = 0;
   std::uint64_t chunk_end_ns = 0;
+  bool chunk_in_order = true;  // every message so far at or after the one before it
 
   std::vector<internal::ChunkIndexRecord> chunk_indexes;
   std::vector<internal::MetadataIndexRecord> metadata_indexes;
@@ -68,6 +69,7 @@ struct Writer::State {
   Result<void> IoError(const std::string& what);
   Result<void> Emit(Bytes bytes);
   Result<void> FlushChunk();
+  void SortChunk();
   Result<void> Finish();
 };
 
@@ -101,8 +103,42 @@ Result<void> Writer::State::Emit(Bytes bytes) {
   return {};
 }
 
+// Rewrites the open chunk with its messages in log-time order (stable: equal times keep the
+// order they came in), so that a reader streaming a chunk need not sort (issue 24); the
+// message index entries follow the records to their new offsets.
+void Writer::State::SortChunk() {
+  struct Entry {
+    std::uint64_t log_time, offset, size;
+    std::uint16_t channel;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(chunk_messages);
+  for (std::size_t id = 0; id < chunk_entries.size(); ++id) {
+    for (const auto& [log_time, at] : chunk_entries[id])
+      entries.push_back({log_time, at, 0, static_cast<std::uint16_t>(id)});
+    chunk_entries[id].clear();
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.offset < b.offset; });
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    entries[i].size =
+        (i + 1 < entries.size() ? entries[i + 1].offset : chunk.size()) - entries[i].offset;
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const Entry& a, const Entry& b) { return a.log_time < b.log_time; });
+  scratch.clear();
+  scratch.reserve(chunk.size());
+  for (const Entry& e : entries) {
+    chunk_entries[e.channel].emplace_back(e.log_time, scratch.size());
+    const auto from = chunk.begin() + static_cast<std::ptrdiff_t>(e.offset);
+    scratch.insert(scratch.end(), from, from + static_cast<std::ptrdiff_t>(e.size));
+  }
+  chunk.swap(scratch);
+  chunk_in_order = true;
+}
+
 Result<void> Writer::State::FlushChunk() {
   if (chunk_messages == 0) return {};
+  if (!chunk_in_order) SortChunk();
   internal::ChunkRecord record;
   record.message_start_time_ns = chunk_start_ns;
   record.message_end_time_ns = chunk_end_ns;
@@ -149,6 +185,7 @@ Result<void> Writer::State::FlushChunk() {
   ++statistics.chunk_count;
   chunk.clear();
   chunk_messages = 0;
+  chunk_in_order = true;
   return {};
 }
 
@@ -330,6 +367,7 @@ Result<void> Writer::Write(const Message& message) {
   if (s.chunk_messages++ == 0) {
     s.chunk_start_ns = s.chunk_end_ns = t;
   } else {
+    s.chunk_in_order = s.chunk_in_order && t >= s.chunk_end_ns;
     s.chunk_start_ns = std::min(s.chunk_start_ns, t);
     s.chunk_end_ns = std::max(s.chunk_end_ns, t);
   }

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     const char* file;
     WriterOptions options;
     int messages;
+    std::uint64_t disorder = 0;  // log times out of order by up to this [ns]
   };
   WriterOptions zstd_small;
   zstd_small.chunk_size = 16 * 1024;
@@ -31,14 +32,18 @@ int main(int argc, char** argv) {
   fast.zstd_level = -5;
   fast.chunk_size = 4 * 1024;
   const Sample samples[] = {
-      {"sample_zstd.mcap", zstd_small, 5000},          {"sample_raw.mcap", raw_small, 5000},
-      {"sample_big_chunks.mcap", zstd_default, 20000}, {"sample_fast_level.mcap", fast, 3000},
+      {"sample_zstd.mcap", zstd_small, 5000},
+      {"sample_raw.mcap", raw_small, 5000},
+      {"sample_big_chunks.mcap", zstd_default, 20000},
+      {"sample_fast_level.mcap", fast, 3000},
       {"sample_no_messages.mcap", zstd_small, 0},
+      {"sample_out_of_order.mcap", zstd_small, 5000, 5'000'000},
   };
   nlohmann::json expected = nlohmann::json::object();
   std::uint64_t seed = 100;
   for (const Sample& s : samples) {
-    auto written = triprtd::mcap::testing::WriteSample(dir / s.file, s.options, s.messages, seed++);
+    auto written = triprtd::mcap::testing::WriteSample(dir / s.file, s.options, s.messages, seed++,
+                                                       s.disorder);
     if (!written) {
       std::fprintf(stderr, "mcap_sample_writer: %s\n", written.error().message.c_str());
       return 1;

@@ -23,9 +23,11 @@ struct WrittenSample {
   Statistics statistics;  ///< Writer::statistics() after Close
 };
 
+/// `disorder` > 0: each message's log time is moved back by up to that many ns, so messages
+/// arrive out of log-time order, as a recorder's do (the writer puts each chunk in order).
 inline Result<WrittenSample> WriteSample(const std::filesystem::path& path,
                                          const WriterOptions& options, int message_count,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, std::uint64_t disorder = 0) {
   WrittenSample out;
   auto writer = Writer::Open(path, options);
   if (!writer) return std::unexpected(writer.error());
@@ -76,8 +78,8 @@ inline Result<WrittenSample> WriteSample(const std::filesystem::path& path,
     m.channel_id = static_cast<std::uint16_t>(channel_dist(rng));
     m.sequence = sequence[m.channel_id]++;
     t += (i % 7 == 3) ? 0 : 1000 + rng() % 1'000'000;  // some equal log times
-    m.log_time_ns = t;
-    m.publish_time_ns = t - rng() % 50'000;
+    m.log_time_ns = disorder > 0 ? t - rng() % disorder : t;
+    m.publish_time_ns = m.log_time_ns - rng() % 50'000;
     const int c = size_class(rng);
     const std::size_t size = c < 3    ? 0
                              : c < 90 ? 4 + rng() % 300

@@ -13,6 +13,8 @@
 #include <random>
 #include <set>
 
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "mcap_samples.h"
@@ -122,6 +124,53 @@ TEST(McapRoundTripTest, ZstdChunksGiveBackEveryMessageInOrder) {
     EXPECT_EQ(c.compression, "zstd");
     EXPECT_LT(c.compressed_size, c.uncompressed_size);
     EXPECT_LE(c.message_start_time_ns, c.message_end_time_ns);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Messages that arrive out of log-time order (a recorder's, from several writers) are put in
+// order within each chunk (stable for equal times), none lost or changed: read in file order,
+// the log time goes down only where a chunk ends; in one chunk, never.
+TEST(McapRoundTripTest, EachChunkIsWrittenInLogTimeOrder) {
+  const auto dir = FreshDir("order");
+  for (const bool one_chunk : {true, false}) {
+    WriterOptions options = SmallChunks(true);
+    if (one_chunk) options.chunk_size = 16u << 20;
+    auto written = WriteSample(dir / "a.mcap", options, 3000, 5, 5'000'000);
+    ASSERT_TRUE(written.has_value()) << written.error().message;
+    int descents_written = 0;
+    for (std::size_t i = 1; i < written->messages.size(); ++i)
+      descents_written += written->messages[i].log_time_ns < written->messages[i - 1].log_time_ns;
+    ASSERT_GT(descents_written, 100) << "the sample is not out of order";
+    auto reader = Reader::Open(dir / "a.mcap");
+    ASSERT_TRUE(reader.has_value()) << reader.error().message;
+    std::vector<Message> read;
+    ASSERT_TRUE(reader->ForEachMessage([&](const Channel&, const Schema*, const Message& m) {
+      read.push_back(m);
+      return true;
+    }));
+    ASSERT_EQ(read.size(), written->messages.size());
+    int descents = 0;
+    for (std::size_t i = 1; i < read.size(); ++i)
+      descents += read[i].log_time_ns < read[i - 1].log_time_ns;
+    auto info = reader->ReadInfo();
+    ASSERT_TRUE(info.has_value());
+    EXPECT_LT(descents, static_cast<int>(info->statistics.chunk_count))
+        << "one_chunk " << one_chunk;
+    if (one_chunk) {
+      EXPECT_EQ(info->statistics.chunk_count, 1u);
+      EXPECT_EQ(descents, 0);
+    }
+    // The same messages: ordered by (log time, channel, sequence) both sides agree.
+    const auto by_key = [](const Message& a, const Message& b) {
+      return std::tie(a.log_time_ns, a.channel_id, a.sequence) <
+             std::tie(b.log_time_ns, b.channel_id, b.sequence);
+    };
+    std::vector<Message> want = written->messages;
+    std::stable_sort(want.begin(), want.end(), by_key);
+    std::stable_sort(read.begin(), read.end(), by_key);
+    for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(read[i], want[i]) << i;
+    std::filesystem::remove(dir / "a.mcap");
   }
   std::filesystem::remove_all(dir);
 }
