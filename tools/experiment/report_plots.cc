@@ -17,6 +17,28 @@ void WritePolygon(std::ofstream& out, const std::vector<Eigen::Vector2d>& v) {
   if (!v.empty()) out << v[0].x() << "," << v[0].y() << "\n";
 }
 
+// gnuplot's `dir` variable: the scripts' folder with a trailing slash (for common.gp).
+std::string ScriptDir(const std::filesystem::path& plot_dir) {
+  std::string scripts = plot_dir.string();
+  if (!scripts.empty() && scripts.back() != '/') scripts += '/';
+  return scripts;
+}
+
+// Runs plot_dir/script with `vars` once its data is written; a picture that cannot be drawn is
+// a printed warning naming `png`, not an error.
+void Draw(bool data_written, const std::string& png, const std::string& vars,
+          const std::filesystem::path& plot_dir, const std::string& script,
+          const std::filesystem::path& plots) {
+  if (!data_written) {
+    std::printf("    warning: %s not drawn: cannot write its data in %s\n", png.c_str(),
+                plots.c_str());
+  } else if (Result<void> ran = simulate::RunGnuplotScript("gnuplot", vars, plot_dir / script,
+                                                           plots / "gnuplot.log");
+             !ran) {
+    std::printf("    warning: %s not drawn: %s\n", png.c_str(), ran.error().message.c_str());
+  }
+}
+
 }  // namespace
 
 void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengthInputs>& steps,
@@ -40,8 +62,7 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   const StepLengthInputs& in = steps[pick->step];
   const std::filesystem::path plots = dir / "plots";
   std::filesystem::create_directories(plots);
-  std::string scripts = plot_dir.string();
-  if (!scripts.empty() && scripts.back() != '/') scripts += '/';
+  const std::string scripts = ScriptDir(plot_dir);
 
   // Fig. 2b.
   std::vector<stumble::StepLengthFit> fits;
@@ -91,15 +112,7 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
       "; landings=" + simulate::GnuplotQuote(landings.string()) +
       "; outfile=" + simulate::GnuplotQuote((plots / "fig2b_reachable_sets.png").string()) +
       "; plottitle=" + simulate::GnuplotQuote(title);
-  if (!written) {
-    std::printf("    warning: fig2b_reachable_sets.png not drawn: cannot write its data in %s\n",
-                plots.c_str());
-  } else if (Result<void> ran = simulate::RunGnuplotScript(
-                 "gnuplot", vars, plot_dir / "reachable_sets.gp", plots / "gnuplot.log");
-             !ran) {
-    std::printf("    warning: fig2b_reachable_sets.png not drawn: %s\n",
-                ran.error().message.c_str());
-  }
+  Draw(written, "fig2b_reachable_sets.png", vars, plot_dir, "reachable_sets.gp", plots);
 
   // Fig. 3: the middle of K̄h, TRIP-RTD against the nominal knee.
   stumble::StumbleRunSettings run = settings.trial;
@@ -188,23 +201,14 @@ void MakeRobustnessPlot(const biped::BipedModel& model, const std::vector<StepLe
     written = written && t && x && p;
   }
   titles.close();
-  std::string scripts = plot_dir.string();
-  if (!scripts.empty() && scripts.back() != '/') scripts += '/';
+  const std::string scripts = ScriptDir(plot_dir);
   const std::filesystem::path png = plots / "robustness_landings.png";
   const std::string vars = "dir=" + simulate::GnuplotQuote(scripts) +
                            "; prefix=" + simulate::GnuplotQuote(prefix) +
                            "; titles=" + simulate::GnuplotQuote(prefix + ".titles.txt") +
                            "; panels=" + std::to_string(picks.size()) +
                            "; outfile=" + simulate::GnuplotQuote(png.string());
-  if (!written || !titles) {
-    std::printf("    warning: robustness_landings.png not drawn: cannot write its data in %s\n",
-                plots.c_str());
-  } else if (Result<void> ran = simulate::RunGnuplotScript(
-                 "gnuplot", vars, plot_dir / "robustness_landings.gp", plots / "gnuplot.log");
-             !ran) {
-    std::printf("    warning: robustness_landings.png not drawn: %s\n",
-                ran.error().message.c_str());
-  }
+  Draw(written && titles, png.filename().string(), vars, plot_dir, "robustness_landings.gp", plots);
 }
 
 }  // namespace triprtd::experiment
