@@ -31,6 +31,8 @@ find_package(CGAL 5.5 REQUIRED)          # target-set hulls; only libs/targetset
 find_package(PkgConfig REQUIRED)
 # Ipopt 3.11.9 (MUMPS); only the NLP-solving targets link it.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# sd_notify: a service tells the launcher (or systemd) it is ready (services/common/readiness.cc)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # Fast DDS 2.9 and Fast CDR 1.0; only idl/, libs/transport, services and their tests link them.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

@@ -27,6 +27,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # launcher tests: the status JSON (jq), network namespaces and sockets (iproute2: ip, ss)
   jq iproute2
+  # readiness: services say READY=1 with sd_notify (the launcher and systemd listen)
+  libsystemd-dev
   # fuzzing (tools/fuzz.sh, ctest fuzz.smoke): clang 16 with libFuzzer and the sanitizer
   # runtimes; Debian 12's default clang 14 cannot compile libstdc++ 12's <expected>
   clang-16 libclang-rt-16-dev libfuzzer-16-dev

@@ -72,7 +72,8 @@ ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events,
       commands_(std::move(commands)),
       health_(health),
       settings_(std::move(settings)),
-      joiner_({settings_.pending_timeout_s, settings_.max_pending, kSeenKept}) {}
+      joiner_({settings_.pending_timeout_s, settings_.max_pending, kSeenKept,
+               settings_.request.deadline_s}) {}
 
 // ---- bookkeeping ----
 
@@ -188,15 +189,17 @@ void ArbiterService::TakeResults() {
 void ArbiterService::StartNextRound() {
   std::optional<Joiner::Joined> joined = joiner_.NextRound();
   if (!joined) return;
+  const double event_seen_s = joined->event_seen_s;
   Round round{std::move(joined->event), std::move(joined->prediction), 0.0, {}};
   const std::uint64_t id = round.event.request_id();
   const PlanRequest request =
       arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
   Result<void> ok = requests_.Write(request);
-  // The deadline runs from the write. Begin after it is safe: answers wait in the reader
-  // until this thread takes them, after Begin.
+  // The deadline runs from the StumbleEvent's arrival, not from this write: the knee needs its
+  // decision by then however long the prediction took. Begin after the write is safe: answers
+  // wait in the reader until this thread takes them, after Begin.
   round.written_s = SteadySeconds();
-  core_.Begin(id, round.event.trial_id(), round.written_s);
+  core_.Begin(id, round.event.trial_id(), event_seen_s);
   ++stats_.rounds;
   round_ = std::move(round);
   if (!ok) {
@@ -263,9 +266,16 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(left_s));
     results_.WaitFor(std::clamp(left, std::chrono::nanoseconds(0), timeout));
   } else {
-    // Wait for what the oldest unjoined round lacks; the StumbleEvent usually comes first.
+    // Wait for what the oldest unjoined round lacks; the StumbleEvent usually comes first. A
+    // missing prediction is waited for until the event's deadline, when it falls back.
     if (joiner_.NeedsPrediction()) {
-      predictions_.WaitFor(timeout);
+      auto wait = timeout;
+      if (const std::optional<double> at = joiner_.NextEventDeadline()) {
+        wait = std::clamp(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::duration<double>(*at - SteadySeconds())),
+                          std::chrono::nanoseconds(0), timeout);
+      }
+      predictions_.WaitFor(wait);
     } else {
       events_.WaitFor(timeout);
     }

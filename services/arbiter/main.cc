@@ -44,8 +44,8 @@ int Run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--pending-timeout-s", pending_timeout_s,
-                 "A StumbleEvent whose HumanPrediction has not come after this long is answered "
-                 "KNEE_FALLBACK [s]")
+                 "Clean-up: a HumanPrediction without its StumbleEvent is dropped after this "
+                 "long (an event without its prediction falls back at the deadline) [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   int startup_wait_ms = 10000;

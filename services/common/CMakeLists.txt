@@ -3,5 +3,6 @@
 add_library(triprtd_service_support STATIC service_support.cc readiness.cc)
 target_include_directories(triprtd_service_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(triprtd_service_support
-  PUBLIC triprtd::transport triprtd::online triprtd::tracking triprtd::config triprtd::bundle CLI11::CLI11 spdlog::spdlog)
+  PUBLIC triprtd::transport triprtd::online triprtd::tracking triprtd::config triprtd::bundle CLI11::CLI11 spdlog::spdlog
+  PRIVATE PkgConfig::SYSTEMD)
 triprtd_apply_warnings(triprtd_service_support)

@@ -1,7 +1,10 @@
 #include "readiness.h"
 
+#include <systemd/sd-daemon.h>
+
 #include <charconv>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <utility>
 
@@ -64,6 +67,10 @@ void AnnounceReady(transport::HealthPublisher* health, const std::string& messag
   if (health == nullptr) return;
   const Health last = health->last();
   health->SetState(HEALTH_OK, last.errors() > 0 ? last.message().to_string() : message);
+  // The same moment for the supervisor (triprtd_launch, or systemd with Type=notify): its
+  // respawn-to-ready time is measured to here. Without $NOTIFY_SOCKET this does nothing.
+  static std::once_flag notified;
+  std::call_once(notified, [] { (void)sd_notify(0, "READY=1"); });
 }
 
 Result<std::vector<HealthyNeed>> ParseHealthyNeeds(const std::string& text) {

@@ -84,13 +84,15 @@ int main(int argc, char** argv) {
       "TRIP-RTD launcher: starts every service of a system file, watches them, stops them cleanly"};
   FileOptions file;
   AddFileOptions(app, &file);
-  std::string on_failure = "stop";
+  std::string on_failure = "restart";
   int settle_ms = 0, stop_timeout_ms = 5000;
   LaunchOptions options;
   bool dry_run = false;
   app.add_option("--on-failure", on_failure,
-                 "When a service exits unexpectedly: stop everything, or keep the rest")
-      ->check(CLI::IsMember({"stop", "keep"}))
+                 "When a service exits unexpectedly: restart it as its `restart:` policy says "
+                 "(past the limit, or with `restart: never`, stop everything), stop everything "
+                 "at once, or keep the rest running without it")
+      ->check(CLI::IsMember({"restart", "stop", "keep"}))
       ->capture_default_str();
   app.add_option("--settle-ms", settle_ms,
                  "Wait after the services before starting the driver [ms]")
@@ -123,8 +125,9 @@ int main(int argc, char** argv) {
     PrintDryRun(processes);
     return 0;
   }
-  options.on_failure =
-      on_failure == "keep" ? LaunchOptions::OnFailure::kKeep : LaunchOptions::OnFailure::kStop;
+  options.on_failure = on_failure == "keep"   ? LaunchOptions::OnFailure::kKeep
+                       : on_failure == "stop" ? LaunchOptions::OnFailure::kStop
+                                              : LaunchOptions::OnFailure::kRestart;
   options.settle = std::chrono::milliseconds(settle_ms);
   options.stop_timeout = std::chrono::milliseconds(stop_timeout_ms);
   return RunSystem(*config, processes, options);

@@ -41,6 +41,41 @@ const char* StateName(ProcessRecord::State s) {
   return "?";
 }
 
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json RestartPolicyJson(const RestartPolicy& r) {
+  return {{"restart", r.mode == RestartPolicy::Mode::kNever ? "never" : "on-failure"},
+          {"limit", r.limit},
+          {"window_s", r.window_s},
+          {"backoff_ms", r.backoff_ms}};
+}
+
+// Each restart with what a monitor wants from it: the outage (death → the replacement ready)
+// and the replacement's own time to ready (its start → ready).
+nlohmann::json RestartsJson(const std::vector<RestartRecord>& restarts) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const RestartRecord& r : restarts) {
+    nlohmann::json j{{"cause", r.cause},
+                     {"old_pid", r.old_pid},
+                     {"pid", r.pid},
+                     {"exited_unix_s", r.exited_unix_s},
+                     {"started_unix_s", r.started_unix_s > 0 ? nlohmann::json(r.started_unix_s)
+                                                             : nlohmann::json(nullptr)},
+                     {"ready_unix_s", Optional(r.ready_unix_s)},
+                     {"backoff_ms", r.backoff_ms},
+                     {"time_to_ready_s", nullptr},
+                     {"outage_s", nullptr}};
+    if (r.ready_unix_s) {
+      j["time_to_ready_s"] = *r.ready_unix_s - r.started_unix_s;
+      j["outage_s"] = *r.ready_unix_s - r.exited_unix_s;
+    }
+    list.push_back(std::move(j));
+  }
+  return list;
+}
+
 }  // namespace
 
 std::string Describe(const ProcessRecord& p) {
@@ -93,7 +128,14 @@ nlohmann::json StatusJson(const SystemConfig& config, const std::vector<ProcessR
                      {"exit_code", nullptr},
                      {"signal", nullptr},
                      {"killed", p.killed},
-                     {"shm_removed", p.shm_removed}};
+                     {"shm_removed", p.shm_removed},
+                     {"restart_policy", RestartPolicyJson(p.spec.restart)},
+                     {"started_unix_s", p.started_unix_s},
+                     {"ready_unix_s", Optional(p.ready_unix_s)},
+                     {"time_to_ready_s", nullptr},
+                     {"restarts", RestartsJson(p.restarts)},
+                     {"failed", p.failed}};
+    if (p.ready_unix_s) j["time_to_ready_s"] = *p.ready_unix_s - p.started_unix_s;
     if (p.state == ProcessRecord::State::kExited) {
       if (p.signal != 0) {
         j["signal"] = SignalName(p.signal);

@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -15,6 +16,18 @@
 #include "system_config.h"
 
 namespace triprtd::launch {
+
+/// One restart of a service: why, and how long it was out. Times are Unix seconds (other
+/// processes' logs, e.g. a benchmark's rounds, can be lined up with them).
+struct RestartRecord {
+  std::string cause;   ///< how the process before it ended: "signal SIGKILL", "exit 3"
+  pid_t old_pid = -1;  ///< the process that ended
+  pid_t pid = -1;      ///< its replacement (-1 until started)
+  double exited_unix_s = 0;
+  double started_unix_s = 0;           ///< 0 until started
+  std::optional<double> ready_unix_s;  ///< READY=1 from the replacement (sd_notify)
+  int backoff_ms = 0;
+};
 
 /// One started (or about to be started) process and what became of it.
 struct ProcessRecord {
@@ -28,6 +41,10 @@ struct ProcessRecord {
   bool killed = false;                   ///< the launcher had to SIGKILL it
   std::set<std::string> shm_locks;       ///< Fast DDS lock files it was seen holding
   std::vector<std::string> shm_removed;  ///< what the launcher removed after its death
+  double started_unix_s = 0;             ///< the first start
+  std::optional<double> ready_unix_s;    ///< READY=1 after the first start (sd_notify)
+  std::vector<RestartRecord> restarts;
+  bool failed = false;  ///< exited more often than its restart policy allows
 };
 
 /// "exit 3", "signal SIGKILL", "running", "not started".

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <string>
 
+#include "ready_notify.h"
 #include "shm_cleanup.h"
 #include "status_report.h"
 
@@ -30,6 +32,30 @@ constexpr auto kKillWait = std::chrono::seconds(3);           // SIGKILL → gon
 
 void Say(const std::string& message) {
   std::fprintf(stderr, "triprtd_launch: %s\n", message.c_str());
+}
+
+double UnixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f s", s);
+  return text;
+}
+
+// The launcher's environment with the child's own: where to say READY=1, and which start
+// this is (0: the first).
+std::vector<std::string> ChildEnvironment(const std::string& notify_socket, int restarts) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    if (entry.starts_with("NOTIFY_SOCKET=") || entry.starts_with("TRIPRTD_RESTART=")) continue;
+    env.emplace_back(entry);
+  }
+  if (!notify_socket.empty()) env.push_back("NOTIFY_SOCKET=" + notify_socket);
+  env.push_back("TRIPRTD_RESTART=" + std::to_string(restarts));
+  return env;
 }
 
 std::string Who(const ProcessRecord& p) {
@@ -70,6 +96,12 @@ class Supervisor {
   enum class Event { kTimeout, kSignal, kFailure, kDriverExited, kNothingLeft };
 
   bool Start(ProcessRecord* p);
+  // A service exited before the stop: restart it later, or say it failed (false).
+  bool ScheduleRestart(std::size_t index);
+  // Restarts whose backoff is over; false when one could not be started.
+  bool RestartDue();
+  void TakeNotifications();
+  std::optional<Clock::time_point> NextRestart() const;
   Event Watch(std::optional<Clock::time_point> until);
   std::vector<ProcessRecord*> Reap();
   const Clock::time_point started_ = Clock::now();
@@ -107,17 +139,27 @@ class Supervisor {
   std::vector<ProcessRecord> processes_;
   int signal_fd_ = -1;
   int failures_ = 0;  // services that exited before the stop
+  std::optional<NotifySocket> notify_;
+  std::vector<std::optional<Clock::time_point>> restart_at_;  // per process: a pending restart
 };
 
 // Fork + exec with an error pipe (exec failures are reported, not mistaken for an early exit).
 bool Supervisor::Start(ProcessRecord* p) {
+  const int restarts = static_cast<int>(p->restarts.size());
+  std::vector<std::string> args = ArgvForStart(p->spec.argv, restarts);
   std::vector<char*> argv;
-  for (std::string& a : p->spec.argv) argv.push_back(a.data());
+  for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env = ChildEnvironment(notify_ ? notify_->path() : "", restarts);
+  std::vector<char*> envp;
+  for (std::string& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   int log_fd = -1;
   if (!options_.log_dir.empty()) {
     const std::string log = (options_.log_dir / (p->spec.instance + ".log")).string();
-    log_fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    // A respawned process appends: what its predecessor said before it died is the evidence.
+    log_fd = open(log.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (restarts > 0 ? O_APPEND : O_TRUNC),
+                  0644);
     if (log_fd < 0) return Say("cannot open " + log + ": " + std::strerror(errno)), false;
   }
   const int null_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
@@ -144,7 +186,7 @@ bool Supervisor::Start(ProcessRecord* p) {
       dup2(log_fd, STDOUT_FILENO);
       dup2(log_fd, STDERR_FILENO);
     }
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     const int error = errno;
     [[maybe_unused]] const ssize_t n = write(error_pipe[1], &error, sizeof error);
     _exit(127);
@@ -159,6 +201,16 @@ bool Supervisor::Start(ProcessRecord* p) {
   setpgid(pid, pid);  // also here: whichever side runs first, the group exists before a kill
   p->pid = pid;
   p->state = State::kRunning;
+  p->killed = false;
+  p->term_sent = false;
+  p->exit_code = -1;
+  p->signal = 0;
+  if (restarts == 0) {
+    p->started_unix_s = UnixNow();
+  } else {
+    p->restarts.back().pid = pid;
+    p->restarts.back().started_unix_s = UnixNow();
+  }
   int error = 0;
   ssize_t n;
   do {
@@ -213,8 +265,12 @@ Supervisor::Event Supervisor::Watch(std::optional<Clock::time_point> until) {
       if (left.count() <= 0) return Event::kTimeout;
       wait = std::min(wait, left);
     }
-    pollfd fd{signal_fd_, POLLIN, 0};
-    if (poll(&fd, 1, static_cast<int>(wait.count())) > 0) {
+    if (const std::optional<Clock::time_point> next = NextRestart()) {
+      wait = std::clamp(std::chrono::ceil<std::chrono::milliseconds>(*next - Clock::now()),
+                        std::chrono::milliseconds(0), wait);
+    }
+    pollfd fds[2] = {{signal_fd_, POLLIN, 0}, {notify_ ? notify_->fd() : -1, POLLIN, 0}};
+    if (poll(fds, 2, static_cast<int>(wait.count())) > 0 && (fds[0].revents & POLLIN) != 0) {
       signalfd_siginfo info{};
       bool stop = false;
       while (read(signal_fd_, &info, sizeof info) == sizeof info) {
@@ -226,21 +282,126 @@ Supervisor::Event Supervisor::Watch(std::optional<Clock::time_point> until) {
       }
       if (stop) return Event::kSignal;
     }
+    TakeNotifications();
     SnapshotShm();
     std::vector<ProcessRecord*> exited = Reap();
-    if (!exited.empty()) Status("running");
     for (ProcessRecord* p : exited) {
       if (p->spec.driver) {
+        Status("running");
         Say("driver " + Who(*p) + " finished: " + Describe(*p));
         return Event::kDriverExited;
       }
       ++failures_;
       Say("service " + Who(*p) + " exited unexpectedly: " + Describe(*p));
+      if (options_.on_failure == LaunchOptions::OnFailure::kRestart &&
+          !ScheduleRestart(static_cast<std::size_t>(p - processes_.data()))) {
+        Status("running");
+        return Event::kFailure;
+      }
     }
+    if (!exited.empty()) Status("running");
     if (!exited.empty() && options_.on_failure == LaunchOptions::OnFailure::kStop)
       return Event::kFailure;
-    if (!AnyRunning(false)) return Event::kNothingLeft;
+    if (!RestartDue()) return Event::kFailure;
+    if (!AnyRunning(false) && !NextRestart()) return Event::kNothingLeft;
   }
+}
+
+bool Supervisor::ScheduleRestart(std::size_t index) {
+  ProcessRecord& p = processes_[index];
+  const RestartPolicy& policy = p.spec.restart;
+  if (policy.mode == RestartPolicy::Mode::kNever) {
+    Say("service " + p.spec.instance + " is not restarted (restart: never): stopping");
+    return false;
+  }
+  const double now = UnixNow();
+  const auto in_window = std::count_if(
+      p.restarts.begin(), p.restarts.end(),
+      [&](const RestartRecord& r) { return now - r.exited_unix_s <= policy.window_s; });
+  if (in_window >= policy.limit) {
+    p.failed = true;
+    Say("service " + p.spec.instance + " FAILED: it ended " + std::to_string(in_window + 1) +
+        " times within " + Seconds(policy.window_s) + " (restart_limit " +
+        std::to_string(policy.limit) + "), the last with " + Describe(p) + ": stopping");
+    return false;
+  }
+  // Doubling per restart already in the window: a service that dies at once is not restarted
+  // in a tight loop, one that died once long ago comes back after the base backoff.
+  const int backoff = static_cast<int>(
+      std::min<long>(kMaxRestartBackoffMs, static_cast<long>(policy.backoff_ms) << in_window));
+  RestartRecord r;
+  r.cause = Describe(p);
+  r.old_pid = p.pid;
+  r.exited_unix_s = now;
+  r.backoff_ms = backoff;
+  p.restarts.push_back(r);
+  restart_at_[index] = Clock::now() + std::chrono::milliseconds(backoff);
+  Say("restarting " + p.spec.instance + " in " + std::to_string(backoff) + " ms (restart " +
+      std::to_string(in_window + 1) + " of " + std::to_string(policy.limit) + " within " +
+      Seconds(policy.window_s) + ")");
+  return true;
+}
+
+bool Supervisor::RestartDue() {
+  bool started_all = true;
+  for (std::size_t i = 0; i < processes_.size(); ++i) {
+    if (!restart_at_[i] || *restart_at_[i] > Clock::now()) continue;
+    restart_at_[i].reset();
+    ProcessRecord& p = processes_[i];
+    // The process before it: its group's stragglers go, then the zombie, then the shared
+    // memory a signal gave it no chance to remove.
+    killpg(p.pid, SIGKILL);
+    waitpid(p.pid, nullptr, 0);
+    if (p.signal != 0 && !p.shm_locks.empty()) {
+      const std::vector<std::string> removed = RemoveAbandonedSegments(p.shm_locks);
+      p.shm_removed.insert(p.shm_removed.end(), removed.begin(), removed.end());
+    }
+    p.shm_locks.clear();
+    if (!Start(&p)) {
+      p.failed = true;
+      started_all = false;
+      continue;
+    }
+    Say("restarted " + p.spec.instance + " as pid " + std::to_string(p.pid) + " (was " +
+        std::to_string(p.restarts.back().old_pid) + ", " + p.restarts.back().cause + ")");
+    Status("running");
+  }
+  return started_all;
+}
+
+std::optional<Clock::time_point> Supervisor::NextRestart() const {
+  std::optional<Clock::time_point> next;
+  for (const std::optional<Clock::time_point>& at : restart_at_) {
+    if (at && (!next || *at < *next)) next = at;
+  }
+  return next;
+}
+
+void Supervisor::TakeNotifications() {
+  if (!notify_) return;
+  bool changed = false;
+  for (const Notification& n : notify_->Receive()) {
+    if (!n.ready) continue;
+    // The sender is the process itself or one of its group (a shell service's helper).
+    const pid_t group = getpgid(n.pid);
+    for (ProcessRecord& p : processes_) {
+      if (p.state != State::kRunning || (p.pid != n.pid && p.pid != group)) continue;
+      const double now = UnixNow();
+      if (p.restarts.empty()) {
+        if (p.ready_unix_s) break;
+        p.ready_unix_s = now;
+      } else {
+        RestartRecord& r = p.restarts.back();
+        if (r.ready_unix_s) break;
+        r.ready_unix_s = now;
+        Say(p.spec.instance + " ready " + Seconds(now - r.started_unix_s) +
+            " after its restart; out for " + Seconds(now - r.exited_unix_s) + " since " + r.cause);
+      }
+      changed = true;
+      break;
+    }
+  }
+  if (changed) Status("running");
 }
 
 // SIGTERM to every group in reverse start order, SIGKILL after the timeout, then reap all and
@@ -319,6 +480,13 @@ int Supervisor::Run() {
   for (int s : {SIGINT, SIGTERM, SIGCHLD}) sigaddset(&mask, s);
   signal_fd_ = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
   if (signal_fd_ < 0) return Say(std::string("signalfd: ") + std::strerror(errno)), kExitFailed;
+  restart_at_.assign(processes_.size(), std::nullopt);
+  // Readiness is reported, never required: without the socket every process still starts.
+  if (Result<NotifySocket> socket = NotifySocket::Create(std::filesystem::temp_directory_path())) {
+    notify_.emplace(std::move(*socket));
+  } else {
+    Say(socket.error().message + " (readiness of the services not measured)");
+  }
 
   Status("starting");
   for (ProcessRecord& p : processes_) {

@@ -10,8 +10,11 @@
 namespace triprtd::launch {
 
 struct LaunchOptions {
-  enum class OnFailure { kStop, kKeep };
-  OnFailure on_failure = OnFailure::kStop;       ///< when a service exits unexpectedly
+  /// When a service exits unexpectedly: kRestart follows each service's RestartPolicy (one
+  /// with `restart: never`, or past its limit, stops everything); kStop stops everything at
+  /// once; kKeep only reports it.
+  enum class OnFailure { kRestart, kStop, kKeep };
+  OnFailure on_failure = OnFailure::kRestart;
   std::chrono::milliseconds settle{0};           ///< services → driver start
   std::chrono::milliseconds stop_timeout{5000};  ///< SIGTERM → SIGKILL
   std::filesystem::path status_file;             ///< empty: none
@@ -23,9 +26,11 @@ inline constexpr int kExitClean = 0;
 inline constexpr int kExitFailed = 1;  ///< a process failed, would not start, or needed SIGKILL
 
 /// Runs `processes` (ExpandProcesses order: services, then the driver) until the driver exits,
-/// a service fails (OnFailure::kStop), or SIGINT/SIGTERM arrives; then stops everything.
-/// Returns the launcher's exit code: the driver's when it ran to its end and ended nonzero,
-/// else kExitClean if every process stopped cleanly, else kExitFailed.
+/// a service fails (OnFailure::kStop, or past its restart limit), or SIGINT/SIGTERM arrives;
+/// then stops everything. Returns the launcher's exit code: the driver's when it ran to its end
+/// and ended nonzero, else kExitClean if no service exited before the stop (a respawned one
+/// counts: the system kept serving, but a crash is never a clean run) and every process
+/// stopped cleanly, else kExitFailed.
 /// SIGINT, SIGTERM and SIGCHLD must be blocked in the calling thread (and every other).
 int RunSystem(const SystemConfig& config, const std::vector<ProcessSpec>& processes,
               const LaunchOptions& options);

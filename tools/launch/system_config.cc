@@ -135,14 +135,38 @@ std::string Substitute(std::string text, int index, int count) {
   return text;
 }
 
+RestartPolicy ParseRestart(const ConfigNode& node) {
+  RestartPolicy r;
+  const std::string mode = node.GetStringOr("restart", "on-failure");
+  if (mode == "never") {
+    r.mode = RestartPolicy::Mode::kNever;
+  } else if (mode != "on-failure") {
+    node.Throw("restart", "must be never or on-failure, got '" + mode + "'");
+  }
+  r.limit = node.GetIntOr("restart_limit", r.limit);
+  if (r.limit < 0 || r.limit > 1000)
+    node.Throw("restart_limit", "must be in [0, 1000], got " + std::to_string(r.limit));
+  r.window_s = node.GetDoubleOr("restart_window_s", r.window_s);
+  if (!(r.window_s > 0.0) || r.window_s > 86400.0)
+    node.Throw("restart_window_s", "must be in (0, 86400] s, got " + std::to_string(r.window_s));
+  r.backoff_ms = node.GetIntOr("restart_backoff_ms", r.backoff_ms);
+  if (r.backoff_ms < 0 || r.backoff_ms > kMaxRestartBackoffMs) {
+    node.Throw("restart_backoff_ms", "must be in [0, " + std::to_string(kMaxRestartBackoffMs) +
+                                         "] ms, got " + std::to_string(r.backoff_ms));
+  }
+  return r;
+}
+
 ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system,
                          const LoadOptions& options, bool driver) {
   if (driver) {
+    // The driver's end is the run's end: it is never restarted.
     node.RejectUnknownKeys({"name", "binary", "args", "netns", "extra_profiles", "profile",
                             "bundle_flags", "domain_offset"});
   } else {
     node.RejectUnknownKeys({"name", "binary", "count", "args", "netns", "extra_profiles", "profile",
-                            "bundle_flags", "domain_offset"});
+                            "bundle_flags", "domain_offset", "restart", "restart_limit",
+                            "restart_window_s", "restart_backoff_ms"});
   }
   ServiceSpec s;
   s.name = node.GetString("name");
@@ -155,6 +179,11 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system,
     if (s.count < 1) node.Throw("count", "must be >= 1, got " + std::to_string(s.count));
   }
   s.args = Strings(node, "args");
+  if (driver) {
+    s.restart.mode = RestartPolicy::Mode::kNever;
+  } else {
+    s.restart = ParseRestart(node);
+  }
   s.bundle_flags = node.GetBoolOr("bundle_flags", true);
   // A second domain splits the system, e.g. the workers behind a fault-injecting bridge.
   s.domain_offset = node.GetIntOr("domain_offset", 0);
@@ -267,6 +296,7 @@ ProcessSpec Expand(const SystemConfig& c, const ServiceSpec& s, int index, bool 
   p.index = index;
   p.netns = s.netns;
   p.driver = driver;
+  p.restart = s.restart;
   // `ip netns exec` execs the command in place (no fork), so the pid is the service's own.
   if (!s.netns.empty()) p.argv = {s.ip_command.string(), "netns", "exec", s.netns};
   p.argv.push_back(s.binary.string());
@@ -340,6 +370,19 @@ std::vector<ProcessSpec> ExpandProcesses(const SystemConfig& config) {
     for (int i = 0; i < s.count; ++i) out.push_back(Expand(config, s, i, false));
   }
   if (config.driver) out.push_back(Expand(config, *config.driver, 0, true));
+  return out;
+}
+
+std::vector<std::string> ArgvForStart(const std::vector<std::string>& argv, int restarts) {
+  static constexpr std::string_view kToken = "{restart_suffix}";
+  const std::string suffix = restarts == 0 ? "" : "-restart" + std::to_string(restarts);
+  std::vector<std::string> out = argv;
+  for (std::string& a : out) {
+    for (std::size_t at = a.find(kToken); at != std::string::npos;
+         at = a.find(kToken, at + suffix.size())) {
+      a.replace(at, kToken.size(), suffix);
+    }
+  }
   return out;
 }
 

@@ -14,6 +14,17 @@
 
 namespace triprtd::launch {
 
+/// What the launcher does when a service exits before the stop (README.md, "Restarts").
+struct RestartPolicy {
+  enum class Mode { kNever, kOnFailure };
+  Mode mode = Mode::kOnFailure;  ///< services: on-failure by default; the driver: never
+  int limit = 5;                 ///< restarts within `window_s`; one more exit and it has failed
+  double window_s = 60.0;        ///< [s]
+  int backoff_ms = 100;          ///< before the first restart of a window; doubled for each next
+};
+/// The longest wait before a restart, however many came before [ms].
+inline constexpr int kMaxRestartBackoffMs = 5000;
+
 /// One `services:` entry (or the `driver:`), as written, with the binary resolved.
 struct ServiceSpec {
   std::string name;
@@ -27,6 +38,7 @@ struct ServiceSpec {
   std::string profile;       ///< participant profile (the file's `profile` if not set)
   bool bundle_flags = true;  ///< append --bundle/--config (services that load the bundle)
   int domain_offset = 0;     ///< this service's domain = the system's + offset
+  RestartPolicy restart;
 };
 
 struct SystemConfig {
@@ -68,8 +80,16 @@ struct ProcessSpec {
   int index = 0;
   std::string netns;
   bool driver = false;
-  std::vector<std::string> argv;  ///< the full command line, `ip netns exec NS` included
+  /// The full command line, `ip netns exec NS` included; `{restart_suffix}` is left for
+  /// ArgvForStart.
+  std::vector<std::string> argv;
+  RestartPolicy restart;
 };
+
+/// `argv` for the process's start number `restarts` (0: the first): `{restart_suffix}` becomes
+/// "" on the first start and "-restart<N>" after, so a respawned recorder writes a file of its
+/// own instead of overwriting what the one before it recorded.
+std::vector<std::string> ArgvForStart(const std::vector<std::string>& argv, int restarts);
 
 /// Every process in start order (services, then the driver), with {i}/{n} substituted and
 /// the common flags appended: --profiles --profile --domain [--bundle --config] --instance

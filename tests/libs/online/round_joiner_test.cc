@@ -131,6 +131,55 @@ TEST(RoundJoinerTest, UnjoinedInputsExpireAfterTheTimeoutOnTheInjectedClock) {
   EXPECT_TRUE(j.Answered(1)) << "the expired event was answered";
 }
 
+TEST(RoundJoinerTest, AnEventWithoutItsPredictionFallsBackAtTheDeadlineNotThePendingTimeout) {
+  Joiner j({/*pending_timeout_s=*/3.0, 64, 1024, /*event_deadline_s=*/0.075});
+  std::vector<JoinNotice> n;
+  j.OfferEvent({1, 10, 3}, "", 1.0, &n);
+  ASSERT_TRUE(j.NextEventDeadline());
+  EXPECT_DOUBLE_EQ(*j.NextEventDeadline(), 1.075);
+  j.Expire(1.07, &n);
+  EXPECT_TRUE(n.empty()) << "before its deadline";
+  j.Expire(1.075, &n);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_EQ(n[0].kind, JoinNotice::kFallback);
+  EXPECT_EQ(n[0].request_id, 1u);
+  EXPECT_EQ(n[0].trial_id, 10u);
+  EXPECT_EQ(n[0].step_length_index, 3);
+  EXPECT_EQ(n[0].reason,
+            "no HumanPrediction by the planning deadline (75 ms after the StumbleEvent)");
+  EXPECT_FALSE(j.NextEventDeadline());
+  EXPECT_EQ(j.OfferPrediction({1, 10}, "", 1.2, &n).taken, JoinOffer::kRepeat)
+      << "the round was answered";
+  n.clear();
+  // A lone prediction is no stumble to answer: only the pending timeout cleans it up.
+  j.OfferPrediction({2, 20}, "", 1.0, &n);
+  EXPECT_FALSE(j.NextEventDeadline());
+  j.Expire(2.0, &n);
+  EXPECT_TRUE(n.empty());
+  j.Expire(4.01, &n);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_EQ(n[0].kind, JoinNotice::kUnjoinedPrediction);
+}
+
+TEST(RoundJoinerTest, TheDeadlineRunsFromTheEventsArrivalAndTheJoinedRoundCarriesIt) {
+  Joiner j({3.0, 64, 1024, 0.075});
+  std::vector<JoinNotice> n;
+  j.OfferPrediction({5, 50}, "", 3.0, &n);  // the prediction first: no deadline yet
+  j.OfferEvent({5, 50, 1}, "", 3.5, &n);
+  j.Expire(3.56, &n);
+  EXPECT_TRUE(n.empty()) << "joined before its deadline";
+  const auto joined = j.NextRound();
+  ASSERT_TRUE(joined);
+  EXPECT_DOUBLE_EQ(joined->event_seen_s, 3.5);
+  j.OfferEvent({6, 60, 1}, "", 4.0, &n);
+  j.OfferPrediction({6, 60}, "", 4.07, &n);  // in time: 70 ms after its event
+  j.Expire(4.2, &n);
+  EXPECT_TRUE(n.empty()) << "a complete round is not answered by the joiner";
+  const auto second = j.NextRound();
+  ASSERT_TRUE(second);
+  EXPECT_DOUBLE_EQ(second->event_seen_s, 4.0);
+}
+
 TEST(RoundJoinerTest, TheOldestUnjoinedRoundIsEvictedWhenMaxPendingWait) {
   Joiner j = Make(3.0, 2);
   std::vector<JoinNotice> n;

@@ -369,7 +369,7 @@ TEST_F(ArbiterServiceTest, AFeasibleResultInTimeIsUsedWhenOthersAreMissing) {
 }
 
 TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCommand) {
-  StartArbiter(0.1, /*pending_timeout_s=*/0.3);
+  StartArbiter(0.1);  // the pending timeout stays 3 s: a missing prediction must not wait for it
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // A NaN in the event's q0: no PlanRequest, a fallback naming the field.
   StumbleEvent e = FixtureEvent(40, 4, 2, 2);
@@ -398,13 +398,22 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
   c = Command(42);
   ASSERT_TRUE(c);
   EXPECT_NE(c->reason().to_string().find("kh_hi"), std::string::npos) << c->reason().to_string();
-  // A prediction that never comes: answered after the pending timeout.
+  // A prediction that does not come by the deadline: the fallback at the deadline (0.1 s
+  // after the event), long before the 3 s pending timeout; the prediction after it is ignored.
+  const auto written = std::chrono::steady_clock::now();
   ASSERT_TRUE(events_->Write(FixtureEvent(43, 7, 2, 2)));
   c = Command(43);
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - written).count();
   ASSERT_TRUE(c);
   EXPECT_EQ(c->mode(), KNEE_FALLBACK);
-  EXPECT_NE(c->reason().to_string().find("no HumanPrediction"), std::string::npos)
+  EXPECT_NE(c->reason().to_string().find("no HumanPrediction by the planning deadline"),
+            std::string::npos)
       << c->reason().to_string();
+  EXPECT_GE(waited_s, 0.1) << "answered before its deadline";
+  EXPECT_LT(waited_s, 1.5) << "waited for the pending timeout, not the deadline";
+  ASSERT_TRUE(predictions_->Write(FixturePrediction(43, 7, 2)));
+  EXPECT_FALSE(Command(43, std::chrono::milliseconds(300))) << "a second command for round 43";
   // None of them reached the workers.
   EXPECT_TRUE(plan_requests_->Take().empty());
   poll_.reset();

@@ -5,10 +5,14 @@ add_executable(netns_ping netns_ping.cc)
 target_link_libraries(netns_ping PRIVATE triprtd::transport CLI11::CLI11)
 triprtd_apply_warnings(netns_ping)
 
-foreach(case validate driver crash keep sigkill signal orphans shm overlay)
+add_executable(ready_standin ready_standin.cc)
+target_link_libraries(ready_standin PRIVATE PkgConfig::SYSTEMD)
+triprtd_apply_warnings(ready_standin)
+
+foreach(case validate driver crash keep sigkill signal orphans shm overlay respawn storm never)
   add_test(NAME tools.launch.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh $<TARGET_FILE:triprtd_launch>
-            $<TARGET_FILE:netns_ping> ${case}
+            $<TARGET_FILE:netns_ping> ${case} $<TARGET_FILE:ready_standin>
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(tools.launch.${case} PROPERTIES TIMEOUT 60 LABELS launch)
 endforeach()

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # triprtd_launch with stand-in processes (bash one-liners; netns_ping for /dev/shm).
-# Usage: launch_test.sh <triprtd_launch> <netns_ping> <case>; one ctest entry per case.
+# Usage: launch_test.sh <triprtd_launch> <netns_ping> <case> <ready_standin>; one ctest entry
+# per case (ready_standin: says READY=1 over sd_notify, then waits for SIGTERM).
 source "$(dirname "$0")/../../support/cli_test_prelude.sh"
 ping_bin="$2"
 case_name="$3"
+ready_bin="${4:-}"
 source "$src/tests/support/dds_domain.sh"
 triprtd_allocate_domains 1  # parallel cases do not discover each other's participants
 touch "$work/offline.yaml"
@@ -82,6 +84,16 @@ driver: {name: sleeper, binary: bash}")" "driver.name: duplicate"
   grep -q -- "--instance w_1 --extra-profiles $work/site_1.xml" "$work/out.txt" || fail "{i}: $(cat "$work/out.txt")"
   rm "$work/site_1.xml"
   expect_refused "$per" "services[0].extra_profiles: file not found: $work/site_1.xml"
+  expect_refused "$(system restart <<< "services: [{name: a, binary: bash, restart: sometimes}]")" \
+    "services[0].restart: must be never or on-failure, got 'sometimes'"
+  expect_refused "$(system limit <<< "services: [{name: a, binary: bash, restart_limit: -1}]")" \
+    "services[0].restart_limit: must be in [0, 1000], got -1"
+  expect_refused "$(system window <<< "services: [{name: a, binary: bash, restart_window_s: 0}]")" \
+    "services[0].restart_window_s: must be in (0, 86400] s"
+  expect_refused "$(system backoff <<< "services: [{name: a, binary: bash, restart_backoff_ms: 9000}]")" \
+    "services[0].restart_backoff_ms: must be in [0, 5000] ms, got 9000"
+  expect_refused "$(system drvrestart <<< "services: [$SLEEPER]
+driver: {name: d, binary: bash, restart: on-failure}")" "driver.restart: unknown key"
   expect_refused "$(system empty <<< "services: []")" "services: expected a non-empty list"
   expect_refused "$(system yaml <<< "services: [a, b")" "not valid YAML"
   # --domain out of range, and a valid file under --dry-run (starts nothing).
@@ -125,10 +137,11 @@ driver: {name: drv, binary: bash, args: [-c, 'exit 0']}")
   all_gone "$work/status0.json"
   ;;
 crash)
-  # A service exiting early is reported by name, pid and code; the rest are stopped.
+  # --on-failure stop: a service exiting early is reported by name, pid and code; the rest are
+  # stopped at once, whatever its restart policy.
   file=$(system crash <<< "services: [$SLEEPER, $CRASHER, $TRAPPER]")
   start=$SECONDS
-  launch "$file" --status-file "$work/status.json"
+  launch "$file" --on-failure stop --status-file "$work/status.json"
   [[ $rc == 1 ]] || fail "exit $rc, expected 1"
   pid=$(jq '.processes[] | select(.instance == "crasher_0") | .pid' "$work/status.json")
   grep -qF "service crasher_0 (pid $pid) exited unexpectedly: exit 3" "$work/err.txt" ||
@@ -223,6 +236,75 @@ EOF
       seg=${name%_?l}; rm -f "/dev/shm/$name" "/dev/shm/$seg" "/dev/shm/sem.${seg}_mutex"
     fi
   done
+  all_gone "$work/status.json"
+  ;;
+respawn)
+  # The default (--on-failure restart, each service restart: on-failure): a service that dies is
+  # started again after its backoff, appends to its log, gets its start number in
+  # $TRIPRTD_RESTART and {restart_suffix}, and its readiness (sd_notify READY=1) is timed. The
+  # driver ends the run once the status file shows the replacement ready. Exit 1: the system
+  # kept serving, but a crash is never a clean run.
+  [[ -x $ready_bin ]] || fail "no ready_standin given"
+  mkdir -p "$work/logs"
+  file=$(system respawn <<EOF
+services:
+  - $SLEEPER
+  - name: phoenix
+    binary: bash
+    restart_backoff_ms: 50
+    args: [-c, "echo start \$TRIPRTD_RESTART > $work/phoenix{restart_suffix}.txt; echo said start \$TRIPRTD_RESTART; [ -e $work/reborn ] || { touch $work/reborn; exit 3; }; exec $ready_bin"]
+driver: {name: drv, binary: bash, args: [-c, "for i in \$(seq 200); do jq -e '.processes[] | select(.instance == \"phoenix_0\") | .restarts[0].ready_unix_s != null' $work/status.json >/dev/null 2>&1 && exit 0; sleep 0.05; done; exit 9"]}
+EOF
+)
+  launch "$file" --status-file "$work/status.json" --log-dir "$work/logs"
+  cat "$work/err.txt"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1 (a service crashed, and was restarted)"
+  p='.processes[] | select(.instance == "phoenix_0")'
+  [[ $(jq "$p | .restarts | length" "$work/status.json") == 1 ]] || fail "restarts: $(jq -c "$p | .restarts" "$work/status.json")"
+  old=$(jq "$p | .restarts[0].old_pid" "$work/status.json")
+  new=$(jq "$p | .restarts[0].pid" "$work/status.json")
+  [[ $old -gt 0 && $new -gt 0 && $old != "$new" ]] || fail "pids $old -> $new"
+  grep -qF "service phoenix_0 (pid $old) exited unexpectedly: exit 3" "$work/err.txt" || fail "crash not reported"
+  grep -qF "restarting phoenix_0 in 50 ms (restart 1 of 5 within 60.000 s)" "$work/err.txt" || fail "restart not announced"
+  grep -qF "restarted phoenix_0 as pid $new (was $old, exit 3)" "$work/err.txt" || fail "restart not reported"
+  grep -qE "phoenix_0 ready [0-9.]+ s after its restart; out for [0-9.]+ s since exit 3" "$work/err.txt" || fail "readiness not reported"
+  jq -e "$p | .restarts[0] | .cause == \"exit 3\" and .backoff_ms == 50 and .time_to_ready_s >= 0 and .time_to_ready_s < 2 and .outage_s >= .time_to_ready_s + 0.05" \
+    "$work/status.json" > /dev/null || fail "restart record: $(jq -c "$p | .restarts[0]" "$work/status.json")"
+  jq -e "$p | .ready_unix_s == null and .failed == false" "$work/status.json" > /dev/null || fail "first start: $(jq -c "$p" "$work/status.json")"
+  # A process that never says READY=1 has no readiness time; none is invented.
+  jq -e '[.processes[] | select(.service == "sleeper") | .time_to_ready_s == null] | all' "$work/status.json" > /dev/null \
+    || fail "sleeper readiness invented"
+  [[ $(cat "$work/phoenix.txt") == "start 0" && $(cat "$work/phoenix-restart1.txt") == "start 1" ]] \
+    || fail "{restart_suffix}/TRIPRTD_RESTART: $(cat "$work"/phoenix*.txt)"
+  grep -q "said start 0" "$work/logs/phoenix_0.log" && grep -q "said start 1" "$work/logs/phoenix_0.log" \
+    || fail "the log was not appended: $(cat "$work/logs/phoenix_0.log")"
+  grep -q "ready_standin: sd_notify returned 1" "$work/logs/phoenix_0.log" || fail "sd_notify had no socket"
+  all_gone "$work/status.json"
+  ;;
+storm)
+  # A service that dies at once on every start is restarted restart_limit times (backoff
+  # doubling), then reported FAILED; the launcher stops everything and exits 1 naming it.
+  file=$(system storm <<< "services: [$SLEEPER, {name: storm, binary: bash, restart_limit: 3, restart_backoff_ms: 10, args: [-c, 'exit 4']}]")
+  start=$SECONDS
+  launch "$file" --status-file "$work/status.json"
+  cat "$work/err.txt"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1"
+  grep -qF "service storm_0 FAILED: it ended 4 times within 60.000 s (restart_limit 3), the last with exit 4: stopping" \
+    "$work/err.txt" || fail "not reported as failed"
+  jq -e '.processes[] | select(.instance == "storm_0") | .failed and ([.restarts[].backoff_ms] == [10, 20, 40])' \
+    "$work/status.json" > /dev/null || fail "storm record: $(jq -c '.processes[] | select(.instance == "storm_0")' "$work/status.json")"
+  jq -e '.phase == "stopped" and .exit_code == 1' "$work/status.json" > /dev/null || fail "final status"
+  (( SECONDS - start < 5 )) || fail "took $((SECONDS - start)) s"
+  all_gone "$work/status.json"
+  ;;
+never)
+  # restart: never: the service's exit stops everything, as --on-failure stop would.
+  file=$(system never <<< "services: [$SLEEPER, {name: once, binary: bash, restart: never, args: [-c, 'sleep 0.2; exit 5']}]")
+  launch "$file" --status-file "$work/status.json"
+  [[ $rc == 1 ]] || fail "exit $rc, expected 1"
+  grep -qF "service once_0 is not restarted (restart: never): stopping" "$work/err.txt" || fail "not reported: $(cat "$work/err.txt")"
+  jq -e '.processes[] | select(.instance == "once_0") | .restarts == [] and .restart_policy.restart == "never"' \
+    "$work/status.json" > /dev/null || fail "record: $(jq -c '.processes[] | select(.instance == "once_0")' "$work/status.json")"
   all_gone "$work/status.json"
   ;;
 overlay)

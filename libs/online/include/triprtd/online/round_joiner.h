@@ -1,9 +1,11 @@
 #pragma once
 /// The arbiter's round protocol without DDS or clocks: it joins each stumble event with its
 /// human prediction by request id (in either order), ignores repeats of an input already held
-/// or of a round already started or answered, expires unjoined inputs after
-/// `pending_timeout_s`, evicts the oldest unjoined round when `max_pending` are waiting, and
-/// hands out the joined rounds oldest first. An event that will never start a round is
+/// or of a round already started or answered, answers an event whose prediction has not come
+/// `event_deadline_s` after the event with a fallback (the knee needs its decision by the
+/// planning deadline, whether or not the prediction service is up), drops a lone prediction
+/// after `pending_timeout_s`, evicts the oldest unjoined round when `max_pending` are waiting,
+/// and hands out the joined rounds oldest first. An event that will never start a round is
 /// answered with a fallback (its sender waits for a command); a prediction that never met its
 /// event is only reported. Time is passed in (seconds on any monotonic clock).
 ///
@@ -16,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -56,10 +59,14 @@ class RoundJoiner {
     double pending_timeout_s = 3.0;    ///< an unjoined input is dropped after this [s]
     std::size_t max_pending = 64;      ///< unjoined rounds kept at most (the oldest goes first)
     std::size_t answered_kept = 1024;  ///< round ids remembered as started or answered
+    /// An event still without its prediction this long after it came is answered with a
+    /// fallback [s] (the arbiter's planning deadline; infinite: only the pending timeout).
+    double event_deadline_s = std::numeric_limits<double>::infinity();
   };
   struct Joined {
     Event event;
     Prediction prediction;
+    double event_seen_s = 0;  ///< when the event was offered: the round's deadline runs from it
   };
   struct Stats {
     std::uint64_t expired = 0;  ///< unjoined inputs dropped (timeout or eviction)
@@ -84,7 +91,9 @@ class RoundJoiner {
                "bad StumbleEvent: " + malformation, notices);
       return {JoinOffer::kMalformed, malformation};
     }
-    PendingFor(id, now_s, notices).event = e;
+    Pending& p = PendingFor(id, now_s, notices);
+    p.event = e;
+    p.event_seen_s = now_s;
     return {};
   }
 
@@ -115,17 +124,35 @@ class RoundJoiner {
     return {};
   }
 
-  /// Drops every input unjoined for longer than pending_timeout_s.
+  /// Answers every event past its deadline without a prediction (a fallback notice), and drops
+  /// every input unjoined for longer than pending_timeout_s.
   void Expire(double now_s, std::vector<JoinNotice>* notices) {
     for (auto it = pending_.begin(); it != pending_.end();) {
       const auto next = std::next(it);
-      if (now_s - it->second.first_seen_s > settings_.pending_timeout_s) {
+      const Pending& p = it->second;
+      if (p.event && !p.prediction && now_s >= p.event_seen_s + settings_.event_deadline_s) {
+        std::ostringstream why;
+        why << "by the planning deadline (" << 1e3 * settings_.event_deadline_s
+            << " ms after the StumbleEvent)";
+        Drop(it, why.str(), notices);
+      } else if (now_s - p.first_seen_s > settings_.pending_timeout_s) {
         std::ostringstream why;
         why << "within " << settings_.pending_timeout_s << " s";
         Drop(it, why.str(), notices);
       }
       it = next;
     }
+  }
+
+  /// When the next held event reaches its deadline without a prediction (what to wake for).
+  std::optional<double> NextEventDeadline() const {
+    std::optional<double> next;
+    for (const auto& [id, p] : pending_) {
+      if (!p.event || p.prediction) continue;
+      const double at = p.event_seen_s + settings_.event_deadline_s;
+      if (!next || at < *next) next = at;
+    }
+    return next;
   }
 
   /// The oldest joined round, now marked started; nullopt when none is complete.
@@ -138,7 +165,7 @@ class RoundJoiner {
       }
     }
     if (next == pending_.end()) return std::nullopt;
-    Joined joined{*next->second.event, *next->second.prediction};
+    Joined joined{*next->second.event, *next->second.prediction, next->second.event_seen_s};
     pending_.erase(next);
     MarkAnswered(joined.event.request_id());
     return joined;
@@ -167,6 +194,7 @@ class RoundJoiner {
     std::optional<Event> event;
     std::optional<Prediction> prediction;
     double first_seen_s = 0;
+    double event_seen_s = 0;
   };
   using Iterator = typename std::map<std::uint64_t, Pending>::iterator;
 
