@@ -81,3 +81,11 @@ add_test(NAME system.bad_input
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.bad_input PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
   TIMEOUT 300 LABELS "system;bad_input")
+
+# The outage study, short (issue 23): real services SIGKILLed and respawned by the launcher,
+# judged by tools/bench/triprtd_outage_report.
+add_test(NAME system.outage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outage_test.sh ${system_bundle}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.outage PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
+  TIMEOUT 300 LABELS "system;faults")

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "latency_report.h"
 #include "latency_rounds.h"
@@ -20,7 +21,7 @@ struct BenchOptions {
   services::ServiceOptions service;
   int requests = 1000, warmup = 50, workers = 10, pings = 2000, gap_ms = 20, back_to_back = 1000,
       window = 1000;
-  std::string out_dir = "out/report_dds", note, launch_status;
+  std::string out_dir = "out/report_dds", note, launch_status, rounds_file;
   bool echo = false, breakdown = false, soak = false;
   double max_rss_growth_pct = 5.0, max_p99_ratio = 1.5;
 };
@@ -68,6 +69,9 @@ void AddOptions(CLI::App& app, BenchOptions* o) {
          "--launch-status", o->launch_status,
          "The launcher's --status-file: also sample the RSS of every process of the deployment")
       ->check(CLI::ExistingFile);
+  app.add_option("--rounds-file", o->rounds_file,
+                 "Also write every measured round (its send time, what came back, the in-process "
+                 "planner's decision for it) to this JSON file: the outage study's evidence");
   app.add_flag("--soak", o->soak,
                "Fail (exit 1) if a process's RSS grows by more than --max-rss-growth-pct from the "
                "first window's end "
@@ -77,6 +81,45 @@ void AddOptions(CLI::App& app, BenchOptions* o) {
   app.add_option("--max-p99-ratio", o->max_p99_ratio,
                  "Soak limit on p99(last window) / p99(first window)")
       ->capture_default_str();
+}
+
+nlohmann::json RoundsJson(const char* what, const RoundSeries& series) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const RoundRecord& r : series.rounds) {
+    static constexpr const char* kModes[] = {"recovery", "fallback", "lost"};
+    rounds.push_back({{"round", r.round},
+                      {"request_id", r.request_id},
+                      {"step", r.step},
+                      {"kh_index", r.kh_index},
+                      {"sent_unix_s", r.sent_unix_s},
+                      {"e2e_us", r.mode == RoundRecord::kLost ? nlohmann::json(nullptr)
+                                                              : nlohmann::json(r.e2e_us)},
+                      {"mode", kModes[r.mode]},
+                      {"kp_star", r.kp_star},
+                      {"kp_index", r.kp_index},
+                      {"reason", r.reason}});
+  }
+  return {{"what", what}, {"rounds", std::move(rounds)}};
+}
+
+// Every measured round beside the in-process planner's decision for its (step, K̄h).
+Result<void> WriteRounds(const BenchOptions& o, const services::Bundle& bundle,
+                         const LatencyRun& run) {
+  nlohmann::json in_process = nlohmann::json::array();
+  for (const InProcessDecision& d : InProcessDecisions(bundle, o.workers)) {
+    in_process.push_back({{"step", d.step},
+                          {"kh_index", d.kh_index},
+                          {"mode", d.recovery ? "recovery" : "fallback"},
+                          {"kp_star", d.kp_star},
+                          {"kp_index", d.kp_index}});
+  }
+  nlohmann::json series = nlohmann::json::array({RoundsJson("spaced", run.spaced)});
+  if (!run.packed.rounds.empty()) series.push_back(RoundsJson("back_to_back", run.packed));
+  const nlohmann::json j{{"workers", o.workers},
+                         {"gap_ms", o.gap_ms},
+                         {"series", std::move(series)},
+                         {"in_process", std::move(in_process)}};
+  return WriteFileAtomically(o.rounds_file, j.dump(1) + "\n");
 }
 
 Result<void> Write(const BenchOptions& o, const LatencyReport& report) {
@@ -144,6 +187,12 @@ int main(int argc, char** argv) {
   if (o.breakdown) PrintBreakdown(run);
   const LatencyReport report = MakeLatencyReport(run, monitor);
   (void)Write(o, report);
+  if (!o.rounds_file.empty()) {
+    if (Result<void> ok = WriteRounds(o, *bundle, run); !ok) {
+      std::fprintf(stderr, "latency_bench: %s\n", ok.error().message.c_str());
+      return 1;
+    }
+  }
   std::printf("%s", report.markdown.c_str());
   for (const std::string& f : report.soak_failures)
     std::printf("latency_bench: soak: %s\n", f.c_str());

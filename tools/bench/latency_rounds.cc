@@ -75,6 +75,7 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
   RoundSeries out;
   std::printf("latency_bench: %d rounds (+%d warm-up) %s\n", series.count, series.warmup,
               series.what);
+  std::fflush(stdout);  // a log file is block-buffered: a watcher times its kill by this line
   for (int i = 0; i < series.warmup + series.count; ++i) {
     if (series.gap.count() > 0 && i > 0) std::this_thread::sleep_for(series.gap);
     const int s = i % steps, ih = (i / steps) % series.workers;
@@ -83,6 +84,13 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
     const StumbleEvent e = services::ToStumbleEvent(
         fits[s].onset_state, static_cast<std::uint32_t>(i), id, s, 0.0, kh.lo, kh.hi, kh.mid());
     const bool measured = i >= series.warmup;
+    RoundRecord record;
+    record.round = i;
+    record.request_id = id;
+    record.step = s;
+    record.kh_index = ih;
+    record.sent_unix_s =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     const auto t0 = Clock::now();
     (void)events_->Write(e);
     bool got = false;
@@ -111,6 +119,11 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
         got = true;
         if (!measured) continue;
         out.e2e.push_back(Us(t0, Clock::now()));
+        record.e2e_us = out.e2e.back();
+        record.mode = c.mode() == KNEE_RECOVERY ? RoundRecord::kRecovery : RoundRecord::kFallback;
+        record.kp_star = c.kp_star();
+        record.kp_index = c.kp_subinterval();
+        record.reason = c.reason().to_string();
         out.fallbacks += c.mode() != KNEE_RECOVERY;
         if (t_request >= 0) out.to_request.push_back(t_request);
         if (t_prediction >= 0) out.to_prediction.push_back(t_prediction);
@@ -119,6 +132,7 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
       }
     }
     out.lost += !got && measured;
+    if (measured) out.rounds.push_back(std::move(record));
     if (series.monitor != nullptr && measured && (i + 1 - series.warmup) % series.window == 0)
       series.monitor->Sample();
     if ((i + 1) % 200 == 0) {
@@ -183,6 +197,27 @@ std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt,
   kill(child, SIGTERM);
   waitpid(child, nullptr, 0);
   return bare;
+}
+
+std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle, int workers) {
+  const auto& fits = bundle.planning->fits();
+  experiment::ExperimentSettings exact;
+  exact.ipopt = false;
+  exact.subintervals = workers;
+  std::vector<InProcessDecision> out;
+  for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
+    const experiment::StepLengthInputs in{
+        &bundle.GaitOf(s), &fits[s], &bundle.planning->target_sets()[s], {}, {}};
+    for (int ih = 0; ih < workers; ++ih) {
+      experiment::KhResult r;
+      r.step = s;
+      r.k_h_index = ih;
+      r.k_h = reach::UniformSubinterval(ih, workers);
+      experiment::PlanInProcess(bundle.planning->reach(), in, fits[s].onset_state.q, exact, &r);
+      out.push_back({s, ih, r.feasible, r.k_p, r.feasible ? r.k_p_index : -1});
+    }
+  }
+  return out;
 }
 
 std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers) {

@@ -16,6 +16,19 @@
 
 namespace triprtd::bench {
 
+/// One measured round as the bench saw it: what it asked, when, and what came back.
+struct RoundRecord {
+  int round = 0;  ///< index in the series, warm-up included
+  std::uint64_t request_id = 0;
+  int step = 0, kh_index = 0;
+  double sent_unix_s = 0;  ///< the StumbleEvent's write [s since the epoch]
+  double e2e_us = -1;      ///< write → its KneeCommand taken; -1: none within 2 s (lost)
+  enum Mode { kRecovery, kFallback, kLost } mode = kLost;
+  double kp_star = 0;
+  int kp_index = -1;
+  std::string reason;
+};
+
 /// One series of planning rounds: end-to-end times and, with the breakdown, the bench's view of
 /// each hop [µs from the StumbleEvent's write].
 struct RoundSeries {
@@ -24,6 +37,7 @@ struct RoundSeries {
   /// taken from the reader → handed to the writer.
   std::vector<double> worker_reach_us, worker_total_us;
   int fallbacks = 0, lost = 0;
+  std::vector<RoundRecord> rounds;  ///< the measured ones, in order
 };
 
 /// The bench's endpoints on the deployment: it writes StumbleEvents and reads KneeCommands;
@@ -66,6 +80,16 @@ int RunEcho(const services::ServiceOptions& options);
 std::vector<double> BareRoundTrips(const services::ServiceRuntime& rt,
                                    const services::ServiceOptions& options, const char* argv0,
                                    int pings);
+/// What the in-process planner decides for (step, K̄h index): the reference a round's
+/// decision is compared with (the outage study: the first decision equal to it after a restart).
+struct InProcessDecision {
+  int step = 0, kh_index = 0;
+  bool recovery = false;
+  double kp_star = 0;
+  int kp_index = -1;
+};
+std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle, int workers);
+
 /// The same rounds' subproblems planned one after another in this process [µs].
 std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers);
 
