@@ -27,8 +27,9 @@ services:
   - name: recorder
     binary: triprtd_recorder
     # Health OK once every writer of the run is matched; the simulator (--recorders 1) waits for it.
-    args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment.mcap", --overwrite,
-           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_recorder.json",
+    # A respawned recorder writes its own files ({restart_suffix}: "-restart1", …), not over these.
+    args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment{restart_suffix}.mcap", --overwrite,
+           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_recorder{restart_suffix}.json",
            --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
 driver:
   name: simulator

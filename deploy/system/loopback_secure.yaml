@@ -34,8 +34,8 @@ services:
   - name: recorder
     binary: triprtd_recorder
     # Health OK once every writer of the run is matched; the simulator (--recorders 1) waits for it.
-    args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment_secure.mcap", --overwrite,
-           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_secure_recorder.json",
+    args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment_secure{restart_suffix}.mcap", --overwrite,
+           --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_secure_recorder{restart_suffix}.json",
            --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/recorder/secure.xml"]
 driver:

@@ -33,6 +33,25 @@ jq -e '.rows[0] | .rounds_in_outage > 0 and .max_wait_in_outage_ms <= 85 and .wi
 jq -e '.rows[1] | .without_command == .without_command_in_outage and .unequal_before_kill == 0 and .unequal_after_ready == 0' "$j" >/dev/null \
   || fail "arbiter row: $(jq -c '.rows[1]' "$j")"
 grep -q "^| planner_worker_0 | signal SIGKILL |" "$work/report_outage/outage.md" || fail "outage.md lacks the worker row"
+# A restart storm with the real services: a corrupt bundle makes every planner worker refuse
+# at once on each start; after restart_limit (5) restarts within the window one of them has
+# failed, and the launcher stops everything and exits 1 naming it.
+mkdir -p "$work/corrupt" "$work/storm_logs"
+echo '{"not": "a manifest"}' >"$work/corrupt/manifest.json"
+storm_rc=0
+TRIPRTD_OUTAGE_DIR="$work/storm" timeout 60 build/tools/launch/triprtd_launch deploy/system/outage_bench.yaml \
+  --bundle "$work/corrupt" --config "$bundle_dir/offline.yaml" --domain "$domain" --without latency_bench \
+  --status-file "$work/storm.json" --log-dir "$work/storm_logs" >"$work/storm.txt" 2>&1 || storm_rc=$?
+grep -E "FAILED|restarting planner_worker_0" "$work/storm.txt" || true
+[ "$storm_rc" -eq 1 ] || fail "storm: launcher exit $storm_rc, expected 1: $(tail -n 5 "$work/storm.txt")"
+grep -qE "service planner_worker_[0-9] FAILED: it ended 6 times within 60.000 s \(restart_limit 5\), the last with exit 2: stopping" \
+  "$work/storm.txt" || fail "storm: no worker reported FAILED"
+jq -e '[.processes[] | select(.failed)] | length >= 1 and all(.restarts | length == 5)' "$work/storm.json" >/dev/null \
+  || fail "storm: $(jq -c '[.processes[] | {instance, failed, restarts: (.restarts | length)}]' "$work/storm.json")"
+grep -q "manifest" "$work/storm_logs/planner_worker_0.log" || fail "storm: the worker's log does not say why it refused"
+for pid in $(jq -r '.processes[].pid' "$work/storm.json"); do
+  if kill -0 "$pid" 2>/dev/null; then fail "storm: process $pid still running"; fi
+done
 leaked=$(shm_leaked "$work/shm_before")
 [ -z "$leaked" ] || fail "/dev/shm segments left behind: $leaked"
 echo "[ measured ] $(jq -c '[.rows[], .during_experiment[] | {instance, time_to_ready_s, outage_s}]' "$j")"

@@ -97,8 +97,10 @@ std::string PassText(const std::vector<RealTimePass>& passes) {
 
 }  // namespace
 
-Result<OutageRow> AnalyseOutage(const json& status, const json& rounds, const std::string& instance,
-                                double deadline_ms) {
+namespace {
+
+Result<OutageRow> AnalyseOutageUnchecked(const json& status, const json& rounds,
+                                         const std::string& instance, double deadline_ms) {
   OutageRow row;
   if (Result<void> ok = TakeRestart(status, instance, &row); !ok)
     return std::unexpected(ok.error());
@@ -151,6 +153,8 @@ Result<OutageRow> AnalyseOutage(const json& status, const json& rounds, const st
   return row;
 }
 
+}  // namespace
+
 std::vector<std::string> OutageMisses(const OutageRow& row, double deadline_ms) {
   std::vector<std::string> misses;
   if (!row.time_to_ready) {
@@ -179,9 +183,11 @@ std::vector<std::string> OutageMisses(const OutageRow& row, double deadline_ms) 
   return misses;
 }
 
-Result<ExperimentOutageRow> AnalyseExperimentOutage(const json& status, const json& realtime,
-                                                    const json& baseline,
-                                                    const std::string& instance) {
+namespace {
+
+Result<ExperimentOutageRow> AnalyseExperimentUnchecked(const json& status, const json& realtime,
+                                                       const json& baseline,
+                                                       const std::string& instance) {
   ExperimentOutageRow row;
   if (Result<void> ok = TakeRestart(status, instance, &row); !ok)
     return std::unexpected(ok.error());
@@ -195,6 +201,29 @@ Result<ExperimentOutageRow> AnalyseExperimentOutage(const json& status, const js
   row.passes = std::move(*passes);
   row.baseline = std::move(*base);
   return row;
+}
+
+}  // namespace
+
+// A field of the wrong type or missing throws in nlohmann::json: the input file is malformed,
+// an expected failure, so it comes back as a value naming what was wrong.
+Result<OutageRow> AnalyseOutage(const json& status, const json& rounds, const std::string& instance,
+                                double deadline_ms) {
+  try {
+    return AnalyseOutageUnchecked(status, rounds, instance, deadline_ms);
+  } catch (const json::exception& e) {
+    return Fail(instance + ": malformed status or rounds file: " + e.what());
+  }
+}
+
+Result<ExperimentOutageRow> AnalyseExperimentOutage(const json& status, const json& realtime,
+                                                    const json& baseline,
+                                                    const std::string& instance) {
+  try {
+    return AnalyseExperimentUnchecked(status, realtime, baseline, instance);
+  } catch (const json::exception& e) {
+    return Fail(instance + ": malformed status or realtime.json: " + e.what());
+  }
 }
 
 std::vector<std::string> ExperimentOutageMisses(const ExperimentOutageRow& row) {

@@ -41,6 +41,10 @@ const char* StateName(ProcessRecord::State s) {
   return "?";
 }
 
+const std::vector<std::string>& CommandOf(const ProcessRecord& p) {
+  return p.argv.empty() ? p.spec.argv : p.argv;
+}
+
 nlohmann::json Optional(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
@@ -104,7 +108,7 @@ std::string Table(const std::vector<ProcessRecord>& processes) {
     std::snprintf(line, sizeof line, "  %-*s %8d  %-14s %-16s ", static_cast<int>(width),
                   p.spec.instance.c_str(), static_cast<int>(p.pid),
                   p.spec.netns.empty() ? "-" : p.spec.netns.c_str(), p.host.c_str());
-    out << line << Join(p.spec.argv) << (p.spec.driver ? "   [driver]" : "") << "\n";
+    out << line << Join(CommandOf(p)) << (p.spec.driver ? "   [driver]" : "") << "\n";
   }
   return out.str();
 }
@@ -122,8 +126,8 @@ nlohmann::json StatusJson(const SystemConfig& config, const std::vector<ProcessR
                      {"pid", p.pid},
                      {"netns", p.spec.netns},
                      {"host", p.host},
-                     {"command", p.spec.argv},
-                     {"command_line", Join(p.spec.argv)},
+                     {"command", CommandOf(p)},
+                     {"command_line", Join(CommandOf(p))},
                      {"state", StateName(p.state)},
                      {"exit_code", nullptr},
                      {"signal", nullptr},

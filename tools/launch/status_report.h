@@ -44,7 +44,8 @@ struct ProcessRecord {
   double started_unix_s = 0;             ///< the first start
   std::optional<double> ready_unix_s;    ///< READY=1 after the first start (sd_notify)
   std::vector<RestartRecord> restarts;
-  bool failed = false;  ///< exited more often than its restart policy allows
+  std::vector<std::string> argv;  ///< the running command line ({restart_suffix} expanded)
+  bool failed = false;            ///< exited more often than its restart policy allows
 };
 
 /// "exit 3", "signal SIGKILL", "running", "not started".

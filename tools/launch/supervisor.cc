@@ -146,7 +146,8 @@ class Supervisor {
 // Fork + exec with an error pipe (exec failures are reported, not mistaken for an early exit).
 bool Supervisor::Start(ProcessRecord* p) {
   const int restarts = static_cast<int>(p->restarts.size());
-  std::vector<std::string> args = ArgvForStart(p->spec.argv, restarts);
+  p->argv = ArgvForStart(p->spec.argv, restarts);
+  std::vector<std::string> args = p->argv;
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -119,6 +119,13 @@ TEST(OutageReportTest, BadInputIsRefusedNamingWhatIsMissing) {
       AnalyseOutage(Status("arbiter", "arbiter_0", 100.5), rounds, "arbiter_0", 75).error().message,
       "rounds file: no in-process decision for step 0, K_h 7");
   EXPECT_FALSE(AnalyseOutage(json::object(), rounds, "arbiter_0", 75));
+  // A field of the wrong type is an error naming the file kind, not an exception.
+  json bad = Status("arbiter", "arbiter_0", 100.5);
+  bad["processes"][1]["restarts"][0]["exited_unix_s"] = "soon";
+  const Result<OutageRow> malformed = AnalyseOutage(bad, rounds, "arbiter_0", 75);
+  ASSERT_FALSE(malformed);
+  EXPECT_TRUE(malformed.error().message.starts_with("arbiter_0: malformed status or rounds file: "))
+      << malformed.error().message;
 }
 
 json Pass(int plans, int recovered, int without, int transport) {

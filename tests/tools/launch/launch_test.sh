@@ -276,6 +276,8 @@ EOF
     || fail "sleeper readiness invented"
   [[ $(cat "$work/phoenix.txt") == "start 0" && $(cat "$work/phoenix-restart1.txt") == "start 1" ]] \
     || fail "{restart_suffix}/TRIPRTD_RESTART: $(cat "$work"/phoenix*.txt)"
+  jq -e "$p | .command_line | contains(\"phoenix-restart1.txt\")" "$work/status.json" > /dev/null \
+    || fail "the status does not show the running command: $(jq -r "$p | .command_line" "$work/status.json")"
   grep -q "said start 0" "$work/logs/phoenix_0.log" && grep -q "said start 1" "$work/logs/phoenix_0.log" \
     || fail "the log was not appended: $(cat "$work/logs/phoenix_0.log")"
   grep -q "ready_standin: sd_notify returned 1" "$work/logs/phoenix_0.log" || fail "sd_notify had no socket"
