@@ -14,7 +14,8 @@ namespace {
 using nlohmann::json;
 
 constexpr double kLostWaitS = 2.0;         // the bench waits this long for a command
-constexpr double kDeadlineSlackMs = 10.0;  // the allowance past the deadline
+constexpr double kDeadlineSlackMs = 10.0;  // the allowance past the deadline
+constexpr double kRespawnTargetS = 2.0;    // death of a service → its replacement ready
 
 struct Decision {
   std::string mode;
@@ -153,16 +154,22 @@ Result<OutageRow> AnalyseOutageUnchecked(const json& status, const json& rounds,
   return row;
 }
 
+// The respawn target, common to both parts of the study.
+void ReadinessMisses(const std::string& instance, const std::optional<double>& time_to_ready,
+                     std::vector<std::string>* misses) {
+  if (!time_to_ready) {
+    misses->push_back(instance + ": its replacement never said READY=1");
+  } else if (*time_to_ready > kRespawnTargetS) {
+    misses->push_back(instance + ": respawn to ready " + Fixed(*time_to_ready, 3) + " s > " +
+                      Fixed(kRespawnTargetS, 0) + " s");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> OutageMisses(const OutageRow& row, double deadline_ms) {
   std::vector<std::string> misses;
-  if (!row.time_to_ready) {
-    misses.push_back(row.instance + ": its replacement never said READY=1");
-  } else if (*row.time_to_ready > 2.0) {
-    misses.push_back(row.instance + ": respawn to ready " + Fixed(*row.time_to_ready, 3) +
-                     " s > 2 s");
-  }
+  ReadinessMisses(row.instance, row.time_to_ready, &misses);
   if (row.kind != "arbiter" && row.without_command > 0) {
     misses.push_back(row.instance + ": " + std::to_string(row.without_command) +
                      " rounds without a KneeCommand while only it was down");
@@ -228,12 +235,7 @@ Result<ExperimentOutageRow> AnalyseExperimentOutage(const json& status, const js
 
 std::vector<std::string> ExperimentOutageMisses(const ExperimentOutageRow& row) {
   std::vector<std::string> misses;
-  if (!row.time_to_ready) {
-    misses.push_back(row.instance + ": its replacement never said READY=1");
-  } else if (*row.time_to_ready > 2.0) {
-    misses.push_back(row.instance + ": respawn to ready " + Fixed(*row.time_to_ready, 3) +
-                     " s > 2 s");
-  }
+  ReadinessMisses(row.instance, row.time_to_ready, &misses);
   int without = 0;
   for (const RealTimePass& p : row.passes) without += p.without_command;
   if (row.kind != "arbiter" && without > 0) {
