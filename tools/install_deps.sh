@@ -16,8 +16,8 @@ packages=(
   libcgal-dev
   # artifact bundle checksums (SHA-256 from OpenSSL's libcrypto)
   libssl-dev
-  # MCAP recordings (libs/mcap): zstd chunk compression, zlib's CRC-32
-  libzstd-dev zlib1g-dev
+  # MCAP recordings (libs/mcap): zstd and lz4 chunk compression, zlib's CRC-32
+  libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (stick figures, animations)

@@ -1,5 +1,6 @@
 #pragma once
-/// CRC-32 (zlib's crc32, the checksum the spec names) and zstd chunk (de)compression (libzstd).
+/// CRC-32 (zlib's crc32, the checksum the spec names) and chunk (de)compression: zstd (libzstd)
+/// and lz4 (liblz4's frame format, the one the spec names), the spec's two well-known ones.
 
 #include <cstdint>
 #include <memory>
@@ -45,5 +46,17 @@ inline constexpr std::uint64_t kMaxUncompressedChunkSize = std::uint64_t{1} << 3
 /// of any other size. The Error's message says what was wrong, without location.
 Result<void> DecompressZstd(Bytes input, std::uint64_t uncompressed_size,
                             std::vector<std::uint8_t>* output);
+
+/// Compresses `input` into one lz4 frame in `*output`, the content size in its header (so a
+/// reader can check uncompressed_size before allocating) and a content checksum.
+Result<void> CompressLz4(Bytes input, std::vector<std::uint8_t>* output);
+
+/// Decompresses a chunk's lz4 `records` (one or more concatenated lz4 frames) into `*output` of
+/// exactly `uncompressed_size` bytes, with DecompressZstd's refusals: a size over
+/// kMaxUncompressedChunkSize or beyond what lz4 can expand `input` to (before allocating), a
+/// frame whose declared content size exceeds it, corrupt or truncated frames, output of any
+/// other size.
+Result<void> DecompressLz4(Bytes input, std::uint64_t uncompressed_size,
+                           std::vector<std::uint8_t>* output);
 
 }  // namespace triprtd::mcap::internal

@@ -179,8 +179,9 @@ class Scanner {
                                    " bytes but uncompressed_size is " +
                                    std::to_string(chunk.uncompressed_size));
       }
-    } else if (chunk.compression == "zstd") {
-      if (auto ok = DecompressZstd(chunk.records, chunk.uncompressed_size, &decompressed_); !ok) {
+    } else if (chunk.compression == "zstd" || chunk.compression == "lz4") {
+      const auto decompress = chunk.compression == "zstd" ? DecompressZstd : DecompressLz4;
+      if (auto ok = decompress(chunk.records, chunk.uncompressed_size, &decompressed_); !ok) {
         return Err(rec.offset, "Chunk: " + ok.error().message);
       }
       records = decompressed_;

@@ -145,12 +145,14 @@ Result<void> Writer::State::FlushChunk() {
   record.uncompressed_size = chunk.size();
   record.uncompressed_crc = internal::Crc32(chunk);
   Bytes records(chunk);
-  if (zstd) {
-    if (auto ok = zstd->Compress(chunk, &compressed); !ok) {
+  if (options.compress) {
+    Result<void> ok =
+        zstd ? zstd->Compress(chunk, &compressed) : internal::CompressLz4(chunk, &compressed);
+    if (!ok) {
       error = Error{part_path.string() + ": " + ok.error().message};
       return std::unexpected(*error);
     }
-    record.compression = "zstd";
+    record.compression = options.compression;
     records = compressed;
   }
 
@@ -260,7 +262,12 @@ Result<Writer> Writer::Open(const std::filesystem::path& path, WriterOptions opt
         << " exceeds the readable maximum of " << internal::kMaxUncompressedChunkSize << " bytes";
     return Fail(msg.str());
   }
-  if (options.compress && !internal::ValidZstdLevel(options.zstd_level)) {
+  if (options.compress && options.compression != "zstd" && options.compression != "lz4") {
+    return Fail(path.string() + ": WriterOptions.compression '" + options.compression +
+                "' is not one of zstd, lz4");
+  }
+  if (options.compress && options.compression == "zstd" &&
+      !internal::ValidZstdLevel(options.zstd_level)) {
     return Fail(path.string() + ": WriterOptions.zstd_level " + std::to_string(options.zstd_level) +
                 " is not a zstd compression level");
   }
@@ -278,7 +285,8 @@ Result<Writer> Writer::Open(const std::filesystem::path& path, WriterOptions opt
   constexpr std::size_t kFileBuffer = std::size_t{256} * 1024;
   state->file_buffer = std::make_unique<char[]>(kFileBuffer);
   std::setvbuf(state->file, state->file_buffer.get(), _IOFBF, kFileBuffer);
-  if (state->options.compress) state->zstd.emplace(state->options.zstd_level);
+  if (state->options.compress && state->options.compression == "zstd")
+    state->zstd.emplace(state->options.zstd_level);
 
   ByteWriter out(&state->scratch);
   out.Raw(Bytes(internal::kMagic));

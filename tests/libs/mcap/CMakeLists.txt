@@ -1,7 +1,7 @@
 # The tests decode files by hand (zlib's crc32, libzstd), independently of the library.
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(ZLIB REQUIRED)
-triprtd_cc_test(NAME mcap_test SRCS mcap_test.cc DEPS triprtd::mcap PkgConfig::ZSTD ZLIB::ZLIB)
+triprtd_cc_test(NAME mcap_test SRCS mcap_test.cc DEPS triprtd::mcap PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
 # The `mcap` label (ctest -L mcap) for the discovered gtests: this include runs after the
 # discovery's, which lists them in mcap_test_TESTS.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mcap_test_labels.cmake

@@ -1,5 +1,6 @@
 #include "triprtd/mcap/mcap.h"
 
+#include <lz4frame.h>
 #include <sys/resource.h>
 #include <zlib.h>
 #include <zstd.h>
@@ -125,6 +126,37 @@ TEST(McapRoundTripTest, ZstdChunksGiveBackEveryMessageInOrder) {
     EXPECT_LT(c.compressed_size, c.uncompressed_size);
     EXPECT_LE(c.message_start_time_ns, c.message_end_time_ns);
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(McapRoundTripTest, Lz4ChunksGiveBackEveryMessageInOrder) {
+  const auto dir = FreshDir("lz4");
+  WriterOptions options = SmallChunks(true);
+  options.compression = "lz4";
+  auto written = WriteSample(dir / "a.mcap", options, 3000, 1);
+  ASSERT_TRUE(written.has_value()) << written.error().message;
+  auto reader = Reader::Open(dir / "a.mcap");
+  ASSERT_TRUE(reader.has_value()) << reader.error().message;
+  ExpectSameAsWritten(*reader, *written);
+  auto info = reader->ReadInfo();
+  ASSERT_TRUE(info.has_value());
+  EXPECT_GT(info->statistics.chunk_count, 10u);
+  for (const ChunkIndexEntry& c : info->chunks) {
+    EXPECT_EQ(c.compression, "lz4");
+    EXPECT_LT(c.compressed_size, c.uncompressed_size);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(McapWriterTest, AnUnknownCompressionIsRefusedByName) {
+  const auto dir = FreshDir("compression");
+  WriterOptions options;
+  options.compression = "gzip";
+  auto writer = Writer::Open(dir / "a.mcap", options);
+  ASSERT_FALSE(writer.has_value());
+  EXPECT_NE(writer.error().message.find("WriterOptions.compression 'gzip' is not one of zstd, lz4"),
+            std::string::npos)
+      << writer.error().message;
   std::filesystem::remove_all(dir);
 }
 
@@ -876,6 +908,104 @@ TEST(McapReaderTest, AbsurdChunkSizesAreRefusedBeforeAllocating) {
     ASSERT_FALSE(read.has_value());
     EXPECT_NE(read.error().message.find("uncompressed_size"), std::string::npos)
         << read.error().message;
+  }
+}
+
+// --- lz4 chunks from another producer: liblz4's frame API with other settings than our
+// writer's (no content size, 64 KiB linked blocks, two concatenated frames), and broken ones.
+
+/// `count` message records on channel 3, as a chunk's uncompressed records.
+std::vector<std::uint8_t> ChunkRecords(int count) {
+  Builder r;
+  for (int i = 0; i < count; ++i) r.Record(0x05, MessageContent(3, 1000 + i));
+  return r.b;
+}
+
+std::vector<std::uint8_t> Lz4Frame(const std::vector<std::uint8_t>& data, bool content_size) {
+  LZ4F_preferences_t prefs{};
+  prefs.frameInfo.blockSizeID = LZ4F_max64KB;
+  prefs.frameInfo.blockMode = LZ4F_blockLinked;
+  if (content_size) prefs.frameInfo.contentSize = data.size();
+  std::vector<std::uint8_t> out(LZ4F_compressFrameBound(data.size(), &prefs));
+  const std::size_t n =
+      LZ4F_compressFrame(out.data(), out.size(), data.data(), data.size(), &prefs);
+  TRIPRTD_THROW_UNLESS(!LZ4F_isError(n), "LZ4F_compressFrame: " << LZ4F_getErrorName(n));
+  out.resize(n);
+  return out;
+}
+
+/// A file whose one chunk holds `records` compressed as `compression` and says it holds
+/// `uncompressed_size` bytes; `*chunk_offset` is where the chunk record starts.
+std::vector<std::uint8_t> ChunkFile(const std::string& compression,
+                                    const std::vector<std::uint8_t>& records,
+                                    std::uint64_t uncompressed_size, std::uint64_t* chunk_offset) {
+  return HandFile([&](Builder* f) {
+    SchemaAndChannel(f);
+    *chunk_offset = f->b.size();
+    f->Record(0x06, Content([&](Builder* c) {
+                c->Le(1000, 8);
+                c->Le(2000, 8);
+                c->Le(uncompressed_size, 8);
+                c->Le(0, 4);  // no CRC: the decompressor alone judges the bytes
+                c->Str(compression);
+                c->Le(records.size(), 8);
+                c->b.insert(c->b.end(), records.begin(), records.end());
+              }));
+  });
+}
+
+TEST(McapReaderTest, Lz4ChunksFromAnotherProducerAreRead) {
+  const std::vector<std::uint8_t> plain = ChunkRecords(8000);  // ~250 KiB: several blocks
+  ASSERT_GT(plain.size(), 4u * 65536);
+  const std::size_t half = plain.size() / 2;
+  std::vector<std::uint8_t> two = Lz4Frame({plain.begin(), plain.begin() + half}, true);
+  const std::vector<std::uint8_t> second = Lz4Frame({plain.begin() + half, plain.end()}, false);
+  two.insert(two.end(), second.begin(), second.end());
+  for (const auto& [what, records] :
+       {std::pair{"one frame without content size", Lz4Frame(plain, false)},
+        std::pair{"one frame with content size", Lz4Frame(plain, true)},
+        std::pair{"two concatenated frames", two}}) {
+    std::uint64_t at = 0;
+    auto reader = Reader::FromBytes(ChunkFile("lz4", records, plain.size(), &at), "lz4.mcap");
+    ASSERT_TRUE(reader.has_value()) << what;
+    auto read = ReadAll(*reader);
+    ASSERT_TRUE(read.has_value()) << what << ": " << read.error().message;
+    ASSERT_EQ(read->messages.size(), 8000u) << what;
+    EXPECT_EQ(read->messages.back().log_time_ns, 1000u + 7999u) << what;
+  }
+}
+
+TEST(McapReaderTest, BrokenLz4ChunksAreRefusedNamingTheChunksOffset) {
+  const std::vector<std::uint8_t> plain = ChunkRecords(3000);
+  const std::vector<std::uint8_t> frame = Lz4Frame(plain, false);
+  const std::vector<std::uint8_t> framed = Lz4Frame(plain, true);
+  struct Case {
+    const char* what;
+    std::string compression;
+    std::vector<std::uint8_t> records;
+    std::uint64_t size;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"truncated frame", "lz4", {frame.begin(), frame.end() - 7}, plain.size(), "lz4"},
+      {"declared larger", "lz4", frame, plain.size() + 10,
+       "decompress to " + std::to_string(plain.size()) + " bytes"},
+      {"declared smaller", "lz4", frame, plain.size() - 10, "decompress to more than"},
+      {"content size over the declared size", "lz4", framed, plain.size() - 10,
+       "lz4 frame holds " + std::to_string(plain.size())},
+      {"not a frame", "lz4", plain, plain.size(), "not an lz4 frame"},
+      {"an unknown compression", "brotli", frame, plain.size(), "unsupported compression 'brotli'"},
+  };
+  for (const Case& c : cases) {
+    std::uint64_t at = 0;
+    auto reader = Reader::FromBytes(ChunkFile(c.compression, c.records, c.size, &at), "bad.mcap");
+    ASSERT_TRUE(reader.has_value()) << c.what;
+    auto read = ReadAll(*reader);
+    ASSERT_FALSE(read.has_value()) << c.what;
+    EXPECT_NE(read.error().message.find(c.says), std::string::npos)
+        << c.what << ": " << read.error().message;
+    EXPECT_NE(read.error().message.find("offset " + std::to_string(at)), std::string::npos)
+        << c.what << ": " << read.error().message;
   }
 }
 

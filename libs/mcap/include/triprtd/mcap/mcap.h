@@ -80,7 +80,8 @@ struct WriterOptions {
   std::string profile;                   ///< Header.profile ("" = none, as for DDS/CDR)
   std::string library = "triprtd-mcap";  ///< Header.library
   std::uint64_t chunk_size = 1u << 20;   ///< close a chunk at this many uncompressed bytes
-  bool compress = true;                  ///< zstd chunks ("zstd"); false writes ""
+  bool compress = true;                  ///< compressed chunks; false writes ""
+  std::string compression = "zstd";      ///< with `compress`: "zstd" or "lz4" (one lz4 frame)
   int zstd_level = 3;
   bool write_summary = true;  ///< false only for tests of summary-less reading
 };
