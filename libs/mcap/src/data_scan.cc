@@ -123,7 +123,8 @@ class Scanner {
           rec, in_chunk,
           "schema id " + std::to_string(schema.id) + " is redefined with different content");
     }
-    if (inserted) visitor_->OnSchema(it->second);
+    if (inserted)
+      visitor_->OnSchema(it->second, in_chunk != nullptr ? in_chunk->chunk : rec.offset);
     return {};
   }
 
@@ -147,7 +148,8 @@ class Scanner {
       return ErrAt(rec, in_chunk,
                    "channel id " + std::to_string(c.id) + " is redefined with different content");
     }
-    if (inserted) visitor_->OnChannel(it->second.channel);
+    if (inserted)
+      visitor_->OnChannel(it->second.channel, in_chunk != nullptr ? in_chunk->chunk : rec.offset);
     return {};
   }
 

@@ -29,8 +29,9 @@ class DataVisitor {
  public:
   virtual ~DataVisitor() = default;
   /// The first definition of each schema id (non-zero) and channel id; repeats must match it.
-  virtual void OnSchema(const Schema& /*schema*/) {}
-  virtual void OnChannel(const Channel& /*channel*/) {}
+  /// `offset`: the record's, or the chunk's that holds it.
+  virtual void OnSchema(const Schema& /*schema*/, std::uint64_t /*offset*/) {}
+  virtual void OnChannel(const Channel& /*channel*/, std::uint64_t /*offset*/) {}
   /// Every Message, in file order, with its channel and schema (nullptr for schema id 0). The
   /// payload view is valid only during the call. Returns false to stop the scan.
   virtual bool OnMessage(const Channel& channel, const Schema* schema,

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -81,9 +82,10 @@ struct Reader::State {
   bool has_summary = false;
   std::uint64_t truncated_bytes = 0;
 
-  // From the summary section.
+  // From the summary section, with where each schema and channel record is.
   std::vector<Schema> schemas;
   std::vector<Channel> channels;
+  std::map<std::uint16_t, std::uint64_t> schema_offsets, channel_offsets;
   std::optional<Statistics> statistics;
   std::vector<ChunkIndexEntry> chunks;
   std::vector<internal::MetadataIndexRecord> metadata_indexes;
@@ -96,6 +98,17 @@ struct Reader::State {
   Result<void> ReadSummary(std::uint64_t footer_offset, const internal::FooterRecord& footer);
   Result<void> ReadSummaryRecord(const RecordView& rec, std::uint64_t summary_end);
   Result<Metadata> ReadMetadata(const internal::MetadataIndexRecord& index) const;
+  // What the summary leaves out that the spec lets it leave out, given its own Statistics.
+  bool SummaryIncomplete() const;
+  Result<void> MergeScanned(const Info& scanned,
+                            const std::map<std::uint16_t, std::uint64_t>& scanned_schema_offsets,
+                            const std::map<std::uint16_t, std::uint64_t>& scanned_channel_offsets,
+                            Info* info) const;
+  std::unexpected<Error> Conflict(const char* what, std::uint16_t id, std::uint64_t first,
+                                  std::uint64_t second) const {
+    return Err(second, std::string(what) + " id " + std::to_string(id) +
+                           " differs from its record at offset " + std::to_string(first));
+  }
 };
 
 Result<void> Reader::State::Frame() {
@@ -236,18 +249,29 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
     case Op::kSchema: {
       Schema schema;
       if (const char* field = internal::DecodeSchema(rec.content, &schema)) return bad_field(field);
-      const bool seen = std::any_of(schemas.begin(), schemas.end(),
-                                    [&](const Schema& s) { return s.id == schema.id; });
-      if (schema.id != 0 && !seen) schemas.push_back(std::move(schema));
+      if (schema.id == 0) return {};  // invalid, ignored by readers (spec "Schema")
+      const auto seen = std::find_if(schemas.begin(), schemas.end(),
+                                     [&](const Schema& s) { return s.id == schema.id; });
+      if (seen == schemas.end()) {
+        schema_offsets[schema.id] = rec.offset;
+        schemas.push_back(std::move(schema));
+      } else if (!(*seen == schema)) {
+        return Conflict("schema", schema.id, schema_offsets.at(schema.id), rec.offset);
+      }
       return {};
     }
     case Op::kChannel: {
       Channel channel;
       if (const char* field = internal::DecodeChannel(rec.content, &channel))
         return bad_field(field);
-      const bool seen = std::any_of(channels.begin(), channels.end(),
-                                    [&](const Channel& c) { return c.id == channel.id; });
-      if (!seen) channels.push_back(std::move(channel));
+      const auto seen = std::find_if(channels.begin(), channels.end(),
+                                     [&](const Channel& c) { return c.id == channel.id; });
+      if (seen == channels.end()) {
+        channel_offsets[channel.id] = rec.offset;
+        channels.push_back(std::move(channel));
+      } else if (!(*seen == channel)) {
+        return Conflict("channel", channel.id, channel_offsets.at(channel.id), rec.offset);
+      }
       return {};
     }
     case Op::kStatistics: {
@@ -338,14 +362,17 @@ namespace {
 class InfoVisitor : public internal::DataVisitor {
  public:
   explicit InfoVisitor(Info* info) : info_(info) {}
-  void OnSchema(const Schema& schema) override {
+  void OnSchema(const Schema& schema, std::uint64_t offset) override {
     info_->schemas.push_back(schema);
     ++info_->statistics.schema_count;
+    schema_offsets[schema.id] = offset;
   }
-  void OnChannel(const Channel& channel) override {
+  void OnChannel(const Channel& channel, std::uint64_t offset) override {
     info_->channels.push_back(channel);
     ++info_->statistics.channel_count;
+    channel_offsets[channel.id] = offset;
   }
+  std::map<std::uint16_t, std::uint64_t> schema_offsets, channel_offsets;
   bool OnMessage(const Channel& channel, const Schema*, const internal::MessageView& m) override {
     Statistics& s = info_->statistics;
     if (s.message_count++ == 0) {
@@ -431,26 +458,87 @@ Result<Info> Reader::ReadInfo() const {
   info.library = s.header.library;
   info.has_summary = s.has_summary;
   info.truncated_bytes = s.truncated_bytes;
-  if (!s.has_summary || !s.statistics) {
-    // No summary, or one without Statistics: everything comes from one pass over the data.
-    Info scanned = info;
-    InfoVisitor visitor(&scanned);
-    if (auto ok = internal::ScanDataSection(s.data, &visitor); !ok)
-      return std::unexpected(ok.error());
-    if (!s.has_summary) return scanned;
-    info.statistics = scanned.statistics;
-  } else {
+  if (s.has_summary && s.statistics && !s.SummaryIncomplete()) {
     info.statistics = *s.statistics;
+    info.schemas = s.schemas;
+    info.channels = s.channels;
+    info.chunks = s.chunks;
+    for (const auto& index : s.metadata_indexes) {
+      auto metadata = s.ReadMetadata(index);
+      if (!metadata) return std::unexpected(metadata.error());
+      info.metadata.push_back(std::move(*metadata));
+    }
+    return info;
   }
-  info.schemas = s.schemas;
-  info.channels = s.channels;
-  info.chunks = s.chunks;
-  for (const auto& index : s.metadata_indexes) {
-    auto metadata = s.ReadMetadata(index);
-    if (!metadata) return std::unexpected(metadata.error());
-    info.metadata.push_back(std::move(*metadata));
+  // No summary, one without Statistics, or one that leaves out records its Statistics count
+  // (the spec lets it): one pass over the data section, merged with what the summary has.
+  Info scanned = info;
+  InfoVisitor visitor(&scanned);
+  if (auto ok = internal::ScanDataSection(s.data, &visitor); !ok)
+    return std::unexpected(ok.error());
+  if (!s.has_summary) return scanned;
+  if (auto ok = s.MergeScanned(scanned, visitor.schema_offsets, visitor.channel_offsets, &info);
+      !ok) {
+    return std::unexpected(ok.error());
   }
   return info;
+}
+
+bool Reader::State::SummaryIncomplete() const {
+  const Statistics& st = *statistics;
+  const auto has_channel = [&](std::uint16_t id) {
+    return std::any_of(channels.begin(), channels.end(),
+                       [&](const Channel& c) { return c.id == id; });
+  };
+  const auto has_schema = [&](std::uint16_t id) {
+    return std::any_of(schemas.begin(), schemas.end(), [&](const Schema& x) { return x.id == id; });
+  };
+  if (schemas.size() < st.schema_count || channels.size() < st.channel_count ||
+      metadata_indexes.size() < st.metadata_count || chunks.size() < st.chunk_count) {
+    return true;
+  }
+  for (const auto& [id, count] : st.channel_message_counts) {
+    if (count > 0 && !has_channel(id)) return true;
+  }
+  return std::any_of(channels.begin(), channels.end(), [&](const Channel& c) {
+    return c.schema_id != 0 && !has_schema(c.schema_id);
+  });
+}
+
+// The summary's records, and the scan's where the summary has none; a schema or channel in both
+// must be the same record. Statistics: the summary's when it has them.
+Result<void> Reader::State::MergeScanned(
+    const Info& scanned, const std::map<std::uint16_t, std::uint64_t>& scanned_schema_offsets,
+    const std::map<std::uint16_t, std::uint64_t>& scanned_channel_offsets, Info* info) const {
+  info->statistics = statistics ? *statistics : scanned.statistics;
+  info->schemas = schemas;
+  for (const Schema& x : scanned.schemas) {
+    const auto it =
+        std::find_if(schemas.begin(), schemas.end(), [&](const Schema& y) { return y.id == x.id; });
+    if (it == schemas.end()) {
+      info->schemas.push_back(x);
+    } else if (!(*it == x)) {
+      return Conflict("schema", x.id, schema_offsets.at(x.id), scanned_schema_offsets.at(x.id));
+    }
+  }
+  info->channels = channels;
+  for (const Channel& x : scanned.channels) {
+    const auto it = std::find_if(channels.begin(), channels.end(),
+                                 [&](const Channel& y) { return y.id == x.id; });
+    if (it == channels.end()) {
+      info->channels.push_back(x);
+    } else if (!(*it == x)) {
+      return Conflict("channel", x.id, channel_offsets.at(x.id), scanned_channel_offsets.at(x.id));
+    }
+  }
+  std::sort(info->schemas.begin(), info->schemas.end(),
+            [](auto& a, auto& b) { return a.id < b.id; });
+  std::sort(info->channels.begin(), info->channels.end(),
+            [](auto& a, auto& b) { return a.id < b.id; });
+  info->chunks = chunks.size() >= scanned.chunks.size() ? chunks : scanned.chunks;
+  // A Metadata Index is never required: the data section's Metadata records are the whole list.
+  info->metadata = scanned.metadata;
+  return {};
 }
 
 Result<void> Reader::ForEachMessage(

@@ -818,13 +818,16 @@ std::vector<std::uint8_t> HandFile(const std::function<void(Builder*)>& body) {
   return f.b;
 }
 
-void SchemaAndChannel(Builder* f) {
+void SchemaRecord(Builder* f) {
   f->Record(0x03, Content([](Builder* c) {
               c->Le(1, 2);
               c->Str("S");
               c->Str("omgidl");
               c->Str("struct S {};");
             }));
+}
+
+void ChannelRecord(Builder* f) {
   f->Record(0x04, Content([](Builder* c) {
               c->Le(3, 2);  // channel 3
               c->Le(1, 2);
@@ -832,6 +835,11 @@ void SchemaAndChannel(Builder* f) {
               c->Str("cdr");
               c->Le(0, 4);
             }));
+}
+
+void SchemaAndChannel(Builder* f) {
+  SchemaRecord(f);
+  ChannelRecord(f);
 }
 
 std::vector<std::uint8_t> MessageContent(std::uint16_t channel, std::uint64_t t) {
@@ -987,7 +995,11 @@ TEST(McapReaderTest, BrokenLz4ChunksAreRefusedNamingTheChunksOffset) {
     std::string says;
   };
   const std::vector<Case> cases = {
-      {"truncated frame", "lz4", {frame.begin(), frame.end() - 7}, plain.size(), "lz4"},
+      {"truncated frame",
+       "lz4",
+       {frame.begin(), frame.end() - 7},
+       plain.size(),
+       "truncated lz4 frame"},
       {"declared larger", "lz4", frame, plain.size() + 10,
        "decompress to " + std::to_string(plain.size()) + " bytes"},
       {"declared smaller", "lz4", frame, plain.size() - 10, "decompress to more than"},
@@ -1007,6 +1019,138 @@ TEST(McapReaderTest, BrokenLz4ChunksAreRefusedNamingTheChunksOffset) {
     EXPECT_NE(read.error().message.find("offset " + std::to_string(at)), std::string::npos)
         << c.what << ": " << read.error().message;
   }
+}
+
+// --- Summaries that leave out what the spec lets them leave out. ----------------------------
+
+/// magic, Header, `body`, DataEnd, `summary` (its offset in `*summary_at`), Footer, magic.
+std::vector<std::uint8_t> HandFileWithSummary(const std::function<void(Builder*)>& body,
+                                              const std::function<void(Builder*)>& summary,
+                                              std::uint64_t* summary_at = nullptr) {
+  Builder f;
+  f.Magic();
+  f.Record(0x01, Content([](Builder* c) {
+             c->Str("");
+             c->Str("hand");
+           }));
+  body(&f);
+  f.Record(0x0F, Content([](Builder* c) { c->Le(0, 4); }));
+  const std::uint64_t start = f.b.size();
+  if (summary_at != nullptr) *summary_at = start;
+  summary(&f);
+  f.Record(0x02, Content([&](Builder* c) {
+             c->Le(start, 8);
+             c->Le(0, 8);  // no summary offset section
+             c->Le(0, 4);
+           }));
+  f.Magic();
+  return f.b;
+}
+
+/// Statistics for `messages` messages on channel 3, one schema and one channel.
+void Statistics3(Builder* f, std::uint64_t messages, std::uint32_t metadata = 0) {
+  f->Record(0x0B, Content([&](Builder* c) {
+              c->Le(messages, 8);
+              c->Le(1, 2);  // schema_count
+              c->Le(1, 4);  // channel_count
+              c->Le(0, 4);  // attachment_count
+              c->Le(metadata, 4);
+              c->Le(0, 4);  // chunk_count
+              c->Le(100, 8);
+              c->Le(200, 8);
+              c->Le(10, 4);  // channel_message_counts: one entry of 2 + 8 bytes
+              c->Le(3, 2);
+              c->Le(messages, 8);
+            }));
+}
+
+void TwoMessages(Builder* f) {
+  SchemaAndChannel(f);
+  f->Record(0x05, MessageContent(3, 100));
+  f->Record(0x05, MessageContent(3, 200));
+}
+
+TEST(McapReaderTest, ChannelsAndSchemasTheSummaryLeavesOutAreTakenFromTheData) {
+  // Statistics only: allowed when no Chunk Index is written (spec "Summary Section").
+  auto only_statistics = Reader::FromBytes(
+      HandFileWithSummary(TwoMessages, [](Builder* f) { Statistics3(f, 2); }), "stats.mcap");
+  ASSERT_TRUE(only_statistics.has_value()) << only_statistics.error().message;
+  Result<Info> info = only_statistics->ReadInfo();
+  ASSERT_TRUE(info.has_value()) << info.error().message;
+  ASSERT_EQ(info->channels.size(), 1u);
+  EXPECT_EQ(info->channels[0].topic, "rt/s");
+  ASSERT_EQ(info->schemas.size(), 1u);
+  EXPECT_EQ(info->schemas[0].name, "S");
+  EXPECT_EQ(info->statistics.message_count, 2u);
+  // The Channel repeated, its Schema not: the channel still has its schema.
+  auto channel_only = Reader::FromBytes(HandFileWithSummary(TwoMessages,
+                                                            [](Builder* f) {
+                                                              ChannelRecord(f);
+                                                              Statistics3(f, 2);
+                                                            }),
+                                        "channel_only.mcap");
+  ASSERT_TRUE(channel_only.has_value()) << channel_only.error().message;
+  info = channel_only->ReadInfo();
+  ASSERT_TRUE(info.has_value()) << info.error().message;
+  ASSERT_EQ(info->schemas.size(), 1u) << "the channel's schema was left schemaless";
+  EXPECT_EQ(info->schemas[0].id, 1);
+  ASSERT_EQ(info->channels.size(), 1u);
+  EXPECT_EQ(info->channels[0].schema_id, 1);
+}
+
+TEST(McapReaderTest, MetadataWithoutAMetadataIndexIsListed) {
+  const auto body = [](Builder* f) {
+    TwoMessages(f);
+    f->Record(0x0C, Content([](Builder* c) {
+                c->Str("run");
+                Builder map;
+                map.Str("seed");
+                map.Str("2");
+                c->Le(map.b.size(), 4);
+                c->b.insert(c->b.end(), map.b.begin(), map.b.end());
+              }));
+  };
+  auto reader = Reader::FromBytes(HandFileWithSummary(body,
+                                                      [](Builder* f) {
+                                                        SchemaAndChannel(f);
+                                                        Statistics3(f, 2, /*metadata=*/1);
+                                                      }),
+                                  "metadata.mcap");
+  ASSERT_TRUE(reader.has_value()) << reader.error().message;
+  Result<Info> info = reader->ReadInfo();
+  ASSERT_TRUE(info.has_value()) << info.error().message;
+  ASSERT_EQ(info->metadata.size(), 1u) << "Statistics say 1, no Metadata Index was written";
+  EXPECT_EQ(info->metadata[0].name, "run");
+  EXPECT_EQ(info->metadata[0].entries.at("seed"), "2");
+}
+
+TEST(McapReaderTest, ASchemaThatDiffersBetweenSummaryAndDataIsRefusedNamingBothOffsets) {
+  std::uint64_t summary_at = 0;
+  const auto file = HandFileWithSummary(
+      TwoMessages,
+      [](Builder* f) {
+        f->Record(0x03, Content([](Builder* c) {
+                    c->Le(1, 2);
+                    c->Str("S");
+                    c->Str("omgidl");
+                    c->Str("struct S { long x; };");  // not the data section's definition
+                  }));
+        Statistics3(f, 2);
+        // Channel 3 left out: the reader must scan, and meets schema 1 again.
+      },
+      &summary_at);
+  auto reader = Reader::FromBytes(file, "conflict.mcap");
+  ASSERT_TRUE(reader.has_value()) << reader.error().message;
+  Result<Info> info = reader->ReadInfo();
+  ASSERT_FALSE(info.has_value());
+  const std::uint64_t data_schema_at = 8 + 1 + 8 + 4 + 0 + 4 + 4;  // magic, Header("", "hand")
+  EXPECT_NE(info.error().message.find("schema id 1 differs from its record at offset " +
+                                      std::to_string(summary_at)),
+            std::string::npos)
+      << info.error().message;
+  EXPECT_NE(info.error().message.find("offset " + std::to_string(data_schema_at) + ":"),
+            std::string::npos)
+      << info.error().message;
 }
 
 TEST(McapReaderTest, ErrorsNameTheFile) {
