@@ -18,8 +18,8 @@ packages=(
   libssl-dev
   # MCAP recordings (libs/mcap): zstd and lz4 chunk compression, zlib's CRC-32
   libzstd-dev liblz4-dev zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (lz4, zstd: the MCAP layout-variant test compresses chunks with them)
+  libgtest-dev libgmock-dev libbenchmark-dev lz4 zstd
   # plots (stick figures, animations)
   gnuplot-nox
   # DDS (online system): Fast DDS 2.9.1, Fast CDR, the IDL code generator (Java) and the

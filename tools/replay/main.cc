@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +16,7 @@
 
 #include "recorded_messages.h"
 #include "report_command.h"
+#include "triprtd/common/file_io.h"
 #include "triprtd/mcap/mcap.h"
 #include "triprtd/transport/participant.h"
 #include "triprtd/transport/raw_endpoint.h"
@@ -49,6 +51,19 @@ nlohmann::json InfoJson(const fs::path& file, const mcap::Info& info) {
   }
   nlohmann::json metadata = nlohmann::json::object();
   for (const auto& m : info.metadata) metadata[m.name] = m.entries;
+  nlohmann::json schemas = nlohmann::json::array();
+  for (const auto& x : info.schemas) {
+    schemas.push_back({{"id", x.id}, {"name", x.name}, {"encoding", x.encoding}});
+  }
+  nlohmann::json attachments = nlohmann::json::array();
+  for (const auto& a : info.attachments) {
+    attachments.push_back({{"name", a.name},
+                           {"media_type", a.media_type},
+                           {"size", a.data_size},
+                           {"log_time_ns", a.log_time_ns},
+                           {"create_time_ns", a.create_time_ns},
+                           {"offset", a.offset}});
+  }
   const auto& st = info.statistics;
   const double duration =
       st.message_count > 0
@@ -64,8 +79,10 @@ nlohmann::json InfoJson(const fs::path& file, const mcap::Info& info) {
           {"duration_s", duration},
           {"chunks", st.chunk_count},
           {"compression", info.chunks.empty() ? std::string("") : info.chunks.front().compression},
+          {"schemas", schemas},
           {"channels", channels},
-          {"metadata", metadata}};
+          {"metadata", metadata},
+          {"attachments", attachments}};
 }
 
 void PrintInfo(const nlohmann::json& j) {
@@ -93,6 +110,47 @@ void PrintInfo(const nlohmann::json& j) {
     for (const auto& [k, v] : entries.items())
       std::printf("    %-20s %s\n", k.c_str(), v.get<std::string>().c_str());
   }
+  for (const auto& a : j["attachments"]) {
+    std::printf("  attachment '%s' (%s): %llu bytes, log time %llu ns\n",
+                a["name"].get<std::string>().c_str(), a["media_type"].get<std::string>().c_str(),
+                a["size"].get<unsigned long long>(), a["log_time_ns"].get<unsigned long long>());
+  }
+}
+
+// ---- attachments ----
+
+// Lists a file's attachments; with `extract_dir`, writes each one's bytes there under the last
+// component of its name (an attachment named "../x" or "" is refused, never written outside).
+int RunAttachments(const std::string& file, const std::string& extract_dir) {
+  auto reader = mcap::Reader::Open(file);
+  if (!reader) return Refuse(reader.error().message);
+  auto info = reader->ReadInfo();
+  if (!info) return Refuse(info.error().message);
+  std::set<std::string> written;
+  for (const mcap::AttachmentInfo& where : info->attachments) {
+    std::printf("%s\t%s\t%llu bytes\tlog time %llu ns\n", where.name.c_str(),
+                where.media_type.c_str(), static_cast<unsigned long long>(where.data_size),
+                static_cast<unsigned long long>(where.log_time_ns));
+    if (extract_dir.empty()) continue;
+    const std::string leaf = fs::path(where.name).filename().string();
+    if (leaf.empty() || leaf == "." || leaf == "..") {
+      return Refuse(file + ": attachment at offset " + std::to_string(where.offset) + " named '" +
+                    where.name + "' has no file name to extract to");
+    }
+    if (!written.insert(leaf).second) {
+      return Refuse(file + ": two attachments would be extracted to " + leaf);
+    }
+    auto attachment = reader->ReadAttachment(where);
+    if (!attachment) return Refuse(attachment.error().message);
+    const std::string bytes(attachment->data.begin(), attachment->data.end());
+    if (Result<void> ok = WriteFileAtomically(fs::path(extract_dir) / leaf, bytes); !ok) {
+      return Refuse(ok.error().message);
+    }
+  }
+  if (!extract_dir.empty()) {
+    std::printf("extracted %zu attachment(s) to %s\n", written.size(), extract_dir.c_str());
+  }
+  return 0;
 }
 
 int RunInfo(const std::vector<std::string>& files, bool json, bool allow_truncated, bool check) {
@@ -315,6 +373,15 @@ int main(int argc, char** argv) {
   compare->add_option("--topics", compare_topics,
                       "only topics fully matching any of these regexes");
 
+  CLI::App* attachments =
+      app.add_subcommand("attachments", "List a recording's attachments, or extract them");
+  std::string attachments_file, extract_dir;
+  attachments->add_option("file", attachments_file, "MCAP file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  attachments->add_option("--extract", extract_dir, "write each attachment's bytes into DIR")
+      ->check(CLI::ExistingDirectory);
+
   PlayOptions o;
   AddPlayCommand(app, &o);
 
@@ -331,6 +398,7 @@ int main(int argc, char** argv) {
   }
   if (info->parsed()) return RunInfo(info_files, json, allow_truncated, check);
   if (compare->parsed()) return RunCompare(compare_a, compare_b, compare_topics);
+  if (attachments->parsed()) return RunAttachments(attachments_file, extract_dir);
   if (std::optional<int> status = reports.RunParsed()) return *status;
   return RunPlay(o);
 }

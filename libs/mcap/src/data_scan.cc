@@ -64,7 +64,9 @@ class Scanner {
           visitor_->OnMetadata(metadata);
           break;
         }
-        case Op::kAttachment: visitor_->OnAttachment(); break;
+        case Op::kAttachment:
+          if (auto ok = OnAttachment(rec); !ok) return ok;
+          break;
         case Op::kDataEnd: return OnDataEnd(rec, pos);
         case Op::kHeader:
         case Op::kFooter:
@@ -165,6 +167,13 @@ class Scanner {
                        " is not defined before the message");
     }
     if (!visitor_->OnMessage(it->second.channel, it->second.schema, message)) stopped_ = true;
+    return {};
+  }
+
+  Result<void> OnAttachment(const RecordView& rec) {
+    Result<AttachmentInfo> info = DecodeAttachmentAt(rec);
+    if (!info) return Err(rec.offset, info.error().message);
+    visitor_->OnAttachment(*info);
     return {};
   }
 
@@ -288,6 +297,23 @@ class Scanner {
 };
 
 }  // namespace
+
+Result<AttachmentInfo> DecodeAttachmentAt(const RecordView& rec, AttachmentView* view) {
+  AttachmentView local;
+  AttachmentView& a = view != nullptr ? *view : local;
+  if (const char* field = DecodeAttachment(rec.content, &a)) {
+    return Fail(std::string("Attachment: field ") + field + " runs past the record");
+  }
+  if (a.crc != 0) {
+    const std::uint32_t crc = Crc32(rec.content.first(a.crc_covered));
+    if (crc != a.crc) {
+      return Fail("Attachment '" + a.name + "': CRC mismatch: crc is " + Hex32(a.crc) +
+                  " but the record hashes to " + Hex32(crc));
+    }
+  }
+  return AttachmentInfo{rec.offset,    rec.size(), a.log_time_ns, a.create_time_ns,
+                        a.data.size(), a.name,     a.media_type};
+}
 
 Result<void> ScanDataSection(const DataSection& section, DataVisitor* visitor) {
   Scanner scanner(section, visitor);

@@ -39,8 +39,13 @@ class DataVisitor {
   /// Each Chunk, once the MessageIndex records right after it have been counted.
   virtual void OnChunk(const ChunkIndexEntry& /*chunk*/) {}
   virtual void OnMetadata(const Metadata& /*metadata*/) {}
-  virtual void OnAttachment() {}
+  /// Each Attachment (its CRC checked when non-zero), without its bytes.
+  virtual void OnAttachment(const AttachmentInfo& /*attachment*/) {}
 };
+
+/// The Attachment record `rec`'s summary, its CRC checked when non-zero (the Error says what
+/// was wrong, without location); with `view`, also its fields and bytes.
+Result<AttachmentInfo> DecodeAttachmentAt(const RecordView& rec, AttachmentView* view = nullptr);
 
 /// Scans `section`; fails at the first bad record with an Error naming the file, the byte offset
 /// and the record.

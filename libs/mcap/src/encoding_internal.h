@@ -75,6 +75,8 @@ class ByteWriter {
   std::uint64_t EndRecord(std::size_t begin);
 
   std::size_t size() const { return out_->size(); }
+  /// The bytes written from `begin` on (valid until the next write).
+  Bytes Since(std::size_t begin) const { return Bytes(*out_).subspan(begin); }
 
  private:
   void Le(std::uint64_t v, int n) {

@@ -89,6 +89,7 @@ struct Reader::State {
   std::optional<Statistics> statistics;
   std::vector<ChunkIndexEntry> chunks;
   std::vector<internal::MetadataIndexRecord> metadata_indexes;
+  std::vector<AttachmentInfo> attachment_indexes;
 
   std::unexpected<Error> Err(std::uint64_t offset, const std::string& what) const {
     return Fail(name + ": offset " + std::to_string(offset) + ": " + what);
@@ -318,7 +319,20 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
       }
       return {};
     }
-    case Op::kAttachmentIndex: return {};  // attachments are not read by this library
+    case Op::kAttachmentIndex: {
+      AttachmentInfo index;
+      if (const char* field = internal::DecodeAttachmentIndex(rec.content, &index))
+        return bad_field(field);
+      if (index.offset < data.begin || index.offset >= data.end ||
+          index.length > data.end - index.offset ||
+          bytes[index.offset] != static_cast<std::uint8_t>(Op::kAttachment)) {
+        return Err(rec.offset, "AttachmentIndex: offset " + std::to_string(index.offset) +
+                                   " (length " + std::to_string(index.length) +
+                                   ") does not point at an Attachment record in the data section");
+      }
+      attachment_indexes.push_back(std::move(index));
+      return {};
+    }
     case Op::kHeader:
     case Op::kFooter:
     case Op::kMessage:
@@ -392,7 +406,10 @@ class InfoVisitor : public internal::DataVisitor {
     info_->metadata.push_back(metadata);
     ++info_->statistics.metadata_count;
   }
-  void OnAttachment() override { ++info_->statistics.attachment_count; }
+  void OnAttachment(const AttachmentInfo& attachment) override {
+    info_->attachments.push_back(attachment);
+    ++info_->statistics.attachment_count;
+  }
 
  private:
   Info* info_;
@@ -463,6 +480,7 @@ Result<Info> Reader::ReadInfo() const {
     info.schemas = s.schemas;
     info.channels = s.channels;
     info.chunks = s.chunks;
+    info.attachments = s.attachment_indexes;
     for (const auto& index : s.metadata_indexes) {
       auto metadata = s.ReadMetadata(index);
       if (!metadata) return std::unexpected(metadata.error());
@@ -476,7 +494,14 @@ Result<Info> Reader::ReadInfo() const {
   InfoVisitor visitor(&scanned);
   if (auto ok = internal::ScanDataSection(s.data, &visitor); !ok)
     return std::unexpected(ok.error());
-  if (!s.has_summary) return scanned;
+  if (!s.has_summary) {
+    // By id, as from a summary (the scan sees them in first use).
+    std::sort(scanned.schemas.begin(), scanned.schemas.end(),
+              [](auto& a, auto& b) { return a.id < b.id; });
+    std::sort(scanned.channels.begin(), scanned.channels.end(),
+              [](auto& a, auto& b) { return a.id < b.id; });
+    return scanned;
+  }
   if (auto ok = s.MergeScanned(scanned, visitor.schema_offsets, visitor.channel_offsets, &info);
       !ok) {
     return std::unexpected(ok.error());
@@ -494,7 +519,8 @@ bool Reader::State::SummaryIncomplete() const {
     return std::any_of(schemas.begin(), schemas.end(), [&](const Schema& x) { return x.id == id; });
   };
   if (schemas.size() < st.schema_count || channels.size() < st.channel_count ||
-      metadata_indexes.size() < st.metadata_count || chunks.size() < st.chunk_count) {
+      metadata_indexes.size() < st.metadata_count || chunks.size() < st.chunk_count ||
+      attachment_indexes.size() < st.attachment_count) {
     return true;
   }
   for (const auto& [id, count] : st.channel_message_counts) {
@@ -538,7 +564,33 @@ Result<void> Reader::State::MergeScanned(
   info->chunks = chunks.size() >= scanned.chunks.size() ? chunks : scanned.chunks;
   // A Metadata Index is never required: the data section's Metadata records are the whole list.
   info->metadata = scanned.metadata;
+  info->attachments = scanned.attachments;  // an Attachment Index is never required either
   return {};
+}
+
+Result<Attachment> Reader::ReadAttachment(const AttachmentInfo& where) const {
+  TRIPRTD_THROW_UNLESS(state_ != nullptr, "mcap::Reader used after being moved from");
+  const State& s = *state_;
+  const auto bad = [&](const std::string& what) {
+    return s.Err(where.offset, "Attachment '" + where.name + "': " + what);
+  };
+  if (where.offset < s.data.begin || where.offset >= s.data.end ||
+      where.length > s.data.end - where.offset) {
+    return bad("offset/length " + std::to_string(where.length) + " is outside the data section");
+  }
+  std::uint64_t pos = 0;
+  RecordView rec;
+  if (internal::ReadRecord(s.bytes.subspan(where.offset, where.length), where.offset, &pos, &rec) !=
+          internal::NextRecord::kOk ||
+      pos != where.length || rec.opcode != static_cast<std::uint8_t>(Op::kAttachment)) {
+    return bad("no Attachment record of that length there");
+  }
+  internal::AttachmentView view;
+  if (Result<AttachmentInfo> ok = internal::DecodeAttachmentAt(rec, &view); !ok) {
+    return s.Err(where.offset, ok.error().message);
+  }
+  return Attachment{view.log_time_ns, view.create_time_ns, view.name, view.media_type,
+                    std::vector<std::uint8_t>(view.data.begin(), view.data.end())};
 }
 
 Result<void> Reader::ForEachMessage(

@@ -1,5 +1,7 @@
 #include "records_internal.h"
 
+#include "compression_internal.h"
+
 namespace triprtd::mcap::internal {
 
 std::uint64_t EncodeHeader(const HeaderRecord& header, ByteWriter* out) {
@@ -111,6 +113,30 @@ std::uint64_t EncodeMetadataIndex(const MetadataIndexRecord& index, ByteWriter* 
   return out->EndRecord(begin);
 }
 
+std::uint64_t EncodeAttachment(const Attachment& a, ByteWriter* out) {
+  const std::size_t begin = out->BeginRecord(Op::kAttachment);
+  out->U64(a.log_time_ns);
+  out->U64(a.create_time_ns);
+  out->String(a.name);
+  out->String(a.media_type);
+  out->U64(a.data.size());
+  out->Raw(Bytes(a.data));
+  out->U32(Crc32(out->Since(begin + kRecordPrefixSize)));
+  return out->EndRecord(begin);
+}
+
+std::uint64_t EncodeAttachmentIndex(const AttachmentInfo& index, ByteWriter* out) {
+  const std::size_t begin = out->BeginRecord(Op::kAttachmentIndex);
+  out->U64(index.offset);
+  out->U64(index.length);
+  out->U64(index.log_time_ns);
+  out->U64(index.create_time_ns);
+  out->U64(index.data_size);
+  out->String(index.name);
+  out->String(index.media_type);
+  return out->EndRecord(begin);
+}
+
 std::uint64_t EncodeSummaryOffset(const SummaryOffsetRecord& offset, ByteWriter* out) {
   const std::size_t begin = out->BeginRecord(Op::kSummaryOffset);
   out->U8(offset.group_opcode);
@@ -208,6 +234,31 @@ const char* DecodeStatistics(Bytes content, Statistics* out) {
   if (!r.U64(&out->message_start_time_ns)) return "message_start_time";
   if (!r.U64(&out->message_end_time_ns)) return "message_end_time";
   if (!r.U16U64Map(&out->channel_message_counts)) return "channel_message_counts";
+  return nullptr;
+}
+
+const char* DecodeAttachment(Bytes content, AttachmentView* out) {
+  ByteReader r(content);
+  if (!r.U64(&out->log_time_ns)) return "log_time";
+  if (!r.U64(&out->create_time_ns)) return "create_time";
+  if (!r.String(&out->name)) return "name";
+  if (!r.String(&out->media_type)) return "media_type";
+  std::uint64_t size = 0;
+  if (!r.U64(&size) || !r.Take(size, &out->data)) return "data";
+  out->crc_covered = r.offset();
+  if (!r.U32(&out->crc)) return "crc";
+  return nullptr;
+}
+
+const char* DecodeAttachmentIndex(Bytes content, AttachmentInfo* out) {
+  ByteReader r(content);
+  if (!r.U64(&out->offset)) return "offset";
+  if (!r.U64(&out->length)) return "length";
+  if (!r.U64(&out->log_time_ns)) return "log_time";
+  if (!r.U64(&out->create_time_ns)) return "create_time";
+  if (!r.U64(&out->data_size)) return "data_size";
+  if (!r.String(&out->name)) return "name";
+  if (!r.String(&out->media_type)) return "media_type";
   return nullptr;
 }
 

@@ -81,6 +81,9 @@ std::uint64_t EncodeStatistics(const Statistics& statistics, ByteWriter* out);
 std::uint64_t EncodeMetadata(const Metadata& metadata, ByteWriter* out);
 std::uint64_t EncodeMetadataIndex(const MetadataIndexRecord& index, ByteWriter* out);
 std::uint64_t EncodeSummaryOffset(const SummaryOffsetRecord& offset, ByteWriter* out);
+/// With its CRC-32 of every field before the crc field.
+std::uint64_t EncodeAttachment(const Attachment& attachment, ByteWriter* out);
+std::uint64_t EncodeAttachmentIndex(const AttachmentInfo& index, ByteWriter* out);
 std::uint64_t EncodeDataEnd(std::uint32_t data_section_crc, ByteWriter* out);
 std::uint64_t EncodeFooter(const FooterRecord& footer, ByteWriter* out);
 
@@ -95,6 +98,18 @@ const char* DecodeStatistics(Bytes content, Statistics* out);
 const char* DecodeMetadata(Bytes content, Metadata* out);
 const char* DecodeMetadataIndex(Bytes content, MetadataIndexRecord* out);
 const char* DecodeSummaryOffset(Bytes content, SummaryOffsetRecord* out);
+/// An Attachment's fields; `data` is a view into `content`, `*crc_covered` the number of content
+/// bytes its crc covers.
+struct AttachmentView {
+  std::uint64_t log_time_ns = 0, create_time_ns = 0;
+  std::string name, media_type;
+  Bytes data;
+  std::uint32_t crc = 0;
+  std::uint64_t crc_covered = 0;
+};
+const char* DecodeAttachment(Bytes content, AttachmentView* out);
+/// offset, length, log_time, create_time, data_size, name, media_type.
+const char* DecodeAttachmentIndex(Bytes content, AttachmentInfo* out);
 const char* DecodeDataEnd(Bytes content, std::uint32_t* data_section_crc);
 const char* DecodeFooter(Bytes content, FooterRecord* out);
 

@@ -59,6 +59,7 @@ struct Writer::State {
 
   std::vector<internal::ChunkIndexRecord> chunk_indexes;
   std::vector<internal::MetadataIndexRecord> metadata_indexes;
+  std::vector<AttachmentInfo> attachment_indexes;
 
   std::optional<internal::ZstdCompressor> zstd;
   std::vector<std::uint8_t> compressed;
@@ -223,6 +224,9 @@ Result<void> Writer::State::Finish() {
     });
     group(internal::Op::kMetadataIndex, [&] {
       for (const auto& m : metadata_indexes) internal::EncodeMetadataIndex(m, &out);
+    });
+    group(internal::Op::kAttachmentIndex, [&] {
+      for (const auto& a : attachment_indexes) internal::EncodeAttachmentIndex(a, &out);
     });
     footer.summary_offset_start = footer.summary_start + scratch.size();
     for (const auto& g : groups) internal::EncodeSummaryOffset(g, &out);
@@ -403,6 +407,25 @@ Result<void> Writer::AddMetadata(const Metadata& metadata) {
   if (auto ok = s.Emit(s.scratch); !ok) return ok;
   s.metadata_indexes.push_back(std::move(index));
   ++s.statistics.metadata_count;
+  return {};
+}
+
+Result<void> Writer::AddAttachment(const Attachment& attachment) {
+  TRIPRTD_THROW_UNLESS(state_ != nullptr, "mcap::Writer used after being moved from");
+  State& s = *state_;
+  if (auto ok = s.Usable(); !ok) return ok;
+  s.scratch.clear();
+  ByteWriter out(&s.scratch);
+  AttachmentInfo index{s.offset,
+                       internal::EncodeAttachment(attachment, &out),
+                       attachment.log_time_ns,
+                       attachment.create_time_ns,
+                       attachment.data.size(),
+                       attachment.name,
+                       attachment.media_type};
+  if (auto ok = s.Emit(s.scratch); !ok) return ok;
+  s.attachment_indexes.push_back(std::move(index));
+  ++s.statistics.attachment_count;
   return {};
 }
 

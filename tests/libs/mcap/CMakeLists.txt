@@ -18,3 +18,10 @@ add_test(NAME McapNodeConformance
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_node_check.sh $<TARGET_FILE:mcap_sample_writer>
           ${PROJECT_SOURCE_DIR}/tools/mcap_check ${CMAKE_CURRENT_BINARY_DIR}/conformance)
 set_tests_properties(McapNodeConformance PROPERTIES LABELS mcap SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Files the reader did not write: every record-layout variant, by the reference writer
+# (tools/mcap_check/make_variants.mjs; lz4/zstd chunks from the Debian tools), read as written.
+add_test(NAME McapLayoutVariants
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_variants_test.sh $<TARGET_FILE:triprtd_replay>
+          ${PROJECT_SOURCE_DIR}/tools/mcap_check ${CMAKE_CURRENT_BINARY_DIR}/layout_variants)
+set_tests_properties(McapLayoutVariants PROPERTIES LABELS mcap SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -148,6 +148,75 @@ TEST(McapRoundTripTest, Lz4ChunksGiveBackEveryMessageInOrder) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(McapRoundTripTest, AttachmentsAreListedAndReadBackWithAndWithoutASummary) {
+  const auto dir = FreshDir("attachments");
+  const Attachment config{10, 5, "offline.yaml", "application/yaml", {'a', ':', ' ', '1', '\n'}};
+  const Attachment empty{20, 6, "empty.bin", "application/octet-stream", {}};
+  for (bool summary : {true, false}) {
+    WriterOptions options = SmallChunks(true);
+    options.write_summary = summary;
+    const auto path = dir / (summary ? "with.mcap" : "without.mcap");
+    {
+      auto writer = Writer::Open(path, options);
+      ASSERT_TRUE(writer.has_value()) << writer.error().message;
+      const auto schema = writer->AddSchema("S", "omgidl", "struct S {};");
+      ASSERT_TRUE(schema.has_value());
+      const auto channel = writer->AddChannel(*schema, "rt/s", "cdr");
+      ASSERT_TRUE(channel.has_value());
+      ASSERT_TRUE(writer->Write({*channel, 1, 100, 100, {1, 2, 3}}));
+      ASSERT_TRUE(writer->AddAttachment(config));
+      ASSERT_TRUE(writer->Write({*channel, 2, 200, 200, {4}}));
+      ASSERT_TRUE(writer->AddAttachment(empty));
+      ASSERT_TRUE(writer->Close());
+      EXPECT_EQ(writer->statistics().attachment_count, 2u);
+    }
+    auto reader = Reader::Open(path);
+    ASSERT_TRUE(reader.has_value()) << reader.error().message;
+    auto info = reader->ReadInfo();
+    ASSERT_TRUE(info.has_value()) << info.error().message;
+    EXPECT_EQ(info->statistics.attachment_count, 2u);
+    ASSERT_EQ(info->attachments.size(), 2u) << (summary ? "from the index" : "from the scan");
+    EXPECT_EQ(info->attachments[0].name, "offline.yaml");
+    EXPECT_EQ(info->attachments[0].media_type, "application/yaml");
+    EXPECT_EQ(info->attachments[0].data_size, 5u);
+    EXPECT_EQ(info->attachments[0].log_time_ns, 10u);
+    EXPECT_EQ(info->attachments[0].create_time_ns, 5u);
+    EXPECT_EQ(info->attachments[1].data_size, 0u);
+    auto first = reader->ReadAttachment(info->attachments[0]);
+    ASSERT_TRUE(first.has_value()) << first.error().message;
+    EXPECT_EQ(*first, config);
+    auto second = reader->ReadAttachment(info->attachments[1]);
+    ASSERT_TRUE(second.has_value()) << second.error().message;
+    EXPECT_EQ(*second, empty);
+    auto read = ReadAll(*reader);
+    ASSERT_TRUE(read.has_value()) << read.error().message;
+    EXPECT_EQ(read->messages.size(), 2u);
+  }
+  // The summary's index and the scan agree.
+  auto with = Reader::Open(dir / "with.mcap");
+  auto without = Reader::Open(dir / "without.mcap");
+  ASSERT_TRUE(with.has_value() && without.has_value());
+  auto a = with->ReadInfo(), b = without->ReadInfo();
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a->attachments[i].name, b->attachments[i].name);
+    EXPECT_EQ(a->attachments[i].length, b->attachments[i].length);
+  }
+  // A flipped data byte is a CRC mismatch naming the record's offset.
+  std::vector<std::uint8_t> bytes = ReadBytes(dir / "without.mcap");
+  const std::uint64_t at = b->attachments[0].offset;
+  bytes[at + b->attachments[0].length - 4 - 2] ^= 0x01;  // inside the data, before the crc
+  auto flipped = Reader::FromBytes(bytes, "flipped.mcap");
+  ASSERT_TRUE(flipped.has_value());
+  auto bad = flipped->ReadInfo();
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_NE(bad.error().message.find("offset " + std::to_string(at) +
+                                     ": Attachment 'offline.yaml': CRC mismatch"),
+            std::string::npos)
+      << bad.error().message;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(McapWriterTest, AnUnknownCompressionIsRefusedByName) {
   const auto dir = FreshDir("compression");
   WriterOptions options;

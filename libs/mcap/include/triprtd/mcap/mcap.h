@@ -3,10 +3,11 @@
 /// from the published specification; no MCAP library is packaged for Debian (DESIGN.md §6).
 ///
 /// Writer: Header, then Schema/Channel records as they are added, Message records in zstd
-/// chunks (each chunk followed by its MessageIndex records), Metadata records; on Close the
-/// DataEnd record (with the data-section CRC), the summary section (Schemas, Channels,
-/// Statistics, ChunkIndexes, MetadataIndexes), SummaryOffset records, the Footer (with the
-/// summary CRC) and the closing magic. The file is written under `<path>.part` and renamed to
+/// chunks (each chunk followed by its MessageIndex records), Metadata and Attachment records; on
+/// Close the DataEnd record (with the data-section CRC), the summary section (Schemas, Channels,
+/// Statistics, ChunkIndexes, MetadataIndexes, AttachmentIndexes), SummaryOffset records, the Footer
+/// (with the summary CRC) and the closing magic. The file is written under `<path>.part` and
+/// renamed to
 /// `<path>` only by a successful Close, so a crashed recorder never leaves a file that looks
 /// complete.
 ///
@@ -55,6 +56,29 @@ struct Message {
   std::uint64_t publish_time_ns = 0;  ///< the DDS source timestamp
   std::vector<std::uint8_t> data;     ///< payload bytes verbatim (CDR with its 4-byte header)
   bool operator==(const Message&) const = default;
+};
+
+/// A file attached to the recording (a config, a bundle manifest): outside every chunk.
+struct Attachment {
+  std::uint64_t log_time_ns = 0;
+  std::uint64_t create_time_ns = 0;
+  std::string name;
+  std::string media_type;  ///< e.g. "application/json"
+  std::vector<std::uint8_t> data;
+  bool operator==(const Attachment&) const = default;
+};
+
+/// An attachment without its bytes: where its record is and what it holds (Info; the summary's
+/// Attachment Index says the same).
+struct AttachmentInfo {
+  std::uint64_t offset = 0;  ///< of the Attachment record's opcode
+  std::uint64_t length = 0;  ///< the whole record
+  std::uint64_t log_time_ns = 0;
+  std::uint64_t create_time_ns = 0;
+  std::uint64_t data_size = 0;
+  std::string name;
+  std::string media_type;
+  bool operator==(const AttachmentInfo&) const = default;
 };
 
 struct Metadata {
@@ -110,6 +134,8 @@ class Writer {
   /// channel_id must have been returned by AddChannel (a contract violation otherwise: throws).
   Result<void> Write(const Message& message);
   Result<void> AddMetadata(const Metadata& metadata);
+  /// Writes an Attachment record (with its CRC) and, on Close, its Attachment Index.
+  Result<void> AddAttachment(const Attachment& attachment);
   /// Finishes the file and renames `<path>.part` to `<path>`. Idempotent.
   Result<void> Close();
 
@@ -147,6 +173,7 @@ struct Info {
   Statistics statistics;
   std::vector<ChunkIndexEntry> chunks;
   std::vector<Metadata> metadata;
+  std::vector<AttachmentInfo> attachments;
   /// Bytes at the end of a truncated file that were not read (only with
   /// ReadOptions::allow_truncated; 0 for a complete file).
   std::uint64_t truncated_bytes = 0;
@@ -176,6 +203,8 @@ class Reader {
   bool has_summary() const;
   /// Info from the summary, or (no summary) from scanning the whole data section.
   Result<Info> ReadInfo() const;
+  /// The attachment `where` names (from Info::attachments), its CRC checked when non-zero.
+  Result<Attachment> ReadAttachment(const AttachmentInfo& where) const;
   /// Every message in file order (the order the writer wrote them), with its channel (and the
   /// channel's schema, or nullptr for schema id 0). `visit` returns false to stop early. The
   /// whole data section is validated as it is read (data-section CRC if non-zero, chunk CRCs),
