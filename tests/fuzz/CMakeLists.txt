@@ -23,6 +23,13 @@ endfunction()
 
 triprtd_fuzz_target(NAME mcap_reader SRCS mcap_reader_fuzz.cc DEPS triprtd::mcap
   MAX_LEN 65536 SEEDS ${fuzz_seed_dir}/mcap_reader)
+# The lz4 chunk path alone (any records, any declared size; the round trip as oracle), and the
+# summary merge (a summary with any subset of the records the spec lets it leave out must list
+# what the scan lists). Both reach into libs/mcap/src for the internal encoders.
+triprtd_fuzz_target(NAME mcap_lz4 SRCS mcap_lz4_fuzz.cc DEPS triprtd::mcap
+  INCLUDES ${PROJECT_SOURCE_DIR}/libs/mcap/src MAX_LEN 65536 SEEDS ${fuzz_seed_dir}/mcap_lz4)
+triprtd_fuzz_target(NAME mcap_summary_merge SRCS mcap_summary_merge_fuzz.cc DEPS triprtd::mcap
+  INCLUDES ${PROJECT_SOURCE_DIR}/libs/mcap/src MAX_LEN 256 SEEDS ${fuzz_seed_dir}/mcap_summary_merge)
 
 # YAML configs: the loader of each tool's config file.
 set(config_loaders offline simulate system biped_params)
@@ -74,7 +81,8 @@ endforeach()
 # Seeds that are written rather than committed: small recordings and one sample per topic.
 add_executable(fuzz_seeds fuzz_seeds.cc)
 target_link_libraries(fuzz_seeds PRIVATE triprtd::mcap triprtd::transport)
-target_include_directories(fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/libs/mcap)
+target_include_directories(fuzz_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/libs/mcap
+  ${PROJECT_SOURCE_DIR}/libs/mcap/src)
 triprtd_apply_warnings(fuzz_seeds)
 add_custom_command(OUTPUT ${fuzz_seed_dir}/stamp
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${fuzz_seed_dir}

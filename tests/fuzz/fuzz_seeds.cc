@@ -14,6 +14,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include "compression_internal.h"
 #include "fuzz_topics.h"
 #include "mcap_samples.h"
 
@@ -179,6 +180,40 @@ bool WriteRecordings(const fs::path& dir) {
       std::fprintf(stderr, "fuzz_seeds: %s\n", ok.error().message.c_str());
       return false;
     }
+  }
+  // lz4 chunks and an attachment for the reader; the lz4 target's own inputs (4 bytes of
+  // declared size, then a frame); the merge target's (its choice bytes).
+  mcap::WriterOptions lz4 = zstd;
+  lz4.compression = "lz4";
+  if (auto ok = mcap::testing::WriteSample(dir / "lz4.mcap", lz4, 12, 7); !ok) {
+    std::fprintf(stderr, "fuzz_seeds: %s\n", ok.error().message.c_str());
+    return false;
+  }
+  const fs::path lz4_dir = dir.parent_path() / "mcap_lz4";
+  fs::create_directories(lz4_dir);
+  const std::string text = "lz4 seed: a few repeated words, repeated words, repeated words";
+  std::vector<std::uint8_t> frame;
+  if (!mcap::internal::CompressLz4(
+          mcap::internal::Bytes(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+          &frame))
+    return false;
+  std::vector<std::uint8_t> seed = {static_cast<std::uint8_t>(text.size()), 0, 0, 0};
+  seed.insert(seed.end(), frame.begin(), frame.end());
+  std::ofstream(lz4_dir / "frame.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(seed.data()), static_cast<std::streamsize>(seed.size()));
+  const fs::path merge_dir = dir.parent_path() / "mcap_summary_merge";
+  fs::create_directories(merge_dir);
+  // channels, messages, compression, extras (chunk size, metadata 0x10, attachment 0x20), kept
+  // schemas, kept channels, statistics; then the messages' channel bytes.
+  const std::vector<std::vector<std::uint8_t>> choices = {
+      {3, 16, 2, 0x30, 5, 2, 1, 1, 2, 3, 4, 5, 6, 7, 8, 9},
+      {1, 8, 0, 0, 0, 0, 0, 7, 7, 7},
+      {2, 32, 1, 0x21, 0xff, 0xff, 1, 1, 2, 1, 2, 1, 2, 1, 2, 1, 2},
+  };
+  int i = 0;
+  for (const std::vector<std::uint8_t>& c : choices) {
+    std::ofstream(merge_dir / ("choice" + std::to_string(i++)), std::ios::binary)
+        .write(reinterpret_cast<const char*>(c.data()), static_cast<std::streamsize>(c.size()));
   }
   return true;
 }
