@@ -1139,6 +1139,47 @@ void TwoMessages(Builder* f) {
   f->Record(0x05, MessageContent(3, 200));
 }
 
+// Records may grow fields in later versions of the format: bytes after the fields a reader
+// knows are skipped (spec "Records"), in the data section and in the summary alike.
+TEST(McapReaderTest, PaddingAfterTheKnownFieldsOfARecordIsSkipped) {
+  const auto padded = [](std::uint8_t op, std::vector<std::uint8_t> content) {
+    return [op, content](Builder* f) mutable {
+      content.insert(content.end(), {0xAA, 0xBB, 0xCC});
+      f->Record(op, content);
+    };
+  };
+  Builder plain;
+  SchemaAndChannel(&plain);
+  // The Schema and Channel records as SchemaAndChannel writes them, each with 3 bytes more.
+  const auto schema = std::vector<std::uint8_t>(plain.b.begin() + 9, plain.b.begin() + 42);
+  const auto channel = std::vector<std::uint8_t>(plain.b.begin() + 42 + 9, plain.b.end());
+  const auto body = [&](Builder* f) {
+    padded(0x03, schema)(f);
+    padded(0x04, channel)(f);
+    f->Record(0x05, MessageContent(3, 100));
+  };
+  for (bool with_summary : {false, true}) {
+    const auto file = with_summary ? HandFileWithSummary(body,
+                                                         [&](Builder* f) {
+                                                           padded(0x03, schema)(f);
+                                                           padded(0x04, channel)(f);
+                                                           Statistics3(f, 1);
+                                                         })
+                                   : HandFile(body);
+    auto reader = Reader::FromBytes(file, "padded.mcap");
+    ASSERT_TRUE(reader.has_value()) << reader.error().message;
+    auto info = reader->ReadInfo();
+    ASSERT_TRUE(info.has_value()) << info.error().message;
+    ASSERT_EQ(info->channels.size(), 1u);
+    EXPECT_EQ(info->channels[0].topic, "rt/s");
+    ASSERT_EQ(info->schemas.size(), 1u);
+    EXPECT_EQ(info->schemas[0].data, "struct S {};");
+    auto read = ReadAll(*reader);
+    ASSERT_TRUE(read.has_value()) << read.error().message;
+    EXPECT_EQ(read->messages.size(), 1u);
+  }
+}
+
 TEST(McapReaderTest, ChannelsAndSchemasTheSummaryLeavesOutAreTakenFromTheData) {
   // Statistics only: allowed when no Chunk Index is written (spec "Summary Section").
   auto only_statistics = Reader::FromBytes(
