@@ -99,8 +99,8 @@ struct Reader::State {
   Result<void> ReadSummary(std::uint64_t footer_offset, const internal::FooterRecord& footer);
   Result<void> ReadSummaryRecord(const RecordView& rec, std::uint64_t summary_end);
   Result<Metadata> ReadMetadata(const internal::MetadataIndexRecord& index) const;
-  // What the summary leaves out that the spec lets it leave out, given its own Statistics.
-  bool SummaryIncomplete() const;
+  // What the summary leaves out that the spec lets it leave out, given its own Statistics `st`.
+  bool SummaryIncomplete(const Statistics& st) const;
   Result<void> MergeScanned(const Info& scanned,
                             const std::map<std::uint16_t, std::uint64_t>& scanned_schema_offsets,
                             const std::map<std::uint16_t, std::uint64_t>& scanned_channel_offsets,
@@ -475,7 +475,7 @@ Result<Info> Reader::ReadInfo() const {
   info.library = s.header.library;
   info.has_summary = s.has_summary;
   info.truncated_bytes = s.truncated_bytes;
-  if (s.has_summary && s.statistics && !s.SummaryIncomplete()) {
+  if (s.has_summary && s.statistics && !s.SummaryIncomplete(*s.statistics)) {
     info.statistics = *s.statistics;
     info.schemas = s.schemas;
     info.channels = s.channels;
@@ -509,8 +509,7 @@ Result<Info> Reader::ReadInfo() const {
   return info;
 }
 
-bool Reader::State::SummaryIncomplete() const {
-  const Statistics& st = *statistics;
+bool Reader::State::SummaryIncomplete(const Statistics& st) const {
   const auto has_channel = [&](std::uint16_t id) {
     return std::any_of(channels.begin(), channels.end(),
                        [&](const Channel& c) { return c.id == id; });
