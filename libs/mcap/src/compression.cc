@@ -10,6 +10,33 @@
 
 namespace triprtd::mcap::internal {
 
+namespace {
+
+// What both decompressors refuse before allocating: a declared size over the reader's limit or
+// over what `codec` can expand `input` to (`max_size`). True when there is nothing to do (an
+// empty chunk needs no frame; `*output` cleared).
+Result<bool> CheckDeclaredSize(Bytes input, std::uint64_t uncompressed_size, std::uint64_t max_size,
+                               const char* codec, std::vector<std::uint8_t>* output) {
+  if (input.empty() && uncompressed_size == 0) {
+    output->clear();
+    return true;
+  }
+  std::ostringstream why;
+  if (uncompressed_size > kMaxUncompressedChunkSize) {
+    why << "uncompressed_size " << uncompressed_size << " exceeds the reader's limit of "
+        << kMaxUncompressedChunkSize << " bytes";
+    return Fail(why.str());
+  }
+  if (uncompressed_size > max_size) {
+    why << "uncompressed_size " << uncompressed_size << " is impossible for " << input.size()
+        << " bytes of " << codec << " data";
+    return Fail(why.str());
+  }
+  return false;
+}
+
+}  // namespace
+
 std::uint32_t Crc32(Bytes bytes, std::uint32_t crc) {
   return static_cast<std::uint32_t>(crc32_z(crc, bytes.data(), bytes.size()));
 }
@@ -43,24 +70,14 @@ Result<void> ZstdCompressor::Compress(Bytes input, std::vector<std::uint8_t>* ou
 
 Result<void> DecompressZstd(Bytes input, std::uint64_t uncompressed_size,
                             std::vector<std::uint8_t>* output) {
-  std::ostringstream why;
-  if (input.empty() && uncompressed_size == 0) {  // an empty chunk needs no frame
-    output->clear();
-    return {};
-  }
-  if (uncompressed_size > kMaxUncompressedChunkSize) {
-    why << "uncompressed_size " << uncompressed_size << " exceeds the reader's limit of "
-        << kMaxUncompressedChunkSize << " bytes";
-    return Fail(why.str());
-  }
-  // A zstd block expands at most to 128 KiB from 4 bytes (an RLE block); anything claiming more
-  // than that ratio cannot be right and is refused before the output is allocated.
+  // A zstd block expands at most to 128 KiB from 4 bytes (an RLE block).
   constexpr std::uint64_t kMaxRatio = 32ULL * 1024;
-  if (uncompressed_size > input.size() * kMaxRatio) {
-    why << "uncompressed_size " << uncompressed_size << " is impossible for " << input.size()
-        << " bytes of zstd data";
-    return Fail(why.str());
+  if (Result<bool> empty =
+          CheckDeclaredSize(input, uncompressed_size, input.size() * kMaxRatio, "zstd", output);
+      !empty || *empty) {
+    return empty ? Result<void>{} : std::unexpected(empty.error());
   }
+  std::ostringstream why;
   const unsigned long long frame_size = ZSTD_getFrameContentSize(input.data(), input.size());
   if (frame_size == ZSTD_CONTENTSIZE_ERROR) return Fail("records are not a zstd frame");
   // Several frames may be concatenated, so only a first frame larger than the whole is wrong.
@@ -95,25 +112,16 @@ Result<void> CompressLz4(Bytes input, std::vector<std::uint8_t>* output) {
 
 Result<void> DecompressLz4(Bytes input, std::uint64_t uncompressed_size,
                            std::vector<std::uint8_t>* output) {
-  std::ostringstream why;
-  if (input.empty() && uncompressed_size == 0) {
-    output->clear();
-    return {};
-  }
-  if (uncompressed_size > kMaxUncompressedChunkSize) {
-    why << "uncompressed_size " << uncompressed_size << " exceeds the reader's limit of "
-        << kMaxUncompressedChunkSize << " bytes";
-    return Fail(why.str());
-  }
-  // An lz4 sequence turns at best ~1 byte into 255 (a match length byte of 255): more than that
-  // ratio, plus room for a small frame's header, cannot be right.
+  // An lz4 sequence turns at best ~1 byte into 255 (a match length byte of 255), plus room for
+  // a small frame's header.
   constexpr std::uint64_t kMaxRatio = 256;
   constexpr std::uint64_t kHeaderRoom = 64;
-  if (uncompressed_size > (input.size() + kHeaderRoom) * kMaxRatio) {
-    why << "uncompressed_size " << uncompressed_size << " is impossible for " << input.size()
-        << " bytes of lz4 data";
-    return Fail(why.str());
+  if (Result<bool> empty = CheckDeclaredSize(
+          input, uncompressed_size, (input.size() + kHeaderRoom) * kMaxRatio, "lz4", output);
+      !empty || *empty) {
+    return empty ? Result<void>{} : std::unexpected(empty.error());
   }
+  std::ostringstream why;
   LZ4F_dctx* dctx = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) {
     return Fail("lz4: cannot create a decompression context");
