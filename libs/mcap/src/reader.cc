@@ -105,10 +105,23 @@ struct Reader::State {
                             const std::map<std::uint16_t, std::uint64_t>& scanned_schema_offsets,
                             const std::map<std::uint16_t, std::uint64_t>& scanned_channel_offsets,
                             Info* info) const;
-  std::unexpected<Error> Conflict(const char* what, std::uint16_t id, std::uint64_t first,
-                                  std::uint64_t second) const {
-    return Err(second, std::string(what) + " id " + std::to_string(id) +
-                           " differs from its record at offset " + std::to_string(first));
+  // `record` (a Schema or Channel at `offset`) appended to `records` unless one of its id is
+  // there (true when appended); one of the same id that differs is refused naming both
+  // offsets, the first from `first_offsets`.
+  template <typename Record>
+  Result<bool> KeepOnce(std::vector<Record>* records,
+                        const std::map<std::uint16_t, std::uint64_t>& first_offsets,
+                        const Record& record, std::uint64_t offset, const char* what) const {
+    const auto seen = std::find_if(records->begin(), records->end(),
+                                   [&](const Record& r) { return r.id == record.id; });
+    if (seen == records->end()) {
+      records->push_back(record);
+      return true;
+    }
+    if (*seen == record) return false;
+    return Err(offset, std::string(what) + " id " + std::to_string(record.id) +
+                           " differs from its record at offset " +
+                           std::to_string(first_offsets.at(record.id)));
   }
 };
 
@@ -251,28 +264,18 @@ Result<void> Reader::State::ReadSummaryRecord(const RecordView& rec, std::uint64
       Schema schema;
       if (const char* field = internal::DecodeSchema(rec.content, &schema)) return bad_field(field);
       if (schema.id == 0) return {};  // invalid, ignored by readers (spec "Schema")
-      const auto seen = std::find_if(schemas.begin(), schemas.end(),
-                                     [&](const Schema& s) { return s.id == schema.id; });
-      if (seen == schemas.end()) {
-        schema_offsets[schema.id] = rec.offset;
-        schemas.push_back(std::move(schema));
-      } else if (!(*seen == schema)) {
-        return Conflict("schema", schema.id, schema_offsets.at(schema.id), rec.offset);
-      }
+      Result<bool> kept = KeepOnce(&schemas, schema_offsets, schema, rec.offset, "schema");
+      if (!kept) return std::unexpected(kept.error());
+      if (*kept) schema_offsets[schema.id] = rec.offset;
       return {};
     }
     case Op::kChannel: {
       Channel channel;
       if (const char* field = internal::DecodeChannel(rec.content, &channel))
         return bad_field(field);
-      const auto seen = std::find_if(channels.begin(), channels.end(),
-                                     [&](const Channel& c) { return c.id == channel.id; });
-      if (seen == channels.end()) {
-        channel_offsets[channel.id] = rec.offset;
-        channels.push_back(std::move(channel));
-      } else if (!(*seen == channel)) {
-        return Conflict("channel", channel.id, channel_offsets.at(channel.id), rec.offset);
-      }
+      Result<bool> kept = KeepOnce(&channels, channel_offsets, channel, rec.offset, "channel");
+      if (!kept) return std::unexpected(kept.error());
+      if (*kept) channel_offsets[channel.id] = rec.offset;
       return {};
     }
     case Op::kStatistics: {
@@ -538,23 +541,15 @@ Result<void> Reader::State::MergeScanned(
   info->statistics = statistics ? *statistics : scanned.statistics;
   info->schemas = schemas;
   for (const Schema& x : scanned.schemas) {
-    const auto it =
-        std::find_if(schemas.begin(), schemas.end(), [&](const Schema& y) { return y.id == x.id; });
-    if (it == schemas.end()) {
-      info->schemas.push_back(x);
-    } else if (!(*it == x)) {
-      return Conflict("schema", x.id, schema_offsets.at(x.id), scanned_schema_offsets.at(x.id));
-    }
+    Result<bool> kept =
+        KeepOnce(&info->schemas, schema_offsets, x, scanned_schema_offsets.at(x.id), "schema");
+    if (!kept) return std::unexpected(kept.error());
   }
   info->channels = channels;
   for (const Channel& x : scanned.channels) {
-    const auto it = std::find_if(channels.begin(), channels.end(),
-                                 [&](const Channel& y) { return y.id == x.id; });
-    if (it == channels.end()) {
-      info->channels.push_back(x);
-    } else if (!(*it == x)) {
-      return Conflict("channel", x.id, channel_offsets.at(x.id), scanned_channel_offsets.at(x.id));
-    }
+    Result<bool> kept =
+        KeepOnce(&info->channels, channel_offsets, x, scanned_channel_offsets.at(x.id), "channel");
+    if (!kept) return std::unexpected(kept.error());
   }
   std::sort(info->schemas.begin(), info->schemas.end(),
             [](auto& a, auto& b) { return a.id < b.id; });

@@ -109,43 +109,45 @@ WriterOptions SmallChunks(bool compress) {
   return options;
 }
 
-TEST(McapRoundTripTest, ZstdChunksGiveBackEveryMessageInOrder) {
-  const auto dir = FreshDir("zstd");
-  auto written = WriteSample(dir / "a.mcap", SmallChunks(true), 3000, 1);
+/// Writes 3000 sample messages with `options` into a fresh folder, checks the file reads back
+/// exactly as written (with its summary), and hands its Info to `check`.
+void ExpectRoundTrip(const std::string& name, const WriterOptions& options, std::uint64_t seed,
+                     const std::function<void(const Info&)>& check) {
+  const auto dir = FreshDir(name);
+  auto written = WriteSample(dir / "a.mcap", options, 3000, seed);
   ASSERT_TRUE(written.has_value()) << written.error().message;
   auto reader = Reader::Open(dir / "a.mcap");
   ASSERT_TRUE(reader.has_value()) << reader.error().message;
   EXPECT_TRUE(reader->has_summary());
   ExpectSameAsWritten(*reader, *written);
   auto info = reader->ReadInfo();
-  ASSERT_TRUE(info.has_value());
+  ASSERT_TRUE(info.has_value()) << info.error().message;
   EXPECT_TRUE(info->has_summary);
-  EXPECT_GT(info->statistics.chunk_count, 10u);
-  for (const ChunkIndexEntry& c : info->chunks) {
-    EXPECT_EQ(c.compression, "zstd");
-    EXPECT_LT(c.compressed_size, c.uncompressed_size);
-    EXPECT_LE(c.message_start_time_ns, c.message_end_time_ns);
-  }
+  check(*info);
   std::filesystem::remove_all(dir);
 }
 
+TEST(McapRoundTripTest, ZstdChunksGiveBackEveryMessageInOrder) {
+  ExpectRoundTrip("zstd", SmallChunks(true), 1, [](const Info& info) {
+    EXPECT_GT(info.statistics.chunk_count, 10u);
+    for (const ChunkIndexEntry& c : info.chunks) {
+      EXPECT_EQ(c.compression, "zstd");
+      EXPECT_LT(c.compressed_size, c.uncompressed_size);
+      EXPECT_LE(c.message_start_time_ns, c.message_end_time_ns);
+    }
+  });
+}
+
 TEST(McapRoundTripTest, Lz4ChunksGiveBackEveryMessageInOrder) {
-  const auto dir = FreshDir("lz4");
   WriterOptions options = SmallChunks(true);
   options.compression = "lz4";
-  auto written = WriteSample(dir / "a.mcap", options, 3000, 1);
-  ASSERT_TRUE(written.has_value()) << written.error().message;
-  auto reader = Reader::Open(dir / "a.mcap");
-  ASSERT_TRUE(reader.has_value()) << reader.error().message;
-  ExpectSameAsWritten(*reader, *written);
-  auto info = reader->ReadInfo();
-  ASSERT_TRUE(info.has_value());
-  EXPECT_GT(info->statistics.chunk_count, 10u);
-  for (const ChunkIndexEntry& c : info->chunks) {
-    EXPECT_EQ(c.compression, "lz4");
-    EXPECT_LT(c.compressed_size, c.uncompressed_size);
-  }
-  std::filesystem::remove_all(dir);
+  ExpectRoundTrip("lz4", options, 1, [](const Info& info) {
+    EXPECT_GT(info.statistics.chunk_count, 10u);
+    for (const ChunkIndexEntry& c : info.chunks) {
+      EXPECT_EQ(c.compression, "lz4");
+      EXPECT_LT(c.compressed_size, c.uncompressed_size);
+    }
+  });
 }
 
 TEST(McapRoundTripTest, AttachmentsAreListedAndReadBackWithAndWithoutASummary) {
@@ -277,20 +279,12 @@ TEST(McapRoundTripTest, EachChunkIsWrittenInLogTimeOrder) {
 }
 
 TEST(McapRoundTripTest, UncompressedChunks) {
-  const auto dir = FreshDir("raw");
-  auto written = WriteSample(dir / "a.mcap", SmallChunks(false), 3000, 2);
-  ASSERT_TRUE(written.has_value()) << written.error().message;
-  auto reader = Reader::Open(dir / "a.mcap");
-  ASSERT_TRUE(reader.has_value()) << reader.error().message;
-  EXPECT_TRUE(reader->has_summary());
-  ExpectSameAsWritten(*reader, *written);
-  auto info = reader->ReadInfo();
-  ASSERT_TRUE(info.has_value());
-  for (const ChunkIndexEntry& c : info->chunks) {
-    EXPECT_EQ(c.compression, "");
-    EXPECT_EQ(c.compressed_size, c.uncompressed_size);
-  }
-  std::filesystem::remove_all(dir);
+  ExpectRoundTrip("raw", SmallChunks(false), 2, [](const Info& info) {
+    for (const ChunkIndexEntry& c : info.chunks) {
+      EXPECT_EQ(c.compression, "");
+      EXPECT_EQ(c.compressed_size, c.uncompressed_size);
+    }
+  });
 }
 
 TEST(McapRoundTripTest, SummaryLessScanEqualsSummary) {
