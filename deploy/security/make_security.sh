@@ -103,9 +103,10 @@ pub[human_prediction]="HumanPrediction Health"
 sub[human_prediction]="StumbleEvent"
 for (( i = 0; i < workers; ++i )); do
   pub[planner_worker_$i]="PlanResult Health"
-  sub[planner_worker_$i]="PlanRequest"
+  # Each round's inputs, read by the workers themselves; PlanRequest only for a re-plan.
+  sub[planner_worker_$i]="StumbleEvent HumanPrediction PlanRequest"
 done
-pub[arbiter]="PlanRequest KneeCommand Health"
+pub[arbiter]="KneeCommand Health"
 sub[arbiter]="StumbleEvent HumanPrediction PlanResult"
 pub[knee_tracker]="KneeTorque Health"
 sub[knee_tracker]="KneeCommand SensorState"
@@ -114,7 +115,7 @@ sub[recorder]="$all_topics"
 # services/simulator/latency_bench.cc: drives StumbleEvents, times KneeCommands, watches the
 # round (--breakdown), and its bare round trip (LatencyPing/LatencyPong, also its echo child).
 pub[latency_bench]="StumbleEvent LatencyPing LatencyPong Health"
-sub[latency_bench]="KneeCommand HumanPrediction PlanRequest PlanResult LatencyPing LatencyPong Health"
+sub[latency_bench]="KneeCommand HumanPrediction PlanResult LatencyPing LatencyPong Health"
 # tools/replay: may play any topic but the two that move the knee (replaying those needs the
 # arbiter's or the tracker's identity, on purpose).
 pub[replay]="SensorState StumbleEvent HumanPrediction PlanRequest PlanResult TrialOutcome Health"

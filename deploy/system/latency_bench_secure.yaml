@@ -13,7 +13,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "75"]
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/planner_worker_{i}/secure.xml"]
   - name: arbiter
     binary: triprtd_arbiter

@@ -17,7 +17,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "1000"]
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/planner_worker_{i}/secure.xml"]
   - name: arbiter
     binary: triprtd_arbiter
@@ -36,7 +36,7 @@ services:
     # Health OK once every writer of the run is matched; the simulator (--recorders 1) waits for it.
     args: [--out, "${TRIPRTD_OUT:-out}/recordings/experiment_secure{restart_suffix}.mcap", --overwrite,
            --stats-file, "${TRIPRTD_OUT:-out}/recordings/experiment_secure_recorder{restart_suffix}.json",
-           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanResult*10,KneeCommand,KneeTorque"]
     extra_profiles: ["${TRIPRTD_SECURITY:-out/security}/recorder/secure.xml"]
 driver:
   name: simulator

@@ -17,7 +17,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "1000"]
     netns: ${TRIPRTD_NETNS_A:-triprtd_a}
     extra_profiles: ["${TRIPRTD_NETNS_DIR:-out/netns}/multi_host_a.xml"]
   - name: arbiter

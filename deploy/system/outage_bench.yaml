@@ -15,7 +15,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "75"]
   - name: arbiter
     binary: triprtd_arbiter
     args: [--workers, "10", --deadline-ms, "75"]
@@ -27,7 +27,7 @@ services:
     binary: triprtd_recorder
     # A respawned recorder writes its own file ({restart_suffix}: "-restart1", …), not over the last.
     args: [--out, "${TRIPRTD_OUTAGE_DIR}/bench{restart_suffix}.mcap", --overwrite,
-           --await-writers, "StumbleEvent,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand"]
+           --await-writers, "StumbleEvent,HumanPrediction,PlanResult*10,KneeCommand"]
 driver:
   name: latency_bench
   binary: triprtd_latency_bench

@@ -14,7 +14,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "75"]
   - name: arbiter
     binary: triprtd_arbiter
     args: [--workers, "10", --deadline-ms, "75"]
@@ -28,7 +28,7 @@ services:
     binary: triprtd_recorder
     # A respawned recorder writes its own file ({restart_suffix}: "-restart1", …), not over the last.
     args: [--out, "${TRIPRTD_OUTAGE_DIR}/experiment{restart_suffix}.mcap", --overwrite,
-           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanResult*10,KneeCommand,KneeTorque"]
 driver:
   name: simulator
   binary: triprtd_simulator

@@ -8,5 +8,5 @@
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --recorders, "${TRIPRTD_RECORDERS:-1}", --out, "${TRIPRTD_OUT:-out}/report_short", --no-robustness,
+  args: [--workers, "10", --worker-processes, "${TRIPRTD_WORKER_PROCESSES:-1}", --recorders, "${TRIPRTD_RECORDERS:-1}", --out, "${TRIPRTD_OUT:-out}/report_short", --no-robustness,
          --only-step-lengths, "${TRIPRTD_STEP_LENGTH:-1}", --sampled, "1", --audit, "2", --oracle-grid, "0"]

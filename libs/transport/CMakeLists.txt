@@ -1,7 +1,7 @@
 # DDS glue (Fast DDS 2.9): participants from XML profiles, typed endpoints, health, signals.
 # Used only by services, tools and their tests (STYLE.md: Fast DDS only in transport).
 triprtd_cc_library(NAME transport
-  SRCS src/participant.cc src/endpoint.cc src/raw_endpoint.cc src/health_publisher.cc src/stop_signal.cc
+  SRCS src/participant.cc src/endpoint.cc src/data_wait.cc src/raw_endpoint.cc src/health_publisher.cc src/stop_signal.cc
        src/topic_type.cc
   DEPS triprtd::common triprtd::idl fastrtps fastcdr)
 # What DefaultProfilesFile() returns when $TRIPRTD_DDS_PROFILES is not set.

@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::size_t kSeenKept = 1024;
 constexpr int kMaxWorkers = 32;  // the QoS profiles' max_instances for keyed PlanResult
+constexpr std::size_t kEarlyKept = 64 * kMaxWorkers;  // results held for rounds not open yet
 
 std::string Millis(double seconds) {
   std::ostringstream s;
@@ -30,13 +31,13 @@ Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(
     return Fail("--workers: " + std::to_string(s.workers) + " is not in [1, " +
                 std::to_string(kMaxWorkers) + "]");
   }
-  if (!std::isfinite(s.request.deadline_s) || !(s.request.deadline_s > 0.0)) {
-    return Fail("--deadline-ms: must be finite and > 0, got " +
-                std::to_string(1e3 * s.request.deadline_s));
+  if (s.worker_processes < 0 || s.worker_processes > s.workers) {
+    return Fail("--worker-processes: " + std::to_string(s.worker_processes) + " is not in [0, " +
+                std::to_string(s.workers) + "] (--workers; 0: one per worker)");
   }
-  if (!std::isfinite(s.request.preferred_kp) || s.request.preferred_kp < 0.0 ||
-      s.request.preferred_kp > 1.0) {
-    return Fail("--preferred-kp: must be in [0, 1], got " + std::to_string(s.request.preferred_kp));
+  if (!std::isfinite(s.round.deadline_s) || !(s.round.deadline_s > 0.0)) {
+    return Fail("--deadline-ms: must be finite and > 0, got " +
+                std::to_string(1e3 * s.round.deadline_s));
   }
   if (!std::isfinite(s.pending_timeout_s) || !(s.pending_timeout_s > 0.0)) {
     return Fail("pending timeout must be finite and > 0 s, got " +
@@ -49,31 +50,29 @@ Result<std::unique_ptr<ArbiterService>> ArbiterService::Create(
   if (!predictions) return std::unexpected(predictions.error());
   auto results = transport::Reader<PlanResult>::Create(participant, s.results);
   if (!results) return std::unexpected(results.error());
-  auto requests = transport::Writer<PlanRequest>::Create(participant, s.requests);
-  if (!requests) return std::unexpected(requests.error());
   auto commands = transport::Writer<KneeCommand>::Create(participant, s.commands);
   if (!commands) return std::unexpected(commands.error());
   return std::unique_ptr<ArbiterService>(
       new ArbiterService(std::move(*events), std::move(*predictions), std::move(*results),
-                         std::move(*requests), std::move(*commands), health, std::move(s)));
+                         std::move(*commands), health, std::move(s)));
 }
 
 ArbiterService::ArbiterService(transport::Reader<StumbleEvent> events,
                                transport::Reader<HumanPrediction> predictions,
                                transport::Reader<PlanResult> results,
-                               transport::Writer<PlanRequest> requests,
                                transport::Writer<KneeCommand> commands,
                                transport::HealthPublisher* health, Settings settings)
-    : core_(settings.workers, settings.request.deadline_s),
+    : core_(settings.workers, settings.round.deadline_s),
       events_(std::move(events)),
       predictions_(std::move(predictions)),
       results_(std::move(results)),
-      requests_(std::move(requests)),
       commands_(std::move(commands)),
       health_(health),
       settings_(std::move(settings)),
       joiner_({settings_.pending_timeout_s, settings_.max_pending, kSeenKept,
-               settings_.request.deadline_s}) {}
+               settings_.round.deadline_s}),
+      worker_processes_(settings_.worker_processes > 0 ? settings_.worker_processes
+                                                       : settings_.workers) {}
 
 // ---- bookkeeping ----
 
@@ -159,28 +158,57 @@ void ArbiterService::TakeInputs(double now_s) {
   }
 }
 
-void ArbiterService::TakeResults() {
-  for (const PlanResult& w : results_.Take()) {
-    const online::PlanResultData r = arbiter::FromWire(w);
-    const online::AcceptResult a = core_.Offer(r, SteadySeconds());
-    if (a.accepted()) {
-      spdlog::debug("arbiter: request {} worker {} K_p {}: {}", r.request_id, r.worker_id,
-                    a.kp_index, planner::ToString(r.status));
-      if (round_ && r.status == planner::PlanStatus::kBadInput && round_->bad_result.empty()) {
-        round_->bad_result = "worker " + std::to_string(r.worker_id) + ": " + r.detail;
-      }
-    } else if (a.outcome == online::OfferOutcome::kMalformed) {
-      BadInput("PlanResult request " + std::to_string(r.request_id) + " worker " +
-               std::to_string(w.worker_id()) + " is malformed: " + a.reason);
-    } else {
-      // ArbiterCore calls a result for a decided round stale; for the summary, one for the
-      // round just decided is a late one.
-      if (a.outcome == online::OfferOutcome::kStale && r.request_id == core_.current_request_id()) {
-        ++stats_.after_decision;
-      }
-      spdlog::debug("arbiter: PlanResult request {} worker {}: {} ({})", r.request_id,
-                    w.worker_id(), online::ToString(a.outcome), a.reason);
+void ArbiterService::OfferResult(const PlanResult& w) {
+  if (w.solver() != settings_.round.solver) {
+    // A worker started with another --solver than this deployment's rounds: its answers are
+    // not the plan this round asked for.
+    BadInput("PlanResult request " + std::to_string(w.request_id()) + " worker " +
+             std::to_string(w.worker_id()) + " comes from solver " +
+             std::to_string(static_cast<int>(w.solver())) + ", the rounds use " +
+             SolverName(settings_.round.solver) + " (--solver)");
+    return;
+  }
+  const online::PlanResultData r = arbiter::FromWire(w);
+  const online::AcceptResult a = core_.Offer(r, SteadySeconds());
+  if (a.accepted()) {
+    spdlog::debug("arbiter: request {} worker {} K_p {}: {}", r.request_id, r.worker_id, a.kp_index,
+                  planner::ToString(r.status));
+    if (round_ && r.status == planner::PlanStatus::kBadInput && round_->bad_result.empty()) {
+      round_->bad_result = "worker " + std::to_string(r.worker_id) + ": " + r.detail;
     }
+  } else if (a.outcome == online::OfferOutcome::kMalformed) {
+    BadInput("PlanResult request " + std::to_string(r.request_id) + " worker " +
+             std::to_string(w.worker_id()) + " is malformed: " + a.reason);
+  } else {
+    // ArbiterCore calls a result for a decided round stale; for the summary, one for the
+    // round just decided is a late one.
+    if (a.outcome == online::OfferOutcome::kStale && r.request_id == core_.current_request_id()) {
+      ++stats_.after_decision;
+    }
+    spdlog::debug("arbiter: PlanResult request {} worker {}: {} ({})", r.request_id, w.worker_id(),
+                  online::ToString(a.outcome), a.reason);
+  }
+}
+
+void ArbiterService::TakeResults(double now_s) {
+  for (const PlanResult& w : results_.Take()) {
+    const std::uint64_t id = w.request_id();
+    if ((round_ && id == round_->event.request_id()) || id == 0 || joiner_.Answered(id)) {
+      OfferResult(w);
+      continue;
+    }
+    // The workers join the round's inputs themselves and may answer before this arbiter has
+    // both: a result for a round not open yet waits for it (bounded; what never opens a round
+    // is offered, hence counted stale, after one deadline).
+    if (early_.size() >= kEarlyKept) {
+      OfferResult(early_.front().result);
+      early_.pop_front();
+    }
+    early_.push_back({w, now_s});
+  }
+  while (!early_.empty() && now_s - early_.front().held_s >= settings_.round.deadline_s) {
+    OfferResult(early_.front().result);
+    early_.pop_front();
   }
 }
 
@@ -189,30 +217,21 @@ void ArbiterService::TakeResults() {
 void ArbiterService::StartNextRound() {
   std::optional<Joiner::Joined> joined = joiner_.NextRound();
   if (!joined) return;
-  const double event_seen_s = joined->event_seen_s;
-  Round round{std::move(joined->event), std::move(joined->prediction), 0.0, {}};
-  const std::uint64_t id = round.event.request_id();
-  const PlanRequest request =
-      arbiter::MakePlanRequest(round.event, round.prediction, settings_.request);
-  Result<void> ok = requests_.Write(request);
-  // The deadline runs from the StumbleEvent's arrival, not from this write: the knee needs its
-  // decision by then however long the prediction took. Begin after the write is safe: answers
-  // wait in the reader until this thread takes them, after Begin.
-  round.written_s = SteadySeconds();
-  core_.Begin(id, round.event.trial_id(), event_seen_s);
+  const std::uint64_t id = joined->event.request_id();
+  // The deadline runs from the StumbleEvent's arrival: the knee needs its decision by then
+  // however long the prediction took, and the workers started when they had both.
+  core_.Begin(id, joined->event.trial_id(), joined->event_seen_s);
   ++stats_.rounds;
-  round_ = std::move(round);
-  if (!ok) {
-    ++stats_.write_failures;
-    spdlog::error("arbiter: request {}: {}", id, ok.error().message);
-    if (health_ != nullptr) health_->ReportError(ok.error().message);
-    const online::Decision d = core_.Decide(SteadySeconds());
-    WriteCommand(arbiter::CommandFor(d, round_->event, round_->prediction,
-                                     "PlanRequest not sent: " + ok.error().message));
-    round_.reset();
-    return;
+  round_ = Round{std::move(joined->event), std::move(joined->prediction), joined->event_seen_s, {}};
+  for (auto it = early_.begin(); it != early_.end();) {
+    if (it->result.request_id() != id) {
+      ++it;
+      continue;
+    }
+    OfferResult(it->result);
+    it = early_.erase(it);
   }
-  spdlog::debug("arbiter: request {} trial {}: PlanRequest to {} workers, K_h [{}, {}]", id,
+  spdlog::debug("arbiter: request {} trial {}: round open, {} workers, K_h [{}, {}]", id,
                 round_->event.trial_id(), settings_.workers, round_->prediction.kh_lo(),
                 round_->prediction.kh_hi());
 }
@@ -227,7 +246,7 @@ void ArbiterService::FinishRound(double now_s) {
     if (!r.bad_result.empty()) reason += "; bad input, " + r.bad_result;
   }
   WriteCommand(arbiter::CommandFor(d, r.event, r.prediction, reason));
-  const double elapsed_s = now_s - r.written_s;
+  const double elapsed_s = now_s - r.event_seen_s;
   if (d.recovery()) {
     spdlog::info(
         "arbiter: request {} trial {}: RECOVERY k_p* {:.6g} (K_p {}, margin {:.4g} m, cost "
@@ -281,7 +300,8 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
     }
   }
   TakeInputs(SteadySeconds());
-  TakeResults();
+  if (!round_) StartNextRound();  // before its results are taken
+  TakeResults(SteadySeconds());
   const double now_s = SteadySeconds();
   // Settled: the decision cannot change any more (with the zero cost, as soon as the first
   // feasible K̄p in order is in); results after it are counted as stale.
@@ -294,12 +314,9 @@ void ArbiterService::Poll(std::chrono::nanoseconds timeout) {
 
 void ArbiterService::SetReady() {
   std::ostringstream m;
-  m << "serving " << settings_.workers << " workers, deadline "
-    << Millis(settings_.request.deadline_s) << ", solver "
-    << (settings_.request.solver == SOLVER_IPOPT ? "ipopt" : "exact") << ", cost "
-    << (settings_.request.cost == COST_PREFERRED   ? "preferred"
-        : settings_.request.cost == COST_KNEE_WORK ? "knee_work"
-                                                   : "zero");
+  m << "serving " << settings_.workers << " workers in " << worker_processes_
+    << " processes, deadline " << Millis(settings_.round.deadline_s)
+    << " from the StumbleEvent, solver " << SolverName(settings_.round.solver);
   AnnounceReady(health_, m.str());
   spdlog::info("arbiter: {}", m.str());
 }
@@ -317,17 +334,14 @@ std::string ArbiterService::Summary() const {
 }
 
 void ArbiterService::WaitForWorkers(transport::StopSignal& stop) {
-  const int n = settings_.workers;
+  const int n = worker_processes_;
   const auto deadline = std::chrono::steady_clock::now() + settings_.startup_wait;
   while (!stop.stop_requested() && std::chrono::steady_clock::now() < deadline) {
-    if (requests_.matched() >= n && results_.matched() >= n) return;
-    (void)requests_.WaitForMatched(n, std::chrono::milliseconds(100));
+    if (results_.WaitForMatched(n, std::chrono::milliseconds(100))) return;
   }
-  if (requests_.matched() < n || results_.matched() < n) {
-    spdlog::warn(
-        "arbiter: after {} ms, {} of {} workers read PlanRequest and {} write PlanResult; serving "
-        "anyway",
-        settings_.startup_wait.count(), requests_.matched(), n, results_.matched());
+  if (results_.matched() < n) {
+    spdlog::warn("arbiter: after {} ms, {} of {} worker processes write PlanResult; serving anyway",
+                 settings_.startup_wait.count(), results_.matched(), n);
   }
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 /// The arbiter service (DESIGN.md §5): joins each StumbleEvent with its HumanPrediction (by
-/// request id, in either order), sends one PlanRequest to the N planner workers, collects
-/// their PlanResults until the decision is settled (ArbiterCore::Settled: all N in, or the
-/// zero cost's first feasible K̄p in order) or the deadline has passed since the request was
-/// written, decides with online::ArbiterCore and writes the KneeCommand: KNEE_RECOVERY with
-/// k_p*, or KNEE_FALLBACK with the reason. Every round that starts ends in a command, also
-/// when an input is malformed, a prediction never comes, or the service stops mid-round.
+/// request id, in either order) to open the round — the planner workers join the same two
+/// themselves and are already planning, so nothing is relayed to them — collects the N
+/// PlanResults until the decision is settled (ArbiterCore::Settled: all N in, or the zero
+/// cost's first feasible K̄p in order) or the deadline has passed since the StumbleEvent came,
+/// decides with online::ArbiterCore and writes the KneeCommand: KNEE_RECOVERY with k_p*, or
+/// KNEE_FALLBACK with the reason. Every round that starts ends in a command, also when an
+/// input is malformed, a prediction never comes, workers are down, or the service stops
+/// mid-round.
 ///
 /// One round at a time, in order of arrival (the experiment runs rounds sequentially); inputs
 /// for other rounds wait in a small bounded map. The round's id is the StumbleEvent's, so
@@ -32,19 +34,20 @@ class ArbiterService {
  public:
   struct Settings {
     int workers = 10;  ///< N: worker i owns K̄p = [i/N, (i+1)/N]; 1..32
-    arbiter::RequestSettings
-        request;  ///< cost, preferred k_p, deadline (also the solver budget), solver
+    /// planner_worker processes hosting the N workers (a process may own several K̄p); Run
+    /// waits for this many PlanResult writers. 0: one per worker.
+    int worker_processes = 0;
+    RoundSettings round;             ///< the deadline, and the solver every result must come from
     double pending_timeout_s = 3.0;  ///< an unjoined event/prediction is dropped after this [s]
     std::size_t max_pending = 64;    ///< unjoined rounds kept at most (the oldest goes first)
-    /// Run waits this long at start for every worker's PlanRequest reader and PlanResult writer
-    /// to be matched (a volatile PlanRequest written before would never reach that worker).
+    /// Run waits this long at start for every worker process's PlanResult writer to be matched.
     std::chrono::milliseconds startup_wait{10000};
-    transport::EndpointOptions events, predictions, results, requests;  ///< defaults: topics.h
+    transport::EndpointOptions events, predictions, results;  ///< defaults: topics.h
     /// Transient local: a reader that matches this arbiter late still gets its commands.
     transport::EndpointOptions commands{"", std::string(transport::kReliableTransientLocal)};
   };
   struct Stats {
-    std::uint64_t rounds = 0;          ///< PlanRequests written
+    std::uint64_t rounds = 0;          ///< rounds opened
     std::uint64_t recoveries = 0;      ///< KNEE_RECOVERY commands
     std::uint64_t fallbacks = 0;       ///< KNEE_FALLBACK commands (all causes)
     std::uint64_t bad_input = 0;       ///< malformed StumbleEvents / HumanPredictions
@@ -60,7 +63,7 @@ class ArbiterService {
                                                         transport::HealthPublisher* health,
                                                         Settings settings);
 
-  /// Waits (up to settings.startup_wait) until every worker is matched both ways, sets Health
+  /// Waits (up to settings.startup_wait) until every worker process is matched, sets Health
   /// OK, then serves until `stop` is requested; decides a round still open (so
   /// its command is written) and logs a summary, the results' statistics included.
   void Run(transport::StopSignal& stop);
@@ -77,7 +80,6 @@ class ArbiterService {
   const online::ArbiterCore& core() const { return core_; }
   const Stats& stats() const { return stats_; }
   const Settings& settings() const { return settings_; }
-  const transport::Writer<PlanRequest>& requests() const { return requests_; }
   const transport::Reader<PlanResult>& results() const { return results_; }
   const transport::Reader<StumbleEvent>& events() const { return events_; }
   const transport::Reader<HumanPrediction>& predictions() const { return predictions_; }
@@ -90,18 +92,18 @@ class ArbiterService {
   struct Round {
     StumbleEvent event;
     HumanPrediction prediction;
-    double written_s = 0;
+    double event_seen_s = 0;
     std::string bad_result;  ///< the first accepted PLAN_BAD_INPUT detail, for the reason
   };
 
   ArbiterService(transport::Reader<StumbleEvent> events,
                  transport::Reader<HumanPrediction> predictions,
-                 transport::Reader<PlanResult> results, transport::Writer<PlanRequest> requests,
-                 transport::Writer<KneeCommand> commands, transport::HealthPublisher* health,
-                 Settings settings);
+                 transport::Reader<PlanResult> results, transport::Writer<KneeCommand> commands,
+                 transport::HealthPublisher* health, Settings settings);
 
   void TakeInputs(double now_s);
-  void TakeResults();
+  void TakeResults(double now_s);
+  void OfferResult(const PlanResult& result);
   // Logs a malformed input, then does what the joiner's notices say.
   void Handle(const online::JoinOffer& offer, const std::string& what, std::uint64_t request_id,
               std::uint32_t trial_id);
@@ -115,13 +117,18 @@ class ArbiterService {
   transport::Reader<StumbleEvent> events_;
   transport::Reader<HumanPrediction> predictions_;
   transport::Reader<PlanResult> results_;
-  transport::Writer<PlanRequest> requests_;
   transport::Writer<KneeCommand> commands_;
   transport::HealthPublisher* health_;
   Settings settings_;
   Stats stats_;
   Joiner joiner_;
   std::optional<Round> round_;
+  struct Early {
+    PlanResult result;
+    double held_s = 0;
+  };
+  std::deque<Early> early_;  // results that came before their round opened here
+  int worker_processes_ = 0;
   bool degraded_ = false;
   LogLimiter warn_limit_;
 };

@@ -1,46 +1,83 @@
-// triprtd_planner_worker: one planner worker as a DDS service (README.md). N processes of
-// this binary, worker I owning K̄p = [I/N, (I+1)/N], answer the arbiter's PlanRequests.
+// triprtd_planner_worker: one planner_worker process as a DDS service (README.md). It hosts the
+// planner workers of the K_p subintervals it owns (one with --worker-id, several with
+// --kp-indices or --process/--processes), reads each round's StumbleEvent and HumanPrediction
+// and writes one PlanResult per owned K_p.
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include "planner_worker_service.h"
+#include "round_inputs.h"
 #include "service_support.h"
 
 namespace {
+
+struct OwnershipFlags {
+  int worker_id = -1, process = -1, processes = 0, subintervals = 10;
+  std::vector<int> kp_indices;
+};
+
+triprtd::Result<triprtd::online::KpOwnership> Resolve(const OwnershipFlags& f) {
+  using triprtd::online::KpOwnership;
+  const int given = (f.worker_id >= 0) + !f.kp_indices.empty() + (f.processes > 0);
+  if (given != 1) {
+    return triprtd::Fail(
+        "name the K_p this process owns with exactly one of --worker-id, --kp-indices or "
+        "--process/--processes");
+  }
+  if (f.worker_id >= 0) return KpOwnership::Explicit({f.worker_id}, f.subintervals, "--worker-id");
+  if (!f.kp_indices.empty()) return KpOwnership::Explicit(f.kp_indices, f.subintervals);
+  if (f.process < 0) return triprtd::Fail("--processes: needs --process");
+  return KpOwnership::Interleaved(f.process, f.processes, f.subintervals);
+}
+
+std::string InstanceName(const triprtd::online::KpOwnership& o) {
+  std::string name = o.indices.size() == 1 ? "worker" : "workers";
+  for (const int k : o.indices) name += "_" + std::to_string(k);
+  return name;
+}
 
 int Run(int argc, char** argv) {
   using namespace triprtd;
   const std::string name = "planner_worker";
   CLI::App app{
-      "TRIP-RTD planner worker: answers PlanRequests on its K_p subinterval (one solve at a time)"};
+      "TRIP-RTD planner worker process: plans each round (StumbleEvent + HumanPrediction) on the "
+      "K_p subintervals it owns, one solve at a time"};
   services::ServiceOptions options;
   services::AddServiceOptions(app, &options);
   services::PlannerWorkerService::Settings settings;
-  app.add_option("--worker-id", settings.worker_id,
-                 "This worker's index I; it owns K_p = [I/N, (I+1)/N]")
-      ->required()
+  OwnershipFlags own;
+  services::RoundOptions round;
+  app.add_option("--worker-id", own.worker_id, "Own the one subinterval I: K_p = [I/N, (I+1)/N]")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--subintervals", settings.subintervals,
-                 "Number N of K_p subintervals (= workers)")
+  app.add_option("--kp-indices", own.kp_indices,
+                 "Own these subintervals (e.g. --kp-indices 0 5), planned in index order")
+      ->delimiter(',');
+  app.add_option("--process", own.process, "With --processes P: this process's index p")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--processes", own.processes,
+                 "Interleaved ownership: process p of P owns every K_p index k = p (mod P)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--subintervals", own.subintervals, "Number N of K_p subintervals (= workers)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  services::AddRoundOptions(app, &round, /*with_cost=*/true);
   app.add_flag(
       "--messaging-only", settings.messaging_only,
-      "Benchmark only: answer every request at once with PLAN_DEADLINE, planning nothing (the "
+      "Benchmark only: answer every round at once with PLAN_DEADLINE, planning nothing (the "
       "deployment's messaging floor, deploy/system/latency_floor.yaml); the arbiter falls back "
       "every round");
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, name)) return *rc;
-  if (settings.worker_id >= settings.subintervals) {
-    return services::Refuse(name, "--worker-id " + std::to_string(settings.worker_id) +
-                                      " is not in [0, " + std::to_string(settings.subintervals) +
-                                      ") (--subintervals)");
-  }
-  if (options.instance.empty()) options.instance = "worker_" + std::to_string(settings.worker_id);
+  Result<online::KpOwnership> ownership = Resolve(own);
+  if (!ownership) return services::Refuse(name, ownership.error().message);
+  settings.ownership = *ownership;
+  settings.round = round.Resolve();
+  if (options.instance.empty()) options.instance = InstanceName(settings.ownership);
   try {
-    Result<services::Bundle> bundle = services::LoadBundle(options, settings.subintervals);
+    Result<services::Bundle> bundle = services::LoadBundle(options, own.subintervals);
     if (!bundle) return services::Refuse(name, bundle.error().message);
     Result<services::ServiceRuntime> rt = services::StartService(options, name);
     if (!rt) return services::Refuse(name, rt.error().message);
@@ -52,7 +89,7 @@ int Run(int argc, char** argv) {
                  bundle->planning->reach_from_bundle() ? "from reach.json" : "built from the fits");
     if (settings.messaging_only) {
       spdlog::warn(
-          "planner_worker: --messaging-only: every request is answered PLAN_DEADLINE without "
+          "planner_worker: --messaging-only: every round is answered PLAN_DEADLINE without "
           "planning");
     }
     (*service)->Run(*rt->stop);

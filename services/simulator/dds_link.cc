@@ -105,13 +105,14 @@ Result<void> DdsExperimentLink::WaitForSystem() {
   };
   const int r = settings_.recorders;
   const Need needs[] = {
-      {"StumbleEvent readers (arbiter, human_prediction, recorders)",
-       events_.WaitForMatched(2 + r, t)},
+      {"StumbleEvent readers (arbiter, human_prediction, planner workers, recorders)",
+       events_.WaitForMatched(2 + settings_.processes() + r, t)},
       {"SensorState reader (knee_tracker, recorders)", states_.WaitForMatched(1 + r, t)},
       {"TrialOutcome readers (recorders)", outcomes_.WaitForMatched(r, t)},
       {"KneeCommand writer (arbiter)", commands_.WaitForMatched(1, t)},
       {"KneeTorque writer (knee_tracker)", torques_.WaitForMatched(1, t)},
-      {"PlanResult writers (planner workers)", results_.WaitForMatched(settings_.workers, t)},
+      {"PlanResult writers (planner worker processes)",
+       results_.WaitForMatched(settings_.processes(), t)},
   };
   for (const Need& n : needs) {
     if (!n.ok) {

@@ -28,6 +28,10 @@ class DdsExperimentLink {
  public:
   struct Settings {
     int workers = 10;
+    /// planner_worker processes hosting the workers (each reads StumbleEvent and writes
+    /// PlanResult); 0: one per worker.
+    int worker_processes = 0;
+    int processes() const { return worker_processes > 0 ? worker_processes : workers; }
     std::chrono::milliseconds plan_timeout{5000};  ///< no KneeCommand by then: an explicit failure
     std::chrono::milliseconds results_grace{200};  ///< after the command, for late PlanResults
     std::chrono::milliseconds tick_timeout{2000};  ///< no KneeTorque by then: the trial fails

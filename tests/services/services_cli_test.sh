@@ -49,9 +49,19 @@ expect_clean_stop() {  # <binary> <signal> <args...>
 # planner_worker
 expect_help "$worker"
 expect_refusal "$worker" "--no-such-flag" --worker-id 0 --no-such-flag
-expect_refusal "$worker" "--worker-id is required"
-expect_refusal "$worker" "--worker-id 10 is not in [0, 10)" --worker-id 10
+expect_refusal "$worker" "exactly one of --worker-id, --kp-indices or --process/--processes"
+expect_refusal "$worker" "exactly one of" --worker-id 1 --kp-indices 2,3
+expect_refusal "$worker" "--worker-id: 10 is not in [0, 10)" --worker-id 10
+expect_refusal "$worker" "--kp-indices: 3 is named twice" --kp-indices 3,1,3
+expect_refusal "$worker" "--kp-indices: 12 is not in [0, 10)" --kp-indices 0,12
+expect_refusal "$worker" "--processes: 11 is not in [1, 10]" --process 0 --processes 11
+expect_refusal "$worker" "--process: 2 is not in [0, 2)" --process 2 --processes 2
+expect_refusal "$worker" "--processes: needs --process" --processes 2
 expect_refusal "$worker" "--subintervals" --worker-id 0 --subintervals 0
+expect_refusal "$worker" "--solver" --worker-id 0 --solver magic
+expect_refusal "$worker" "--cost" --worker-id 0 --cost everything
+expect_refusal "$worker" "--preferred-kp" --worker-id 0 --preferred-kp 1.5
+expect_refusal "$worker" "--deadline-ms" --worker-id 0 --deadline-ms -5
 expect_refusal "$worker" "$work/missing/manifest.json" --worker-id 0 --bundle "$work/missing"
 expect_refusal "$worker" "$work/none.yaml" --worker-id 0 --config "$work/none.yaml"
 expect_refusal "$worker" "--domain" --worker-id 0 --domain 999
@@ -60,10 +70,10 @@ expect_refusal "$worker" "--domain" --worker-id 0 --domain 999
 expect_help "$arbiter"
 expect_refusal "$arbiter" "--no-such-flag" --no-such-flag
 expect_refusal "$arbiter" "--solver" --solver magic
-expect_refusal "$arbiter" "--cost" --cost everything
+expect_refusal "$arbiter" "--cost" --cost zero   # the workers' flag: the arbiter compares the results' costs
+expect_refusal "$arbiter" "--worker-processes" --workers 4 --worker-processes 5
 expect_refusal "$arbiter" "--workers" --workers 0
 expect_refusal "$arbiter" "--deadline-ms" --deadline-ms -5
-expect_refusal "$arbiter" "--preferred-kp" --preferred-kp 1.5
 expect_refusal "$arbiter" "--bundle" --bundle out/bundle   # it loads no bundle
 expect_refusal "$arbiter" "'nosuch'" --profile nosuch --domain "$domain"
 expect_refusal "$arbiter" "$work/none.xml" --profiles "$work/none.xml"

@@ -86,6 +86,24 @@ std::optional<T> TakeMatching(transport::Reader<T>& reader,
   }
 }
 
+/// The first `n` samples that satisfy `match`, in arrival order, within `timeout` (fewer if
+/// they do not come; others are taken and dropped).
+template <typename T>
+std::vector<T> TakeMatchingN(transport::Reader<T>& reader, std::size_t n,
+                             const std::function<bool(const T&)>& match,
+                             std::chrono::nanoseconds timeout = dds::kTimeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  std::vector<T> out;
+  for (;;) {
+    for (const T& sample : reader.Take()) {
+      if (out.size() < n && match(sample)) out.push_back(sample);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (out.size() >= n || now >= until) return out;
+    reader.WaitFor(until - now);
+  }
+}
+
 /// The `q`-quantile (nearest rank) of `values`.
 inline double Quantile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;

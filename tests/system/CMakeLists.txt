@@ -45,6 +45,12 @@ add_test(NAME system.faults
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.faults PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
   TIMEOUT 300 LABELS "system;faults")
+# The same with the 10 workers in 5 processes of 2 K_p each: a killed process loses both.
+add_test(NAME system.faults.5x2
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh ${CMAKE_BINARY_DIR} ${system_bundle} "" 5
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.faults.5x2 PROPERTIES FIXTURES_REQUIRED system_bundle RESOURCE_LOCK system_cpu
+  TIMEOUT 300 LABELS "system;faults")
 
 # The lockstep against a late command (issue 25): the tracker on a second domain behind a
 # bridge that holds every KneeCommand back; deterministic ticks wait for it, real-time trials

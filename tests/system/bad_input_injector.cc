@@ -274,10 +274,8 @@ void Arbiter(Context& c) {
   auto events = transport::Writer<StumbleEvent>::Create(*c.rt->participant);
   auto predictions = transport::Writer<HumanPrediction>::Create(*c.rt->participant);
   auto results = transport::Writer<PlanResult>::Create(*c.rt->participant);
-  auto requests = transport::Reader<PlanRequest>::Create(*c.rt->participant);
   auto commands = transport::Reader<KneeCommand>::Create(*c.rt->participant);
-  if (!events || !predictions || !results || !requests || !commands)
-    return Check(false, "endpoints");
+  if (!events || !predictions || !results || !commands) return Check(false, "endpoints");
   Check(events->WaitForMatched(1, std::chrono::seconds(10)) &&
             commands->WaitForMatched(1, std::chrono::seconds(10)),
         "the arbiter matched");
@@ -355,13 +353,11 @@ void Arbiter(Context& c) {
   Check(sent > 0,
         "arbiter: " + std::to_string(sent) + " malformed payloads sent on its three inputs");
   // A good round: a malformed answer first (k_p* NaN, then outside its K̄p, then worker 7 of
-  // 1), then the good one, which is the one applied.
+  // 1), then the good one, which is the one applied. A worker answers as soon as it has the
+  // round's inputs, so the answers may reach the arbiter before it has opened the round.
   const StumbleEvent e = GoodEvent(c, ++c.next_id);
   (void)events->Write(e);
   (void)predictions->Write(prediction_for(e));
-  const auto q =
-      Await(*requests, [&](const PlanRequest& x) { return x.request_id() == e.request_id(); });
-  Check(q.has_value(), "arbiter: still sends a PlanRequest for a good round");
   PlanResult answer = stray;
   answer.request_id(e.request_id());
   for (const auto& spoil : std::vector<std::function<void(PlanResult&)>>{

@@ -30,7 +30,7 @@ services:
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "1000"]
   - name: arbiter
     binary: triprtd_arbiter
     args: [--workers, "10", --deadline-ms, "1000"]

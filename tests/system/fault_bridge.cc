@@ -1,7 +1,9 @@
 // triprtd_fault_bridge: the fault-injection harness of tests/system/fault_test.sh. The planner
-// workers run on a second DDS domain that only this bridge joins; it carries PlanRequests from
-// the arbiter to them and their PlanResults back, injecting the faults of a schedule (dropped,
-// duplicated, reordered, stale and delayed results; workers killed mid-plan; the arbiter
+// workers run on a second DDS domain that only this bridge joins; it carries each round's
+// StumbleEvent and HumanPrediction to them (they join the round themselves) and their
+// PlanResults back to the arbiter, injecting the faults of a schedule (dropped,
+// duplicated, reordered, stale and delayed results; worker processes killed mid-plan, each
+// losing every K̄p it owns; the arbiter
 // stopped or killed mid-round and mid-trial and started again, as this process's child). It
 // records what it forwarded and what the arbiter commanded, and on SIGTERM judges every round
 // (fault_oracle.h) and writes the counts to --report (JSON) and stdout (Markdown).
@@ -102,6 +104,7 @@ class ArbiterProcess {
 struct Settings {
   std::vector<faults::Phase> schedule;
   int workers = 10;
+  int worker_processes = 10;  // process p owns every K̄p k ≡ p (mod worker_processes)
   int worker_domain_offset = 1;
   double deadline_s = 0.2;
   std::uint64_t seed = 1;
@@ -136,36 +139,42 @@ class Bridge {
   Bridge(Settings s, services::ServiceRuntime& rt, transport::Participant& workers_side,
          ArbiterProcess& arbiter)
       : s_(std::move(s)), rt_(rt), workers_side_(workers_side), arbiter_(arbiter), rng_(s_.seed) {
-    kill_order_.resize(static_cast<std::size_t>(s_.workers));
+    kill_order_.resize(static_cast<std::size_t>(s_.worker_processes));
     std::iota(kill_order_.begin(), kill_order_.end(), 0);
     std::shuffle(kill_order_.begin(), kill_order_.end(), rng_);
   }
 
   Result<void> Connect() {
-    // The arbiter waits for N PlanRequest readers and N PlanResult writers, the simulator for N
-    // PlanResult writers: the bridge stands in for every worker on the arbiter's domain.
+    // The arbiter and the simulator wait for P PlanResult writers, the simulator for P more
+    // StumbleEvent readers: the bridge stands in for every worker process on the arbiter's
+    // domain (one PlanResult writer per K̄p, so each keeps its keyed instance).
     for (int i = 0; i < s_.workers; ++i) {
-      auto r = transport::Reader<PlanRequest>::Create(*rt_.participant);
       auto w = transport::Writer<PlanResult>::Create(*rt_.participant);
-      if (!r) return std::unexpected(r.error());
       if (!w) return std::unexpected(w.error());
-      from_arbiter_.push_back(std::move(*r));
       to_arbiter_.push_back(std::move(*w));
     }
-    auto e = transport::Reader<StumbleEvent>::Create(*rt_.participant);
-    if (!e) return std::unexpected(e.error());
-    events_.emplace(std::move(*e));
+    for (int i = 0; i < s_.worker_processes; ++i) {
+      auto e = transport::Reader<StumbleEvent>::Create(*rt_.participant);
+      if (!e) return std::unexpected(e.error());
+      events_.push_back(std::move(*e));
+    }
+    auto h = transport::Reader<HumanPrediction>::Create(*rt_.participant);
+    if (!h) return std::unexpected(h.error());
+    predictions_.emplace(std::move(*h));
     // Transient local, as the simulator's: a new arbiter's first command is not lost to a
     // reader that has not matched it yet.
     auto c = transport::Reader<KneeCommand>::Create(
         *rt_.participant, {"", std::string(transport::kReliableTransientLocal)});
-    auto q = transport::Writer<PlanRequest>::Create(workers_side_);
+    auto we = transport::Writer<StumbleEvent>::Create(workers_side_);
+    auto wp = transport::Writer<HumanPrediction>::Create(workers_side_);
     auto r = transport::Reader<PlanResult>::Create(workers_side_);
     if (!c) return std::unexpected(c.error());
-    if (!q) return std::unexpected(q.error());
+    if (!we) return std::unexpected(we.error());
+    if (!wp) return std::unexpected(wp.error());
     if (!r) return std::unexpected(r.error());
     commands_.emplace(std::move(*c));
-    to_workers_.emplace(std::move(*q));
+    events_to_workers_.emplace(std::move(*we));
+    predictions_to_workers_.emplace(std::move(*wp));
     from_workers_.emplace(std::move(*r));
     return {};
   }
@@ -173,13 +182,10 @@ class Bridge {
   void Run() {
     while (!rt_.stop->stop_requested()) {
       from_workers_->WaitFor(std::chrono::milliseconds(1));
-      for (auto& reader : from_arbiter_) {
-        for (const PlanRequest& q : reader.Take()) OnRequest(q);
-      }
+      TakeRoundInputs();
       for (const PlanResult& p : from_workers_->Take()) OnResult(p);
       ReleaseDue();
       for (const KneeCommand& c : commands_->Take()) OnCommand(c);
-      for (const StumbleEvent& e : events_->Take()) stumbles_.emplace(e.request_id(), Clock::now());
       ManageArbiter();
     }
   }
@@ -193,17 +199,45 @@ class Bridge {
     return it == rounds_.end() ? nullptr : &it->second;
   }
 
-  void OnRequest(const PlanRequest& q) {
-    if (rounds_.contains(q.request_id())) return;  // the same request through another reader
-    Round& r = rounds_[q.request_id()];
-    r.record.request_id = q.request_id();
+  // A round starts once the bridge has its StumbleEvent and its HumanPrediction, as at the
+  // arbiter and the workers; its clock runs from the StumbleEvent, as the arbiter's deadline.
+  void TakeRoundInputs() {
+    for (const StumbleEvent& e : events_.front().Take()) {
+      stumbles_.emplace(e.request_id(), Clock::now());
+      held_events_.emplace(e.request_id(), e);
+    }
+    for (auto& extra : events_) (void)extra.Take();  // the other readers are only counted
+    for (const HumanPrediction& p : predictions_->Take())
+      held_predictions_.emplace(p.request_id(), p);
+    for (auto e = held_events_.begin(); e != held_events_.end();) {
+      const auto p = held_predictions_.find(e->first);
+      if (p == held_predictions_.end()) {
+        ++e;
+        continue;
+      }
+      OnRound(e->second, p->second);
+      held_predictions_.erase(p);
+      e = held_events_.erase(e);
+    }
+  }
+
+  void OnRound(const StumbleEvent& e, const HumanPrediction& prediction) {
+    if (rounds_.contains(e.request_id())) return;
+    if (!windows_.empty() && !windows_.back().second) {
+      // An arbiter is being replaced: the stumble may reach none (the restart window's
+      // accounting). The workers still get it; what they answer is stale for the next arbiter.
+      (void)events_to_workers_->Write(e);
+      (void)predictions_to_workers_->Write(prediction);
+      return;
+    }
+    Round& r = rounds_[e.request_id()];
+    r.record.request_id = e.request_id();
     // The last phase lasts to the end of the run (after kill9 the nine stay dead).
     r.record.fault = s_.schedule[std::min(phase_, s_.schedule.size() - 1)].fault;
-    r.requested = Clock::now();
-    order_.push_back(q.request_id());
-    // The first round a new arbiter serves closes its restart window.
-    if (!windows_.empty() && !windows_.back().second) windows_.back().second = Clock::now();
-    (void)to_workers_->Write(q);
+    r.requested = stumbles_.at(e.request_id());
+    order_.push_back(e.request_id());
+    (void)events_to_workers_->Write(e);
+    (void)predictions_to_workers_->Write(prediction);
     switch (r.record.fault) {
       case Fault::kKill1:
       case Fault::kKill3:
@@ -218,7 +252,7 @@ class Bridge {
         // And one under a request id no round has (nor will have: ids count up by one).
         if (!previous_results_.empty()) {
           PlanResult unknown = previous_results_.front();
-          unknown.request_id(q.request_id() + 1000000);
+          unknown.request_id(e.request_id() + 1000000);
           Send(unknown, 1);
           ++r.stale_injected;
         }
@@ -267,7 +301,7 @@ class Bridge {
   void ReleaseWaiting(Round& r) {
     if (r.released || (r.record.fault != Fault::kReorder && r.record.fault != Fault::kDelay))
       return;
-    const int alive = s_.workers - static_cast<int>(killed_.size());
+    const int alive = s_.workers - static_cast<int>(killed_.size());  // K̄p still planned
     if (static_cast<int>(r.waiting.size()) < alive && Since(r) < 0.05) return;
     r.released = true;
     std::sort(r.waiting.begin(), r.waiting.end(), [](const PlanResult& a, const PlanResult& b) {
@@ -326,11 +360,20 @@ class Bridge {
     sent_ += copies;
   }
 
+  // The first command of the next arbiter (for a stumble after the signal) closes the window.
+  void CloseRestartWindow(std::uint64_t id) {
+    if (windows_.empty() || windows_.back().second) return;
+    const auto stumble = stumbles_.find(id);
+    if (stumble != stumbles_.end() && stumble->second >= windows_.back().first)
+      windows_.back().second = Clock::now();
+  }
+
   void OnCommand(const KneeCommand& c) {
+    CloseRestartWindow(c.request_id());
     Round* r = Find(c.request_id());
     if (r == nullptr) {
       ++unknown_commands_;
-      // E.g. a fallback before any PlanRequest: a new arbiter that got the StumbleEvent but not
+      // E.g. a fallback before any round: a new arbiter that got the StumbleEvent but not
       // its HumanPrediction (written before it matched) falls back when the wait runs out.
       answered_unplanned_.emplace(c.request_id(), Clock::now());
       return;
@@ -398,7 +441,8 @@ class Bridge {
     }
   }
 
-  // Kills workers (SIGKILL, their pids from the launcher's status file) until `dead` are dead.
+  // Kills worker processes (SIGKILL, their pids from the launcher's status file) until `dead`
+  // K̄p are dead or one process is left: a process takes every K̄p it owns with it.
   void KillWorkers(int dead) {
     std::ifstream in(s_.launch_status);
     const nlohmann::json status = nlohmann::json::parse(in, nullptr, false);
@@ -406,17 +450,25 @@ class Bridge {
       spdlog::error("fault_bridge: cannot read the launcher's status {}", s_.launch_status);
       return;
     }
-    for (const int w : kill_order_) {
-      if (static_cast<int>(killed_.size()) >= dead) break;
-      if (std::find(killed_.begin(), killed_.end(), w) != killed_.end()) continue;
+    for (const int process : kill_order_) {
+      if (static_cast<int>(killed_.size()) >= dead ||
+          static_cast<int>(killed_processes_.size()) >= s_.worker_processes - 1) {
+        break;
+      }
+      if (std::find(killed_processes_.begin(), killed_processes_.end(), process) !=
+          killed_processes_.end()) {
+        continue;
+      }
       for (const auto& p : status["processes"]) {
-        if (p.value("service", "") == "planner_worker" && p.value("index", -1) == w &&
+        if (p.value("service", "") == "planner_worker" && p.value("index", -1) == process &&
             p.value("pid", 0) > 0) {
           const pid_t pid = p["pid"].get<int>();
           kill(pid, SIGKILL);
-          killed_.push_back(w);
+          killed_processes_.push_back(process);
           killed_pids_.push_back(pid);
-          spdlog::info("fault_bridge: killed planner_worker_{} (pid {}) mid-plan", w, pid);
+          for (int k = process; k < s_.workers; k += s_.worker_processes) killed_.push_back(k);
+          spdlog::info("fault_bridge: killed planner_worker_{} (pid {}) mid-plan; {} K_p dead",
+                       process, pid, killed_.size());
         }
       }
     }
@@ -427,20 +479,23 @@ class Bridge {
   transport::Participant& workers_side_;
   ArbiterProcess& arbiter_;
   std::mt19937_64 rng_;
-  std::vector<transport::Reader<PlanRequest>> from_arbiter_;
   std::vector<transport::Writer<PlanResult>> to_arbiter_;
   std::optional<transport::Reader<KneeCommand>> commands_;
-  std::optional<transport::Reader<StumbleEvent>> events_;
+  std::vector<transport::Reader<StumbleEvent>> events_;
+  std::optional<transport::Reader<HumanPrediction>> predictions_;
+  std::map<std::uint64_t, StumbleEvent> held_events_;  // waiting for their HumanPrediction
+  std::map<std::uint64_t, HumanPrediction> held_predictions_;
   std::map<std::uint64_t, Clock::time_point> stumbles_;  // every StumbleEvent, when it came
   std::map<std::uint64_t, Clock::time_point> answered_unplanned_;  // request id → when answered
   std::vector<std::pair<Clock::time_point, std::optional<Clock::time_point>>> windows_;
-  std::optional<transport::Writer<PlanRequest>> to_workers_;
+  std::optional<transport::Writer<StumbleEvent>> events_to_workers_;
+  std::optional<transport::Writer<HumanPrediction>> predictions_to_workers_;
   std::optional<transport::Reader<PlanResult>> from_workers_;
   std::map<std::uint64_t, Round> rounds_;
   std::vector<std::uint64_t> order_;
   std::vector<PlanResult> previous_results_, after_restart_;
   std::vector<Held> held_;
-  std::vector<int> kill_order_, killed_, killed_pids_;
+  std::vector<int> kill_order_, killed_, killed_processes_, killed_pids_;  // killed_: K̄p indices
   std::optional<Clock::time_point> term_at_, kill_at_, stale_at_;
   std::size_t phase_ = 0;  // the schedule's current phase
   int phase_rounds_ = 0;   // its effective rounds so far
@@ -566,6 +621,8 @@ nlohmann::json Bridge::Report(const faults::OracleSettings& oracle) const {
           {"violations", violations},
           {"workers_killed", killed_},
           {"workers_killed_pids", killed_pids_},
+          {"worker_processes_killed", killed_processes_},
+          {"worker_processes", s_.worker_processes},
           {"arbiter_starts", arbiter_.starts()},
           {"arbiter_exits", arbiter_.exits()},
           {"results_sent", sent_},
@@ -612,7 +669,11 @@ int main(int argc, char** argv) {
                  "FAULT:ROUNDS,… in order (none drop duplicate reorder stale delay arbiter_term "
                  "arbiter_kill kill1 kill3 kill9)")
       ->capture_default_str();
-  app.add_option("--workers", s.workers, "Planner workers")
+  app.add_option("--workers", s.workers, "Planner workers (K_p subintervals)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 32));
+  app.add_option("--worker-processes", s.worker_processes,
+                 "planner_worker processes (process p owns every K_p k = p mod P)")
       ->capture_default_str()
       ->check(CLI::Range(1, 32));
   app.add_option("--worker-domain-offset", s.worker_domain_offset,
@@ -646,10 +707,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> arbiter_argv{arbiter_binary,
                                         "--workers",
                                         std::to_string(s.workers),
+                                        "--worker-processes",
+                                        std::to_string(s.worker_processes),
                                         "--deadline-ms",
                                         std::to_string(deadline_ms),
-                                        "--cost",
-                                        "zero",
                                         "--profile",
                                         options.profile,
                                         "--domain",

@@ -14,13 +14,19 @@
 #   - every fault of the schedule had its rounds, and the faults really happened (counts);
 #   - the experiment kept going: the simulator ran to its end (exit 0) with its report, and
 #     only stumbles written while an arbiter was being replaced went without a KneeCommand;
-#   - the launcher reports exactly the 9 killed workers, every other process stopped cleanly,
+#   - the launcher reports exactly the killed worker processes (9 K_p dead with 10 processes),
+#     every other process stopped cleanly,
 #     no process and no /dev/shm file is left.
-# Usage: fault_test.sh BUILD_DIR BUNDLE_DIR [SCHEDULE]
+# With PROCESSES < 10 the 10 workers run in that many planner_worker processes (process p owns
+# every K_p k = p mod PROCESSES): a killed process loses all of its K_p, and "kill9" stops at
+# one process left.
+# Usage: fault_test.sh BUILD_DIR BUNDLE_DIR [SCHEDULE] [PROCESSES]
 source "$(dirname "$0")/../support/cli_test_prelude.sh"
 build="$1"
 bundle_dir="$2"
 schedule="${3:-none:1,drop:5,duplicate:3,reorder:3,stale:3,delay:3,arbiter_term:2,arbiter_kill:2,kill1:4,kill3:4,kill9:4}"
+processes="${4:-10}"
+[[ "$processes" =~ ^(1|2|5|10)$ ]] || fail "PROCESSES must divide 10 (1, 2, 5 or 10), got '$processes'"
 stumbles=120  # 2 step lengths x 10 K_h x (deterministic + 5 real-time latencies)
 cd "$src"
 # TRIPRTD_KEEP=DIR keeps the scratch folder (logs, status, the bridge's per-round report) there.
@@ -39,8 +45,8 @@ profile: loopback_udp
 services:
   - name: planner_worker
     binary: triprtd_planner_worker
-    count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    count: $processes
+    args: [--process, "{i}", --processes, "{n}", --subintervals, "10", --deadline-ms, "200"]
     domain_offset: 1
   - name: human_prediction
     binary: triprtd_human_prediction
@@ -51,11 +57,12 @@ services:
     binary: $bridge
     bundle_flags: false
     args: [--arbiter-binary, $build/services/arbiter/triprtd_arbiter, --launch-status, $work/status.json,
-           --report, $work/faults.json, --deadline-ms, "200", --schedule, "$schedule"]
+           --report, $work/faults.json, --deadline-ms, "200", --schedule, "$schedule",
+           --worker-processes, "$processes"]
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
+  args: [--workers, "10", --worker-processes, "$processes", --out, $work/report, --sampled, "1", --audit, "2", --oracle-grid, "0",
          --no-robustness, --plan-timeout-ms, "3000", --discovery-timeout-s, "30", --real-time-latencies, "0", "10", "20", "50", "100",
          --await-healthy, "arbiter,human_prediction,knee_tracker"]
 EOF
@@ -110,7 +117,12 @@ for p in "${phases[@]}"; do [[ $p == arbiter_* ]] && restarts=$((restarts + ${p#
 jq -e --argjson n "$((restarts + 1))" '.arbiter_starts == $n' "$f" >/dev/null \
   || fail "arbiter started $(jq .arbiter_starts "$f") times, expected $((restarts + 1))"
 if has kill9; then
-  jq -e '.workers_killed | length == 9' "$f" >/dev/null || fail "killed $(jq -c .workers_killed "$f"), expected 9"
+  # Processes are killed until 9 K_p are dead or one process is left.
+  per=$((10 / processes)) want_procs=$(( (9 + 10 / processes - 1) / (10 / processes) ))
+  [ "$want_procs" -gt $((processes - 1)) ] && want_procs=$((processes - 1))
+  want_dead=$((want_procs * per))
+  jq -e --argjson n "$want_dead" '.workers_killed | length == $n' "$f" >/dev/null \
+    || fail "killed K_p $(jq -c .workers_killed "$f"), expected $want_dead (processes $(jq -c .worker_processes_killed "$f"))"
   # The bridge killed no fault rounds' worth of the wrong thing: the launcher saw those 9 pids
   # die by SIGKILL, and every other process stop cleanly.
   for pid in $(jq -r '.workers_killed_pids[]' "$f"); do

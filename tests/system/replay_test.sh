@@ -6,7 +6,7 @@
 #   workers    the fixture's PlanRequest replayed into 10 fresh planner workers; their
 #              PlanResults decide what the recorded ones decided (status, k_p*, exact set, ...)
 #   arbiter    the fixture's StumbleEvent + HumanPrediction replayed into a fresh arbiter and 10
-#              workers: the same PlanRequest and the same KneeCommand as recorded
+#              workers (each joins the round itself): the same PlanResults and the same KneeCommand as recorded
 #   roundtrip  the whole fixture replayed as fast as possible and recorded again: identical
 #              payloads on every topic
 #   record     the deployment running a short experiment with the recorder beside it: every
@@ -86,7 +86,7 @@ workers_service() {
   - name: planner_worker
     binary: triprtd_planner_worker
     count: 10
-    args: [--worker-id, "{i}", --subintervals, "{n}"]
+    args: [--worker-id, "{i}", --subintervals, "{n}", --deadline-ms, "1000"]
 YAML
 }
 
@@ -118,11 +118,13 @@ arbiter)
   { header
     workers_service
     printf '  - name: arbiter\n    binary: triprtd_arbiter\n    args: [--workers, "10", --deadline-ms, "1000"]\n    bundle_flags: false\n'
-    recorder_service PlanRequest KneeCommand
-    replay_driver --topics StumbleEvent HumanPrediction --wait-for-readers 1
+    recorder_service PlanResult KneeCommand
+    # Both inputs are read by the arbiter and by each of the 10 workers.
+    replay_driver --topics StumbleEvent HumanPrediction --wait-for-readers 11
   } >"$work/system.yaml"
   run_system "$work/system.yaml"
-  "$compare" "$fixture" "$work/out.mcap" PlanRequest KneeCommand || fail "the fresh arbiter decided differently"
+  # The fresh workers join the replayed round themselves, the arbiter decides from them.
+  "$compare" "$fixture" "$work/out.mcap" PlanResult KneeCommand || fail "the fresh workers and arbiter decided differently"
   [ "$(jq '.counts.KneeCommand' "$work/recorder.json")" -eq 1 ] || fail "expected one KneeCommand" ;;
 roundtrip)
   { header
@@ -146,8 +148,8 @@ record)
   "$replay" info --json --check "$work/out.mcap" >"$work/info.json"
   # Sent against recorded: exactly what the simulator wrote; at least what it took (it stops
   # reading a round's PlanResults after a grace period); and what the protocol implies (one
-  # StumbleEvent per planning round; per StumbleEvent one HumanPrediction, PlanRequest and
-  # KneeCommand; 10 PlanResults per PlanRequest).
+  # StumbleEvent per planning round; per StumbleEvent one HumanPrediction and KneeCommand and
+  # 10 PlanResults; no PlanRequest: the workers join each round themselves).
   "$replay" account "$work/out.mcap" --deployment-report "$r" --workers 10 \
     || fail "the recording does not hold what the deployment sent"
   jq -e '.recorded == .received' "$work/recorder.json" >/dev/null || fail "the recorder lost samples it received"

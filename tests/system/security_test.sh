@@ -92,9 +92,11 @@ if [ "$case_name" = stack ]; then
     fail "the secure deployment decided differently: $(jq -c .deployment.comparison_with_in_process "$r")"
   rounds=$(jq '.deployment.rounds' "$r")
   counts="$work/recordings/experiment_secure_recorder.json"
-  for topic in StumbleEvent HumanPrediction PlanRequest KneeCommand; do
+  for topic in StumbleEvent HumanPrediction KneeCommand; do
     [ "$(jq ".counts.$topic" "$counts")" -eq "$rounds" ] || fail "$topic: $(jq ".counts.$topic" "$counts") recorded, $rounds rounds"
   done
+  # The workers join each round themselves: nothing relays a PlanRequest.
+  [ "$(jq '.counts.PlanRequest // 0' "$counts")" -eq 0 ] || fail "PlanRequest: $(jq .counts.PlanRequest "$counts") recorded, expected none"
   [ "$(jq '.counts.PlanResult' "$counts")" -eq $((10 * rounds)) ] || fail "PlanResult: $(jq .counts.PlanResult "$counts") recorded"
   leaked=$(shm_leaked "$work/shm_before")
   [ -z "$leaked" ] || fail "/dev/shm files left behind: $leaked"

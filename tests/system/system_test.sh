@@ -50,10 +50,12 @@ cat "$work/launch.txt"
 [ "$rc" -eq 0 ] || { tail -n 20 "$work"/logs/*.log; fail "launcher exit $rc"; }
 
 # Every process ran where the file says, and none is left.
+# loopback.yaml hosts the 10 workers in ${TRIPRTD_WORKER_PROCESSES:-1} process(es), the netns file in 10.
+want_workers="${TRIPRTD_WORKER_PROCESSES:-1}"; [ "$case_name" = netns ] && want_workers=10
 procs=$(jq '[.processes[]] | length' "$work/status.json")
-[ "$procs" -ge 14 ] || fail "status lists $procs processes, expected 10 workers + 3 services + the driver"
+[ "$procs" -ge $((want_workers + 4)) ] || fail "status lists $procs processes, expected $want_workers worker processes + 3 services + the driver"
 workers=$(jq '[.processes[] | select(.service == "planner_worker")] | length' "$work/status.json")
-[ "$workers" -eq 10 ] || fail "$workers planner workers, expected 10"
+[ "$workers" -eq "$want_workers" ] || fail "$workers planner_worker processes, expected $want_workers"
 for pid in $(jq -r '.processes[].pid' "$work/status.json"); do
   if kill -0 "$pid" 2>/dev/null; then fail "process $pid still running after the launcher exited"; fi
 done

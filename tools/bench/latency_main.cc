@@ -19,8 +19,11 @@ namespace {
 
 struct BenchOptions {
   services::ServiceOptions service;
-  int requests = 1000, warmup = 50, workers = 10, pings = 2000, gap_ms = 20, back_to_back = 1000,
-      window = 1000;
+  int requests = 1000, warmup = 50, workers = 10, worker_processes = 0, pings = 2000, gap_ms = 20,
+      back_to_back = 1000, window = 1000;
+  std::string solver = "exact";
+  double ipopt_deadline_ms = 75.0;
+  bool compare_decisions = true, count_results = false;
   std::string out_dir = "out/report_dds", note, launch_status, rounds_file;
   bool echo = false, breakdown = false, soak = false;
   double max_rss_growth_pct = 5.0, max_p99_ratio = 1.5;
@@ -29,7 +32,7 @@ struct BenchOptions {
 void AddOptions(CLI::App& app, BenchOptions* o) {
   services::AddServiceOptions(app, &o->service);
   app.add_flag("--breakdown", o->breakdown,
-               "Also watch each round's HumanPrediction, PlanRequest and PlanResults, and print "
+               "Also watch each round's HumanPrediction and PlanResults, and print "
                "where the time goes "
                "(its polling adds load: the end-to-end figures are then not the benchmark's)");
   app.add_option("--requests", o->requests, "Planning rounds measured")
@@ -55,6 +58,25 @@ void AddOptions(CLI::App& app, BenchOptions* o) {
   app.add_option("--workers", o->workers, "Planner workers in the deployment")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  app.add_option("--worker-processes", o->worker_processes,
+                 "planner_worker processes hosting the workers (0: one per worker)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
+  app.add_option("--solver", o->solver,
+                 "The deployment's solver: the sequential in-process baseline runs the same")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"exact", "ipopt"}));
+  app.add_option("--ipopt-deadline-ms", o->ipopt_deadline_ms,
+                 "CPU-time budget of each Ipopt subproblem in the sequential baseline [ms]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--compare-decisions,!--no-compare-decisions", o->compare_decisions,
+               "Count the rounds whose command equals the in-process planner's decision (exact "
+               "path only)")
+      ->capture_default_str();
+  app.add_flag("--count-results", o->count_results,
+               "Also read every PlanResult and count them by status (one more reader: only where "
+               "the statuses matter, e.g. Ipopt's deadline expiries)");
   app.add_option("--out", o->out_dir, "Folder for latency.json and latency.md")
       ->capture_default_str();
   app.add_option("--note", o->note,
@@ -122,6 +144,22 @@ Result<void> WriteRounds(const BenchOptions& o, const services::Bundle& bundle,
   return WriteFileAtomically(o.rounds_file, j.dump(1) + "\n");
 }
 
+// Rounds whose command is the in-process planner's decision for its (step, K̄h): the same mode,
+// and for a recovery the same K̄p and the same k_p* bit for bit.
+int SameDecisions(const RoundSeries& series, const std::vector<InProcessDecision>& reference,
+                  int workers) {
+  int same = 0;
+  for (const RoundRecord& r : series.rounds) {
+    const InProcessDecision& d =
+        reference.at(static_cast<std::size_t>(r.step * workers + r.kh_index));
+    if (r.mode == RoundRecord::kLost) continue;
+    const bool recovery = r.mode == RoundRecord::kRecovery;
+    same += recovery == d.recovery &&
+            (!recovery || (r.kp_index == d.kp_index && r.kp_star == d.kp_star));
+  }
+  return same;
+}
+
 Result<void> Write(const BenchOptions& o, const LatencyReport& report) {
   std::filesystem::create_directories(o.out_dir);
   if (auto ok = WriteFileAtomically(std::filesystem::path(o.out_dir) / "latency.json",
@@ -153,9 +191,10 @@ int main(int argc, char** argv) {
   if (!bundle) return services::Refuse("latency_bench", bundle.error().message);
   auto rt = services::StartService(o.service, "latency_bench");
   if (!rt) return services::Refuse("latency_bench", rt.error().message);
-  Result<RoundClient> client = RoundClient::Create(*rt->participant, o.breakdown);
+  Result<RoundClient> client = RoundClient::Create(*rt->participant, o.breakdown, o.count_results);
   if (!client) return services::Refuse("latency_bench", client.error().message);
-  if (Result<void> ok = client->AwaitDeployment(*rt->participant, o.workers, rt->stop.get()); !ok) {
+  const int processes = o.worker_processes > 0 ? o.worker_processes : o.workers;
+  if (Result<void> ok = client->AwaitDeployment(*rt->participant, processes, rt->stop.get()); !ok) {
     return services::Refuse("latency_bench", ok.error().message);
   }
   services::SoakMonitor monitor = services::SoakMonitor::SelfOnly();
@@ -168,6 +207,8 @@ int main(int argc, char** argv) {
   run.requests = o.requests;
   run.gap_ms = o.gap_ms;
   run.workers = o.workers;
+  run.worker_processes = processes;
+  run.solver = o.solver;
   run.window = o.window;
   run.profile = o.service.profile;
   run.note = o.note;
@@ -183,7 +224,14 @@ int main(int argc, char** argv) {
         *bundle, {"back to back", o.back_to_back, o.warmup, {}, o.workers, nullptr, o.window});
   }
   run.bare = BareRoundTrips(*rt, o.service, argv[0], o.pings);
-  run.sequential = SequentialInProcess(*bundle, o.requests, o.workers);
+  run.sequential = SequentialInProcess(*bundle, o.requests, o.workers, o.solver == "ipopt",
+                                       1e-3 * o.ipopt_deadline_ms, &run.sequential_deadlines);
+  if (o.compare_decisions && o.solver == "exact") {
+    const std::vector<InProcessDecision> reference = InProcessDecisions(*bundle, o.workers);
+    run.same_decisions = SameDecisions(run.spaced, reference, o.workers);
+    if (!run.packed.rounds.empty())
+      run.same_decisions_back_to_back = SameDecisions(run.packed, reference, o.workers);
+  }
   if (o.breakdown) PrintBreakdown(run);
   const LatencyReport report = MakeLatencyReport(run, monitor);
   (void)Write(o, report);

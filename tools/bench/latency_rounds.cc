@@ -11,6 +11,7 @@
 #include "readiness.h"
 #include "triprtd/experiment/experiment.h"
 #include "wire_state.h"
+#include "wire_status.h"
 
 namespace triprtd::bench {
 namespace {
@@ -31,8 +32,10 @@ std::vector<T> TakeIf(std::optional<transport::Reader<T>>& reader) {
 
 }  // namespace
 
-Result<RoundClient> RoundClient::Create(const transport::Participant& participant, bool breakdown) {
+Result<RoundClient> RoundClient::Create(const transport::Participant& participant, bool breakdown,
+                                        bool count_results) {
   RoundClient c;
+  c.breakdown_ = breakdown;
   auto events = transport::Writer<StumbleEvent>::Create(participant);
   auto commands = transport::Reader<KneeCommand>::Create(participant);
   if (!events || !commands) return Fail("endpoints not created");
@@ -40,11 +43,12 @@ Result<RoundClient> RoundClient::Create(const transport::Participant& participan
   c.commands_.emplace(std::move(*commands));
   if (breakdown) {
     auto p = transport::Reader<HumanPrediction>::Create(participant);
-    auto q = transport::Reader<PlanRequest>::Create(participant);
-    auto r = transport::Reader<PlanResult>::Create(participant);
-    if (!p || !q || !r) return Fail("endpoints not created");
+    if (!p) return Fail("endpoints not created");
     c.predictions_seen_.emplace(std::move(*p));
-    c.requests_seen_.emplace(std::move(*q));
+  }
+  if (breakdown || count_results) {
+    auto r = transport::Reader<PlanResult>::Create(participant);
+    if (!r) return Fail("endpoints not created");
     c.results_seen_.emplace(std::move(*r));
   }
   // Above every earlier run's ids (the arbiter ignores a repeated id).
@@ -52,14 +56,15 @@ Result<RoundClient> RoundClient::Create(const transport::Participant& participan
   return c;
 }
 
-Result<void> RoundClient::AwaitDeployment(const transport::Participant& participant, int workers,
-                                          transport::StopSignal* stop) {
-  if (!events_->WaitForMatched(2, std::chrono::seconds(20)) ||
+Result<void> RoundClient::AwaitDeployment(const transport::Participant& participant,
+                                          int worker_processes, transport::StopSignal* stop) {
+  if (!events_->WaitForMatched(2 + worker_processes, std::chrono::seconds(20)) ||
       !commands_->WaitForMatched(1, std::chrono::seconds(20))) {
-    return Fail("no arbiter and human_prediction matched within 20 s (is the deployment running?)");
+    return Fail("no arbiter, human_prediction and " + std::to_string(worker_processes) +
+                " planner_worker processes matched within 20 s (is the deployment running?)");
   }
   const std::vector<services::HealthyNeed> needs{
-      {"arbiter", 1}, {"human_prediction", 1}, {"planner_worker", workers}};
+      {"arbiter", 1}, {"human_prediction", 1}, {"planner_worker", worker_processes}};
   if (Result<void> ok =
           services::WaitForHealthy(participant, needs, std::chrono::seconds(20), stop);
       !ok) {
@@ -71,8 +76,15 @@ Result<void> RoundClient::AwaitDeployment(const transport::Participant& particip
 RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& series) {
   const auto& fits = bundle.planning->fits();
   const int steps = static_cast<int>(fits.size());
-  const bool breakdown = results_seen_.has_value();
+  const bool breakdown = breakdown_;
   RoundSeries out;
+  const std::uint64_t first_measured = next_id_ + 1 + static_cast<std::uint64_t>(series.warmup);
+  // Late results of a round come in during the next; each is counted once, by its id.
+  auto count = [&](const PlanResult& r) {
+    if (r.request_id() >= first_measured) {
+      ++out.result_statuses[planner::ToString(services::PlanStatusFromWire(r.status()))];
+    }
+  };
   std::printf("latency_bench: %d rounds (+%d warm-up) %s\n", series.count, series.warmup,
               series.what);
   std::fflush(stdout);  // a log file is block-buffered: a watcher times its kill by this line
@@ -94,7 +106,7 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
     const auto t0 = Clock::now();
     (void)events_->Write(e);
     bool got = false;
-    double t_request = -1, t_first = -1, t_last = -1, t_prediction = -1;
+    double t_first = -1, t_last = -1, t_prediction = -1;
     int results_in = 0;
     while (!got && Clock::now() - t0 < std::chrono::seconds(2)) {
       commands_->WaitFor(breakdown ? std::chrono::microseconds(200)
@@ -102,10 +114,8 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
       for (const HumanPrediction& p : TakeIf(predictions_seen_)) {
         if (p.request_id() == id && t_prediction < 0) t_prediction = Us(t0, Clock::now());
       }
-      for (const PlanRequest& r : TakeIf(requests_seen_)) {
-        if (r.request_id() == id && t_request < 0) t_request = Us(t0, Clock::now());
-      }
-      for (const PlanResult& r : TakeIf(results_seen_)) {
+      for (const PlanResult& r : breakdown ? TakeIf(results_seen_) : std::vector<PlanResult>{}) {
+        count(r);
         if (r.request_id() != id) continue;
         if (measured) {
           out.worker_reach_us.push_back(r.reach_us());
@@ -125,11 +135,13 @@ RoundSeries RoundClient::Run(const services::Bundle& bundle, const Series& serie
         record.kp_index = c.kp_subinterval();
         record.reason = c.reason().to_string();
         out.fallbacks += c.mode() != KNEE_RECOVERY;
-        if (t_request >= 0) out.to_request.push_back(t_request);
         if (t_prediction >= 0) out.to_prediction.push_back(t_prediction);
         if (t_first >= 0) out.to_first_result.push_back(t_first);
         if (t_last >= 0) out.to_last_result.push_back(t_last);
       }
+    }
+    if (!breakdown) {
+      for (const PlanResult& r : TakeIf(results_seen_)) count(r);
     }
     out.lost += !got && measured;
     if (measured) out.rounds.push_back(std::move(record));
@@ -220,7 +232,8 @@ std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle
   return out;
 }
 
-std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers) {
+std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers,
+                                        bool ipopt, double ipopt_deadline_s, int* deadlines) {
   const auto& fits = bundle.planning->fits();
   const int steps = static_cast<int>(fits.size());
   std::vector<experiment::StepLengthInputs> inputs;
@@ -228,7 +241,8 @@ std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requ
     inputs.push_back({&bundle.GaitOf(s), &fits[s], &bundle.planning->target_sets()[s], {}, {}});
   }
   experiment::ExperimentSettings exact;
-  exact.ipopt = false;
+  exact.ipopt = ipopt;
+  exact.ipopt_settings.deadline = ipopt_deadline_s;
   exact.subintervals = workers;
   std::vector<double> sequential;
   for (int i = 0; i < requests; ++i) {
@@ -239,7 +253,9 @@ std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requ
     const auto t0 = Clock::now();
     experiment::PlanInProcess(bundle.planning->reach(), inputs[r.step], fits[r.step].onset_state.q,
                               exact, &r);
-    sequential.push_back(Us(t0, Clock::now()));
+    // With Ipopt the exact path runs beside it: its own sum is the one that counts.
+    sequential.push_back(ipopt ? r.ipopt_total_us : Us(t0, Clock::now()));
+    if (deadlines != nullptr) *deadlines += r.ipopt_deadlines;
   }
   return sequential;
 }

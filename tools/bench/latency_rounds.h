@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,23 +33,28 @@ struct RoundRecord {
 /// One series of planning rounds: end-to-end times and, with the breakdown, the bench's view of
 /// each hop [µs from the StumbleEvent's write].
 struct RoundSeries {
-  std::vector<double> e2e, to_request, to_first_result, to_last_result, to_prediction;
+  std::vector<double> e2e, to_first_result, to_last_result, to_prediction;
   /// What the workers say of themselves (PlanResult): the reachable set's composition, and
   /// taken from the reader → handed to the writer.
   std::vector<double> worker_reach_us, worker_total_us;
   int fallbacks = 0, lost = 0;
   std::vector<RoundRecord> rounds;  ///< the measured ones, in order
+  /// With result counting: the measured rounds' PlanResults by status ("feasible", "deadline", …).
+  std::map<std::string, int> result_statuses;
 };
 
 /// The bench's endpoints on the deployment: it writes StumbleEvents and reads KneeCommands;
-/// with `breakdown` it also watches each round's HumanPrediction, PlanRequest and PlanResults
-/// (its polling adds load).
+/// with `breakdown` it also watches each round's HumanPrediction and PlanResults (its polling
+/// adds load).
 class RoundClient {
  public:
-  static Result<RoundClient> Create(const transport::Participant& participant, bool breakdown);
-  /// Waits until the arbiter and the prediction have matched and every planning service says
-  /// it serves (readiness.h).
-  Result<void> AwaitDeployment(const transport::Participant& participant, int workers,
+  /// `count_results`: also read every PlanResult (one more reader on the topic, so only where
+  /// the statuses matter, e.g. the Ipopt runs' deadline expiries).
+  static Result<RoundClient> Create(const transport::Participant& participant, bool breakdown,
+                                    bool count_results = false);
+  /// Waits until the arbiter, the prediction and the `worker_processes` planner_worker
+  /// processes have matched and every planning service says it serves (readiness.h).
+  Result<void> AwaitDeployment(const transport::Participant& participant, int worker_processes,
                                transport::StopSignal* stop);
 
   struct Series {
@@ -68,8 +74,8 @@ class RoundClient {
   std::optional<transport::Writer<StumbleEvent>> events_;
   std::optional<transport::Reader<KneeCommand>> commands_;
   std::optional<transport::Reader<HumanPrediction>> predictions_seen_;
-  std::optional<transport::Reader<PlanRequest>> requests_seen_;
   std::optional<transport::Reader<PlanResult>> results_seen_;
+  bool breakdown_ = false;
   std::uint64_t next_id_ = 0;
 };
 
@@ -90,7 +96,11 @@ struct InProcessDecision {
 };
 std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle, int workers);
 
-/// The same rounds' subproblems planned one after another in this process [µs].
-std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers);
+/// The same rounds' subproblems planned one after another in this process [µs per round]: the
+/// exact path, or with `ipopt` the Ipopt path (each subproblem with `ipopt_deadline_s` of CPU
+/// time, as the paper ran its 10; the Ipopt deadlines hit are added to `deadlines`).
+std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requests, int workers,
+                                        bool ipopt = false, double ipopt_deadline_s = 0.075,
+                                        int* deadlines = nullptr);
 
 }  // namespace triprtd::bench

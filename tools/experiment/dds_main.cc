@@ -50,10 +50,15 @@ void AddDriverOptions(CLI::App& app, DriverOptions* o) {
       "Before the first round, wait until Health shows these services serving (they say OK once "
       "their inputs have a writer): service[*count],... (default: "
       "arbiter,human_prediction,knee_tracker,"
-      "planner_worker*WORKERS, and recorder*RECORDERS with --recorders; empty: do not wait)");
+      "planner_worker*WORKER_PROCESSES, and recorder*RECORDERS with --recorders; empty: do not "
+      "wait)");
   app.add_option("--workers", o->link.workers, "Planner workers, one per K_p subinterval")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  app.add_option("--worker-processes", o->link.worker_processes,
+                 "planner_worker processes hosting the workers (0: one per worker)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
   experiment::AddProtocolOptions(app, &o->settings, "0: none; simulated in this process");
   experiment::AddRobustnessOptions(app, &o->robustness);
   app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")
@@ -88,14 +93,15 @@ void AddDriverOptions(CLI::App& app, DriverOptions* o) {
 // writes would miss them (services/common/readiness.h).
 Result<void> AwaitDeployment(services::ServiceRuntime& rt, services::DdsExperimentLink& dds,
                              const DriverOptions& o) {
-  std::printf("simulator: waiting for the deployment (domain %u, profile %s, %d workers)\n",
-              o.service.domain, o.service.profile.c_str(), o.link.workers);
+  std::printf(
+      "simulator: waiting for the deployment (domain %u, profile %s, %d workers in %d processes)\n",
+      o.service.domain, o.service.profile.c_str(), o.link.workers, o.link.processes());
   std::fflush(stdout);
   if (Result<void> ok = dds.WaitForSystem(); !ok) return ok;
   std::string await = o.await_healthy;
   if (!o.await_healthy_given) {
-    await =
-        "arbiter,human_prediction,knee_tracker,planner_worker*" + std::to_string(o.link.workers);
+    await = "arbiter,human_prediction,knee_tracker,planner_worker*" +
+            std::to_string(o.link.processes());
     // A recorder says OK once its readers have the deployment's writers (--await-writers).
     if (o.link.recorders > 0) await += ",recorder*" + std::to_string(o.link.recorders);
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -175,7 +176,17 @@ ServiceSpec ParseService(const ConfigNode& node, const SystemConfig& system,
   }
   s.binary = ResolveBinary(node, ExpandEnv(node, "binary", node.GetString("binary")), options);
   if (!driver) {
-    s.count = node.GetIntOr("count", 1);
+    // A number, or "${VAR:-default}" so one file serves several process counts (the latency
+    // table's configurations).
+    const std::string count = ExpandEnv(node, "count", node.GetStringOr("count", "1"));
+    std::size_t used = 0;
+    try {
+      s.count = std::stoi(count, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != count.size())
+      node.Throw("count", "must be an integer, got '" + count + "'");
     if (s.count < 1) node.Throw("count", "must be >= 1, got " + std::to_string(s.count));
   }
   s.args = Strings(node, "args");

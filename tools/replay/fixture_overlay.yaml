@@ -7,7 +7,7 @@ services:
     binary: triprtd_recorder
     args: [--out, "${TRIPRTD_FIXTURE_DIR}/replay_stumble.mcap", --overwrite, --topics, "(?!Health).*",
            --stats-file, "${TRIPRTD_FIXTURE_DIR}/recorder.json",
-           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanRequest,PlanResult*10,KneeCommand,KneeTorque"]
+           --await-writers, "StumbleEvent,SensorState,TrialOutcome,HumanPrediction,PlanResult*10,KneeCommand,KneeTorque"]
 driver:
   name: simulator
   binary: triprtd_simulator

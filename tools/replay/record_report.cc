@@ -65,10 +65,13 @@ std::vector<AccountingRow> AccountMessages(const SimulatorCounts& sent, const To
     row(topic, "taken by the simulator (at least)", n, true);
   if (sent.rounds) row("StumbleEvent", "one per planning round", *sent.rounds, false);
   const std::uint64_t events = CountOf(recorded, "StumbleEvent");
-  for (const char* topic : {"HumanPrediction", "PlanRequest", "KneeCommand"})
+  for (const char* topic : {"HumanPrediction", "KneeCommand"})
     row(topic, "one per StumbleEvent", events, false);
-  row("PlanResult", std::to_string(workers) + " workers × PlanRequest",
-      static_cast<std::uint64_t>(workers) * CountOf(recorded, "PlanRequest"), false);
+  // The workers join each round themselves (DESIGN.md §5): one result per K̄p per round, and
+  // no PlanRequest on the way.
+  row("PlanRequest", "none: the workers read the round's inputs themselves", 0, false);
+  row("PlanResult", std::to_string(workers) + " workers × StumbleEvent",
+      static_cast<std::uint64_t>(workers) * events, false);
   return rows;
 }
 

@@ -85,7 +85,8 @@ WorkerCore::WorkerCore(const PlanningContext& context, int worker_id, reach::Sub
     throw ContractViolation(ok.error().message);
 }
 
-PlanResultData WorkerCore::Handle(const PlanRequestData& request) const {
+PlanResultData WorkerCore::Handle(const PlanRequestData& request,
+                                  std::optional<Clock::time_point> wall_deadline) const {
   const Clock::time_point t0 = Clock::now();
   PlanResultData out;
   out.request_id = request.request_id;
@@ -145,6 +146,7 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request) const {
     if (request.solver == PlanRequestData::kIpopt) {
       planner::IpoptSettings settings;
       settings.deadline = request.deadline_s;
+      settings.wall_deadline = wall_deadline;
       plan = planner::IpoptSolver(settings).Solve(constraint, cost);
     } else {
       plan = planner::ExactSolver().Solve(constraint, cost);

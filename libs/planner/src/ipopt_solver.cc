@@ -59,16 +59,18 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double left = settings_.deadline - elapsed;
-    if (left <= 0.0) {
+    if (left <= 0.0 ||
+        (settings_.wall_deadline && std::chrono::steady_clock::now() >= *settings_.wall_deadline)) {
       deadline_hit = true;
       break;
     }
     app->Options()->SetNumericValue("max_cpu_time", left);
     Ipopt::SmartPtr<PlanNlp> nlp =
-        new PlanNlp(constraint, cost, k.lo + t * (k.hi - k.lo), settings_.constraint_margin);
+        new PlanNlp(constraint, cost, k.lo + t * (k.hi - k.lo), settings_.constraint_margin,
+                    settings_.wall_deadline);
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     if (Ipopt::IsValid(app->Statistics())) out.iterations += app->Statistics()->IterationCount();
-    if (status == Ipopt::Maximum_CpuTime_Exceeded) {
+    if (status == Ipopt::Maximum_CpuTime_Exceeded || nlp->stopped_by_wall_clock()) {
       deadline_hit = true;
       break;
     }
@@ -85,7 +87,8 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
     }
   }
   out.status = deadline_hit ? PlanStatus::kDeadline : PlanStatus::kInfeasible;
-  out.detail = deadline_hit ? "Ipopt ran out of its " + std::to_string(settings_.deadline) + " s"
+  out.detail = deadline_hit ? "Ipopt ran out of its " + std::to_string(settings_.deadline) +
+                                  " s (CPU time) or passed the round's wall-clock deadline"
                             : "Ipopt found no feasible k_p from 5 starts";
   return out;
 }

@@ -3,6 +3,8 @@
 // gradient, constraint Jacobian and Lagrangian Hessian (one variable). Private to libs/planner;
 // tests/libs/planner checks the derivatives against finite differences.
 #include <algorithm>
+#include <chrono>
+#include <optional>
 
 #include <IpTNLP.hpp>
 
@@ -15,10 +17,29 @@ using Ipopt::Number;
 
 class PlanNlp final : public Ipopt::TNLP {
  public:
-  PlanNlp(const Constraint& constraint, const Cost& cost, double start, double margin)
-      : constraint_(constraint), cost_(cost), start_(start), margin_(margin) {}
+  /// `wall_deadline`: Ipopt is stopped at its next iteration once the steady clock passes it
+  /// (max_cpu_time counts CPU time only, which a process sharing a core spends slower).
+  PlanNlp(const Constraint& constraint, const Cost& cost, double start, double margin,
+          std::optional<std::chrono::steady_clock::time_point> wall_deadline = std::nullopt)
+      : constraint_(constraint),
+        cost_(cost),
+        start_(start),
+        margin_(margin),
+        wall_deadline_(wall_deadline) {}
 
   double solution() const { return solution_; }
+  /// True if the wall-clock deadline stopped the solve.
+  bool stopped_by_wall_clock() const { return stopped_by_wall_clock_; }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (wall_deadline_ && std::chrono::steady_clock::now() >= *wall_deadline_) {
+      stopped_by_wall_clock_ = true;
+      return false;  // Ipopt returns User_Requested_Stop
+    }
+    return true;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -97,7 +118,9 @@ class PlanNlp final : public Ipopt::TNLP {
   const Constraint& constraint_;
   const Cost& cost_;
   double start_, margin_;
+  std::optional<std::chrono::steady_clock::time_point> wall_deadline_;
   double solution_ = 0.0;
+  bool stopped_by_wall_clock_ = false;
 };
 
 }  // namespace triprtd::planner::internal

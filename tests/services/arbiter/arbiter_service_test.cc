@@ -3,14 +3,17 @@
 // WorkerCores on all 100 (step length, K̄h) rounds of the fixtures, whichever of event and
 // prediction comes first; with workers missing, late or answering an old round it falls back
 // explicitly and says why; malformed inputs and a prediction that never comes end in a
-// KNEE_FALLBACK command instead of a PlanRequest or a simulator waiting forever.
+// KNEE_FALLBACK command instead of a round or a simulator waiting forever. The workers (and the
+// stand-ins) join each round from the same StumbleEvent and HumanPrediction themselves.
 #include "arbiter_service.h"
 
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <set>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -34,13 +37,15 @@ bool SameBits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-/// A stand-in worker: answers PlanRequests with WorkerCore's results for the subintervals in
-/// `kp`, after `delay`, for request id + `id_offset` (−1: as if for the previous round).
+/// A stand-in worker: joins each round's StumbleEvent and HumanPrediction and answers with
+/// WorkerCore's results for the subintervals in `kp`, after `delay`, for request id +
+/// `id_offset` (−1: as if for the previous round).
 class Responder {
  public:
   Responder(const transport::Participant& p, std::set<int> kp, std::chrono::milliseconds delay = {},
             std::int64_t id_offset = 0)
-      : requests_(*transport::Reader<PlanRequest>::Create(p)),
+      : events_(*transport::Reader<StumbleEvent>::Create(p)),
+        predictions_(*transport::Reader<HumanPrediction>::Create(p)),
         results_(*transport::Writer<PlanResult>::Create(p)),
         delay_(delay),
         id_offset_(id_offset) {
@@ -49,13 +54,27 @@ class Responder {
     poll_ = std::make_unique<PollThread>([this] { Poll(); });
   }
   ~Responder() { poll_.reset(); }
-  const transport::Reader<PlanRequest>& requests() const { return requests_; }
+  const transport::Reader<StumbleEvent>& events() const { return events_; }
+  const transport::Reader<HumanPrediction>& predictions() const { return predictions_; }
   const transport::Writer<PlanResult>& results() const { return results_; }
 
  private:
   void Poll() {
-    if (!requests_.WaitFor(std::chrono::milliseconds(10))) return;
-    for (const PlanRequest& w : requests_.Take()) {
+    events_.WaitFor(std::chrono::milliseconds(5));
+    for (const StumbleEvent& e : events_.Take()) events_held_[e.request_id()] = e;
+    for (const HumanPrediction& p : predictions_.Take()) predictions_held_[p.request_id()] = p;
+    std::vector<PlanRequest> joined;
+    for (auto it = events_held_.begin(); it != events_held_.end();) {
+      const auto p = predictions_held_.find(it->first);
+      if (p == predictions_held_.end()) {
+        ++it;
+        continue;
+      }
+      joined.push_back(MakePlanRequest(it->second, p->second, RoundSettings{}));
+      predictions_held_.erase(p);
+      it = events_held_.erase(it);
+    }
+    for (const PlanRequest& w : joined) {
       std::this_thread::sleep_for(delay_);
       online::PlanRequestData r = planner_worker::FromWire(w);
       for (const online::WorkerCore& core : cores_) {
@@ -67,8 +86,11 @@ class Responder {
     }
   }
 
-  transport::Reader<PlanRequest> requests_;
+  transport::Reader<StumbleEvent> events_;
+  transport::Reader<HumanPrediction> predictions_;
   transport::Writer<PlanResult> results_;
+  std::map<std::uint64_t, StumbleEvent> events_held_;
+  std::map<std::uint64_t, HumanPrediction> predictions_held_;
   std::chrono::milliseconds delay_;
   std::int64_t id_offset_;
   std::vector<online::WorkerCore> cores_;
@@ -80,10 +102,9 @@ online::Decision Reference(const StumbleEvent& e, const HumanPrediction& p, doub
                            const std::set<int>& kp) {
   online::ArbiterCore core(kN, deadline_s);
   core.Begin(e.request_id(), e.trial_id(), 0.0);
-  arbiter::RequestSettings settings;
+  RoundSettings settings;
   settings.deadline_s = deadline_s;
-  const online::PlanRequestData request =
-      planner_worker::FromWire(arbiter::MakePlanRequest(e, p, settings));
+  const online::PlanRequestData request = planner_worker::FromWire(MakePlanRequest(e, p, settings));
   for (int i = kN - 1; i >= 0; --i) {
     if (!kp.contains(i)) continue;
     const online::WorkerCore worker(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN));
@@ -107,7 +128,7 @@ class ArbiterServiceTest : public ::testing::Test {
     health_ = std::move(*health);
     ArbiterService::Settings settings;
     settings.workers = kN;
-    settings.request.deadline_s = deadline_s;
+    settings.round.deadline_s = deadline_s;
     settings.pending_timeout_s = pending_timeout_s;
     auto arbiter = ArbiterService::Create(arbiter_side_, health_.get(), settings);
     ASSERT_TRUE(arbiter) << arbiter.error().message;
@@ -116,7 +137,6 @@ class ArbiterServiceTest : public ::testing::Test {
     events_.emplace(*transport::Writer<StumbleEvent>::Create(driver_));
     predictions_.emplace(*transport::Writer<HumanPrediction>::Create(driver_));
     commands_.emplace(*transport::Reader<KneeCommand>::Create(driver_));
-    plan_requests_.emplace(*transport::Reader<PlanRequest>::Create(driver_));
     ASSERT_TRUE(events_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(predictions_->WaitForMatched(1, dds::kTimeout));
     ASSERT_TRUE(commands_->WaitForMatched(1, dds::kTimeout));
@@ -128,8 +148,10 @@ class ArbiterServiceTest : public ::testing::Test {
   // Ten PlannerWorkerService objects, each polled on its own thread (exact solver: no Ipopt).
   void StartWorkers() {
     for (int i = 0; i < kN; ++i) {
-      auto worker = PlannerWorkerService::Create(testing::FixtureContext(), workers_side_, nullptr,
-                                                 {i, kN, {}, {}});
+      PlannerWorkerService::Settings settings;
+      settings.ownership = *online::KpOwnership::Explicit({i}, kN);
+      auto worker =
+          PlannerWorkerService::Create(testing::FixtureContext(), workers_side_, nullptr, settings);
       ASSERT_TRUE(worker) << worker.error().message;
       workers_.push_back(std::move(*worker));
     }
@@ -143,18 +165,20 @@ class ArbiterServiceTest : public ::testing::Test {
   // on both sides: a reliable sample sent before the reader has matched its writer is only
   // repaired at the next heartbeat, seconds later.
   void WaitForWorkers(int writers) {
-    ASSERT_TRUE(
-        arbiter_->requests().WaitForMatched(writers + 1, dds::kTimeout));  // + the driver's reader
     ASSERT_TRUE(arbiter_->results().WaitForMatched(writers, dds::kTimeout));
+    // The driver's inputs reach the arbiter and every worker.
+    ASSERT_TRUE(events_->WaitForMatched(1 + writers, dds::kTimeout));
+    ASSERT_TRUE(predictions_->WaitForMatched(1 + writers, dds::kTimeout));
     for (const auto& w : workers_) {
-      ASSERT_TRUE(w->requests().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(w->events().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(w->predictions().WaitForMatched(1, dds::kTimeout));
       ASSERT_TRUE(w->results().WaitForMatched(1, dds::kTimeout));
     }
     for (const auto& r : responders_) {
-      ASSERT_TRUE(r->requests().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(r->events().WaitForMatched(1, dds::kTimeout));
+      ASSERT_TRUE(r->predictions().WaitForMatched(1, dds::kTimeout));
       ASSERT_TRUE(r->results().WaitForMatched(1, dds::kTimeout));
     }
-    ASSERT_TRUE(plan_requests_->WaitForMatched(1, dds::kTimeout));
   }
   void TearDown() override {
     poll_.reset();
@@ -187,7 +211,6 @@ class ArbiterServiceTest : public ::testing::Test {
   std::optional<transport::Writer<StumbleEvent>> events_;
   std::optional<transport::Writer<HumanPrediction>> predictions_;
   std::optional<transport::Reader<KneeCommand>> commands_;
-  std::optional<transport::Reader<PlanRequest>> plan_requests_;
   std::vector<std::unique_ptr<Responder>> responders_;
   std::vector<std::unique_ptr<PollThread>> worker_polls_;
   std::unique_ptr<PollThread> poll_;
@@ -243,19 +266,10 @@ TEST_F(ArbiterServiceTest, TenWorkersDecideWhatArbiterCoreDecidesOnEveryRound) {
       ++rounds;
     }
   }
-  // The PlanRequests carried the event's id, q0 and step, the prediction's K̄h, the flags.
-  const std::optional<PlanRequest> last = TakeMatching<PlanRequest>(
-      *plan_requests_, [](const PlanRequest& r) { return r.request_id() == 1099; },
-      std::chrono::seconds(1));
-  ASSERT_TRUE(last);
-  EXPECT_EQ(last->step_length_index(), 9);
-  EXPECT_EQ(last->q0_rad(), FixtureEvent(1099, 99, 9, 9).q0_rad());
-  EXPECT_EQ(last->kh_lo(), reach::UniformSubinterval(9, kN).lo);
-  EXPECT_EQ(last->kh_hi(), reach::UniformSubinterval(9, kN).hi);
-  EXPECT_EQ(last->deadline_s(), kDeadline);
-  EXPECT_EQ(last->cost(), COST_ZERO);
-  EXPECT_EQ(last->solver(), SOLVER_EXACT);
   poll_.reset();  // the arbiter's thread counts after it writes
+  worker_polls_.clear();
+  // Every worker joined every round itself: nothing was relayed to it.
+  for (const auto& w : workers_) EXPECT_EQ(w->stats().rounds, 100u);
   EXPECT_EQ(arbiter_->stats().rounds, 100u);
   EXPECT_EQ(arbiter_->stats().recoveries, static_cast<std::uint64_t>(recoveries));
   // A round ends once ArbiterCore is Settled (all ten in, or the zero cost's first feasible
@@ -293,7 +307,7 @@ TEST_F(ArbiterServiceTest, MissingLateAndStaleResultsFallBackExplicitly) {
   // The feasible subintervals of a round (step length s, K̄h ih), found by ten WorkerCores.
   auto feasible_of = [](int step, int kh) {
     const online::PlanRequestData r = planner_worker::FromWire(
-        arbiter::MakePlanRequest(FixtureEvent(1, 1, step, kh), FixturePrediction(1, 1, kh), {}));
+        MakePlanRequest(FixtureEvent(1, 1, step, kh), FixturePrediction(1, 1, kh), {}));
     std::set<int> out;
     for (int i = 0; i < kN; ++i) {
       if (online::WorkerCore(testing::FixtureContext(), i, reach::UniformSubinterval(i, kN))
@@ -414,8 +428,6 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
   EXPECT_LT(waited_s, 1.5) << "waited for the pending timeout, not the deadline";
   ASSERT_TRUE(predictions_->Write(FixturePrediction(43, 7, 2)));
   EXPECT_FALSE(Command(43, std::chrono::milliseconds(300))) << "a second command for round 43";
-  // None of them reached the workers.
-  EXPECT_TRUE(plan_requests_->Take().empty());
   poll_.reset();
   EXPECT_EQ(arbiter_->stats().rounds, 0u);
   EXPECT_EQ(arbiter_->stats().bad_input, 3u);
@@ -457,11 +469,13 @@ TEST(ArbiterServiceCreateTest, RefusesSettingsOutOfRange) {
   s.workers = 0;
   EXPECT_FALSE(ArbiterService::Create(participant, nullptr, s));
   s = {};
-  s.request.deadline_s = 0.0;
+  s.round.deadline_s = 0.0;
   EXPECT_FALSE(ArbiterService::Create(participant, nullptr, s));
   s = {};
-  s.request.preferred_kp = 1.5;
-  EXPECT_FALSE(ArbiterService::Create(participant, nullptr, s));
+  s.worker_processes = 11;  // more processes than workers
+  auto refused = ArbiterService::Create(participant, nullptr, s);
+  ASSERT_FALSE(refused);
+  EXPECT_TRUE(refused.error().message.starts_with("--worker-processes")) << refused.error().message;
   EXPECT_TRUE(ArbiterService::Create(participant, nullptr, {}));
 }
 

@@ -1,6 +1,9 @@
-// PlannerWorkerService in process over DDS (loopback UDP, a test-unique domain): it answers
-// every request of the fixtures with WorkerCore's decision, bit for bit; malformed requests
-// come back PLAN_BAD_INPUT naming the field, counted on Health, and the worker keeps serving.
+// PlannerWorkerService in process over DDS (loopback UDP, a test-unique domain): a process
+// owning several K̄p plans each round it joins from StumbleEvent + HumanPrediction (either
+// order) and answers every owned K̄p with WorkerCore's decision, bit for bit, in index order;
+// a round whose deadline has passed is answered PLAN_DEADLINE unplanned; re-plan PlanRequests
+// are answered the same way; malformed requests come back PLAN_BAD_INPUT naming the field,
+// counted on Health, and the worker keeps serving.
 #include "planner_worker_service.h"
 #include "wire_status.h"
 
@@ -41,6 +44,17 @@ using testing::services::TakeMatching;
 constexpr int kWorker = 4;
 constexpr int kN = 10;
 
+PlannerWorkerService::Settings WorkerSettings(std::vector<int> kp, bool messaging_only = false,
+                                              double deadline_s = 0.075) {
+  PlannerWorkerService::Settings s;
+  auto ownership = online::KpOwnership::Explicit(std::move(kp), kN);
+  EXPECT_TRUE(ownership) << ownership.error().message;
+  if (ownership) s.ownership = *ownership;
+  s.round.deadline_s = deadline_s;
+  s.messaging_only = messaging_only;
+  return s;
+}
+
 bool SameBits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
@@ -51,7 +65,7 @@ class PlannerWorkerServiceTest : public testing::services::OneServiceTest {
     ASSERT_NO_FATAL_FAILURE(StartHealth("planner_worker", "worker_4"));
     auto service =
         PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
-                                     {kWorker, kN, {}, {}, messaging_only_});
+                                     WorkerSettings({kWorker}, messaging_only_));
     ASSERT_TRUE(service) << service.error().message;
     service_ = std::move(*service);
     service_->SetReady();
@@ -214,17 +228,145 @@ TEST_F(PlannerWorkerMessagingOnlyTest, AnswersEveryRequestDeadlineWithoutPlannin
   EXPECT_EQ(service_->stats().feasible, 0u);
 }
 
-TEST(PlannerWorkerServiceCreateTest, RefusesAWorkerIdOutsideTheSubintervals) {
+TEST(PlannerWorkerServiceCreateTest, RefusesAKpOutsideTheSubintervalsAndABadDeadline) {
   const transport::ParticipantFactory factory = dds::LoadProfiles();
   const transport::Participant p = dds::MakeParticipant(factory);
   for (const auto& [id, n] : {std::pair{10, 10}, std::pair{-1, 10}, std::pair{0, 0}}) {
-    auto service =
-        PlannerWorkerService::Create(testing::FixtureContext(), p, nullptr, {id, n, {}, {}});
+    PlannerWorkerService::Settings s;
+    s.ownership = {n, {id}};  // not from the factories: Create checks it again
+    auto service = PlannerWorkerService::Create(testing::FixtureContext(), p, nullptr, s);
     ASSERT_FALSE(service) << id << "/" << n;
-    EXPECT_NE(service.error().message.find(n < 1 ? "--subintervals" : "--worker-id"),
+    EXPECT_NE(service.error().message.find(n < 1 ? "--subintervals" : "--kp-indices"),
               std::string::npos)
         << service.error().message;
   }
+  auto service = PlannerWorkerService::Create(testing::FixtureContext(), p, nullptr,
+                                              WorkerSettings({1}, false, 0.0));
+  ASSERT_FALSE(service);
+  EXPECT_TRUE(service.error().message.starts_with("--deadline-ms")) << service.error().message;
+}
+
+// A process owning K̄p 1, 4 and 7 joins each round from the StumbleEvent and the
+// HumanPrediction, in either order, and writes one result per owned K̄p, in index order, each
+// WorkerCore's decision bit for bit.
+class PlannerWorkerRoundTest : public testing::services::OneServiceTest {
+ protected:
+  void Start(double deadline_s) {
+    ASSERT_NO_FATAL_FAILURE(StartHealth("planner_worker", "workers_1_4_7"));
+    auto service =
+        PlannerWorkerService::Create(testing::FixtureContext(), service_side_, health_.get(),
+                                     WorkerSettings(kOwned, false, deadline_s));
+    ASSERT_TRUE(service) << service.error().message;
+    service_ = std::move(*service);
+    auto events = transport::Writer<StumbleEvent>::Create(driver_);
+    auto predictions = transport::Writer<HumanPrediction>::Create(driver_);
+    auto results = transport::Reader<PlanResult>::Create(driver_);
+    ASSERT_TRUE(events && predictions && results);
+    events_.emplace(std::move(*events));
+    predictions_.emplace(std::move(*predictions));
+    results_.emplace(std::move(*results));
+    ASSERT_TRUE(service_->events().WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(service_->predictions().WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(results_->WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(events_->WaitForMatched(1, dds::kTimeout));
+    ASSERT_TRUE(predictions_->WaitForMatched(1, dds::kTimeout));
+    poll_ = std::make_unique<PollThread>([this] { service_->Poll(std::chrono::milliseconds(10)); });
+  }
+  void TearDown() override { poll_.reset(); }
+
+  // The round's results, in the order they came.
+  std::vector<PlanResult> Round(std::uint64_t id, int step, int ih, bool prediction_first) {
+    const StumbleEvent e = testing::services::FixtureEvent(id, 5, step, ih);
+    const HumanPrediction p = testing::services::FixturePrediction(id, 5, ih);
+    if (prediction_first) {
+      EXPECT_TRUE(predictions_->Write(p));
+      EXPECT_TRUE(events_->Write(e));
+    } else {
+      EXPECT_TRUE(events_->Write(e));
+      EXPECT_TRUE(predictions_->Write(p));
+    }
+    return testing::services::TakeMatchingN<PlanResult>(
+        *results_, kOwned.size(), [&](const PlanResult& x) { return x.request_id() == id; });
+  }
+
+  const std::vector<int> kOwned{1, 4, 7};
+  std::unique_ptr<PlannerWorkerService> service_;
+  std::optional<transport::Writer<StumbleEvent>> events_;
+  std::optional<transport::Writer<HumanPrediction>> predictions_;
+  std::optional<transport::Reader<PlanResult>> results_;
+  std::unique_ptr<PollThread> poll_;
+};
+
+TEST_F(PlannerWorkerRoundTest, PlansEveryOwnedKpOfAJoinedRoundAsWorkerCoreDoes) {
+  ASSERT_NO_FATAL_FAILURE(Start(0.075));
+  int feasible = 0, rounds = 0;
+  std::uint64_t id = 3000;
+  for (int s = 0; s < testing::FixtureContext().step_lengths(); s += 3) {
+    for (int ih = 0; ih < kN; ih += 2) {
+      ++id;
+      const std::vector<PlanResult> got = Round(id, s, ih, /*prediction_first=*/ih % 4 == 0);
+      ASSERT_EQ(got.size(), kOwned.size()) << "s" << s << " ih" << ih;
+      const online::PlanRequestData request = planner_worker::FromWire(
+          MakePlanRequest(testing::services::FixtureEvent(id, 5, s, ih),
+                          testing::services::FixturePrediction(id, 5, ih), RoundSettings{}));
+      for (std::size_t k = 0; k < kOwned.size(); ++k) {
+        const std::string where = "s" + std::to_string(s) + " ih" + std::to_string(ih) + " K_p " +
+                                  std::to_string(kOwned[k]);
+        EXPECT_EQ(got[k].worker_id(), static_cast<std::uint32_t>(kOwned[k])) << where;
+        const online::PlanResultData want =
+            online::WorkerCore(testing::FixtureContext(), kOwned[k],
+                               reach::UniformSubinterval(kOwned[k], kN))
+                .Handle(request);
+        EXPECT_EQ(got[k].status(), PlanStatusToWire(want.status)) << where;
+        EXPECT_TRUE(SameBits(got[k].kp_star(), want.kp_star)) << where;
+        EXPECT_TRUE(SameBits(got[k].margin_m(), want.margin)) << where;
+        ASSERT_EQ(got[k].feasible().size(), want.feasible_set.size()) << where;
+        feasible += want.feasible();
+      }
+      ++rounds;
+    }
+  }
+  poll_.reset();
+  EXPECT_GT(feasible, 0) << "no feasible subproblem among K_p 1, 4, 7 of the fixtures' rounds";
+  EXPECT_EQ(service_->stats().rounds, static_cast<std::uint64_t>(rounds));
+  EXPECT_EQ(service_->stats().results, static_cast<std::uint64_t>(rounds) * kOwned.size());
+  EXPECT_EQ(service_->stats().unplanned, 0u);
+  EXPECT_EQ(health_->last().errors(), 0u);
+  dds::ReportMeasured("rounds", rounds);
+}
+
+// A deadline shorter than the join: by the time the round opens its deadline has passed, so
+// every owned K̄p is answered PLAN_DEADLINE without planning, and says so.
+TEST_F(PlannerWorkerRoundTest, AnswersKpsWhoseTurnComesAfterTheDeadlineUnplanned) {
+  ASSERT_NO_FATAL_FAILURE(Start(1e-9));
+  const std::vector<PlanResult> got = Round(4001, 2, 5, /*prediction_first=*/false);
+  ASSERT_EQ(got.size(), kOwned.size());
+  for (const PlanResult& r : got) {
+    EXPECT_EQ(r.status(), PLAN_DEADLINE);
+    EXPECT_EQ(r.reach_us(), 0.0);
+    EXPECT_NE(r.detail().to_string().find("deadline had passed"), std::string::npos)
+        << r.detail().to_string();
+  }
+  poll_.reset();
+  EXPECT_EQ(service_->stats().unplanned, kOwned.size());
+}
+
+// A malformed StumbleEvent opens no round here (the arbiter answers it with a fallback); it is
+// counted and reported, and the next round is planned.
+TEST_F(PlannerWorkerRoundTest, AMalformedStumbleEventOpensNoRound) {
+  ASSERT_NO_FATAL_FAILURE(Start(0.075));
+  StumbleEvent bad = testing::services::FixtureEvent(5001, 5, 2, 5);
+  bad.q0_rad()[1] = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(events_->Write(bad));
+  ASSERT_TRUE(predictions_->Write(testing::services::FixturePrediction(5001, 5, 5)));
+  EXPECT_FALSE(TakeMatching<PlanResult>(
+      *results_, [](const PlanResult& r) { return r.request_id() == 5001; },
+      std::chrono::milliseconds(300)));
+  EXPECT_EQ(Round(5002, 2, 5, false).size(), kOwned.size());
+  poll_.reset();
+  EXPECT_EQ(service_->stats().bad_input, 1u);
+  EXPECT_NE(health_->last().message().to_string().find("q0_rad[1]"), std::string::npos)
+      << health_->last().message().to_string();
 }
 
 TEST(PlannerWorkerServiceWireTest, LongFeasibleSetsAndDetailsFitTheIdlBounds) {
@@ -311,7 +453,7 @@ TEST(PlannerWorkerServiceBinaryTest, LoadsABundleServesAndStopsOnSigterm) {
          std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_NE(dds::Slurp(log).find("serving K_p [0.200000, 0.300000] as worker 2"), std::string::npos)
+  ASSERT_NE(dds::Slurp(log).find("serving K_p 2 of 10 (exact"), std::string::npos)
       << dds::Slurp(log);
   {
     const transport::ParticipantFactory factory = dds::LoadProfiles();

@@ -6,6 +6,6 @@
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "${TRIPRTD_OUT}/report", --sampled, "1", --audit, "2", --oracle-grid, "0",
+  args: [--workers, "10", --worker-processes, "${TRIPRTD_WORKER_PROCESSES:-1}", --out, "${TRIPRTD_OUT}/report", --sampled, "1", --audit, "2", --oracle-grid, "0",
          --compare-in-process, --discovery-timeout-s, "30", --perturbed-onsets, "1", --held-out-k-h, "2",
          --adversarial-grid, "3", --adversarial-refine, "1", --adversarial-onsets, "3"]

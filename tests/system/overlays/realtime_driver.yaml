@@ -4,5 +4,5 @@
 driver:
   name: simulator
   binary: triprtd_simulator
-  args: [--workers, "10", --out, "${TRIPRTD_OUT}/report", --real-time-only, --real-time-latencies, "0", "100",
+  args: [--workers, "10", --worker-processes, "${TRIPRTD_WORKER_PROCESSES:-1}", --out, "${TRIPRTD_OUT}/report", --real-time-only, --real-time-latencies, "0", "100",
          --only-step-lengths, "1", --discovery-timeout-s, "30"]

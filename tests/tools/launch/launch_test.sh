@@ -84,6 +84,15 @@ driver: {name: sleeper, binary: bash}")" "driver.name: duplicate"
   grep -q -- "--instance w_1 --extra-profiles $work/site_1.xml" "$work/out.txt" || fail "{i}: $(cat "$work/out.txt")"
   rm "$work/site_1.xml"
   expect_refused "$per" "services[0].extra_profiles: file not found: $work/site_1.xml"
+  # count from the environment (one file for several process counts), and {n} follows it.
+  envcount=$(system envcount <<< "services: [{name: w, binary: bash, count: \"\${TRIPRTD_TEST_COUNT:-2}\", args: [-c, \"p {i} of {n}\"]}]")
+  TRIPRTD_TEST_COUNT=3 launch "$envcount" --dry-run
+  [[ $rc == 0 ]] || fail "dry run (count from the environment): $(cat "$work/err.txt")"
+  grep -q -- "p 2 of 3" "$work/out.txt" || fail "count \${…}: $(cat "$work/out.txt")"
+  launch "$envcount" --dry-run
+  grep -q -- "p 1 of 2" "$work/out.txt" && ! grep -q -- "p 2 of" "$work/out.txt" || fail "count default: $(cat "$work/out.txt")"
+  expect_refused "$(system badcount <<< "services: [{name: w, binary: bash, count: 2x}]")" \
+    "services[0].count: must be an integer, got '2x'"
   expect_refused "$(system restart <<< "services: [{name: a, binary: bash, restart: sometimes}]")" \
     "services[0].restart: must be never or on-failure, got 'sometimes'"
   expect_refused "$(system limit <<< "services: [{name: a, binary: bash, restart_limit: -1}]")" \

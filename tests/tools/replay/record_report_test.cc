@@ -17,7 +17,7 @@ SimulatorCounts FourRounds() {
 
 TopicCounts Recorded() {
   return {{"StumbleEvent", 4}, {"SensorState", 900}, {"TrialOutcome", 12}, {"HumanPrediction", 4},
-          {"PlanRequest", 4},  {"PlanResult", 40},   {"KneeCommand", 4},   {"KneeTorque", 901}};
+          {"PlanResult", 40},  {"KneeCommand", 4},   {"KneeTorque", 901}};
 }
 
 const AccountingRow* Row(const std::vector<AccountingRow>& rows, const std::string& topic,
@@ -31,9 +31,9 @@ const AccountingRow* Row(const std::vector<AccountingRow>& rows, const std::stri
 TEST(AccountMessages, EveryRuleHoldsOnAConsistentRun) {
   const std::vector<AccountingRow> rows = AccountMessages(FourRounds(), Recorded(), 10);
   EXPECT_EQ(FailedRows(rows), 0);
-  // 3 written + 2 taken + the round row + 3 per-event + PlanResult.
+  // 3 written + 2 taken + the round row + 2 per-event + no PlanRequest + PlanResult.
   EXPECT_EQ(rows.size(), 10u);
-  const AccountingRow* results = Row(rows, "PlanResult", "10 workers × PlanRequest");
+  const AccountingRow* results = Row(rows, "PlanResult", "10 workers × StumbleEvent");
   ASSERT_NE(results, nullptr);
   EXPECT_EQ(results->expected, 40u);
   const AccountingRow* torques = Row(rows, "KneeTorque", "taken by the simulator (at least)");

@@ -11,7 +11,9 @@
 /// Wire input is never trusted: anything malformed comes back as status kBadInput with a
 /// `detail` that names the field; Handle does not throw for it.
 
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,8 +69,11 @@ class WorkerCore {
   int worker_id() const { return worker_id_; }
   const reach::Subinterval& kp() const { return kp_; }
 
-  /// Plans one request. Reads the clock only to time the phases.
-  PlanResultData Handle(const PlanRequestData& request) const;
+  /// Plans one request. Reads the clock only to time the phases. `wall_deadline`: Ipopt also
+  /// stops when the steady clock passes it (the round's deadline; the exact path is not cut).
+  PlanResultData Handle(
+      const PlanRequestData& request,
+      std::optional<std::chrono::steady_clock::time_point> wall_deadline = std::nullopt) const;
 
  private:
   const PlanningContext& context_;

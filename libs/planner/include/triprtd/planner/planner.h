@@ -9,7 +9,9 @@
 /// pieces of constant sign — the fast path and the oracle) and Ipopt on (17) with analytic
 /// derivatives and a CPU-time deadline.
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -109,7 +111,11 @@ class ExactSolver final : public Solver {
 };
 
 struct IpoptSettings {
-  double deadline = 0.075;          ///< max_cpu_time [s] (the paper's 75 ms); must be > 0
+  double deadline = 0.075;  ///< max_cpu_time [s] (the paper's 75 ms); must be > 0
+  /// Also stop when the steady clock passes this (a round's wall-clock deadline: a worker that
+  /// shares a core gets less CPU time than wall time). Checked before each start and at every
+  /// Ipopt iteration; none: the CPU-time budget alone.
+  std::optional<std::chrono::steady_clock::time_point> wall_deadline;
   double constraint_margin = 1e-9;  ///< solves c ≤ −margin so the answer is strictly feasible
   int max_iter = 200;
 };
