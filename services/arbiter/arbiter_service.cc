@@ -138,7 +138,7 @@ void ArbiterService::TakeInputs(double now_s) {
   std::vector<online::JoinNotice> notices;
   for (const StumbleEvent& e : events_.Take()) {
     const online::JoinOffer offer =
-        joiner_.OfferEvent(e, arbiter::Malformation(e), now_s, &notices);
+        joiner_.OfferEvent(e, Malformation(e), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
       spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", e.request_id(),
                     e.trial_id(), e.step_length_index());
@@ -148,7 +148,7 @@ void ArbiterService::TakeInputs(double now_s) {
   }
   for (const HumanPrediction& p : predictions_.Take()) {
     const online::JoinOffer offer =
-        joiner_.OfferPrediction(p, arbiter::Malformation(p), now_s, &notices);
+        joiner_.OfferPrediction(p, Malformation(p), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
       spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", p.request_id(),
                     p.kh_lo(), p.kh_hi(), p.predictor().to_string());

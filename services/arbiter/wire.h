@@ -19,7 +19,6 @@ namespace triprtd::services::arbiter {
 inline constexpr std::size_t kMaxReasonBytes = 128;
 
 // The checks of the round's inputs and the PlanRequest are services/common/round_inputs.h.
-using services::Malformation;
 
 /// A worker's result as ArbiterCore screens it. A worker id beyond int's range becomes −1 and
 /// an unknown status keeps its raw value, so ArbiterCore rejects both as malformed.

@@ -175,8 +175,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)services::human_prediction::ToWire(*p);
     }
   }
-  if (services::arbiter::Malformation(e).empty()) {
-    const PlanRequest r = services::arbiter::MakePlanRequest(e, FixturePrediction(), {});
+  if (services::Malformation(e).empty()) {
+    const PlanRequest r = services::MakePlanRequest(e, FixturePrediction(), {});
     (void)Plan(services::planner_worker::FromWire(r), 4);
   }
 #elif TRIPRTD_FUZZ_TOPIC == 3  // TrialOutcome: recorded, reported
@@ -185,7 +185,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif TRIPRTD_FUZZ_TOPIC == 4  // HumanPrediction: arbiter
   HumanPrediction p;
   if (!DecodeChecked(data, size, &p)) return 0;
-  if (services::arbiter::Malformation(p).empty()) {
+  if (services::Malformation(p).empty()) {
     online::Decision fallback;
     fallback.request_id = p.request_id();
     fallback.reason = "no results";

@@ -440,19 +440,19 @@ TEST_F(ArbiterServiceTest, MalformedInputsAndMissingPredictionsEndInAFallbackCom
 
 TEST(ArbiterServiceWireTest, ChecksNameTheFieldAndReasonsFitTheIdlBound) {
   StumbleEvent e = FixtureEvent(1, 1, 0, 0);
-  EXPECT_EQ(arbiter::Malformation(e), "");
+  EXPECT_EQ(Malformation(e), "");
   e.request_id(0);
-  EXPECT_TRUE(arbiter::Malformation(e).starts_with("request_id"));
+  EXPECT_TRUE(Malformation(e).starts_with("request_id"));
   e = FixtureEvent(1, 1, 0, 0);
   e.step_length_index(-2);
-  EXPECT_TRUE(arbiter::Malformation(e).starts_with("step_length_index"));
+  EXPECT_TRUE(Malformation(e).starts_with("step_length_index"));
   e = FixtureEvent(1, 1, 0, 0);
   e.qd0_rad_s()[3] = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(arbiter::Malformation(e).starts_with("qd0_rad_s[3]"));
+  EXPECT_TRUE(Malformation(e).starts_with("qd0_rad_s[3]"));
   HumanPrediction p = FixturePrediction(1, 1, 0);
-  EXPECT_EQ(arbiter::Malformation(p), "");
+  EXPECT_EQ(Malformation(p), "");
   p.kh_lo(-0.1);
-  EXPECT_TRUE(arbiter::Malformation(p).starts_with("kh_lo"));
+  EXPECT_TRUE(Malformation(p).starts_with("kh_lo"));
   const KneeCommand c = arbiter::FallbackCommand(1, 2, 3, std::numeric_limits<double>::quiet_NaN(),
                                                  std::string(300, 'r'));
   EXPECT_EQ(c.reason().size(), arbiter::kMaxReasonBytes);
