@@ -14,7 +14,8 @@ namespace {
 
 constexpr std::size_t kSeenKept = 1024;
 constexpr int kMaxWorkers = 32;  // the QoS profiles' max_instances for keyed PlanResult
-constexpr std::size_t kEarlyKept = 64 * kMaxWorkers;  // results held for rounds not open yet
+constexpr std::size_t kEarlyKept =
+    std::size_t{64} * kMaxWorkers;  // results held for rounds not open yet
 
 std::string Millis(double seconds) {
   std::ostringstream s;
@@ -137,8 +138,7 @@ void ArbiterService::Handle(const online::JoinOffer& offer, const std::string& w
 void ArbiterService::TakeInputs(double now_s) {
   std::vector<online::JoinNotice> notices;
   for (const StumbleEvent& e : events_.Take()) {
-    const online::JoinOffer offer =
-        joiner_.OfferEvent(e, Malformation(e), now_s, &notices);
+    const online::JoinOffer offer = joiner_.OfferEvent(e, Malformation(e), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
       spdlog::debug("arbiter: StumbleEvent request {} trial {} step {}", e.request_id(),
                     e.trial_id(), e.step_length_index());
@@ -147,8 +147,7 @@ void ArbiterService::TakeInputs(double now_s) {
     Handle(notices);
   }
   for (const HumanPrediction& p : predictions_.Take()) {
-    const online::JoinOffer offer =
-        joiner_.OfferPrediction(p, Malformation(p), now_s, &notices);
+    const online::JoinOffer offer = joiner_.OfferPrediction(p, Malformation(p), now_s, &notices);
     if (offer.taken == online::JoinOffer::kHeld) {
       spdlog::debug("arbiter: HumanPrediction request {} K_h [{}, {}] ({})", p.request_id(),
                     p.kh_lo(), p.kh_hi(), p.predictor().to_string());

@@ -168,7 +168,9 @@ bool PlannerWorkerService::Poll(std::chrono::nanoseconds timeout) {
   if (!inputs_.Wait(timeout)) return false;
   TakeInputs(SteadySeconds());
   bool any = false;
-  while (std::optional<Joiner::Joined> joined = joiner_.NextRound()) {
+  for (;;) {
+    std::optional<Joiner::Joined> joined = joiner_.NextRound();
+    if (!joined) break;
     any = true;
     ++stats_.rounds;
     PlanRound(MakePlanRequest(joined->event, joined->prediction, settings_.round),

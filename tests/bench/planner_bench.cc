@@ -5,10 +5,13 @@
 // Run: build/tests/bench/planner_bench
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "support/allocation_counter.h"
 #include "support/biped_fixtures.h"
 #include "triprtd/planner/planner.h"
 #include "triprtd/stumble/stumble_io.h"
@@ -24,8 +27,16 @@ struct Data {
   std::unique_ptr<reach::HeelStrikeReach> reach;
   Data() {
     const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
-    fits = *stumble::LoadFits(dir / "fits_rabbit.json");
-    targets = *targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
+    auto loaded_fits = stumble::LoadFits(dir / "fits_rabbit.json");
+    auto loaded_targets = targetset::LoadTargetSets(dir / "targetsets_rabbit.json");
+    if (!loaded_fits || !loaded_targets) {
+      // Run from the source root, or set TRIPRTD_SOURCE_DIR.
+      std::fprintf(stderr, "planner_bench: %s\n",
+                   (!loaded_fits ? loaded_fits.error() : loaded_targets.error()).message.c_str());
+      std::exit(2);
+    }
+    fits = std::move(*loaded_fits);
+    targets = std::move(*loaded_targets);
     reach = std::make_unique<reach::HeelStrikeReach>(model, fits);
   }
 };
@@ -49,22 +60,26 @@ void BM_Subproblem(benchmark::State& state) {
   const Solver& solver = kIpopt ? static_cast<const Solver&>(ipopt) : exact;
   std::vector<double> micros;
   int i = 0, feasible = 0;
+  std::uint64_t allocations = 0;
   for (auto _ : state) {
     const int s = i % 10, kh = (i / 10) % 10, kp = (i / 100) % 10;
+    const std::uint64_t allocated = testing::AllocationCount();
     const auto start = std::chrono::steady_clock::now();
     const reach::HeelStrikeSet set =
         *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
                           reach::UniformSubinterval(kp, 10));
     const PlanResult plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver);
-    micros.push_back(
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-            .count());
+    const auto end = std::chrono::steady_clock::now();
+    allocations += testing::AllocationCount() - allocated;
+    micros.push_back(std::chrono::duration<double, std::micro>(end - start).count());
     feasible += plan.feasible();
     benchmark::DoNotOptimize(plan);
     ++i;
   }
   Percentiles(state, micros);
   state.counters["feasible_fraction"] = static_cast<double>(feasible) / i;
+  // Heap allocations per subproblem (compose + X_C + solve; tests/support/allocation_counter.h).
+  state.counters["allocations"] = static_cast<double>(allocations) / i;
 }
 BENCHMARK(BM_Subproblem<false>)
     ->Name("BM_Subproblem_Exact")

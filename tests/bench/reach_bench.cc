@@ -1,13 +1,17 @@
 // Online composition of the heel-strike reachable set X_R per (K̄h, K̄p): the cost of one
 // planner subproblem's set. Run: build/tests/bench/reach_bench (needs no bundle: it uses the
 // fixture fits of tests/fixtures/fits_rabbit.json). Prints, per call, the median and p99
-// (counters median_us / p99_us over every timed call) and the generator counts.
+// (counters median_us / p99_us over every timed call), the heap allocations per call and the
+// generator counts.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "support/allocation_counter.h"
 #include "support/biped_fixtures.h"
 #include "triprtd/common/rng.h"
 #include "triprtd/reach/heel_strike_set.h"
@@ -17,8 +21,16 @@ namespace triprtd::reach {
 namespace {
 
 const std::vector<stumble::StepLengthFit>& Fits() {
-  static const std::vector<stumble::StepLengthFit> fits =
-      *stumble::LoadFits(testing::SourceDir() / "tests" / "fixtures" / "fits_rabbit.json");
+  static const std::vector<stumble::StepLengthFit> fits = [] {
+    auto loaded =
+        stumble::LoadFits(testing::SourceDir() / "tests" / "fixtures" / "fits_rabbit.json");
+    if (!loaded) {
+      // Run from the source root, or set TRIPRTD_SOURCE_DIR.
+      std::fprintf(stderr, "reach_bench: %s\n", loaded.error().message.c_str());
+      std::exit(2);
+    }
+    return std::move(*loaded);
+  }();
   return fits;
 }
 
@@ -35,15 +47,17 @@ void BM_ComposeHeelStrikeSet(benchmark::State& state) {
   std::vector<double> micros;
   micros.reserve(1 << 16);
   long dependent = 0, independent = 0, poly = 0, buffer = 0, n = 0;
+  std::uint64_t allocations = 0;
   int i = 0;
   for (auto _ : state) {
     const int s = i % reach.step_lengths(), pair = (i / reach.step_lengths()) % 100;
+    const std::uint64_t allocated = testing::AllocationCount();
     const auto start = std::chrono::steady_clock::now();
     Result<HeelStrikeSet> set = reach.Compose(
         s, q0[i % q0.size()], UniformSubinterval(pair / 10, 10), UniformSubinterval(pair % 10, 10));
-    micros.push_back(
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-            .count());
+    const auto end = std::chrono::steady_clock::now();
+    allocations += testing::AllocationCount() - allocated;
+    micros.push_back(std::chrono::duration<double, std::micro>(end - start).count());
     benchmark::DoNotOptimize(set);
     dependent += set->xr.dependent();
     independent += set->xr.independent();
@@ -55,6 +69,9 @@ void BM_ComposeHeelStrikeSet(benchmark::State& state) {
   std::sort(micros.begin(), micros.end());
   state.counters["median_us"] = micros[micros.size() / 2];
   state.counters["p99_us"] = micros[static_cast<size_t>(0.99 * (micros.size() - 1))];
+  // Heap allocations per composition (tests/support/allocation_counter.h): the hot path's
+  // allocation-free target is 0.
+  state.counters["allocations"] = static_cast<double>(allocations) / n;
   state.counters["xr_dependent_gens"] = static_cast<double>(dependent) / n;
   state.counters["xr_independent_gens"] = static_cast<double>(independent) / n;
   state.counters["poly_gens"] = static_cast<double>(poly) / n;

@@ -3,7 +3,7 @@
 # × K_p per process = 1×10, 2×5, 5×2 and 10×1, each through deploy/system/latency_bench.yaml
 # (stumbles 20 ms apart and back to back; median, p99 and max of stumble → command; the bare
 # DDS round trip and the sequential in-process planner measured in the same launch, as ratios;
-# every command compared with the in-process planner's decision), the messaging floor of 10×1
+# every command compared with the in-process planner's decision), the messaging floors of 1×10 and 10×1
 # (deploy/system/latency_floor.yaml), then the Ipopt path in the same configurations against
 # Ipopt in sequence in one process (each subproblem 75 ms of CPU time, as the paper ran its 10),
 # counting the PlanResults that hit the deadline.
@@ -42,7 +42,7 @@ launch=build/tools/launch/triprtd_launch
 mkdir -p "$out/logs"
 rm -f "$out"/runs.tsv
 start=$(date +%s)
-runs=(exact:1 exact:2 exact:5 exact:10 floor:10)
+runs=(exact:1 exact:2 exact:5 exact:10 floor:1 floor:10)
 [ "$ipopt" -eq 1 ] && runs+=(ipopt:1 ipopt:2 ipopt:5 ipopt:10)
 done_runs=0
 for run in "${runs[@]}"; do
