@@ -16,7 +16,7 @@ services:
     binary: triprtd_planner_worker
     count: "${TRIPRTD_WORKER_PROCESSES:-1}"
     args: [--process, "{i}", --processes, "{n}", --subintervals, "10", --deadline-ms, "75",
-           --solver, "${TRIPRTD_SOLVER:-exact}"]
+           --solver, "${TRIPRTD_SOLVER:-exact}", --threads, "${TRIPRTD_WORKER_THREADS:-1}"]
   - name: arbiter
     binary: triprtd_arbiter
     args: [--workers, "10", --worker-processes, "${TRIPRTD_WORKER_PROCESSES:-1}", --deadline-ms, "75",

@@ -64,6 +64,11 @@ int Run(int argc, char** argv) {
   app.add_option("--subintervals", own.subintervals, "Number N of K_p subintervals (= workers)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", settings.threads,
+                 "Threads an exact-path round is split over (K_p j on thread j mod T); Ipopt "
+                 "rounds always run on one (Ipopt with MUMPS is not thread-safe)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   services::AddRoundOptions(app, &round, /*with_cost=*/true);
   app.add_flag(
       "--messaging-only", settings.messaging_only,

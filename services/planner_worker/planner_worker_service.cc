@@ -44,6 +44,9 @@ Result<std::unique_ptr<PlannerWorkerService>> PlannerWorkerService::Create(
       !ok) {
     return std::unexpected(ok.error());
   }
+  if (settings.threads < 1 || settings.threads > 64) {
+    return Fail("--threads: must be in [1, 64], got " + std::to_string(settings.threads));
+  }
   if (!std::isfinite(settings.round.deadline_s) || !(settings.round.deadline_s > 0.0)) {
     return Fail("--deadline-ms: must be finite and > 0, got " +
                 std::to_string(1e3 * settings.round.deadline_s));
@@ -68,7 +71,7 @@ PlannerWorkerService::PlannerWorkerService(const online::PlanningContext& contex
                                            transport::Writer<PlanResult> results,
                                            transport::HealthPublisher* health,
                                            const Settings& settings)
-    : group_(context, settings.ownership),
+    : group_(context, settings.ownership, settings.threads),
       events_(std::move(events)),
       predictions_(std::move(predictions)),
       requests_(std::move(requests)),
@@ -190,6 +193,7 @@ bool PlannerWorkerService::Poll(std::chrono::nanoseconds timeout) {
 std::string PlannerWorkerService::ServingMessage() const {
   std::ostringstream s;
   s << "serving " << group_.ownership().Describe() << " (" << SolverName(settings_.round.solver)
+    << (group_.threads() > 1 ? ", " + std::to_string(group_.threads()) + " threads" : "")
     << ", deadline " << 1e3 * settings_.round.deadline_s << " ms from the StumbleEvent)";
   return s.str();
 }

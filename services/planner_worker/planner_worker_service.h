@@ -8,8 +8,8 @@
 /// stops at it. PlanRequest is still served, off the critical path, for a re-plan with other
 /// settings (its deadline runs from its own arrival).
 ///
-/// Ipopt 3.11.9 with MUMPS must never solve in two threads of a process at once, so Poll/Run
-/// are called from one thread.
+/// Ipopt 3.11.9 with MUMPS must never solve in two threads of a process at once: Poll/Run are
+/// called from one thread, and only exact-path rounds are split over `threads`.
 
 #include <chrono>
 #include <cstdint>
@@ -28,7 +28,9 @@ namespace triprtd::services {
 class PlannerWorkerService {
  public:
   struct Settings {
-    online::KpOwnership ownership;   ///< the K̄p this process plans (KpOwnership's factories)
+    online::KpOwnership ownership;  ///< the K̄p this process plans (KpOwnership's factories)
+    /// Threads an exact-path round is split over (1..64; Ipopt rounds always use one).
+    int threads = 1;
     RoundSettings round;             ///< what each round asks: solver, cost, deadline
     double pending_timeout_s = 3.0;  ///< an unjoined event/prediction is dropped after this [s]
     std::size_t max_pending = 64;    ///< unjoined rounds kept at most

@@ -4,6 +4,7 @@
 // unplanned (an injected clock), and Ipopt given what is left of the deadline.
 #include "triprtd/online/worker_group.h"
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <vector>
@@ -66,18 +67,34 @@ TEST(OnlineKpOwnershipTest, RefusalsNameTheFlag) {
   EXPECT_THROW(WorkerGroup(testing::FixtureContext(), KpOwnership{kN, {11}}), ContractViolation);
 }
 
-TEST(OnlineWorkerGroupTest, PlansEveryOwnedKpInOrderAsItsWorkerCore) {
+// With 1 thread the answers come in index order; with 3 (K̄p j on thread j mod 3) in any order,
+// one emit at a time — each still its WorkerCore's, bit for bit.
+class OnlineWorkerGroupThreadsTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(OnlineWorkerGroupThreadsTest, PlansEveryOwnedKpAsItsWorkerCore) {
   const PlanningContext& context = testing::FixtureContext();
-  const WorkerGroup group(context, *KpOwnership::Interleaved(0, 3, kN));  // K̄p 0, 3, 6, 9
+  WorkerGroup group(context, *KpOwnership::Interleaved(0, 3, kN), GetParam());  // K̄p 0, 3, 6, 9
+  EXPECT_EQ(group.threads(), GetParam());
   int feasible = 0;
   for (int s = 0; s < context.step_lengths(); ++s) {
     for (int ih = 0; ih < kN; ih += 3) {
       const PlanRequestData request = Request(s, ih);
       std::vector<PlanResultData> got;
-      const int unplanned = group.Plan(request, Clock::now() + std::chrono::hours(1),
-                                       [&](PlanResultData&& r) { got.push_back(std::move(r)); });
+      int in_emit = 0, overlapping = 0;
+      const int unplanned =
+          group.Plan(request, Clock::now() + std::chrono::hours(1), [&](PlanResultData&& r) {
+            overlapping += in_emit++ > 0;
+            got.push_back(std::move(r));
+            --in_emit;
+          });
       EXPECT_EQ(unplanned, 0);
+      EXPECT_EQ(overlapping, 0) << "emit was called from two threads at once";
       ASSERT_EQ(got.size(), 4u);
+      if (GetParam() > 1) {
+        std::sort(got.begin(), got.end(), [](const PlanResultData& a, const PlanResultData& b) {
+          return a.worker_id < b.worker_id;
+        });
+      }
       for (std::size_t j = 0; j < got.size(); ++j) {
         const int k = group.ownership().indices[j];
         const PlanResultData want =
@@ -92,10 +109,18 @@ TEST(OnlineWorkerGroupTest, PlansEveryOwnedKpInOrderAsItsWorkerCore) {
   }
   EXPECT_GT(feasible, 0);
 }
+INSTANTIATE_TEST_SUITE_P(Threads, OnlineWorkerGroupThreadsTest, ::testing::Values(1, 3));
+
+TEST(OnlineWorkerGroupTest, RefusesAThreadCountOutOfRange) {
+  EXPECT_THROW(WorkerGroup(testing::FixtureContext(), *KpOwnership::Explicit({1}, kN), 0),
+               ContractViolation);
+  EXPECT_THROW(WorkerGroup(testing::FixtureContext(), *KpOwnership::Explicit({1}, kN), 65),
+               ContractViolation);
+}
 
 // The clock passes the deadline after the second K̄p: the third and fourth are not started.
 TEST(OnlineWorkerGroupTest, KpsWhoseTurnComesAtTheDeadlineAreAnsweredUnplanned) {
-  const WorkerGroup group(testing::FixtureContext(), *KpOwnership::Explicit({1, 2, 3, 4}, kN));
+  WorkerGroup group(testing::FixtureContext(), *KpOwnership::Explicit({1, 2, 3, 4}, kN));
   const Clock::time_point t0{};
   const Clock::time_point deadline = t0 + std::chrono::milliseconds(75);
   int calls = 0;
@@ -118,7 +143,7 @@ TEST(OnlineWorkerGroupTest, KpsWhoseTurnComesAtTheDeadlineAreAnsweredUnplanned) 
 // Ipopt on a wall-clock deadline already past stops before its first start: kDeadline, and the
 // K̄p after it is not started at all.
 TEST(OnlineWorkerGroupTest, IpoptStopsAtTheRoundsWallClockDeadline) {
-  const WorkerGroup group(testing::FixtureContext(), *KpOwnership::Explicit({0, 5}, kN));
+  WorkerGroup group(testing::FixtureContext(), *KpOwnership::Explicit({0, 5}, kN));
   PlanRequestData request = Request(3, 4);
   request.solver = PlanRequestData::kIpopt;
   const Clock::time_point deadline = Clock::now() + std::chrono::microseconds(1);
