@@ -108,7 +108,11 @@ void CompareWithInProcess(const biped::BipedModel& model,
                        "the in-process comparison's reachable set");
       std::vector<std::pair<double, double>> exact;
       planner::ConstraintPolytope xc = planner::PontryaginDifference(in.target->target, set.buffer);
-      if (!xc.empty()) exact = planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));
+      if (!xc.empty()) {
+        const planner::FeasibleSet feasible =
+            planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));
+        exact.assign(feasible.begin(), feasible.end());
+      }
       bool same = wire && *wire && d.exact_status[i] == p.exact_status[i] &&
                   (*wire)->feasible().size() == exact.size();
       if (same) {

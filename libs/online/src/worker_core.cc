@@ -137,7 +137,8 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request,
       return finish(Clock::now());
     }
     const planner::Constraint constraint(*set, std::move(xc));
-    out.feasible_set = planner::FeasibleIntervals(constraint);
+    const planner::FeasibleSet feasible = planner::FeasibleIntervals(constraint);
+    out.feasible_set.assign(feasible.begin(), feasible.end());
     const planner::Cost cost = CostFor(request, context_);
     const Clock::time_point t_constraint = Clock::now();
     out.constraint_us = MicrosBetween(t_reach, t_constraint);
@@ -157,7 +158,7 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request,
     out.kp_star = plan.k_p;
     out.cost = plan.cost;
     out.margin = plan.margin;
-    out.detail = std::move(plan.detail);
+    out.detail.assign(plan.detail.data(), plan.detail.size());
     return finish(t_solve);
   } catch (const ContractViolation& error) {
     // Validation should leave nothing for the planner to refuse; if it still does, the input

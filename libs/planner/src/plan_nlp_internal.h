@@ -74,7 +74,7 @@ class PlanNlp final : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
-    const Eigen::VectorXd c = constraint_.Values(Clamp(x[0]));
+    const FacetValues c = constraint_.Values(Clamp(x[0]));
     for (Index i = 0; i < m; ++i) g[i] = c[i];
     return true;
   }
@@ -87,7 +87,7 @@ class PlanNlp final : public Ipopt::TNLP {
       }
       return true;
     }
-    Eigen::VectorXd gradient;
+    FacetValues gradient;
     constraint_.Values(Clamp(x[0]), &gradient);
     for (Index i = 0; i < m; ++i) values[i] = gradient[i];
     return true;
@@ -99,7 +99,7 @@ class PlanNlp final : public Ipopt::TNLP {
       cols[0] = 0;
       return true;
     }
-    const Eigen::VectorXd second = constraint_.SecondDerivatives(Clamp(x[0]));
+    const FacetValues second = constraint_.SecondDerivatives(Clamp(x[0]));
     double h = obj_factor * 2 * cost_.q2;
     for (Index i = 0; i < m; ++i) h += lambda[i] * second[i];
     values[0] = h;

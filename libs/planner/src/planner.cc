@@ -1,8 +1,11 @@
 #include "triprtd/planner/planner.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <utility>
 
 #include <unsupported/Eigen/Polynomials>
 
@@ -11,28 +14,27 @@
 namespace triprtd::planner {
 namespace {
 
-double Horner(const Eigen::VectorXd& p, double x) {
+double Horner(const Polynomial& p, double x) {
   double v = 0.0;
   for (int m = static_cast<int>(p.size()) - 1; m >= 0; --m) v = v * x + p[m];
   return v;
 }
 
-double HornerDerivative(const Eigen::VectorXd& p, double x) {
+double HornerDerivative(const Polynomial& p, double x) {
   double v = 0.0;
   for (int m = static_cast<int>(p.size()) - 1; m >= 1; --m) v = v * x + m * p[m];
   return v;
 }
 
-double HornerSecond(const Eigen::VectorXd& p, double x) {
+double HornerSecond(const Polynomial& p, double x) {
   double v = 0.0;
   for (int m = static_cast<int>(p.size()) - 1; m >= 2; --m) v = v * x + m * (m - 1) * p[m];
   return v;
 }
 
 // Keeps the polygon's part with n·x ≤ d (Sutherland–Hodgman on a convex polygon).
-std::vector<Eigen::Vector2d> Clip(const std::vector<Eigen::Vector2d>& poly,
-                                  const Eigen::Vector2d& n, double d) {
-  std::vector<Eigen::Vector2d> out;
+PolygonVertices Clip(const PolygonVertices& poly, const Eigen::Vector2d& n, double d) {
+  PolygonVertices out;
   for (size_t i = 0; i < poly.size(); ++i) {
     const Eigen::Vector2d& p = poly[i];
     const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
@@ -43,7 +45,7 @@ std::vector<Eigen::Vector2d> Clip(const std::vector<Eigen::Vector2d>& poly,
   return out;
 }
 
-double Area(const std::vector<Eigen::Vector2d>& v) {
+double Area(const PolygonVertices& v) {
   double a = 0.0;
   for (size_t i = 0; i < v.size(); ++i) {
     const Eigen::Vector2d& p = v[i];
@@ -53,12 +55,32 @@ double Area(const std::vector<Eigen::Vector2d>& v) {
   return 0.5 * a;
 }
 
+// Real roots of p (degree `Degree`, leading coefficient nonzero) by Eigen's companion-matrix
+// solver at a fixed size (so on the stack).
+using Roots = boost::container::static_vector<double, kMaxDegree>;
+template <int Degree>
+void RealRootsOfDegree(const Polynomial& p, Roots* roots) {
+  Eigen::PolynomialSolver<double, Degree> solver;
+  solver.compute(Eigen::Matrix<double, Degree + 1, 1>(p.head<Degree + 1>()));
+  solver.realRoots(*roots, 1e-7);
+}
+template <int... Degrees>
+constexpr std::array<void (*)(const Polynomial&, Roots*), sizeof...(Degrees) + 1> RootSolvers(
+    std::integer_sequence<int, Degrees...> /*unused*/) {
+  return {nullptr, &RealRootsOfDegree<Degrees + 1>...};
+}
+constexpr auto kRootSolvers = RootSolvers(std::make_integer_sequence<int, kMaxDegree>{});
+
 }  // namespace
 
 ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
                                         const reach::Zonotope& buffer) {
   TRIPRTD_THROW_UNLESS(buffer.c.size() == 2 && buffer.g.rows() == 2,
                        "PontryaginDifference: the buffer is not 2-D");
+  TRIPRTD_THROW_UNLESS(target.a.rows() <= kMaxFacets, "PontryaginDifference: X_T has "
+                                                          << target.a.rows()
+                                                          << " facets, the planner holds at most "
+                                                          << kMaxFacets);
   ConstraintPolytope out;
   out.a = target.a;
   out.b.resize(target.b.size());
@@ -75,7 +97,7 @@ ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
   }
   lo -= buffer.c + Eigen::Vector2d::Constant(1.0);
   hi -= buffer.c - Eigen::Vector2d::Constant(1.0);
-  std::vector<Eigen::Vector2d> poly = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  PolygonVertices poly = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
   for (int i = 0; i < out.a.rows() && !poly.empty(); ++i) {
     poly = Clip(poly, out.a.row(i).transpose(), out.b[i]);
   }
@@ -92,22 +114,28 @@ Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polyt
       "Constraint: X_R,poly must be 2-D and depend on κ_p alone");
   int degree = 0;
   for (int i = 0; i < poly.dependent(); ++i) degree = std::max(degree, poly.e(0, i));
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(2, degree + 1);  // X_R,poly(κ) = Σ_m p.col(m) κ^m
+  TRIPRTD_THROW_UNLESS(degree <= kMaxDegree, "Constraint: X_R,poly has degree "
+                                                 << degree << " in κ_p, the planner holds at most "
+                                                 << kMaxDegree);
+  // X_R,poly(κ) = Σ_m p.col(m) κ^m
+  Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDegree + 1> p =
+      Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDegree + 1>::Zero(
+          2, degree + 1);
   p.col(0) = poly.c;
   for (int i = 0; i < poly.dependent(); ++i) p.col(poly.e(0, i)) += poly.g.col(i);
   for (int i = 0; i < polytope_.a.rows(); ++i) {
-    Eigen::VectorXd row = (polytope_.a.row(i) * p).transpose();
+    Polynomial row = (polytope_.a.row(i) * p).transpose();
     row[0] -= polytope_.b[i];
     rows_.push_back(row);
   }
 }
 
-Eigen::VectorXd Constraint::Values(double k_p, Eigen::VectorXd* gradient) const {
+FacetValues Constraint::Values(double k_p, FacetValues* gradient) const {
   TRIPRTD_THROW_UNLESS(
       std::isfinite(k_p) && k_p >= k_p_.lo - 1e-12 && k_p <= k_p_.hi + 1e-12,
       "Constraint: k_p " << k_p << " outside [" << k_p_.lo << ", " << k_p_.hi << "]");
   const double kappa = std::clamp(k_p_.Factor(k_p), -1.0, 1.0);
-  Eigen::VectorXd c(rows());
+  FacetValues c(rows());
   if (gradient) gradient->resize(rows());
   for (int i = 0; i < rows(); ++i) {
     c[i] = Horner(rows_[i], kappa);
@@ -117,10 +145,10 @@ Eigen::VectorXd Constraint::Values(double k_p, Eigen::VectorXd* gradient) const 
   return c;
 }
 
-Eigen::VectorXd Constraint::SecondDerivatives(double k_p) const {
+FacetValues Constraint::SecondDerivatives(double k_p) const {
   Values(k_p);  // the range check
   const double kappa = std::clamp(k_p_.Factor(k_p), -1.0, 1.0), r = k_p_.radius();
-  Eigen::VectorXd out(rows());
+  FacetValues out(rows());
   for (int i = 0; i < rows(); ++i) out[i] = r > 0 ? HornerSecond(rows_[i], kappa) / (r * r) : 0.0;
   return out;
 }
@@ -183,19 +211,17 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::pair<double, double>> FeasibleIntervals(const Constraint& constraint) {
+FeasibleSet FeasibleIntervals(const Constraint& constraint) {
   // Breakpoints in κ: ±1 and every real root in (−1, 1) of every row.
-  std::vector<double> points = {-1.0, 1.0};
+  boost::container::static_vector<double, 2 + kMaxFacets* kMaxDegree> points = {-1.0, 1.0};
   for (int i = 0; i < constraint.rows(); ++i) {
-    Eigen::VectorXd p = constraint.RowPolynomial(i);
+    Polynomial p = constraint.RowPolynomial(i);
     int degree = static_cast<int>(p.size()) - 1;
     while (degree > 0 && p[degree] == 0.0) --degree;
     if (degree == 0) continue;
     p.conservativeResize(degree + 1);
-    Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
-    solver.compute(p);
-    std::vector<double> roots;
-    solver.realRoots(roots, 1e-7);
+    Roots roots;
+    kRootSolvers[degree](p, &roots);
     for (double r : roots) {
       for (int it = 0; it < 3; ++it) {  // Newton polish
         const double d = HornerDerivative(p, r);
@@ -212,7 +238,7 @@ std::vector<std::pair<double, double>> FeasibleIntervals(const Constraint& const
     }
     return true;
   };
-  std::vector<std::pair<double, double>> out;
+  FeasibleSet out;
   for (size_t s = 0; s + 1 < points.size(); ++s) {
     const double a = points[s], b = points[s + 1];
     if (!(b > a) || !feasible_at(0.5 * (a + b))) continue;
@@ -228,11 +254,13 @@ std::vector<std::pair<double, double>> FeasibleIntervals(const Constraint& const
 
 PlanResult ExactSolver::Solve(const Constraint& constraint, const Cost& cost) const {
   PlanResult out;
-  const std::vector<std::pair<double, double>> intervals = FeasibleIntervals(constraint);
+  const FeasibleSet intervals = FeasibleIntervals(constraint);
   if (intervals.empty()) {
     out.status = PlanStatus::kInfeasible;
-    out.detail = "no k_p in [" + std::to_string(constraint.k_p().lo) + ", " +
-                 std::to_string(constraint.k_p().hi) + "] keeps X_R inside X_T";
+    char text[kMaxDetail];  // formatted like std::to_string, without the heap
+    std::snprintf(text, sizeof text, "no k_p in [%f, %f] keeps X_R inside X_T", constraint.k_p().lo,
+                  constraint.k_p().hi);
+    out.detail = text;
     return out;
   }
   double best_cost = std::numeric_limits<double>::infinity(), best_k = 0.0, best_width = -1.0;
@@ -275,6 +303,11 @@ PlanResult PlanSubproblem(const reach::HeelStrikeSet& set, const targetset::Conv
   if (target.vertices.size() < 3 || target.a.rows() < 3) {
     out.status = PlanStatus::kBadInput;
     out.detail = "empty target set";
+    return out;
+  }
+  if (target.a.rows() > kMaxFacets) {
+    out.status = PlanStatus::kBadInput;
+    out.detail = "the target set has more facets than the planner holds (kMaxFacets)";
     return out;
   }
   ConstraintPolytope xc = PontryaginDifference(target, set.buffer);

@@ -41,6 +41,15 @@ Result<void> Subinterval::Check(const char* what) const {
   return {};
 }
 
+void ComposeSettings::Validate() const {
+  TRIPRTD_THROW_UNLESS(max_dependent >= 0 && max_dependent <= kMaxDependent,
+                       "ComposeSettings: max_dependent " << max_dependent << " outside [0, "
+                                                         << kMaxDependent << "]");
+  TRIPRTD_THROW_UNLESS(max_independent >= 2 && max_independent <= kMaxComposeIndependent,
+                       "ComposeSettings: max_independent " << max_independent << " outside [2, "
+                                                           << kMaxComposeIndependent << "]");
+}
+
 Subinterval UniformSubinterval(int i, int n) {
   TRIPRTD_THROW_UNLESS(n >= 1 && i >= 0 && i < n, "UniformSubinterval: index " << i << " of " << n);
   return {static_cast<double>(i) / n, static_cast<double>(i + 1) / n};
@@ -89,6 +98,7 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
                                    const biped::Vec5& q0, const Subinterval& k_h,
                                    const Subinterval& k_p, const ComposeSettings& settings) {
   ThrowUnlessFinite(q0, "ComposeHeelStrikeSet: q0", biped::kCoordinateNames.data());
+  settings.Validate();
   for (const auto& [interval, name] : {std::pair{k_h, "K_h"}, std::pair{k_p, "K_p"}}) {
     if (Result<void> ok = interval.Check(name); !ok) throw ContractViolation(ok.error().message);
   }
@@ -126,7 +136,7 @@ HeelStrikeSet ComposeHeelStrikeSet(const biped::BipedModel& model,
     }
     y = ExactPlus(y, ScalarTimes(rate, LinearMap(pick_cos, link[j])));
   }
-  const std::vector<FactorId> factors = {kHumanFactor, kProsthesisFactor};
+  const FactorIds factors = {kHumanFactor, kProsthesisFactor};
   x = Reduce(x, factors, settings.max_dependent, settings.max_independent);
   y = Reduce(y, factors, settings.max_dependent, settings.max_independent);
   HeelStrikeSet out;
@@ -145,9 +155,9 @@ Eigen::Vector2d HeelStrikeSet::PolyAt(double k_p_value, Eigen::Vector2d* gradien
   TRIPRTD_THROW_UNLESS(
       std::isfinite(k_p_value) && k_p_value >= k_p.lo - 1e-12 && k_p_value <= k_p.hi + 1e-12,
       "PolyAt: k_p " << k_p_value << " outside [" << k_p.lo << ", " << k_p.hi << "]");
-  Eigen::VectorXd d;
+  SetVector d;
   const double kappa = std::clamp(k_p.Factor(k_p_value), -1.0, 1.0);
-  const Eigen::VectorXd v = EvaluateIn(poly, kProsthesisFactor, kappa, &d);
+  const SetVector v = EvaluateIn(poly, kProsthesisFactor, kappa, &d);
   if (gradient)
     *gradient = k_p.radius() > 0 ? Eigen::Vector2d(d / k_p.radius()) : Eigen::Vector2d::Zero();
   return v;
@@ -181,6 +191,7 @@ HeelStrikeReach::HeelStrikeReach(const biped::BipedModel& model,
                                  std::vector<stumble::StepLengthFit> fits, ReachTable table,
                                  ComposeSettings settings)
     : model_(model), fits_(std::move(fits)), settings_(settings), table_(std::move(table)) {
+  settings_.Validate();
   TRIPRTD_THROW_UNLESS(table_.sets.size() == fits_.size(),
                        "HeelStrikeReach: the table has "
                            << table_.sets.size() << " step lengths, the fits " << fits_.size());
@@ -254,7 +265,7 @@ ContainmentCheck CheckContainment(const HeelStrikeSet& set, double k_h, double k
   const Eigen::VectorXd dependent = set.xr.Evaluate(values);
   Zonotope remainder{Eigen::Vector2d::Zero(), set.xr.gi};
   out.in_xr = Contains2d(remainder, point - dependent);
-  const Eigen::VectorXd poly = EvaluateIn(set.poly, kProsthesisFactor, set.k_p.Factor(k_p));
+  const SetVector poly = EvaluateIn(set.poly, kProsthesisFactor, set.k_p.Factor(k_p));
   Zonotope shifted{poly + set.buffer.c, set.buffer.g};
   out.in_split = Contains2d(shifted, point);
   return out;

@@ -1,6 +1,7 @@
 #include "triprtd/reach/poly_zonotope.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numeric>
@@ -13,14 +14,22 @@ namespace {
 // Factor ids below this are reserved for named factors (κ_h, κ_p); fresh ones start here.
 constexpr FactorId kFirstFreshId = 1000;
 
-std::vector<FactorId> UnionIds(const std::vector<FactorId>& a, const std::vector<FactorId>& b) {
-  std::vector<FactorId> out;
-  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
-  return out;
+void CheckCapacity(int count, int capacity, const char* what, const char* operation) {
+  TRIPRTD_THROW_UNLESS(count <= capacity, operation << ": " << count << " " << what
+                                                    << " exceed the capacity " << capacity
+                                                    << " (poly_zonotope.h)");
+}
+
+FactorIds UnionIds(const FactorIds& a, const FactorIds& b) {
+  std::array<FactorId, static_cast<std::size_t>(2) * kMaxFactors> merged{};
+  const auto last = std::set_union(a.begin(), a.end(), b.begin(), b.end(), merged.begin());
+  const int count = static_cast<int>(last - merged.begin());
+  CheckCapacity(count, kMaxFactors, "factors", "UnionIds");
+  return FactorIds(merged.begin(), last);
 }
 
 // The exponent matrix of `z` with its rows placed at the positions of `ids` (a superset).
-ExponentMatrix Expand(const PolyZonotope& z, const std::vector<FactorId>& ids) {
+ExponentMatrix Expand(const PolyZonotope& z, const FactorIds& ids) {
   ExponentMatrix out = ExponentMatrix::Zero(static_cast<int>(ids.size()), z.dependent());
   size_t k = 0;
   for (size_t row = 0; row < z.ids.size(); ++row) {
@@ -30,30 +39,53 @@ ExponentMatrix Expand(const PolyZonotope& z, const std::vector<FactorId>& ids) {
   return out;
 }
 
-Eigen::MatrixXd HStack(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int rows) {
-  Eigen::MatrixXd out(rows, a.cols() + b.cols());
-  if (a.cols()) out.leftCols(a.cols()) = a;
-  if (b.cols()) out.rightCols(b.cols()) = b;
-  return out;
-}
-
-ExponentMatrix HStackE(const ExponentMatrix& a, const ExponentMatrix& b, int rows) {
-  ExponentMatrix out(rows, a.cols() + b.cols());
+template <typename M>
+M HStack(const M& a, const M& b, int rows, const char* operation) {
+  CheckCapacity(static_cast<int>(a.cols() + b.cols()), M::MaxColsAtCompileTime, "generators",
+                operation);
+  M out(rows, a.cols() + b.cols());
   if (a.cols()) out.leftCols(a.cols()) = a;
   if (b.cols()) out.rightCols(b.cols()) = b;
   return out;
 }
 
 // The box Σ|terms| as n independent generators (diagonal), only rows with a nonzero radius.
-Eigen::MatrixXd BoxOf(const Eigen::VectorXd& radius) {
+IndependentGenerators BoxOf(const SetVector& radius) {
   int count = 0;
   for (int i = 0; i < radius.size(); ++i) count += radius[i] > 0.0;
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(radius.size(), count);
+  IndependentGenerators out = IndependentGenerators::Zero(radius.size(), count);
   int col = 0;
   for (int i = 0; i < radius.size(); ++i) {
     if (radius[i] > 0.0) out(i, col++) = radius[i];
   }
   return out;
+}
+
+// Appends a dependent term to `out` (its first `h` columns so far) the way Compact merges
+// terms, in the same order: an all-zero exponent goes into the centre, an exponent already
+// present adds to that column. So a product never holds more columns than distinct monomials.
+template <typename E>
+void AddDependent(PolyZonotope& out, int& h, const SetVector& g, const Eigen::MatrixBase<E>& e) {
+  if (out.ids.empty() || (e.array() == 0).all()) {
+    out.c += g;
+    return;
+  }
+  for (int k = 0; k < h; ++k) {
+    if ((out.e.col(k).array() == e.array()).all()) {
+      out.g.col(k) += g;
+      return;
+    }
+  }
+  CheckCapacity(h + 1, kMaxDependent, "dependent generators", "product");
+  out.g.col(h) = g;
+  out.e.col(h++) = e;
+}
+
+// Appends an independent generator unless it is exactly zero (Compact would drop it).
+void AddIndependent(PolyZonotope& out, int& q, const SetVector& g) {
+  if ((g.array() == 0.0).all()) return;
+  CheckCapacity(q + 1, kMaxIndependent, "independent generators", "product");
+  out.gi.col(q++) = g;
 }
 
 // ⊇ {f(a, b)} for bilinear f(u, v, out) (see Multiply); f writes into `out`.
@@ -66,37 +98,52 @@ PolyZonotope BilinearProduct(const PolyZonotope& a, const PolyZonotope& b, int o
   const int ha = a.dependent(), hb = b.dependent();
   out.c.resize(out_dim);
   f(a.c, b.c, out.c);
-  out.g.resize(out_dim, ha + hb + ha * hb);
-  out.e.resize(p, ha + hb + ha * hb);
-  int col = 0;
-  for (int i = 0; i < ha; ++i, ++col) {
-    f(a.g.col(i), b.c, out.g.col(col));
-    out.e.col(col) = ea.col(i);
+  out.g.resize(out_dim, kMaxDependent);
+  out.e.resize(p, kMaxDependent);
+  SetVector term(out_dim);
+  int h = 0;
+  for (int i = 0; i < ha; ++i) {
+    f(a.g.col(i), b.c, term);
+    AddDependent(out, h, term, ea.col(i));
   }
-  for (int j = 0; j < hb; ++j, ++col) {
-    f(a.c, b.g.col(j), out.g.col(col));
-    out.e.col(col) = eb.col(j);
+  for (int j = 0; j < hb; ++j) {
+    f(a.c, b.g.col(j), term);
+    AddDependent(out, h, term, eb.col(j));
   }
   for (int i = 0; i < ha; ++i) {
-    for (int j = 0; j < hb; ++j, ++col) {
-      f(a.g.col(i), b.g.col(j), out.g.col(col));
-      out.e.col(col) = ea.col(i) + eb.col(j);
+    for (int j = 0; j < hb; ++j) {
+      f(a.g.col(i), b.g.col(j), term);
+      AddDependent(out, h, term, ea.col(i) + eb.col(j));
     }
   }
+  out.g.conservativeResize(out_dim, h);
+  out.e.conservativeResize(p, h);
   // Every term with an independent factor β: |β·(anything in [−1, 1])| ≤ 1, so each such
   // product is a new independent generator (a fresh factor).
   const int qa = a.independent(), qb = b.independent();
-  out.gi.resize(out_dim, qa * (1 + hb + qb) + qb * (1 + ha));
-  col = 0;
+  out.gi.resize(out_dim, kMaxIndependent);
+  int q = 0;
   for (int i = 0; i < qa; ++i) {
-    f(a.gi.col(i), b.c, out.gi.col(col++));
-    for (int j = 0; j < hb; ++j) f(a.gi.col(i), b.g.col(j), out.gi.col(col++));
-    for (int j = 0; j < qb; ++j) f(a.gi.col(i), b.gi.col(j), out.gi.col(col++));
+    f(a.gi.col(i), b.c, term);
+    AddIndependent(out, q, term);
+    for (int j = 0; j < hb; ++j) {
+      f(a.gi.col(i), b.g.col(j), term);
+      AddIndependent(out, q, term);
+    }
+    for (int j = 0; j < qb; ++j) {
+      f(a.gi.col(i), b.gi.col(j), term);
+      AddIndependent(out, q, term);
+    }
   }
   for (int j = 0; j < qb; ++j) {
-    f(a.c, b.gi.col(j), out.gi.col(col++));
-    for (int i = 0; i < ha; ++i) f(a.g.col(i), b.gi.col(j), out.gi.col(col++));
+    f(a.c, b.gi.col(j), term);
+    AddIndependent(out, q, term);
+    for (int i = 0; i < ha; ++i) {
+      f(a.g.col(i), b.gi.col(j), term);
+      AddIndependent(out, q, term);
+    }
   }
+  out.gi.conservativeResize(out_dim, q);
   return Compact(std::move(out));
 }
 
@@ -108,21 +155,29 @@ double Binomial(int n, int k) {
 
 }  // namespace
 
+namespace internal {
+void CheckMapShape(Eigen::Index rows, Eigen::Index cols, const char* what) {
+  TRIPRTD_THROW_UNLESS(rows <= kMaxDim && cols <= kMaxDim,
+                       what << ": a " << rows << "×" << cols << " map exceeds the capacity "
+                            << kMaxDim << "×" << kMaxDim << " (poly_zonotope.h)");
+}
+}  // namespace internal
+
 FactorId NewFactorId() {
   static std::atomic<FactorId> next{kFirstFreshId};
   return next++;
 }
 
-PolyZonotope PolyZonotope::Point(const Eigen::VectorXd& c) {
+PolyZonotope PolyZonotope::Point(const SetVector& c) {
   PolyZonotope z;
   z.c = c;
-  z.g = Eigen::MatrixXd(c.size(), 0);
-  z.e = ExponentMatrix(0, 0);
-  z.gi = Eigen::MatrixXd(c.size(), 0);
+  z.g.resize(c.size(), 0);
+  z.e.resize(0, 0);
+  z.gi.resize(c.size(), 0);
   return z;
 }
 
-PolyZonotope PolyZonotope::Linear(const Eigen::VectorXd& c, const Eigen::VectorXd& g, FactorId id) {
+PolyZonotope PolyZonotope::Linear(const SetVector& c, const SetVector& g, FactorId id) {
   TRIPRTD_THROW_UNLESS(c.size() == g.size(), "PolyZonotope::Linear: c and g differ in size");
   PolyZonotope z = Point(c);
   z.g = g;
@@ -168,10 +223,8 @@ Eigen::VectorXd PolyZonotope::Evaluate(const Eigen::VectorXd& values,
 
 PolyZonotope Compact(PolyZonotope z) {
   const int n = z.dim(), p = static_cast<int>(z.ids.size());
-  // Unique exponent columns by linear search: the sets here hold tens of generators, where
-  // this beats a map (no allocation per column).
-  Eigen::MatrixXd g(n, z.dependent());
-  ExponentMatrix e(p, z.dependent());
+  // Unique exponent columns by linear search (the sets here hold tens of generators), merged
+  // in place: column h takes the next new exponent, h <= i always.
   int h = 0;
   for (int i = 0; i < z.dependent(); ++i) {
     if (p == 0 || (z.e.col(i).array() == 0).all()) {
@@ -180,34 +233,38 @@ PolyZonotope Compact(PolyZonotope z) {
     }
     int found = -1;
     for (int k = 0; k < h && found < 0; ++k) {
-      if ((e.col(k).array() == z.e.col(i).array()).all()) found = k;
+      if ((z.e.col(k).array() == z.e.col(i).array()).all()) found = k;
     }
     if (found >= 0) {
-      g.col(found) += z.g.col(i);
+      z.g.col(found) += z.g.col(i);
     } else {
-      g.col(h) = z.g.col(i);
-      e.col(h++) = z.e.col(i);
+      if (h != i) {
+        z.g.col(h) = z.g.col(i);
+        z.e.col(h) = z.e.col(i);
+      }
+      ++h;
     }
   }
   // Drop exactly-zero generators (never small ones) and factor rows no longer used.
-  std::vector<int> keep_cols;
-  std::vector<char> used(p, 0);
+  std::array<int, kMaxDependent> keep_cols{};
+  int kept = 0;
+  std::array<char, kMaxFactors> used{};
   for (int k = 0; k < h; ++k) {
-    if ((g.col(k).array() == 0.0).all()) continue;
-    keep_cols.push_back(k);
-    for (int r = 0; r < p; ++r) used[r] = static_cast<char>(used[r] || e(r, k) != 0);
+    if ((z.g.col(k).array() == 0.0).all()) continue;
+    keep_cols[kept++] = k;
+    for (int r = 0; r < p; ++r) used[r] = static_cast<char>(used[r] || z.e(r, k) != 0);
   }
   PolyZonotope out;
   out.c = z.c;
   for (int r = 0; r < p; ++r) {
     if (used[r]) out.ids.push_back(z.ids[r]);
   }
-  out.g.resize(n, static_cast<int>(keep_cols.size()));
-  out.e.resize(static_cast<int>(out.ids.size()), static_cast<int>(keep_cols.size()));
-  for (size_t k = 0; k < keep_cols.size(); ++k) {
-    out.g.col(static_cast<int>(k)) = g.col(keep_cols[k]);
+  out.g.resize(n, kept);
+  out.e.resize(static_cast<int>(out.ids.size()), kept);
+  for (int k = 0; k < kept; ++k) {
+    out.g.col(k) = z.g.col(keep_cols[k]);
     for (int r = 0, row = 0; r < p; ++r) {
-      if (used[r]) out.e(row++, static_cast<int>(k)) = e(r, keep_cols[k]);
+      if (used[r]) out.e(row++, k) = z.e(r, keep_cols[k]);
     }
   }
   int q = 0;
@@ -226,9 +283,9 @@ PolyZonotope ExactPlus(const PolyZonotope& a, const PolyZonotope& b) {
   out.ids = UnionIds(a.ids, b.ids);
   const int n = a.dim(), p = static_cast<int>(out.ids.size());
   out.c = a.c + b.c;
-  out.g = HStack(a.g, b.g, n);
-  out.e = HStackE(Expand(a, out.ids), Expand(b, out.ids), p);
-  out.gi = HStack(a.gi, b.gi, n);
+  out.g = HStack(a.g, b.g, n, "ExactPlus");
+  out.e = HStack(Expand(a, out.ids), Expand(b, out.ids), p, "ExactPlus");
+  out.gi = HStack(a.gi, b.gi, n, "ExactPlus");
   return Compact(std::move(out));
 }
 
@@ -238,7 +295,7 @@ PolyZonotope MinkowskiSum(const PolyZonotope& a, const PolyZonotope& b) {
   return ExactPlus(a, fresh);
 }
 
-PolyZonotope LinearMap(const Eigen::MatrixXd& m, const PolyZonotope& z) {
+PolyZonotope LinearMap(const SetMap& m, const PolyZonotope& z) {
   TRIPRTD_THROW_UNLESS(m.cols() == z.dim(), "LinearMap: matrix has " << m.cols()
                                                                      << " columns for dimension "
                                                                      << z.dim());
@@ -261,8 +318,7 @@ PolyZonotope IntervalMap(const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi,
   IntervalHull(z, &zlo, &zhi);
   const Eigen::VectorXd magnitude = zlo.cwiseAbs().cwiseMax(zhi.cwiseAbs());
   PolyZonotope out = LinearMap(mid, z);
-  const Eigen::MatrixXd box = BoxOf(rad * magnitude);
-  out.gi = HStack(out.gi, box, out.dim());
+  out.gi = HStack(out.gi, BoxOf(rad * magnitude), out.dim(), "IntervalMap");
   return out;
 }
 
@@ -299,34 +355,35 @@ bool AllEven(const ExponentMatrix& e, int column) {
   return true;
 }
 
-PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, int max_dependent,
+PolyZonotope Reduce(const PolyZonotope& z, const FactorIds& keep, int max_dependent,
                     int max_independent) {
   const int n = z.dim();
   TRIPRTD_THROW_UNLESS(
       max_independent >= n && max_dependent >= 0,
       "Reduce: need max_independent >= dimension " << n << " and max_dependent >= 0");
   PolyZonotope out = z;
-  Eigen::VectorXd radius = Eigen::VectorXd::Zero(n);
+  SetVector radius = SetVector::Zero(n);
   // Dependent generators with a factor outside `keep`, smallest first, until few enough.
   if (z.dependent() > max_dependent) {
-    std::vector<char> keep_row(z.ids.size());
+    std::array<char, kMaxFactors> keep_row{};
     for (size_t k = 0; k < z.ids.size(); ++k) {
       keep_row[k] = static_cast<char>(std::find(keep.begin(), keep.end(), z.ids[k]) != keep.end());
     }
-    std::vector<int> candidates;
+    std::array<int, kMaxDependent> candidates{};
+    int candidate_count = 0;
     for (int i = 0; i < z.dependent(); ++i) {
       bool only_kept = true;
       for (size_t k = 0; k < z.ids.size(); ++k) {
         if (z.e(static_cast<int>(k), i) != 0 && !keep_row[k]) only_kept = false;
       }
-      if (!only_kept) candidates.push_back(i);
+      if (!only_kept) candidates[candidate_count++] = i;
     }
-    const Eigen::VectorXd norms = z.g.colwise().norm().transpose();
-    std::sort(candidates.begin(), candidates.end(),
+    std::array<double, kMaxDependent> norms{};
+    for (int i = 0; i < z.dependent(); ++i) norms[i] = z.g.col(i).norm();
+    std::sort(candidates.begin(), candidates.begin() + candidate_count,
               [&](int a, int b) { return norms[a] < norms[b]; });
-    const int excess =
-        std::min<int>(z.dependent() - max_dependent, static_cast<int>(candidates.size()));
-    std::vector<char> boxed(z.dependent(), 0);
+    const int excess = std::min(z.dependent() - max_dependent, candidate_count);
+    std::array<char, kMaxDependent> boxed{};
     for (int k = 0; k < excess; ++k) {
       const int i = candidates[k];
       boxed[i] = 1;
@@ -348,12 +405,14 @@ PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, in
     }
   }
   // Independent generators: keep the largest, box the rest.
-  Eigen::MatrixXd kept_gi = z.gi;
+  IndependentGenerators kept_gi = z.gi;
   if (z.independent() + (radius.array() > 0).count() > max_independent) {
-    std::vector<int> order(z.independent());
-    std::iota(order.begin(), order.end(), 0);
-    const Eigen::VectorXd norms = z.gi.colwise().norm().transpose();
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return norms[a] > norms[b]; });
+    std::array<int, kMaxIndependent> order{};
+    std::iota(order.begin(), order.begin() + z.independent(), 0);
+    std::array<double, kMaxIndependent> norms{};
+    for (int j = 0; j < z.independent(); ++j) norms[j] = z.gi.col(j).norm();
+    std::sort(order.begin(), order.begin() + z.independent(),
+              [&](int a, int b) { return norms[a] > norms[b]; });
     const int keep_count = std::max(0, std::min<int>(max_independent - n, z.independent()));
     kept_gi.resize(n, keep_count);
     for (int k = 0; k < z.independent(); ++k) {
@@ -364,7 +423,7 @@ PolyZonotope Reduce(const PolyZonotope& z, const std::vector<FactorId>& keep, in
       }
     }
   }
-  out.gi = HStack(kept_gi, BoxOf(radius), n);
+  out.gi = HStack(kept_gi, BoxOf(radius), n, "Reduce");
   return Compact(std::move(out));
 }
 
@@ -413,35 +472,30 @@ PolyZonotope SliceOnInterval(const PolyZonotope& z, FactorId id, double lo, doub
   if (it == z.ids.end()) return z;
   const int row = static_cast<int>(it - z.ids.begin());
   const double m = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
-  std::vector<Eigen::VectorXd> gens;
-  std::vector<Eigen::VectorXi> exps;
+  PolyZonotope out = z;
+  out.g.resize(z.dim(), kMaxDependent);
+  out.e.resize(z.e.rows(), kMaxDependent);
+  int h = 0;
   for (int i = 0; i < z.dependent(); ++i) {
     const int power = z.e(row, i);
     for (int t = 0; t <= power; ++t) {  // (m + r α')^power = Σ C(power, t) m^(power−t) r^t α'^t
       const double coeff = Binomial(power, t) * std::pow(m, power - t) * std::pow(r, t);
-      Eigen::VectorXi e = z.e.col(i);
+      Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFactors, 1> e = z.e.col(i);
       e[row] = t;
-      gens.push_back(coeff * z.g.col(i));
-      exps.push_back(e);
+      AddDependent(out, h, coeff * z.g.col(i), e);
     }
   }
-  PolyZonotope out = z;
-  out.g.resize(z.dim(), static_cast<int>(gens.size()));
-  out.e.resize(z.e.rows(), static_cast<int>(gens.size()));
-  for (size_t k = 0; k < gens.size(); ++k) {
-    out.g.col(static_cast<int>(k)) = gens[k];
-    out.e.col(static_cast<int>(k)) = exps[k];
-  }
+  out.g.conservativeResize(z.dim(), h);
+  out.e.conservativeResize(z.e.rows(), h);
   return Compact(std::move(out));
 }
 
-Eigen::VectorXd EvaluateIn(const PolyZonotope& z, FactorId id, double value,
-                           Eigen::VectorXd* derivative) {
+SetVector EvaluateIn(const PolyZonotope& z, FactorId id, double value, SetVector* derivative) {
   TRIPRTD_THROW_UNLESS(
       z.independent() == 0 && (z.ids.empty() || (z.ids.size() == 1 && z.ids[0] == id)),
       "EvaluateIn: the set depends on more than factor " << id);
-  Eigen::VectorXd v = z.c;
-  if (derivative) *derivative = Eigen::VectorXd::Zero(z.dim());
+  SetVector v = z.c;
+  if (derivative) *derivative = SetVector::Zero(z.dim());
   for (int i = 0; i < z.dependent(); ++i) {
     const int p = z.e(0, i);
     v += std::pow(value, p) * z.g.col(i);
@@ -454,27 +508,28 @@ SplitResult SplitOnFactor(const PolyZonotope& z, FactorId id) {
   SplitResult out;
   const auto it = std::find(z.ids.begin(), z.ids.end(), id);
   const int row = it == z.ids.end() ? -1 : static_cast<int>(it - z.ids.begin());
-  std::vector<int> poly_cols, rest_cols;
+  boost::container::static_vector<int, kMaxDependent> poly_cols, rest_cols;
   for (int i = 0; i < z.dependent(); ++i) {
     bool only_id = row >= 0 && z.e(row, i) > 0;
     for (int k = 0; k < z.e.rows() && only_id; ++k) only_id = k == row || z.e(k, i) == 0;
     (only_id ? poly_cols : rest_cols).push_back(i);
   }
+  const int np = static_cast<int>(poly_cols.size()), nr = static_cast<int>(rest_cols.size());
   out.poly = PolyZonotope::Point(z.c);
-  out.poly.g.resize(z.dim(), static_cast<int>(poly_cols.size()));
-  out.poly.e.resize(poly_cols.empty() ? 0 : 1, static_cast<int>(poly_cols.size()));
-  for (size_t k = 0; k < poly_cols.size(); ++k) {
-    out.poly.g.col(static_cast<int>(k)) = z.g.col(poly_cols[k]);
-    out.poly.e(0, static_cast<int>(k)) = z.e(row, poly_cols[k]);
+  out.poly.g.resize(z.dim(), np);
+  out.poly.e.resize(np == 0 ? 0 : 1, np);
+  for (int k = 0; k < np; ++k) {
+    out.poly.g.col(k) = z.g.col(poly_cols[k]);
+    out.poly.e(0, k) = z.e(row, poly_cols[k]);
   }
-  if (!poly_cols.empty()) out.poly.ids = {id};
-  PolyZonotope rest = PolyZonotope::Point(Eigen::VectorXd::Zero(z.dim()));
+  if (np > 0) out.poly.ids = {id};
+  PolyZonotope rest = PolyZonotope::Point(SetVector::Zero(z.dim()));
   rest.ids = z.ids;
-  rest.g.resize(z.dim(), static_cast<int>(rest_cols.size()));
-  rest.e.resize(z.e.rows(), static_cast<int>(rest_cols.size()));
-  for (size_t k = 0; k < rest_cols.size(); ++k) {
-    rest.g.col(static_cast<int>(k)) = z.g.col(rest_cols[k]);
-    rest.e.col(static_cast<int>(k)) = z.e.col(rest_cols[k]);
+  rest.g.resize(z.dim(), nr);
+  rest.e.resize(z.e.rows(), nr);
+  for (int k = 0; k < nr; ++k) {
+    rest.g.col(k) = z.g.col(rest_cols[k]);
+    rest.e.col(k) = z.e.col(rest_cols[k]);
   }
   rest.gi = z.gi;
   out.buffer = ToZonotope(rest);

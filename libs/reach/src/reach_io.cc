@@ -1,6 +1,7 @@
 #include "triprtd/reach/reach_io.h"
 
 #include <fstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -43,7 +44,11 @@ json PzJson(const PolyZonotope& z) {
   }
   json c = json::array();
   for (int i = 0; i < z.dim(); ++i) c.push_back(z.c[i]);
-  return {{"c", c}, {"g", MatrixJson(z.g)}, {"e", e}, {"ids", z.ids}, {"gi", MatrixJson(z.gi)}};
+  return {{"c", c},
+          {"g", MatrixJson(z.g)},
+          {"e", e},
+          {"ids", std::vector<FactorId>(z.ids.begin(), z.ids.end())},
+          {"gi", MatrixJson(z.gi)}};
 }
 
 PolyZonotope PzFrom(const json& j, int n, FactorId expected_id, const std::string& what) {
@@ -53,9 +58,22 @@ PolyZonotope PzFrom(const json& j, int n, FactorId expected_id, const std::strin
     throw std::runtime_error(what + ".c: expected " + std::to_string(n) + " values");
   z.c.resize(n);
   for (int i = 0; i < n; ++i) z.c[i] = c[i].get<double>();
-  z.g = MatrixFrom(j.at("g"), n, what + ".g");
-  z.gi = MatrixFrom(j.at("gi"), n, what + ".gi");
-  z.ids = j.at("ids").get<std::vector<FactorId>>();
+  const Eigen::MatrixXd g = MatrixFrom(j.at("g"), n, what + ".g");
+  const Eigen::MatrixXd gi = MatrixFrom(j.at("gi"), n, what + ".gi");
+  const auto ids = j.at("ids").get<std::vector<FactorId>>();
+  for (const auto& [count, capacity, name] :
+       {std::tuple{g.cols(), Eigen::Index{kMaxDependent}, ".g: generators"},
+        std::tuple{gi.cols(), Eigen::Index{kMaxIndependent}, ".gi: generators"},
+        std::tuple{static_cast<Eigen::Index>(ids.size()), Eigen::Index{kMaxFactors},
+                   ".ids: factors"}}) {
+    if (count > capacity) {
+      throw std::runtime_error(what + name + " " + std::to_string(count) + " exceed the capacity " +
+                               std::to_string(capacity));
+    }
+  }
+  z.g = g;
+  z.gi = gi;
+  z.ids.assign(ids.begin(), ids.end());
   const json& e = j.at("e");
   if (e.size() != z.ids.size()) throw std::runtime_error(what + ".e: one row per id expected");
   z.e.resize(static_cast<int>(z.ids.size()), z.g.cols());

@@ -65,7 +65,7 @@ void ExpectSameDecision(const PlanResultData& got, const planner::PlanResult& wa
   EXPECT_TRUE(SameBits(got.margin, want.margin))
       << where << ": margin " << got.margin << " vs " << want.margin;
   EXPECT_TRUE(SameBits(got.cost, want.cost)) << where;
-  EXPECT_EQ(got.detail, want.detail) << where;
+  EXPECT_EQ(got.detail, want.detail.c_str()) << where;
 }
 
 TEST_F(OnlineWorkerCoreTest, EqualsPlanSubproblemBitForBitOnEverySubproblem) {

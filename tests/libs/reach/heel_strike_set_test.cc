@@ -10,6 +10,7 @@
 
 #include "support/biped_fixtures.h"
 #include "support/fit_fixtures.h"
+#include "triprtd/common/check.h"
 #include "triprtd/common/rng.h"
 #include "triprtd/reach/reach_io.h"
 #include "triprtd/stumble/stumble_io.h"
@@ -198,6 +199,32 @@ TEST_F(HeelStrikeSetTest, CheckOnsetAcceptsTheTestedRegionAndRefusesOutsideNamin
   nan_q0[1] = NAN;
   EXPECT_FALSE(reach.CheckOnset(0, nan_q0));
   EXPECT_FALSE(reach.CheckOnset(10, reach.fit(0).onset_state.q));
+}
+
+// The sets live in bounded storage (poly_zonotope.h): at the largest supported settings every
+// subproblem of the library composes; beyond them the settings are refused up front, not
+// mid-composition.
+TEST_F(HeelStrikeSetTest, ComposesAtTheLargestSupportedSettingsAndRefusesLarger) {
+  const ComposeSettings largest{kMaxDependent, kMaxComposeIndependent};
+  const HeelStrikeReach reach(model_, *fits_, 10, largest);
+  int composed = 0;
+  for (int s = 0; s < reach.step_lengths(); ++s) {
+    for (int pair = 0; pair < 100; ++pair) {
+      Result<HeelStrikeSet> set =
+          reach.Compose(s, reach.fit(s).onset_state.q, UniformSubinterval(pair / 10, 10),
+                        UniformSubinterval(pair % 10, 10));
+      ASSERT_TRUE(set) << set.error().message;
+      EXPECT_LE(set->xr.independent(), kMaxComposeIndependent);
+      composed += 1;
+    }
+  }
+  EXPECT_EQ(composed, 1000);
+  for (const ComposeSettings bad :
+       {ComposeSettings{kMaxDependent + 1, 8}, ComposeSettings{48, kMaxComposeIndependent + 1},
+        ComposeSettings{48, 1}, ComposeSettings{-1, 8}}) {
+    EXPECT_THROW({ const HeelStrikeReach refused(model_, *fits_, 10, bad); }, ContractViolation)
+        << bad.max_dependent << " / " << bad.max_independent;
+  }
 }
 
 }  // namespace

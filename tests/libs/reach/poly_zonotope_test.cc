@@ -21,7 +21,7 @@ using Factors = std::map<FactorId, double>;
 PolyZonotope RandomPz(Rng* rng, int n, const std::vector<FactorId>& ids, int h, int q) {
   PolyZonotope z = PolyZonotope::Point(
       UniformVector<2>(rng, Eigen::Vector2d::Constant(-1), Eigen::Vector2d::Constant(1)).head(n));
-  z.ids = ids;
+  z.ids.assign(ids.begin(), ids.end());
   z.g.resize(n, h);
   z.e.resize(static_cast<int>(ids.size()), h);
   for (int i = 0; i < h; ++i) {
@@ -197,7 +197,7 @@ TEST(PolyZonotope, SplitAndEvaluationInTheDecisionFactor) {
   // The gradient against central differences.
   double worst = 0.0;
   for (double a : {-0.9, -0.3, 0.0, 0.4, 0.8}) {
-    Eigen::VectorXd d;
+    SetVector d;
     EvaluateIn(split.poly, 2, a, &d);
     const double h = 1e-6;
     const Eigen::VectorXd fd =
@@ -241,6 +241,35 @@ TEST(PolyZonotope, ValidateNamesTheProblem) {
   EXPECT_THROW(z.Validate(), ContractViolation);
   z = PolyZonotope::Linear(Eigen::Vector2d(0, NAN), Eigen::Vector2d(1, 0), 1);
   EXPECT_THROW(z.Validate(), ContractViolation);
+}
+
+// Bounded storage: a product of many terms in few monomials merges as it goes (so it fits even
+// though its raw term count is far above the capacity, and stays the same set), and a result
+// that cannot fit is a ContractViolation that names the capacity — never a silent overflow.
+TEST(PolyZonotope, ProductsMergeAsTheyGoAndOverflowIsNamed) {
+  Rng rng = MakeRng(19);
+  const PolyZonotope a = RandomPz(&rng, 1, {1, 2}, 60, 0), b = RandomPz(&rng, 2, {1, 2}, 60, 0);
+  const int ha = a.dependent(), hb = b.dependent();
+  ASSERT_GT(ha + hb + ha * hb, kMaxDependent);  // the terms before merging
+  const PolyZonotope p = ScalarTimes(a, b);
+  EXPECT_LE(p.dependent(), 7 * 7 - 1);  // monomials α1^i α2^j, i, j ≤ 6
+  for (int k = 0; k < 200; ++k) {
+    const Factors f = RandomFactors(&rng, {1, 2});
+    EXPECT_LT((Dependent(p, f) - Dependent(a, f)[0] * Dependent(b, f)).norm(), 1e-9);
+  }
+  const PolyZonotope wide = RandomPz(&rng, 2, {1}, 1, 120);
+  try {
+    (void)ExactPlus(wide, wide);
+    ADD_FAILURE() << "240 independent generators fit a capacity of " << kMaxIndependent;
+  } catch (const ContractViolation& error) {
+    EXPECT_NE(std::string(error.what()).find("capacity 192"), std::string::npos) << error.what();
+  }
+  const PolyZonotope five = RandomPz(&rng, 2, {1, 2, 3, 4, 5}, 3, 0);
+  const PolyZonotope other = RandomPz(&rng, 2, {6, 7, 8, 9, 10}, 3, 0);
+  EXPECT_THROW((void)ExactPlus(five, other), ContractViolation);  // 10 factors, capacity 8
+  EXPECT_THROW((void)LinearMap(Eigen::MatrixXd::Identity(5, 5),
+                               PolyZonotope::Point(Eigen::VectorXd::Zero(2))),
+               ContractViolation);
 }
 
 }  // namespace

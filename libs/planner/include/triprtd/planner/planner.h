@@ -8,6 +8,10 @@
 /// feasible set (each c_i is a polynomial in k_p of degree ≤ 3; its real roots split K̄p into
 /// pieces of constant sign — the fast path and the oracle) and Ipopt on (17) with analytic
 /// derivatives and a CPU-time deadline.
+///
+/// Like the reachable sets (poly_zonotope.h), every type on the exact path is bounded
+/// (compile-time capacities below): composing X_R and solving a subproblem on the exact path
+/// never touch the heap (planner_allocation_test counts it).
 
 #include <chrono>
 #include <memory>
@@ -17,21 +21,38 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <boost/container/static_vector.hpp>
+#include <boost/static_string/static_string.hpp>
 
 #include "triprtd/reach/heel_strike_set.h"
 #include "triprtd/targetset/polygon_set.h"
 
 namespace triprtd::planner {
 
+inline constexpr int kMaxFacets = 128;  ///< facets of X_T (so of X_C) a subproblem holds
+inline constexpr int kMaxDegree = 8;    ///< degree in κ_p of X_R,poly (the sets here: 3)
+inline constexpr int kMaxDetail = 256;  ///< bytes of PlanResult::detail (the IDL's bound)
+
+using FacetNormals = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, kMaxFacets, 2>;
+using FacetValues = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFacets, 1>;
+/// A convex polygon's vertices: the clipped box has at most 4 + facets of them.
+using PolygonVertices = boost::container::static_vector<Eigen::Vector2d, kMaxFacets + 4>;
+/// Coefficients of a polynomial in κ_p, lowest degree first.
+using Polynomial = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDegree + 1, 1>;
+/// Disjoint open intervals of k_p (at most one more than the roots of all rows).
+using FeasibleSet =
+    boost::container::static_vector<std::pair<double, double>, kMaxFacets * kMaxDegree + 1>;
+
 /// X_C in H-representation (rows of a are unit normals, as in X_T) and its vertices.
 struct ConstraintPolytope {
-  Eigen::Matrix<double, Eigen::Dynamic, 2> a;
-  Eigen::VectorXd b;
-  std::vector<Eigen::Vector2d> vertices;  ///< counter-clockwise; empty if X_C is empty
+  FacetNormals a;
+  FacetValues b;
+  PolygonVertices vertices;  ///< counter-clockwise; empty if X_C is empty
   bool empty() const { return vertices.size() < 3; }
 };
 
-/// X_T ⊖ buffer: b'_i = b_i − a_i·c_buf − Σ_j |a_i·g_buf,j|.
+/// X_T ⊖ buffer: b'_i = b_i − a_i·c_buf − Σ_j |a_i·g_buf,j|. Throws ContractViolation if X_T
+/// has more than kMaxFacets facets (PlanSubproblem answers that as bad input).
 ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
                                         const reach::Zonotope& buffer);
 
@@ -43,18 +64,18 @@ class Constraint {
   const reach::Subinterval& k_p() const { return k_p_; }
   int rows() const { return static_cast<int>(polytope_.b.size()); }
   /// c(k_p) and, if asked, dc/dk_p. k_p must lie in K̄p (ContractViolation otherwise).
-  Eigen::VectorXd Values(double k_p, Eigen::VectorXd* gradient = nullptr) const;
+  FacetValues Values(double k_p, FacetValues* gradient = nullptr) const;
   /// d²c/dk_p² (for Ipopt's Hessian).
-  Eigen::VectorXd SecondDerivatives(double k_p) const;
+  FacetValues SecondDerivatives(double k_p) const;
   /// min_i −c_i(k_p): > 0 means X_R(k_p) ⊆ X_T with that much room.
   double Margin(double k_p) const;
   /// Coefficients of row i in κ_p, lowest degree first.
-  const Eigen::VectorXd& RowPolynomial(int i) const { return rows_[i]; }
+  const Polynomial& RowPolynomial(int i) const { return rows_[i]; }
 
  private:
   ConstraintPolytope polytope_;
   reach::Subinterval k_p_;
-  std::vector<Eigen::VectorXd> rows_;
+  boost::container::static_vector<Polynomial, kMaxFacets> rows_;
 };
 
 /// φ(k_p) = q2 k_p² + q1 k_p + q0, convex (q2 ≥ 0).
@@ -87,13 +108,13 @@ struct PlanResult {
   double margin = 0;  ///< min_i −c_i(k_p) [m] (> 0 when feasible)
   double cost = 0;
   int iterations = 0;
-  std::string detail;  ///< why, when not feasible
+  boost::static_strings::static_string<kMaxDetail> detail;  ///< why, when not feasible
   bool feasible() const { return status == PlanStatus::kFeasible; }
 };
 
 /// The feasible set {k_p ∈ K̄p : c(k_p) < 0} as disjoint open intervals, exactly up to the
 /// accuracy of the polynomial roots (Eigen's companion-matrix solver, polished by Newton).
-std::vector<std::pair<double, double>> FeasibleIntervals(const Constraint& constraint);
+FeasibleSet FeasibleIntervals(const Constraint& constraint);
 
 class Solver {
  public:

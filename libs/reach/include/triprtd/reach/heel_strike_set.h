@@ -60,9 +60,16 @@ struct HeelStrikeSet {
   Eigen::Vector2d PolyAt(double k_p, Eigen::Vector2d* gradient = nullptr) const;
 };
 
+/// The largest max_independent the bounded sets hold through a composition (poly_zonotope.h's
+/// kMaxIndependent; the library's fits compose at up to 24, measured).
+inline constexpr int kMaxComposeIndependent = 16;
+
 struct ComposeSettings {
-  int max_dependent = 48;   ///< dependent generators kept per intermediate set
-  int max_independent = 8;  ///< independent generators kept per intermediate 2-D set
+  int max_dependent = 48;   ///< dependent generators kept per intermediate set, 0..kMaxDependent
+  int max_independent = 8;  ///< independent generators kept per intermediate 2-D set,
+                            ///< 2..kMaxComposeIndependent
+  /// Throws ContractViolation outside those ranges.
+  void Validate() const;
 };
 
 /// Composes X_R from the five joint sets (human joints in κ_h on `k_h`, the prosthetic knee in
