@@ -22,6 +22,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev lz4 zstd
   # plots (stick figures, animations)
   gnuplot-nox
+  # report.html (tools/experiment/report_html.sh: Markdown and figures into one page), and its
+  # test, which renders the page in headless Chromium and checks the screenshot's format (file)
+  pandoc chromium file
   # DDS (online system): Fast DDS 2.9.1, Fast CDR, the IDL code generator (Java) and the
   # `fastdds` CLI (shm clean, discovery server); only transport, services and their tests use it
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools

@@ -99,6 +99,11 @@ step "the soak (limits: $out/report_soak/latency.md)" tools/soak.sh --out "$out"
 echo "== 8/8 simulate the nominal model under joint PD"
 step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
   --out "$out/simulate"
+echo "== the report pages: report.html, in process and over DDS (figures embedded)"
+step "report.html (in process)" tools/experiment/report_html.sh in-process --report "$out/report" \
+  --bundle "$out/bundle"
+step "report.html (over DDS)" tools/experiment/report_html.sh dds --report "$out/report_dds" \
+  --recordings "$out/recordings"
 
 echo
 echo "== report: $out/bundle/gaits.md"
@@ -137,6 +142,8 @@ main job done:
   ($out/recordings/replayed.mcap) and $out/report_record/record.md/json (sent against recorded,
   round trip, throughput, CPU overhead).
 - the soak: $out/report_soak/latency.md/json (10 000 rounds: p99 per 1 000, every process's RSS).
+- one page each, self-contained (tables and figures; open in a browser): $out/report/report.html
+  and $out/report_dds/report.html (with the latency histograms and links to the recordings).
 TXT
 if ((${#failed[@]} > 0)); then
   echo

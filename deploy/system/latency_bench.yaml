@@ -31,4 +31,5 @@ driver:
   args: [--workers, "10", --worker-processes, "${TRIPRTD_WORKER_PROCESSES:-1}", --solver, "${TRIPRTD_SOLVER:-exact}",
          --requests, "${TRIPRTD_LATENCY_REQUESTS:-1000}", --back-to-back, "${TRIPRTD_LATENCY_REQUESTS:-1000}",
          "--count-results=${TRIPRTD_COUNT_RESULTS:-false}",
-         --out, "${TRIPRTD_OUT:-out}/report_dds${TRIPRTD_LATENCY_SUFFIX:-}"]
+         --out, "${TRIPRTD_OUT:-out}/report_dds${TRIPRTD_LATENCY_SUFFIX:-}",
+         --rounds-file, "${TRIPRTD_OUT:-out}/report_dds${TRIPRTD_LATENCY_SUFFIX:-}/latency_rounds.json"]
