@@ -42,6 +42,13 @@ add_subdirectory(libs)
 add_subdirectory(tools)
 add_subdirectory(services)  # the DDS services
 
+# What the main job runs (tools/main_job.sh builds only this, so a fresh clone gets to the
+# report without compiling the tests, benchmarks and fuzzers first).
+add_custom_target(triprtd_main_job DEPENDS
+  triprtd_offline triprtd_experiment_cli triprtd_scenarios triprtd_simulator triprtd_simulate
+  triprtd_launch triprtd_replay triprtd_latency_bench triprtd_planner_worker triprtd_arbiter
+  triprtd_human_prediction triprtd_knee_tracker triprtd_recorder)
+
 if(TRIPRTD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,21 +1,22 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, creates the offline artifacts if absent, and
-# runs what the project can do so far, printing and writing its report.
+# The main job: installs what is missing, builds what it runs, creates the offline artifacts if
+# absent, and runs the paper's experiment in one process and over the DDS deployment, printing
+# the paper-comparison table first and writing the report and its pages.
 #
 # (1) The offline bundle out/bundle/ — gaits (Ipopt), stumbles, fits, target sets, reachable
 # sets — each stage skipped when up to date. (2) The paper's experiment in one process (the
-# subproblems in sequence, exact and Ipopt; plots) into out/report/. (3) The same experiment
-# through the multi-process DDS deployment (deploy/system/loopback.yaml: 10 planner workers,
-# arbiter, human prediction, knee tracker, the simulator as driver in lockstep with the
-# tracker; every decision compared with the in-process planner; the real-time mode at 0, 10,
-# 50 and 100 ms added latency) into out/report_dds/, every topic recorded by the recorder into
-# out/recordings/experiment.mcap. (4) Record and replay: sent against recorded, the reference
-# MCAP reader, the recording replayed and recorded again, the recorder's throughput and CPU
-# overhead (tools/replay/record_replay_report.sh) into out/report_record/. (5) The latency
-# benchmark over the deployment (deploy/system/latency_bench.yaml), and again with DDS
-# Security (latency_bench_secure.yaml, identities from deploy/security), and the soak: 10 000
-# planning rounds, every process's RSS and the p99 drift (tools/soak.sh). (6) The nominal RABBIT model
-# walking under joint PD into out/simulate/.
+# subproblems in sequence, exact and Ipopt; plots) into out/report/, its table printed at once;
+# the other catch scenarios beside it. (3) The same experiment through the multi-process DDS
+# deployment (deploy/system/loopback.yaml: the planner workers, arbiter, human prediction, knee
+# tracker, the simulator as driver in lockstep with the tracker; every decision compared with
+# the in-process planner; the real-time mode at 0, 10, 50 and 100 ms added latency) into
+# out/report_dds/, every topic recorded by the recorder into out/recordings/experiment.mcap.
+# (4) Record and replay: sent against recorded, the reference MCAP reader, the recording
+# replayed and recorded again, the recorder's throughput and CPU overhead
+# (tools/replay/record_replay_report.sh) into out/report_record/. (5) The nominal RABBIT model
+# walking under joint PD into out/simulate/. (6) report.html for both reports.
+# The latency benchmarks (plain, floor, DDS Security) and the soak are the benchmark command,
+# tools/bench/benchmarks.sh, run after this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
@@ -43,19 +44,24 @@ filtered() {
 }
 quiet() { "$@" > /dev/null; }
 
-echo "== 1/8 dependencies"
+job_start=$SECONDS
+elapsed() { echo "$((SECONDS - job_start)) s"; }
+echo "== 1/7 dependencies"
 bash tools/install_deps.sh
-echo "== 2/8 build"
-bash tools/build.sh
-echo "== 3/8 offline artifacts: gaits, stumbles, fits, target sets, reachable sets"
+echo "== 2/7 build: what the main job runs (the tests build with tools/run_tests.sh; elapsed $(elapsed))"
+TRIPRTD_BUILD_TARGET=triprtd_main_job bash tools/build.sh
+echo "== 3/7 offline artifacts: gaits, stumbles, fits, target sets, reachable sets (elapsed $(elapsed))"
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done  # every later step needs the bundle: a failure here ends the job (set -e)
 echo "offline stages: $(( $(date +%s) - start )) s wall"
-echo "== 4/8 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each)"
+echo "== 4/7 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each; elapsed $(elapsed))"
 step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experiment/triprtd_experiment --in-process \
   --config deploy/config/offline.yaml --bundle "$out/bundle" --out "$out/report"
+paper_table() { sed -n '/^| | ours | the paper |/,/^$/p' "$1" 2>/dev/null || true; }
+echo "The paper's comparison ($out/report/report.md):"
+paper_table "$out/report/report.md"
 # The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own
 # chain, and the scenarios side by side in the report.
 scenario_specs=(--scenario "$(sed -n 's/^  scenario: *\([a-z_]*\).*/\1/p' deploy/config/offline.yaml)=$out/bundle:$out/report")
@@ -76,44 +82,30 @@ done
 step "the scenarios side by side" ./build/tools/experiment/triprtd_scenarios --config deploy/config/offline.yaml \
   "${scenario_specs[@]}" --out "$out/report/scenarios.md"
 cat "$out/report/scenarios.md" 2>/dev/null || true
-echo "== 5/8 the paper's experiment through the DDS deployment (15 processes on loopback, recorded)"
+echo "== 5/7 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
 export TRIPRTD_OUT="$out"
 mkdir -p "$out/logs"
 step "the experiment through the DDS deployment" ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml \
   --bundle "$out/bundle" --status-file "$out/launch_status.json" --log-dir "$out/logs"
-echo "== 6/8 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead"
+echo "== 6/7 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead (elapsed $(elapsed))"
 step "record and replay" bash tools/replay/record_replay_report.sh "$out"
-echo "== 7/8 latency benchmark over the deployment (stumble event -> knee command), with DDS Security, and the soak"
-step "the latency benchmark (logs: $out/logs)" ./build/tools/launch/triprtd_launch deploy/system/latency_bench.yaml \
-  --bundle "$out/bundle" --status-file "$out/launch_status_bench.json" --log-dir "$out/logs"
-# The messaging floor: the same deployment with workers that plan nothing (--messaging-only).
-step "the latency floor (logs: $out/logs)" ./build/tools/launch/triprtd_launch deploy/system/latency_floor.yaml \
-  --bundle "$out/bundle" --status-file "$out/launch_status_floor.json" --log-dir "$out/logs"
-# The same with DDS Security (authentication, access control, encryption): its latency cost.
-step "the security material" quiet deploy/security/make_security.sh --out "$out/security"
-step "the latency benchmark with DDS Security (logs: $out/logs)" env TRIPRTD_SECURITY="$out/security" \
-  ./build/tools/launch/triprtd_launch deploy/system/latency_bench_secure.yaml \
-  --bundle "$out/bundle" --status-file "$out/launch_status_bench_secure.json" --log-dir "$out/logs"
-# The soak: 10 000 rounds; RSS growth ≤ 5 %, p99 of the last 1 000 against the first, /dev/shm.
-step "the soak (limits: $out/report_soak/latency.md)" tools/soak.sh --out "$out"
-echo "== 8/8 simulate the nominal model under joint PD"
+echo "== 7/7 simulate the nominal model under joint PD (elapsed $(elapsed))"
 step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
   --out "$out/simulate"
-echo "== the report pages: report.html, in process and over DDS (figures embedded)"
+echo "== the report pages: report.html, in process and over DDS (figures embedded; elapsed $(elapsed))"
 step "report.html (in process)" tools/experiment/report_html.sh in-process --report "$out/report" \
   --bundle "$out/bundle"
 step "report.html (over DDS)" tools/experiment/report_html.sh dds --report "$out/report_dds" \
   --recordings "$out/recordings"
 
 echo
-echo "== report: $out/bundle/gaits.md"
+echo "== report: the paper's comparison, in process ($out/report/report.md) and over DDS ($out/report_dds/report.md)"
+paper_table "$out/report/report.md"
+paper_table "$out/report_dds/report.md"
+sed -n '/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
+cat "$out/report/scenarios.md" 2>/dev/null || true
+echo "== report: the offline bundle ($out/bundle/*.md)"
 for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.md"; echo; done
-echo "== report: the experiment through the DDS deployment ($out/report_dds/report.md)"
-sed -n '/^| |/,/^$/p;/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
-cat "$out/report_dds/latency.md" 2>/dev/null || echo "(no latency report)"
-cat "$out/report_dds/floor/latency.md" 2>/dev/null || echo "(no latency floor report)"
-cat "$out/report_dds_secure/latency.md" 2>/dev/null || echo "(no secure latency report)"
-sed -n '/^## Soak/,$p' "$out/report_soak/latency.md" 2>/dev/null || echo "(no soak report)"
 cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"
 cat <<TXT
 
@@ -134,14 +126,15 @@ main job done:
   $out/report/plots/ (fig2b_reachable_sets.png; fig3_trip_rtd/ and fig3_nominal/ stick figures).
 - the experiment through the DDS deployment: $out/report_dds/report.json and report.md (the
   same report, plus the deployment: latencies, the comparison with the in-process planner, the
-  real-time mode), latency.md/json (the benchmark; $out/report_dds_secure/ with DDS
-  Security), $out/launch_status.json (where each
-  process ran) and $out/logs/ (one log per process).
+  real-time mode), $out/launch_status.json (where each process ran) and $out/logs/ (one log per
+  process).
 - the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove and the
   mcap CLI; \`build/tools/replay/triprtd_replay info\` lists it), its replay recorded again
   ($out/recordings/replayed.mcap) and $out/report_record/record.md/json (sent against recorded,
   round trip, throughput, CPU overhead).
-- the soak: $out/report_soak/latency.md/json (10 000 rounds: p99 per 1 000, every process's RSS).
+- the benchmarks (latency, floor, DDS Security, the soak) are one more command, run alone:
+  tools/bench/benchmarks.sh (into $out/report_dds/latency.md, floor/, $out/report_dds_secure/,
+  $out/report_soak/).
 - one page each, self-contained (tables and figures; open in a browser): $out/report/report.html
   and $out/report_dds/report.html (with the latency histograms and links to the recordings).
 TXT
@@ -151,4 +144,4 @@ if ((${#failed[@]} > 0)); then
   for name in "${failed[@]}"; do echo "- $name"; done
   exit 1
 fi
-echo "main job: every step passed"
+echo "main job: every step passed ($(elapsed) wall)"
