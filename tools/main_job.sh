@@ -100,7 +100,9 @@ step "report.html (over DDS)" tools/experiment/report_html.sh dds --report "$out
 
 echo
 echo "== report: the paper's comparison, in process ($out/report/report.md) and over DDS ($out/report_dds/report.md)"
+echo "In process:"
 paper_table "$out/report/report.md"
+echo "Over the DDS deployment:"
 paper_table "$out/report_dds/report.md"
 sed -n '/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
 cat "$out/report/scenarios.md" 2>/dev/null || true
