@@ -17,7 +17,8 @@ namespace triprtd::transport {
 /// data_reader profile).
 inline constexpr std::string_view kReliableKeepLast = "reliable_keep_last";
 /// reliable_keep_last whose writer keeps its last samples for late-joining readers
-/// (KneeCommand: a new arbiter's first commands reach readers that match it late).
+/// (KneeCommand: a new arbiter's first commands reach readers that match it late;
+/// HumanPrediction: a new arbiter still gets the prediction of a round the workers plan).
 inline constexpr std::string_view kReliableTransientLocal = "reliable_transient_local";
 inline constexpr std::string_view kReliableStream = "reliable_stream";
 inline constexpr std::string_view kBestEffortSensor = "best_effort_sensor";
@@ -44,7 +45,11 @@ struct TopicTraits;
 TRIPRTD_TOPIC(SensorState, kReliableStream);
 TRIPRTD_TOPIC(StumbleEvent, kReliableKeepLast);
 TRIPRTD_TOPIC(TrialOutcome, kReliableKeepLast);
-TRIPRTD_TOPIC(HumanPrediction, kReliableKeepLast);
+// Transient local, as KneeCommand below: the workers read the prediction themselves and plan
+// at once, so an arbiter that is being replaced and whose reader matched the prediction service
+// late would otherwise miss it, fall back without a round and ignore the workers' feasible
+// results (seen in the fault test's arbiter_kill rounds).
+TRIPRTD_TOPIC(HumanPrediction, kReliableTransientLocal);
 TRIPRTD_TOPIC(PlanRequest, kReliableKeepLast);
 TRIPRTD_TOPIC(PlanResult, kReliableKeepLast);
 // Transient local: a tracker whose reader the arbiter's writer matches late (seen under load:
