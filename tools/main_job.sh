@@ -42,7 +42,6 @@ filtered() {
   "$@" | { grep -E --line-buffered "$pattern" || true; }
   return "${PIPESTATUS[0]}"
 }
-quiet() { "$@" > /dev/null; }
 
 job_start=$SECONDS
 elapsed() { echo "$((SECONDS - job_start)) s"; }

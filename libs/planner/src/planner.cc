@@ -118,9 +118,8 @@ Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polyt
                                                  << degree << " in κ_p, the planner holds at most "
                                                  << kMaxDegree);
   // X_R,poly(κ) = Σ_m p.col(m) κ^m
-  Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDegree + 1> p =
-      Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDegree + 1>::Zero(
-          2, degree + 1);
+  using Coefficients = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDegree + 1>;
+  Coefficients p = Coefficients::Zero(2, degree + 1);
   p.col(0) = poly.c;
   for (int i = 0; i < poly.dependent(); ++i) p.col(poly.e(0, i)) += poly.g.col(i);
   for (int i = 0; i < polytope_.a.rows(); ++i) {
