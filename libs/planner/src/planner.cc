@@ -56,12 +56,20 @@ double Area(const PolygonVertices& v) {
 }
 
 // Real roots of p (degree `Degree`, leading coefficient nonzero) by Eigen's companion-matrix
-// solver at a fixed size (so on the stack).
+// solver at a fixed size (so on the stack) up to kMaxFixedDegree, which covers the sets this
+// project builds (degree 3); above it a dynamic-size solver, which allocates. Each fixed size
+// is a full eigen-solver instantiation (~10 s of compile time apiece), hence the cut.
 using Roots = boost::container::static_vector<double, kMaxDegree>;
+constexpr int kMaxFixedDegree = 3;
 template <int Degree>
 void RealRootsOfDegree(const Polynomial& p, Roots* roots) {
   Eigen::PolynomialSolver<double, Degree> solver;
   solver.compute(Eigen::Matrix<double, Degree + 1, 1>(p.head<Degree + 1>()));
+  solver.realRoots(*roots, 1e-7);
+}
+void RealRootsOfAnyDegree(const Polynomial& p, Roots* roots) {
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
+  solver.compute(Eigen::VectorXd(p));
   solver.realRoots(*roots, 1e-7);
 }
 template <int... Degrees>
@@ -69,7 +77,14 @@ constexpr std::array<void (*)(const Polynomial&, Roots*), sizeof...(Degrees) + 1
     std::integer_sequence<int, Degrees...> /*unused*/) {
   return {nullptr, &RealRootsOfDegree<Degrees + 1>...};
 }
-constexpr auto kRootSolvers = RootSolvers(std::make_integer_sequence<int, kMaxDegree>{});
+constexpr auto kRootSolvers = RootSolvers(std::make_integer_sequence<int, kMaxFixedDegree>{});
+void RealRoots(const Polynomial& p, int degree, Roots* roots) {
+  if (degree <= kMaxFixedDegree) {
+    kRootSolvers[degree](p, roots);
+  } else {
+    RealRootsOfAnyDegree(p, roots);
+  }
+}
 
 }  // namespace
 
@@ -220,7 +235,7 @@ FeasibleSet FeasibleIntervals(const Constraint& constraint) {
     if (degree == 0) continue;
     p.conservativeResize(degree + 1);
     Roots roots;
-    kRootSolvers[degree](p, &roots);
+    RealRoots(p, degree, &roots);
     for (double r : roots) {
       for (int it = 0; it < 3; ++it) {  // Newton polish
         const double d = HornerDerivative(p, r);

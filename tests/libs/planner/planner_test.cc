@@ -284,6 +284,48 @@ TEST_F(PlannerTest, KneeWorkIsTheIntegralOfTheSquaredKneeVelocity) {
   }
 }
 
+// The sets here are of degree 3 in κ_p; the planner takes up to kMaxDegree (the fixed-size and
+// the dynamic-size root solvers both): random X_R,poly of every degree against a dense grid.
+TEST(PlannerFeasibleIntervals, EveryDegreeMatchesADenseGrid) {
+  Rng rng = MakeRng(17);
+  long mismatches = 0, grid_points = 0, boundaries = 0;
+  for (int degree = 1; degree <= kMaxDegree; ++degree) {
+    for (int trial = 0; trial < 20; ++trial) {
+      reach::HeelStrikeSet set;
+      set.k_p = {0.2, 0.6};
+      set.poly.c = Eigen::Vector2d(UniformScalar(&rng, -0.2, 0.2), UniformScalar(&rng, -0.2, 0.2));
+      set.poly.ids = {reach::kProsthesisFactor};
+      set.poly.g.resize(2, degree);
+      set.poly.e.resize(1, degree);
+      for (int m = 0; m < degree; ++m) {
+        set.poly.g.col(m) =
+            Eigen::Vector2d(UniformScalar(&rng, -0.6, 0.6), UniformScalar(&rng, -0.6, 0.6));
+        set.poly.e(0, m) = m + 1;
+      }
+      ConstraintPolytope square;  // |x| ≤ 0.3, |y| ≤ 0.3
+      square.a.resize(4, 2);
+      square.a << 1, 0, 0, 1, -1, 0, 0, -1;
+      square.b = FacetValues::Constant(4, 0.3);
+      const Constraint c(set, square);
+      const FeasibleSet intervals = FeasibleIntervals(c);
+      boundaries += static_cast<long>(intervals.size());
+      for (int g = 0; g <= 2000; ++g) {
+        const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 2000;
+        bool inside = false, near_edge = false;
+        for (const auto& [lo, hi] : intervals) {
+          inside |= k > lo && k < hi;
+          near_edge |= std::abs(k - lo) < 1e-9 || std::abs(k - hi) < 1e-9;
+        }
+        if (!near_edge && inside != (c.Margin(k) > 0.0)) ++mismatches;
+        ++grid_points;
+      }
+    }
+  }
+  testing::ReportMeasured("grid points checked", grid_points);
+  EXPECT_GT(boundaries, 40);  // not vacuous: many draws have feasible intervals
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST_F(PlannerTest, BadInputReturnsStatuses) {
   const ExactSolver exact;
   const reach::HeelStrikeSet set = Set(3, 5, 5);
