@@ -46,8 +46,12 @@ add_subdirectory(services)  # the DDS services
 # report without compiling the tests, benchmarks and fuzzers first).
 add_custom_target(triprtd_main_job DEPENDS
   triprtd_offline triprtd_experiment_cli triprtd_scenarios triprtd_simulator triprtd_simulate
-  triprtd_launch triprtd_replay triprtd_latency_bench triprtd_planner_worker triprtd_arbiter
-  triprtd_human_prediction triprtd_knee_tracker triprtd_recorder)
+  triprtd_launch triprtd_planner_worker triprtd_arbiter triprtd_human_prediction
+  triprtd_knee_tracker triprtd_recorder)
+# What the benchmark command (tools/bench/benchmarks.sh) runs besides: the latency driver, the
+# replay, the Foxglove bridge.
+add_custom_target(triprtd_benchmarks DEPENDS
+  triprtd_main_job triprtd_latency_bench triprtd_replay triprtd_foxglove_bridge)
 
 if(TRIPRTD_BUILD_TESTS)
   enable_testing()

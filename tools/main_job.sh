@@ -5,18 +5,19 @@
 #
 # (1) The offline bundle out/bundle/ — gaits (Ipopt), stumbles, fits, target sets, reachable
 # sets — each stage skipped when up to date. (2) The paper's experiment in one process (the
-# subproblems in sequence, exact and Ipopt; plots) into out/report/, its table printed at once;
-# the other catch scenarios beside it. (3) The same experiment through the multi-process DDS
-# deployment (deploy/system/loopback.yaml: the planner workers, arbiter, human prediction, knee
-# tracker, the simulator as driver in lockstep with the tracker; every decision compared with
-# the in-process planner; the real-time mode at 0, 10, 50 and 100 ms added latency) into
-# out/report_dds/, every topic recorded by the recorder into out/recordings/experiment.mcap.
-# (4) Record and replay: sent against recorded, the reference MCAP reader, the recording
-# replayed and recorded again, the recorder's throughput and CPU overhead
-# (tools/replay/record_replay_report.sh) into out/report_record/. (5) The nominal RABBIT model
-# walking under joint PD into out/simulate/. (6) report.html for both reports.
-# The latency benchmarks (plain, floor, DDS Security) and the soak are the benchmark command,
-# tools/bench/benchmarks.sh, run after this.
+# subproblems in sequence, exact and Ipopt; plots) into out/report/, its table printed at once.
+# (3) The same experiment through the multi-process DDS deployment (deploy/system/loopback.yaml:
+# the planner workers, arbiter, human prediction, knee tracker, the simulator as driver in
+# lockstep with the tracker; every decision compared with the in-process planner; the
+# real-time mode at 0, 10, 50 and 100 ms added latency) into out/report_dds/, every topic
+# recorded by the recorder into out/recordings/experiment.mcap; beside it, in the background
+# under SCHED_IDLE, the other catch scenarios' chains (tools/experiment/scenarios.sh), then the
+# three side by side. (4) The nominal RABBIT model walking under joint PD into out/simulate/.
+# (5) report.html for both reports.
+# The benchmark command, tools/bench/benchmarks.sh, run after this, builds and runs the rest:
+# the latency benchmarks (plain, floor, DDS Security), the soak, the bridge on/off comparison,
+# and record and replay (the recording replayed and recorded again, the recorder's throughput
+# and CPU overhead).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${TRIPRTD_OUT:-out}"
@@ -61,33 +62,26 @@ step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experi
 paper_table() { sed -n '/^| | ours | the paper |/,/^$/p' "$1" 2>/dev/null || true; }
 echo "The paper's comparison ($out/report/report.md):"
 paper_table "$out/report/report.md"
-# The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own
-# chain, and the scenarios side by side in the report.
-scenario_specs=(--scenario "$(sed -n 's/^  scenario: *\([a-z_]*\).*/\1/p' deploy/config/offline.yaml)=$out/bundle:$out/report")
-for scenario in weak_hold paper_physics; do
-  mkdir -p "$out/bundle_$scenario"
-  if ! cmp -s "$out/bundle/gaits.json" "$out/bundle_$scenario/gaits.json"; then
-    cp "$out/bundle/gaits.json" "$out/bundle/manifest.json" "$out/bundle_$scenario/"  # the same gaits
-  fi
-  for stage in stumbles fits targetsets reach; do
-    step "offline $stage ($scenario)" filtered '^[a-z]+:' ./build/tools/offline/triprtd_offline "$stage" \
-      --config deploy/config/offline.yaml --bundle "$out/bundle_$scenario" --scenario "$scenario" --no-plots
-  done
-  step "the experiment in process ($scenario)" filtered '^\| (feasible|\*\*unsound)' \
-    ./build/tools/experiment/triprtd_experiment --in-process --config deploy/config/offline.yaml \
-    --scenario "$scenario" --bundle "$out/bundle_$scenario" --out "$out/report_$scenario" --no-plots --no-ipopt
-  scenario_specs+=(--scenario "$scenario=$out/bundle_$scenario:$out/report_$scenario")
-done
-step "the scenarios side by side" ./build/tools/experiment/triprtd_scenarios --config deploy/config/offline.yaml \
-  "${scenario_specs[@]}" --out "$out/report/scenarios.md"
-cat "$out/report/scenarios.md" 2>/dev/null || true
+# The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own chain,
+# in the background under SCHED_IDLE beside the DDS experiment (it takes only the CPU time the
+# deployment leaves idle, mostly while the real-time mode waits on the wall clock); the
+# scenarios side by side once it is done.
+mkdir -p "$out/logs"
+chrt --idle 0 bash tools/experiment/scenarios.sh --out "$out" > "$out/logs/scenarios.log" 2>&1 &
+scenarios_pid=$!
+echo "the other catch scenarios (weak_hold, paper_physics): started in the background (progress: $out/logs/scenarios.log)"
 echo "== 5/7 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
 export TRIPRTD_OUT="$out"
-mkdir -p "$out/logs"
 step "the experiment through the DDS deployment" ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml \
   --bundle "$out/bundle" --status-file "$out/launch_status.json" --log-dir "$out/logs"
-echo "== 6/7 record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead (elapsed $(elapsed))"
-step "record and replay" bash tools/replay/record_replay_report.sh "$out"
+echo "== 6/7 the other catch scenarios, side by side (elapsed $(elapsed))"
+while kill -0 "$scenarios_pid" 2> /dev/null; do
+  echo "  $(grep -c ' done ' "$out/logs/scenarios.log" || true)/10 scenario stages done (elapsed $(elapsed))"
+  for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 "$scenarios_pid" 2> /dev/null && sleep 1; done
+done
+step "the other catch scenarios (log: $out/logs/scenarios.log)" wait "$scenarios_pid"
+grep '^scenarios:' "$out/logs/scenarios.log" || true
+cat "$out/report/scenarios.md" 2>/dev/null || true
 echo "== 7/7 simulate the nominal model under joint PD (elapsed $(elapsed))"
 step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
   --out "$out/simulate"
@@ -107,7 +101,6 @@ sed -n '/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo
 cat "$out/report/scenarios.md" 2>/dev/null || true
 echo "== report: the offline bundle ($out/bundle/*.md)"
 for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.md"; echo; done
-cat "$out/report_record/record.md" 2>/dev/null || echo "(no record/replay report)"
 cat <<TXT
 
 main job done:
@@ -129,13 +122,12 @@ main job done:
   same report, plus the deployment: latencies, the comparison with the in-process planner, the
   real-time mode), $out/launch_status.json (where each process ran) and $out/logs/ (one log per
   process).
-- the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove and the
-  mcap CLI; \`build/tools/replay/triprtd_replay info\` lists it), its replay recorded again
-  ($out/recordings/replayed.mcap) and $out/report_record/record.md/json (sent against recorded,
-  round trip, throughput, CPU overhead).
-- the benchmarks (latency, floor, DDS Security, the soak) are one more command, run alone:
-  tools/bench/benchmarks.sh (into $out/report_dds/latency.md, floor/, $out/report_dds_secure/,
-  $out/report_soak/).
+- the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove with
+  deploy/foxglove/triprtd.json and in the mcap CLI).
+- the benchmark command, run alone after this: tools/bench/benchmarks.sh (the latency benchmark,
+  floor, DDS Security, the soak, the bridge on/off, record and replay: into
+  $out/report_dds/latency.md, floor/, bridge_compare/, $out/report_dds_secure/,
+  $out/report_soak/, $out/report_record/ and $out/recordings/replayed.mcap).
 - one page each, self-contained (tables and figures; open in a browser): $out/report/report.html
   and $out/report_dds/report.html (with the latency histograms and links to the recordings).
 TXT

@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
 # The benchmark command: what used to make the main job long, run on its own after it (it needs
-# the main job's build and bundle). (1) The latency benchmark over the default deployment
-# (deploy/system/latency_bench.yaml: stumble event → knee command spaced and back to back, the
-# bare round trip, the sequential in-process planner, every decision compared; the rounds file
-# for report.html's histograms) into OUT/report_dds/latency.md/json; (2) the messaging floor
-# (latency_floor.yaml) into OUT/report_dds/floor/; (3) the same with DDS Security
-# (latency_bench_secure.yaml, identities made by deploy/security/make_security.sh) into
-# OUT/report_dds_secure/; (4) the soak, 10 000 rounds (tools/soak.sh) into OUT/report_soak/;
-# (5) the latency benchmark with the live Foxglove bridge off and on and a viewer subscribed
-# (tools/bench/bridge_compare.sh) into OUT/report_dds/bridge_compare/; then the DDS report page
-# again, now with the histograms. Each step is named when it fails and
-# the command exits 1; the steps after it still run. Run it alone on the machine (timings).
+# the main job's bundle; it builds what it runs besides, target triprtd_benchmarks). (1) The
+# latency benchmark over the default deployment (deploy/system/latency_bench.yaml: stumble
+# event → knee command spaced and back to back, the bare round trip, the sequential in-process
+# planner, every decision compared; the rounds file for report.html's histograms) into
+# OUT/report_dds/latency.md/json; (2) the messaging floor (latency_floor.yaml) into
+# OUT/report_dds/floor/; (3) the same with DDS Security (latency_bench_secure.yaml, identities
+# made by deploy/security/make_security.sh) into OUT/report_dds_secure/; (4) the soak, 10 000
+# rounds (tools/soak.sh) into OUT/report_soak/; (5) the latency benchmark with the live Foxglove
+# bridge off and on and a viewer subscribed (tools/bench/bridge_compare.sh) into
+# OUT/report_dds/bridge_compare/; (6) record and replay: the main job's recording checked by the
+# reference reader, replayed and recorded again, the recorder's throughput and CPU overhead
+# (tools/replay/record_replay_report.sh) into OUT/report_record/; then the DDS report page
+# again, now with the histograms. Each step is named when it fails and the command exits 1; the
+# steps after it still run. Run it alone on the machine (timings).
 #   tools/bench/benchmarks.sh [--out DIR] [--soak-requests N]
 set -euo pipefail
 usage() {
-  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
   cat <<'USAGE'
 Options:
   --out DIR          the main job's output folder (default out, or $TRIPRTD_OUT)
@@ -33,12 +36,13 @@ done
 [[ "$soak_requests" =~ ^[1-9][0-9]*$ ]] || { echo "benchmarks.sh: --soak-requests: '$soak_requests' is not a positive integer" >&2; exit 2; }
 cd "$(dirname "$0")/../.."
 launch=build/tools/launch/triprtd_launch
-[ -x "$launch" ] || { echo "benchmarks.sh: missing $launch (run the main job first: tools/main_job.sh)" >&2; exit 2; }
+echo "== build: what the benchmarks run (target triprtd_benchmarks)"
+TRIPRTD_BUILD_TARGET=triprtd_benchmarks bash tools/build.sh > /dev/null
 [ -s "$out/bundle/manifest.json" ] || { echo "benchmarks.sh: no bundle in $out/bundle (run the main job first: tools/main_job.sh)" >&2; exit 2; }
 export TRIPRTD_OUT="$out"
 mkdir -p "$out/logs"
 failed=()
-total=6 done_steps=0 start=$SECONDS
+total=7 done_steps=0 start=$SECONDS
 step() {
   local name=$1 rc=0
   shift
@@ -65,12 +69,14 @@ step "the soak, $soak_requests rounds (limits: $out/report_soak/latency.md)" too
   --requests "$soak_requests"
 step "the latency benchmark with the Foxglove bridge off and on" tools/bench/bridge_compare.sh \
   --out "$out/report_dds/bridge_compare"
+step "record and replay: the recording checked, replayed and recorded again; recorder throughput and overhead" \
+  bash tools/replay/record_replay_report.sh "$out"
 step "the DDS report page with the latency histograms" tools/experiment/report_html.sh dds \
   --report "$out/report_dds" --recordings "$out/recordings"
 
 echo
 for f in "$out/report_dds/latency.md" "$out/report_dds/floor/latency.md" "$out/report_dds_secure/latency.md" \
-  "$out/report_dds/bridge_compare/bridge_compare.md"; do
+  "$out/report_dds/bridge_compare/bridge_compare.md" "$out/report_record/record.md"; do
   cat "$f" 2>/dev/null || echo "(no $f)"
   echo
 done
