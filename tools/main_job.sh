@@ -10,11 +10,10 @@
 # the planner workers, arbiter, human prediction, knee tracker, the simulator as driver in
 # lockstep with the tracker; every decision compared with the in-process planner; the
 # real-time mode at 0, 10, 50 and 100 ms added latency) into out/report_dds/, every topic
-# recorded by the recorder into out/recordings/experiment.mcap; beside it, in the background
-# under SCHED_IDLE, the other catch scenarios' chains (tools/experiment/scenarios.sh), then the
-# three side by side. (4) The nominal RABBIT model walking under joint PD into out/simulate/.
-# (5) report.html for both reports.
+# recorded by the recorder into out/recordings/experiment.mcap. (4) The nominal RABBIT model
+# walking under joint PD into out/simulate/. (5) report.html for both reports.
 # The benchmark command, tools/bench/benchmarks.sh, run after this, builds and runs the rest:
+# the other catch scenarios' chains and the three side by side (tools/experiment/scenarios.sh),
 # the latency benchmarks (plain, floor, DDS Security), the soak, the bridge on/off comparison,
 # and record and replay (the recording replayed and recorded again, the recorder's throughput
 # and CPU overhead).
@@ -46,43 +45,32 @@ filtered() {
 
 job_start=$SECONDS
 elapsed() { echo "$((SECONDS - job_start)) s"; }
-echo "== 1/7 dependencies"
+echo "== 1/6 dependencies"
 bash tools/install_deps.sh
-echo "== 2/7 build: what the main job runs (the tests build with tools/run_tests.sh; elapsed $(elapsed))"
+echo "== 2/6 build: what the main job runs (the tests build with tools/run_tests.sh; elapsed $(elapsed))"
 TRIPRTD_BUILD_TARGET=triprtd_main_job bash tools/build.sh
-echo "== 3/7 offline artifacts: gaits, stumbles, fits, target sets, reachable sets (elapsed $(elapsed))"
+echo "== 3/6 offline artifacts: gaits, stumbles, fits, target sets, reachable sets (elapsed $(elapsed))"
 start=$(date +%s)
 for stage in gaits stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done  # every later step needs the bundle: a failure here ends the job (set -e)
 echo "offline stages: $(( $(date +%s) - start )) s wall"
-echo "== 4/7 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each; elapsed $(elapsed))"
+echo "== 4/6 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each; elapsed $(elapsed))"
 step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experiment/triprtd_experiment --in-process \
   --config deploy/config/offline.yaml --bundle "$out/bundle" --out "$out/report"
+# A side-by-side table from an earlier bundle would be stale (the benchmark command writes it).
+if [ -f "$out/report/scenarios.md" ] && [ "$out/bundle/reach.json" -nt "$out/report/scenarios.md" ]; then
+  rm -f "$out/report/scenarios.md"
+fi
 paper_table() { sed -n '/^| | ours | the paper |/,/^$/p' "$1" 2>/dev/null || true; }
 echo "The paper's comparison ($out/report/report.md):"
 paper_table "$out/report/report.md"
-# The other catch scenarios (stumbles.scenarios) on the same gaits, each through its own chain,
-# in the background under SCHED_IDLE beside the DDS experiment (it takes only the CPU time the
-# deployment leaves idle, mostly while the real-time mode waits on the wall clock); the
-# scenarios side by side once it is done.
 mkdir -p "$out/logs"
-chrt --idle 0 bash tools/experiment/scenarios.sh --out "$out" > "$out/logs/scenarios.log" 2>&1 &
-scenarios_pid=$!
-echo "the other catch scenarios (weak_hold, paper_physics): started in the background (progress: $out/logs/scenarios.log)"
-echo "== 5/7 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
+echo "== 5/6 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
 export TRIPRTD_OUT="$out"
 step "the experiment through the DDS deployment" ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml \
   --bundle "$out/bundle" --status-file "$out/launch_status.json" --log-dir "$out/logs"
-echo "== 6/7 the other catch scenarios, side by side (elapsed $(elapsed))"
-while kill -0 "$scenarios_pid" 2> /dev/null; do
-  echo "  $(grep -c ' done ' "$out/logs/scenarios.log" || true)/10 scenario stages done (elapsed $(elapsed))"
-  for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 "$scenarios_pid" 2> /dev/null && sleep 1; done
-done
-step "the other catch scenarios (log: $out/logs/scenarios.log)" wait "$scenarios_pid"
-grep '^scenarios:' "$out/logs/scenarios.log" || true
-cat "$out/report/scenarios.md" 2>/dev/null || true
-echo "== 7/7 simulate the nominal model under joint PD (elapsed $(elapsed))"
+echo "== 6/6 simulate the nominal model under joint PD (elapsed $(elapsed))"
 step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
   --out "$out/simulate"
 echo "== the report pages: report.html, in process and over DDS (figures embedded; elapsed $(elapsed))"
@@ -98,7 +86,6 @@ paper_table "$out/report/report.md"
 echo "Over the DDS deployment:"
 paper_table "$out/report_dds/report.md"
 sed -n '/^## The deployment/,$p' "$out/report_dds/report.md" 2>/dev/null || echo "(no DDS report)"
-cat "$out/report/scenarios.md" 2>/dev/null || true
 echo "== report: the offline bundle ($out/bundle/*.md)"
 for report in gaits stumbles fits targetsets reach; do cat "$out/bundle/$report.md"; echo; done
 cat <<TXT
@@ -108,7 +95,6 @@ main job done:
   $out/bundle/gaits.md, per-gait plots in $out/bundle/plots/gait_NN/: profile.png (q_d and u_ff
   against θ), stick_figure.png/.gif, joint_angles.png);
 - PD walking demo: $out/simulate/ (trajectory.csv, steps.csv, summary.json, stick figures).
-- the catch scenarios side by side: $out/report/scenarios.md;
 - stumble library: $out/bundle/stumbles.json (+ stumbles.md; example animation and trip.png in
   $out/bundle/plots/stumble_example/{recovery,nominal_knee}/);
 - eq. (9) fits: $out/bundle/fits.json (+ fits.md); target sets: $out/bundle/targetsets.json
@@ -124,10 +110,11 @@ main job done:
   process).
 - the recording of that run: $out/recordings/experiment.mcap (MCAP, opens in Foxglove with
   deploy/foxglove/triprtd.json and in the mcap CLI).
-- the benchmark command, run alone after this: tools/bench/benchmarks.sh (the latency benchmark,
-  floor, DDS Security, the soak, the bridge on/off, record and replay: into
-  $out/report_dds/latency.md, floor/, bridge_compare/, $out/report_dds_secure/,
-  $out/report_soak/, $out/report_record/ and $out/recordings/replayed.mcap).
+- the benchmark command, run alone after this: tools/bench/benchmarks.sh (the three catch
+  scenarios side by side, the latency benchmark, floor, DDS Security, the soak, the bridge
+  on/off, record and replay: into $out/report/scenarios.md, $out/report_dds/latency.md, floor/,
+  bridge_compare/, $out/report_dds_secure/, $out/report_soak/, $out/report_record/ and
+  $out/recordings/replayed.mcap; both report pages again with what it adds).
 - one page each, self-contained (tables and figures; open in a browser): $out/report/report.html
   and $out/report_dds/report.html (with the latency histograms and links to the recordings).
 TXT

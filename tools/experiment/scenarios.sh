@@ -7,10 +7,9 @@
 # OUT/report/report.json. Each line of progress names the scenario, the stage (done/total) and
 # the elapsed time; the exit status is 1 if any stage failed.
 #   tools/experiment/scenarios.sh [--out DIR]
-# The main job runs it in the background under SCHED_IDLE (chrt --idle 0) beside the DDS
-# experiment, so it takes only CPU time that the deployment leaves idle.
+# The benchmark command (tools/bench/benchmarks.sh) runs it first, after the main job.
 set -euo pipefail
-usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; }
 out="${TRIPRTD_OUT:-out}"
 while [ $# -gt 0 ]; do
   case "$1" in

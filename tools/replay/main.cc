@@ -214,6 +214,7 @@ struct PlayOptions {
   int loops = 1;  // 0: until stopped
   int wait_for_readers = 0;
   double wait_timeout_s = 30;
+  double settle_s = 1.0;
   double ack_timeout_s = 30;
   std::string profiles;
   std::vector<std::string> extra_profiles;
@@ -245,15 +246,42 @@ int RunPlay(const PlayOptions& o) {
     if (!writer) return Refuse(writer.error().message);
     writers.push_back(std::move(*writer));
   }
-  for (const auto& w : writers) {
-    if (o.wait_for_readers > 0 &&
-        !w.WaitForMatched(o.wait_for_readers,
-                          std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::duration<double>(o.wait_timeout_s)))) {
-      return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
-                    std::to_string(o.wait_for_readers) + " readers matched after " +
-                    std::to_string(o.wait_timeout_s) + " s");
+  if (o.wait_for_readers > 0) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(o.wait_timeout_s));
+    for (const auto& w : writers) {
+      if (!w.WaitForMatched(o.wait_for_readers,
+                            std::max(std::chrono::nanoseconds(0),
+                                     std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                         deadline - std::chrono::steady_clock::now())))) {
+        return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
+                      std::to_string(o.wait_for_readers) + " readers matched after " +
+                      std::to_string(o.wait_timeout_s) + " s");
+      }
     }
+    // A writer's match says this writer has discovered the reader, not that the reader has
+    // discovered this writer, and DDS gives a writer no signal of the second. A volatile reader
+    // that matches later takes only what is written after (some vendors skip what came before
+    // the writer's first heartbeat), so samples written in between are lost to it while every
+    // acknowledgment here still succeeds. The second discovery follows the first by one SEDP
+    // exchange (milliseconds on loopback, up to ~0.2 s measured on a loaded 2-core machine):
+    // hold the first sample back that long again, then check that no reader went away.
+    if (o.settle_s > 0 && (*stop)->WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::duration<double>(o.settle_s)))) {
+      std::fprintf(stderr,
+                   "triprtd_replay: stopped before the first message; published 0 messages\n");
+      return 0;
+    }
+    for (const auto& w : writers) {
+      if (w.matched() < o.wait_for_readers) {
+        return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
+                      std::to_string(o.wait_for_readers) + " readers still matched after " +
+                      std::to_string(o.settle_s) + " s of settling");
+      }
+    }
+    std::fprintf(stderr, "triprtd_replay: every topic has %d matched reader(s)\n",
+                 o.wait_for_readers);
   }
   const std::size_t n = recording->messages.size();
   std::fprintf(stderr, "triprtd_replay: %zu messages on %zu topics, %s\n", n, writers.size(),
@@ -327,8 +355,15 @@ CLI::App* AddPlayCommand(CLI::App& app, PlayOptions* out) {
                    "before playing, wait for N readers on every topic")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  play->add_option("--wait-timeout", o.wait_timeout_s, "... for at most this long [s]")
-      ->capture_default_str();
+  play->add_option("--wait-timeout", o.wait_timeout_s,
+                   "... for at most this long [s], all topics together")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--settle", o.settle_s,
+                   "after every topic has its readers, wait this long before the first message, "
+                   "so each reader has matched this writer on its side too [s]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   play->add_option("--ack-timeout", o.ack_timeout_s,
                    "at the end, wait this long for readers to acknowledge [s]")
       ->capture_default_str();
