@@ -48,13 +48,28 @@ elapsed() { echo "$((SECONDS - job_start)) s"; }
 echo "== 1/6 dependencies"
 bash tools/install_deps.sh
 echo "== 2/6 build: what the main job runs (the tests build with tools/run_tests.sh; elapsed $(elapsed))"
+# The offline tool first: the gait library (Ipopt, one thread) is made while the rest builds
+# (the build has the machine's cores; the gaits' times in gaits.md are then the shared
+# machine's, their CPU times their own).
+TRIPRTD_BUILD_TARGET=triprtd_offline bash tools/build.sh
+mkdir -p "$out/logs"
+offline_start=$(date +%s)
+./build/tools/offline/triprtd_offline gaits --config deploy/config/offline.yaml --bundle "$out/bundle" \
+  > "$out/logs/gaits.log" 2>&1 &
+gaits_pid=$!
+trap '[[ -n $gaits_pid ]] && kill "$gaits_pid" 2> /dev/null; true' EXIT  # a failed build stops it
+echo "gaits: started beside the build (progress: $out/logs/gaits.log)"
 TRIPRTD_BUILD_TARGET=triprtd_main_job bash tools/build.sh
 echo "== 3/6 offline artifacts: gaits, stumbles, fits, target sets, reachable sets (elapsed $(elapsed))"
-start=$(date +%s)
-for stage in gaits stumbles fits targetsets reach; do
+gaits_rc=0
+wait "$gaits_pid" || gaits_rc=$?
+gaits_pid=""
+cat "$out/logs/gaits.log"
+((gaits_rc == 0)) || { echo "main job: FAILED (exit $gaits_rc): the gait library"; exit 1; }
+for stage in stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done  # every later step needs the bundle: a failure here ends the job (set -e)
-echo "offline stages: $(( $(date +%s) - start )) s wall"
+echo "offline stages: $(( $(date +%s) - offline_start )) s wall, the gaits beside the build"
 echo "== 4/6 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each; elapsed $(elapsed))"
 step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experiment/triprtd_experiment --in-process \
   --config deploy/config/offline.yaml --bundle "$out/bundle" --out "$out/report"
