@@ -53,13 +53,14 @@ echo "== 2/6 build: what the main job runs (the tests build with tools/run_tests
 # machine's, their CPU times their own).
 TRIPRTD_BUILD_TARGET=triprtd_offline bash tools/build.sh
 mkdir -p "$out/logs"
-offline_start=$(date +%s)
+offline_start=$(date +%s)  # the gaits start
 ./build/tools/offline/triprtd_offline gaits --config deploy/config/offline.yaml --bundle "$out/bundle" \
   > "$out/logs/gaits.log" 2>&1 &
 gaits_pid=$!
 trap '[[ -n $gaits_pid ]] && kill "$gaits_pid" 2> /dev/null; true' EXIT  # a failed build stops it
 echo "gaits: started beside the build (progress: $out/logs/gaits.log)"
 TRIPRTD_BUILD_TARGET=triprtd_main_job bash tools/build.sh
+after_build=$(date +%s)
 echo "== 3/6 offline artifacts: gaits, stumbles, fits, target sets, reachable sets (elapsed $(elapsed))"
 gaits_rc=0
 wait "$gaits_pid" || gaits_rc=$?
@@ -69,7 +70,7 @@ cat "$out/logs/gaits.log"
 for stage in stumbles fits targetsets reach; do
   ./build/tools/offline/triprtd_offline "$stage" --config deploy/config/offline.yaml --bundle "$out/bundle"
 done  # every later step needs the bundle: a failure here ends the job (set -e)
-echo "offline stages: $(( $(date +%s) - offline_start )) s wall, the gaits beside the build"
+echo "offline stages: $(( $(date +%s) - after_build )) s wall after the build (the gaits from $(( after_build - offline_start )) s before its end, beside it)"
 echo "== 4/6 the paper's experiment, in process (10 step lengths x 10 K_h, 10 K_p subproblems each; elapsed $(elapsed))"
 step "the experiment in process" filtered '^($|[^-]|-[^ ])' ./build/tools/experiment/triprtd_experiment --in-process \
   --config deploy/config/offline.yaml --bundle "$out/bundle" --out "$out/report"
@@ -83,8 +84,20 @@ paper_table "$out/report/report.md"
 mkdir -p "$out/logs"
 echo "== 5/6 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
 export TRIPRTD_OUT="$out"
-step "the experiment through the DDS deployment" ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml \
-  --bundle "$out/bundle" --status-file "$out/launch_status.json" --log-dir "$out/logs"
+# The deployment's processes log into $out/logs; the driver's progress lines are shown here.
+dds_experiment() {
+  rm -f "$out/logs/simulator_0.log"
+  ./build/tools/launch/triprtd_launch deploy/system/loopback.yaml --bundle "$out/bundle" \
+    --status-file "$out/launch_status.json" --log-dir "$out/logs" &
+  local launch_pid=$! rc=0
+  tail -n +1 -F --pid="$launch_pid" "$out/logs/simulator_0.log" 2> /dev/null |
+    grep --line-buffered -E '^(  [0-9]+/[0-9]+ |simulator: (real time|[0-9]+ step lengths))' &
+  local tail_pid=$!
+  wait "$launch_pid" || rc=$?
+  wait "$tail_pid" || true
+  return "$rc"
+}
+step "the experiment through the DDS deployment" dds_experiment
 echo "== 6/6 simulate the nominal model under joint PD (elapsed $(elapsed))"
 step "the PD walking demo" ./build/tools/simulate/triprtd_simulate --config deploy/config/simulate_demo.yaml \
   --out "$out/simulate"

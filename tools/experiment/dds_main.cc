@@ -2,6 +2,7 @@
 // README). Drives every planning round (StumbleEvent → … → KneeCommand) and runs each TRIP-RTD
 // trial in lockstep with the knee_tracker; writes the report triprtd_experiment --in-process
 // writes, with the deployment's section (and the real-time study's, if asked).
+#include <chrono>
 #include <filesystem>
 
 #include <spdlog/spdlog.h>
@@ -20,6 +21,10 @@
 
 namespace triprtd {
 namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 struct DriverOptions {
   services::ServiceOptions service;
@@ -162,10 +167,11 @@ std::optional<experiment::RobustnessResult> RunRobustnessThrough(
   try {
     experiment::RobustnessResult robust = experiment::RunRobustness(
         model, steps, o.settings, o.robustness.settings, result,
-        [&](int done, int total) {
+        [&, start = std::chrono::steady_clock::now()](int done, int total) {
           if (rt.stop->stop_requested()) throw StopRequested();
           if (done % 10 == 0 || done == total) {
-            std::printf("  %d/%d robustness units done\n", done, total);
+            std::printf("  %d/%d robustness units done (%.1f s)\n", done, total,
+                        SecondsSince(start));
             std::fflush(stdout);
           }
         },
@@ -187,14 +193,14 @@ Result<int> RunDeterministic(services::ServiceRuntime& rt, services::DdsExperime
   bool interrupted = false;
   const experiment::ExperimentResult result = experiment::RunExperiment(
       model, steps, o.settings,
-      [&](int done, int total) {
+      [&, start = std::chrono::steady_clock::now()](int done, int total) {
         if (rt.stop->stop_requested() && !interrupted) {
           interrupted = true;
           spdlog::warn(
               "simulator: stop requested; the run is abandoned (a partial report is not written)");
         }
         if (done % 10 == 0 || done == total) {
-          std::printf("  %d/%d K_h done\n", done, total);
+          std::printf("  %d/%d K_h done (%.1f s)\n", done, total, SecondsSince(start));
           std::fflush(stdout);
         }
       },
@@ -269,13 +275,13 @@ int main(int argc, char** argv) {
       steps.size(), o.settings.subintervals, o.settings.sampled_k_h, o.settings.audit_k_h,
       o.settings.oracle_grid);
   std::fflush(stdout);
-  const services::RealTimeStudy real_time =
-      services::RunRealTimeStudy(**dds, model, steps, o.settings, o.latencies,
-                                 [](const services::RealTimeRow& r, int stumbles) {
-                                   std::printf("simulator: real time, +%d ms: %d / %d recovered\n",
-                                               r.added_latency_ms, r.recovered, stumbles);
-                                   std::fflush(stdout);
-                                 });
+  const services::RealTimeStudy real_time = services::RunRealTimeStudy(
+      **dds, model, steps, o.settings, o.latencies,
+      [start = std::chrono::steady_clock::now()](const services::RealTimeRow& r, int stumbles) {
+        std::printf("simulator: real time, +%d ms: %d / %d recovered (%.1f s)\n",
+                    r.added_latency_ms, r.recovered, stumbles, SecondsSince(start));
+        std::fflush(stdout);
+      });
   if (o.real_time_only) {
     DeliverEverything(**dds);
     const std::string md = experiment::RealTimeMarkdown(real_time);

@@ -2,6 +2,7 @@
 /// `--in-process` (the planner subproblems solved in sequence in this process). Exit status:
 /// 0 done, 1 could not run, 2 bad input (a missing or corrupted bundle file is named).
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -124,11 +125,12 @@ Result<std::unique_ptr<Inputs>> LoadInputs(const Options& o) {
   return in;
 }
 
-// Prints "  done/total WHAT done" every 10 and at the end.
+// Prints "  done/total WHAT done (elapsed)" every 10 and at the end.
 std::function<void(int, int)> Progress(std::string what) {
-  return [what = std::move(what)](int done, int total) {
+  return [what = std::move(what), start = std::chrono::steady_clock::now()](int done, int total) {
     if (done % 10 == 0 || done == total) {
-      std::printf("  %d/%d %s done\n", done, total, what.c_str());
+      std::printf("  %d/%d %s done (%.1f s)\n", done, total, what.c_str(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       std::fflush(stdout);
     }
   };
