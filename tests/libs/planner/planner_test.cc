@@ -17,6 +17,23 @@
 namespace triprtd::planner {
 namespace {
 
+// Points of an n-interval grid over K̄p where the exact feasible set and the constraint's sign
+// disagree (points within 1e-9 of an interval end skipped); *points counts the grid.
+long GridMismatches(const Constraint& c, const FeasibleSet& intervals, int n, long* points) {
+  long mismatches = 0;
+  for (int g = 0; g <= n; ++g) {
+    const double k = c.k_p().lo + g * (c.k_p().hi - c.k_p().lo) / n;
+    bool inside = false, near_edge = false;
+    for (const auto& [lo, hi] : intervals) {
+      inside |= k > lo && k < hi;
+      near_edge |= std::abs(k - lo) < 1e-9 || std::abs(k - hi) < 1e-9;
+    }
+    if (!near_edge && inside != (c.Margin(k) > 0.0)) ++mismatches;
+    ++*points;
+  }
+  return mismatches;
+}
+
 class PlannerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -82,17 +99,7 @@ TEST_F(PlannerTest, ExactFeasibleSetMatchesADenseGridOnEverySubproblem) {
         const ConstraintPolytope xc = PontryaginDifference((*targets_)[s].target, set.buffer);
         if (xc.empty()) continue;
         const Constraint c(set, xc);
-        const auto intervals = FeasibleIntervals(c);
-        for (int g = 0; g <= 400; ++g) {
-          const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 400;
-          bool inside = false, near_edge = false;
-          for (const auto& [lo, hi] : intervals) {
-            inside |= k > lo && k < hi;
-            near_edge |= std::abs(k - lo) < 1e-9 || std::abs(k - hi) < 1e-9;
-          }
-          if (!near_edge && inside != (c.Margin(k) > 0.0)) ++mismatches;
-          ++grid_points;
-        }
+        mismatches += GridMismatches(c, FeasibleIntervals(c), 400, &grid_points);
       }
     }
   }
@@ -309,16 +316,7 @@ TEST(PlannerFeasibleIntervals, EveryDegreeMatchesADenseGrid) {
       const Constraint c(set, square);
       const FeasibleSet intervals = FeasibleIntervals(c);
       boundaries += static_cast<long>(intervals.size());
-      for (int g = 0; g <= 2000; ++g) {
-        const double k = set.k_p.lo + g * (set.k_p.hi - set.k_p.lo) / 2000;
-        bool inside = false, near_edge = false;
-        for (const auto& [lo, hi] : intervals) {
-          inside |= k > lo && k < hi;
-          near_edge |= std::abs(k - lo) < 1e-9 || std::abs(k - hi) < 1e-9;
-        }
-        if (!near_edge && inside != (c.Margin(k) > 0.0)) ++mismatches;
-        ++grid_points;
-      }
+      mismatches += GridMismatches(c, intervals, 2000, &grid_points);
     }
   }
   testing::ReportMeasured("grid points checked", grid_points);
