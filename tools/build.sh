@@ -9,5 +9,6 @@ werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
 jobs="${TRIPRTD_JOBS:-2}"
 
+export NINJA_STATUS="${NINJA_STATUS:-[%f/%t, %es] }"  # done/total and elapsed on every line
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DTRIPRTD_WERROR="$werror" "$@"
 cmake --build build -j "$jobs" ${TRIPRTD_BUILD_TARGET:+--target "$TRIPRTD_BUILD_TARGET"}

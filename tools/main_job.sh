@@ -81,7 +81,6 @@ fi
 paper_table() { sed -n '/^| | ours | the paper |/,/^$/p' "$1" 2>/dev/null || true; }
 echo "The paper's comparison ($out/report/report.md):"
 paper_table "$out/report/report.md"
-mkdir -p "$out/logs"
 echo "== 5/6 the paper's experiment through the DDS deployment (on loopback, recorded; elapsed $(elapsed))"
 export TRIPRTD_OUT="$out"
 # The deployment's processes log into $out/logs; the driver's progress lines are shown here.
