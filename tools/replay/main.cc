@@ -223,6 +223,51 @@ struct PlayOptions {
   std::string instance;  ///< a name for logs (the launcher passes one)
 };
 
+std::chrono::nanoseconds Seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
+}
+
+// Holds the first message back until every topic has o.wait_for_readers matched readers and
+// then o.settle_s more; the exit code if play must end here (refused, or stopped).
+std::optional<int> AwaitReaders(const PlayOptions& o,
+                                const std::vector<transport::RawWriter>& writers,
+                                transport::StopSignal& stop) {
+  if (o.wait_for_readers <= 0) return std::nullopt;
+  const auto deadline = std::chrono::steady_clock::now() + Seconds(o.wait_timeout_s);
+  for (const auto& w : writers) {
+    const auto left =
+        std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                  deadline - std::chrono::steady_clock::now()));
+    if (!w.WaitForMatched(o.wait_for_readers, left)) {
+      return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
+                    std::to_string(o.wait_for_readers) + " readers matched after " +
+                    std::to_string(o.wait_timeout_s) + " s");
+    }
+  }
+  // A writer's match says this writer has discovered the reader, not that the reader has
+  // discovered this writer, and DDS gives a writer no signal of the second. A volatile reader
+  // that matches later takes only what is written after (some vendors skip what came before
+  // the writer's first heartbeat), so samples written in between are lost to it while every
+  // acknowledgment here still succeeds. The second discovery follows the first by one SEDP
+  // exchange (milliseconds on loopback, up to ~0.2 s measured on a loaded 2-core machine):
+  // hold the first sample back that long again, then check that no reader went away.
+  if (o.settle_s > 0 && stop.WaitFor(Seconds(o.settle_s))) {
+    std::fprintf(stderr,
+                 "triprtd_replay: stopped before the first message; published 0 messages\n");
+    return 0;
+  }
+  for (const auto& w : writers) {
+    if (w.matched() < o.wait_for_readers) {
+      return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
+                    std::to_string(o.wait_for_readers) + " readers still matched after " +
+                    std::to_string(o.settle_s) + " s of settling");
+    }
+  }
+  std::fprintf(stderr, "triprtd_replay: every topic has %d matched reader(s)\n",
+               o.wait_for_readers);
+  return std::nullopt;
+}
+
 int RunPlay(const PlayOptions& o) {
   auto stop = transport::StopSignal::Install();
   if (!stop) return Refuse(stop.error().message);
@@ -246,43 +291,7 @@ int RunPlay(const PlayOptions& o) {
     if (!writer) return Refuse(writer.error().message);
     writers.push_back(std::move(*writer));
   }
-  if (o.wait_for_readers > 0) {
-    const auto deadline = std::chrono::steady_clock::now() +
-                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(o.wait_timeout_s));
-    for (const auto& w : writers) {
-      if (!w.WaitForMatched(o.wait_for_readers,
-                            std::max(std::chrono::nanoseconds(0),
-                                     std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                         deadline - std::chrono::steady_clock::now())))) {
-        return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
-                      std::to_string(o.wait_for_readers) + " readers matched after " +
-                      std::to_string(o.wait_timeout_s) + " s");
-      }
-    }
-    // A writer's match says this writer has discovered the reader, not that the reader has
-    // discovered this writer, and DDS gives a writer no signal of the second. A volatile reader
-    // that matches later takes only what is written after (some vendors skip what came before
-    // the writer's first heartbeat), so samples written in between are lost to it while every
-    // acknowledgment here still succeeds. The second discovery follows the first by one SEDP
-    // exchange (milliseconds on loopback, up to ~0.2 s measured on a loaded 2-core machine):
-    // hold the first sample back that long again, then check that no reader went away.
-    if (o.settle_s > 0 && (*stop)->WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::duration<double>(o.settle_s)))) {
-      std::fprintf(stderr,
-                   "triprtd_replay: stopped before the first message; published 0 messages\n");
-      return 0;
-    }
-    for (const auto& w : writers) {
-      if (w.matched() < o.wait_for_readers) {
-        return Refuse("topic '" + w.topic() + "': " + std::to_string(w.matched()) + " of " +
-                      std::to_string(o.wait_for_readers) + " readers still matched after " +
-                      std::to_string(o.settle_s) + " s of settling");
-      }
-    }
-    std::fprintf(stderr, "triprtd_replay: every topic has %d matched reader(s)\n",
-                 o.wait_for_readers);
-  }
+  if (std::optional<int> code = AwaitReaders(o, writers, **stop)) return *code;
   const std::size_t n = recording->messages.size();
   std::fprintf(stderr, "triprtd_replay: %zu messages on %zu topics, %s\n", n, writers.size(),
                o.fast ? "as fast as possible" : ("rate " + std::to_string(o.rate)).c_str());
@@ -312,8 +321,7 @@ int RunPlay(const PlayOptions& o) {
   }
   // Nothing lost at exit: every matched reader has acknowledged every sample.
   for (const auto& w : writers) {
-    if (!w.WaitForAcknowledgments(std::chrono::duration_cast<std::chrono::nanoseconds>(
-            std::chrono::duration<double>(o.ack_timeout_s)))) {
+    if (!w.WaitForAcknowledgments(Seconds(o.ack_timeout_s))) {
       std::fprintf(stderr,
                    "triprtd_replay: topic '%s': not every reader acknowledged within %.0f s\n",
                    w.topic().c_str(), o.ack_timeout_s);
