@@ -32,6 +32,11 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
     out.detail = "deadline must be > 0 s, got " + std::to_string(settings_.deadline);
     return out;
   }
+  if (constraint.bounds_empty()) {
+    out.status = PlanStatus::kInfeasible;
+    out.detail = "no k_p in K_p keeps the knee inside its limits";
+    return out;
+  }
   std::lock_guard<std::mutex> lock(IpoptMutex());
   const auto start = std::chrono::steady_clock::now();
   // One application per process, reused: creating and initialising one costs more than a solve.
@@ -53,7 +58,8 @@ PlanResult IpoptSolver::Solve(const Constraint& constraint, const Cost& cost) co
   app->Options()->SetIntegerValue("max_iter", settings_.max_iter);
   // The feasible set may be a union of intervals: start at the middle, then at the quarter
   // points, while time is left (each start gets the remaining CPU time as its limit).
-  const reach::Subinterval& k = constraint.k_p();
+  // K̄p, narrowed by the knee limits.
+  const reach::Subinterval k{constraint.k_lo(), constraint.k_hi()};
   bool deadline_hit = false;
   for (double t : {0.5, 0.25, 0.75, 0.05, 0.95}) {
     const double elapsed =

@@ -52,8 +52,8 @@ class PlanNlp final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Index, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
-    x_l[0] = constraint_.k_p().lo;
-    x_u[0] = constraint_.k_p().hi;
+    x_l[0] = constraint_.k_lo();  // K̄p, narrowed by the knee limits
+    x_u[0] = constraint_.k_hi();
     for (Index i = 0; i < m; ++i) {
       g_l[i] = -2e19;  // no lower bound
       g_u[i] = -margin_;
@@ -113,7 +113,7 @@ class PlanNlp final : public Ipopt::TNLP {
 
  private:
   // Ipopt may probe a hair outside the bounds (bound_relax_factor); the sets are defined on K̄p.
-  double Clamp(double k) const { return std::clamp(k, constraint_.k_p().lo, constraint_.k_p().hi); }
+  double Clamp(double k) const { return std::clamp(k, constraint_.k_lo(), constraint_.k_hi()); }
 
   const Constraint& constraint_;
   const Cost& cost_;

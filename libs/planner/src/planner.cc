@@ -120,8 +120,9 @@ ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
   return out;
 }
 
-Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polytope)
-    : polytope_(std::move(polytope)), k_p_(set.k_p) {
+Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polytope,
+                       const SafetyRows* safety)
+    : polytope_(std::move(polytope)), k_p_(set.k_p), k_lo_(set.k_p.lo), k_hi_(set.k_p.hi) {
   const reach::PolyZonotope& poly = set.poly;
   TRIPRTD_THROW_UNLESS(
       poly.dim() == 2 && poly.independent() == 0 &&
@@ -140,6 +141,20 @@ Constraint::Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polyt
   for (int i = 0; i < polytope_.a.rows(); ++i) {
     Polynomial row = (polytope_.a.row(i) * p).transpose();
     row[0] -= polytope_.b[i];
+    rows_.push_back(row);
+  }
+  if (safety == nullptr) return;
+  has_safety_ = true;
+  if (safety->knee) {
+    k_lo_ = std::max(k_lo_, safety->k_lo);
+    k_hi_ = std::min(k_hi_, safety->k_hi);
+  }
+  for (const ClearanceSlice& s : safety->clearance) {
+    // y ≥ lower(κ_p) > required  ⇔  required − lower(κ_p) < 0.
+    Polynomial row = Polynomial::Zero(3);
+    row[0] = s.required - s.lower[0];
+    row[1] = -s.lower[1];
+    row[2] = -s.lower[2];
     rows_.push_back(row);
   }
 }
@@ -168,7 +183,9 @@ FacetValues Constraint::SecondDerivatives(double k_p) const {
 }
 
 double Constraint::Margin(double k_p) const {
-  return rows() ? -Values(k_p).maxCoeff() : std::numeric_limits<double>::infinity();
+  const FacetValues c = Values(k_p);  // the range check first
+  if (!(k_p >= k_lo_ && k_p <= k_hi_)) return -std::numeric_limits<double>::infinity();
+  return rows() ? -c.maxCoeff() : std::numeric_limits<double>::infinity();
 }
 
 Cost Cost::Preferred(double preferred) {
@@ -226,8 +243,16 @@ const char* ToString(PlanStatus status) {
 }
 
 FeasibleSet FeasibleIntervals(const Constraint& constraint) {
-  // Breakpoints in κ: ±1 and every real root in (−1, 1) of every row.
-  boost::container::static_vector<double, 2 + kMaxFacets* kMaxDegree> points = {-1.0, 1.0};
+  if (constraint.bounds_empty()) return {};
+  const reach::Subinterval& k = constraint.k_p();
+  // The knee limits' bounds in κ (±1 without them).
+  const double kappa_lo = k.radius() > 0 ? (constraint.k_lo() - k.mid()) / k.radius() : -1.0;
+  const double kappa_hi = k.radius() > 0 ? (constraint.k_hi() - k.mid()) / k.radius() : 1.0;
+  // Breakpoints in κ: ±1, the bounds and every real root in (−1, 1) of every row.
+  boost::container::static_vector<double, 4 + kMaxRows* kMaxDegree> points = {-1.0, 1.0};
+  for (double b : {kappa_lo, kappa_hi}) {
+    if (b > -1.0 && b < 1.0) points.push_back(b);
+  }
   for (int i = 0; i < constraint.rows(); ++i) {
     Polynomial p = constraint.RowPolynomial(i);
     int degree = static_cast<int>(p.size()) - 1;
@@ -245,8 +270,8 @@ FeasibleSet FeasibleIntervals(const Constraint& constraint) {
     }
   }
   std::sort(points.begin(), points.end());
-  const reach::Subinterval& k = constraint.k_p();
   auto feasible_at = [&](double kappa) {
+    if (kappa < kappa_lo || kappa > kappa_hi) return false;
     for (int i = 0; i < constraint.rows(); ++i) {
       if (!(Horner(constraint.RowPolynomial(i), kappa) < 0.0)) return false;
     }
@@ -272,8 +297,15 @@ PlanResult ExactSolver::Solve(const Constraint& constraint, const Cost& cost) co
   if (intervals.empty()) {
     out.status = PlanStatus::kInfeasible;
     char text[kMaxDetail];  // formatted like std::to_string, without the heap
-    std::snprintf(text, sizeof text, "no k_p in [%f, %f] keeps X_R inside X_T", constraint.k_p().lo,
-                  constraint.k_p().hi);
+    if (constraint.bounds_empty()) {
+      std::snprintf(text, sizeof text, "no k_p in [%f, %f] keeps the knee inside its limits",
+                    constraint.k_p().lo, constraint.k_p().hi);
+    } else {
+      std::snprintf(
+          text, sizeof text, "no k_p in [%f, %f] keeps X_R inside X_T%s", constraint.k_p().lo,
+          constraint.k_p().hi,
+          constraint.has_safety() ? " with the knee limits and the foot's clearance" : "");
+    }
     out.detail = text;
     return out;
   }
@@ -312,7 +344,7 @@ PlanResult ExactSolver::Solve(const Constraint& constraint, const Cost& cost) co
 }
 
 PlanResult PlanSubproblem(const reach::HeelStrikeSet& set, const targetset::ConvexPolygon& target,
-                          const Cost& cost, const Solver& solver) {
+                          const Cost& cost, const Solver& solver, const SafetyRows* safety) {
   PlanResult out;
   if (target.vertices.size() < 3 || target.a.rows() < 3) {
     out.status = PlanStatus::kBadInput;
@@ -330,7 +362,7 @@ PlanResult PlanSubproblem(const reach::HeelStrikeSet& set, const targetset::Conv
     out.detail = "X_T ⊖ buffer is empty: the k_p-independent part of X_R does not fit in X_T";
     return out;
   }
-  return solver.Solve(Constraint(set, std::move(xc)), cost);
+  return solver.Solve(Constraint(set, std::move(xc), safety), cost);
 }
 
 }  // namespace triprtd::planner

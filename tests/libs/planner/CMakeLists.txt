@@ -7,3 +7,6 @@ triprtd_cc_test(NAME planner_allocation_test
   SRCS planner_allocation_test.cc ../../support/allocation_counter.cc
   DEPS triprtd::planner triprtd::stumble triprtd::targetset)
 target_include_directories(planner_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+triprtd_cc_test(NAME step_safety_test SRCS step_safety_test.cc
+  DEPS triprtd::planner triprtd::stumble triprtd::tracking)
+target_include_directories(step_safety_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

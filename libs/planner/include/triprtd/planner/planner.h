@@ -24,6 +24,7 @@
 #include <boost/container/static_vector.hpp>
 #include <boost/static_string/static_string.hpp>
 
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/reach/heel_strike_set.h"
 #include "triprtd/targetset/polygon_set.h"
 
@@ -32,16 +33,18 @@ namespace triprtd::planner {
 inline constexpr int kMaxFacets = 128;  ///< facets of X_T (so of X_C) a subproblem holds
 inline constexpr int kMaxDegree = 8;    ///< degree in κ_p of X_R,poly (the sets here: 3)
 inline constexpr int kMaxDetail = 256;  ///< bytes of PlanResult::detail (the IDL's bound)
+/// Rows of c(k_p): X_C's facets, then one per clearance slice (step_safety.h).
+inline constexpr int kMaxRows = kMaxFacets + kMaxSlices;
 
 using FacetNormals = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, kMaxFacets, 2>;
-using FacetValues = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFacets, 1>;
+using FacetValues = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRows, 1>;
 /// A convex polygon's vertices: the clipped box has at most 4 + facets of them.
 using PolygonVertices = boost::container::static_vector<Eigen::Vector2d, kMaxFacets + 4>;
 /// Coefficients of a polynomial in κ_p, lowest degree first.
 using Polynomial = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDegree + 1, 1>;
 /// Disjoint open intervals of k_p (at most one more than the roots of all rows).
 using FeasibleSet =
-    boost::container::static_vector<std::pair<double, double>, kMaxFacets * kMaxDegree + 1>;
+    boost::container::static_vector<std::pair<double, double>, kMaxRows * kMaxDegree + 3>;
 
 /// X_C in H-representation (rows of a are unit normals, as in X_T) and its vertices.
 struct ConstraintPolytope {
@@ -56,18 +59,29 @@ struct ConstraintPolytope {
 ConstraintPolytope PontryaginDifference(const targetset::ConvexPolygon& target,
                                         const reach::Zonotope& buffer);
 
-/// c(k_p) for one subproblem: row i is the polynomial a_i·X_R,poly − b'_i in κ_p.
+/// c(k_p) for one subproblem: row i is the polynomial a_i·X_R,poly − b'_i in κ_p for X_C's
+/// facets, then h_s − y_s(κ_p) for each clearance slice s; and, with the knee limits, bounds
+/// on k_p (step_safety.h).
 class Constraint {
  public:
-  Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polytope);
+  /// `safety`: the step-safety constraints of the same subproblem (none: X_R ⊆ X_T alone).
+  Constraint(const reach::HeelStrikeSet& set, ConstraintPolytope polytope,
+             const SafetyRows* safety = nullptr);
   const ConstraintPolytope& polytope() const { return polytope_; }
   const reach::Subinterval& k_p() const { return k_p_; }
-  int rows() const { return static_cast<int>(polytope_.b.size()); }
+  int rows() const { return static_cast<int>(rows_.size()); }
+  int facet_rows() const { return static_cast<int>(polytope_.b.size()); }
+  /// The k_p the knee limits allow, within K̄p (all of K̄p without them); lo > hi: none.
+  double k_lo() const { return k_lo_; }
+  double k_hi() const { return k_hi_; }
+  bool bounds_empty() const { return !(k_lo_ <= k_hi_); }
+  bool has_safety() const { return has_safety_; }
   /// c(k_p) and, if asked, dc/dk_p. k_p must lie in K̄p (ContractViolation otherwise).
   FacetValues Values(double k_p, FacetValues* gradient = nullptr) const;
   /// d²c/dk_p² (for Ipopt's Hessian).
   FacetValues SecondDerivatives(double k_p) const;
-  /// min_i −c_i(k_p): > 0 means X_R(k_p) ⊆ X_T with that much room.
+  /// min_i −c_i(k_p) [m]: > 0 means X_R(k_p) ⊆ X_T (and the foot clears) with that much room;
+  /// −∞ outside the knee limits' bounds.
   double Margin(double k_p) const;
   /// Coefficients of row i in κ_p, lowest degree first.
   const Polynomial& RowPolynomial(int i) const { return rows_[i]; }
@@ -75,7 +89,9 @@ class Constraint {
  private:
   ConstraintPolytope polytope_;
   reach::Subinterval k_p_;
-  boost::container::static_vector<Polynomial, kMaxFacets> rows_;
+  double k_lo_, k_hi_;
+  bool has_safety_ = false;
+  boost::container::static_vector<Polynomial, kMaxRows> rows_;
 };
 
 /// φ(k_p) = q2 k_p² + q1 k_p + q0, convex (q2 ≥ 0).
@@ -155,7 +171,9 @@ class IpoptSolver final : public Solver {
 
 /// The whole subproblem: X_C from X_T and the set's buffer, then the solver. An empty X_T or
 /// an empty X_C come back as statuses.
+/// `safety`: the step-safety constraints to certify with X_R ⊆ X_T (none: X_R ⊆ X_T alone).
 PlanResult PlanSubproblem(const reach::HeelStrikeSet& set, const targetset::ConvexPolygon& target,
-                          const Cost& cost, const Solver& solver);
+                          const Cost& cost, const Solver& solver,
+                          const SafetyRows* safety = nullptr);
 
 }  // namespace triprtd::planner

@@ -1,0 +1,300 @@
+#include "triprtd/planner/step_safety.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "triprtd/common/check.h"
+
+namespace triprtd::planner {
+namespace {
+
+constexpr int kDegree = 5;  // positions: the integral of eq. (9)'s degree-4 velocity
+using Monomials = std::array<double, kDegree + 1>;  // in τ, lowest first
+
+// Rounding in the shifted coefficients is ~1e-16 relative; this pads every spread for it.
+constexpr double kRoundingPad = 1e-12;
+
+// f(m + h) = Σ d_n hⁿ (exact for a polynomial), so f ∈ d_0 ± Σ_{n≥1} |d_n| rⁿ on |h| ≤ r.
+StepSafety::Taylor RangeOf(const Monomials& c, double m, double r) {
+  Monomials d = c;  // repeated synthetic division by (τ − m): the Taylor coefficients at m
+  for (int k = 0; k <= kDegree; ++k) {
+    for (int j = kDegree - 1; j >= k; --j) d[j] += m * d[j + 1];
+  }
+  double spread = 0.0, rn = 1.0, scale = std::abs(d[0]);
+  for (int n = 1; n <= kDegree; ++n) {
+    rn *= r;
+    spread += std::abs(d[n]) * rn;
+    scale += std::abs(d[n]);
+  }
+  return {d[0], spread + kRoundingPad * (1.0 + scale)};
+}
+
+Monomials Derivative(const Monomials& c) {
+  Monomials d{};
+  for (int n = 1; n <= kDegree; ++n) d[n - 1] = n * c[n];
+  return d;
+}
+
+double Evaluate(const Monomials& c, double tau) {
+  double v = 0.0;
+  for (int n = kDegree; n >= 0; --n) v = v * tau + c[n];
+  return v;
+}
+
+// P and Q of q̃ = P(τ) + k Q(τ) on one piece of the fit, as monomials in τ.
+std::array<Monomials, 2> PieceMonomials(const stumble::JointVelocityFit& fit, int piece) {
+  // ∫ of (c0 + c2 τ + c3 τ² + c4 τ³ + c5 τ⁴) and of c1, from 0.
+  auto integral = [](const Eigen::Matrix<double, stumble::kFitCoefficients, 1>& c) {
+    return std::array<Monomials, 2>{Monomials{0.0, c[0], c[2] / 2, c[3] / 3, c[4] / 4, c[5] / 5},
+                                    Monomials{0.0, c[1], 0, 0, 0, 0}};
+  };
+  if (piece == 0) return integral(fit.during);
+  std::array<Monomials, 2> pq = integral(fit.after);
+  // Continuous at τ = 0.5: shift the after piece's integral onto the catch piece's end.
+  const std::array<Monomials, 2> during = integral(fit.during);
+  for (int i = 0; i < 2; ++i) {
+    pq[i][0] += Evaluate(during[i], stumble::kStumbleEnd) - Evaluate(pq[i], stumble::kStumbleEnd);
+  }
+  return pq;
+}
+
+// {k ≥ 0 : a + b k ≤ 0} ∩ [*lo, *hi]; returns true if it cut the interval.
+bool Cut(double a, double b, double* lo, double* hi) {
+  if (b > 0.0) {
+    const double bound = -a / b;
+    if (bound < *hi) return *hi = bound, true;
+  } else if (b < 0.0) {
+    const double bound = -a / b;
+    if (bound > *lo) return *lo = bound, true;
+  } else if (a > 0.0) {
+    *lo = 1.0;
+    *hi = 0.0;
+    return true;
+  }
+  return false;
+}
+
+// A term of the foot's position: w·g(α + δ) with g = sin or cos, δ = βh κh + βp κp + ε,
+// |ε| ≤ e, expanded to second order: u0 + u1 δ + u2 δ² + R, |R| ≤ |w| |δ|³/6.
+struct LinkTerm {
+  double u0, u1, u2, w;
+};
+
+// An interval [lo, hi] accumulated from signed pieces.
+struct Spread {
+  double lo = 0, hi = 0;
+  void AddSymmetric(double r) {
+    lo -= std::abs(r);
+    hi += std::abs(r);
+  }
+  void AddBetween(double a, double b) {  // a value between a and b
+    lo += std::min(a, b);
+    hi += std::max(a, b);
+  }
+};
+
+}  // namespace
+
+void StepSafetySettings::Validate() const {
+  TRIPRTD_THROW_UNLESS(knee_slices >= 2 && knee_slices <= kMaxSlices && knee_slices % 2 == 0,
+                       "StepSafetySettings.knee_slices must be even and in [2, "
+                           << kMaxSlices << "], got " << knee_slices);
+  TRIPRTD_THROW_UNLESS(clearance_slices >= 1 && clearance_slices <= kMaxSlices,
+                       "StepSafetySettings.clearance_slices must be in [1, "
+                           << kMaxSlices << "], got " << clearance_slices);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(clearance_end) && clearance_end > stumble::kStumbleEnd && clearance_end <= 1.0,
+      "StepSafetySettings.clearance_end must be in (0.5, 1], got " << clearance_end);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(ground_clearance) && ground_clearance >= 0.0,
+      "StepSafetySettings.ground_clearance must be finite and >= 0 m, got " << ground_clearance);
+  TRIPRTD_THROW_UNLESS(
+      std::isfinite(face_tolerance) && face_tolerance >= 0.0,
+      "StepSafetySettings.face_tolerance must be finite and >= 0 m, got " << face_tolerance);
+}
+
+StepSafety::SliceData SliceOf(const stumble::JointVelocityFit& fit, double tau_lo, double tau_hi) {
+  TRIPRTD_THROW_UNLESS(
+      0.0 <= tau_lo && tau_lo < tau_hi && tau_hi <= 1.0 &&
+          (tau_hi <= stumble::kStumbleEnd || tau_lo >= stumble::kStumbleEnd),
+      "SliceOf: [" << tau_lo << ", " << tau_hi << "] is not a slice of one piece of [0, 1]");
+  StepSafety::SliceData s;
+  s.tau_lo = tau_lo;
+  s.tau_hi = tau_hi;
+  s.piece = tau_hi <= stumble::kStumbleEnd ? 0 : 1;
+  const std::array<Monomials, 2> pq = PieceMonomials(fit, s.piece);
+  const double m = 0.5 * (tau_lo + tau_hi), r = 0.5 * (tau_hi - tau_lo);
+  s.p = RangeOf(pq[0], m, r);
+  s.q = RangeOf(pq[1], m, r);
+  s.dp = RangeOf(Derivative(pq[0]), m, r);
+  s.dq = RangeOf(Derivative(pq[1]), m, r);
+  return s;
+}
+
+StepSafety::StepSafety(const biped::BipedModel& model,
+                       const std::vector<stumble::StepLengthFit>& fits,
+                       const tracking::KneeEnvelope& limits, std::vector<double> obstacle_heights,
+                       StepSafetySettings settings)
+    : model_(model),
+      fits_(fits),
+      limits_(limits),
+      obstacle_heights_(std::move(obstacle_heights)),
+      settings_(settings) {
+  settings_.Validate();
+  limits_.Validate();
+  TRIPRTD_THROW_UNLESS(obstacle_heights_.empty() || obstacle_heights_.size() == fits_.size(),
+                       "StepSafety: " << obstacle_heights_.size() << " obstacle heights for "
+                                      << fits_.size() << " step lengths");
+  for (double h : obstacle_heights_) {
+    TRIPRTD_THROW_UNLESS(std::isfinite(h) && h > 0.0,
+                         "StepSafety: obstacle height_above_toe must be > 0 m, got " << h);
+  }
+  const int nk = settings_.knee_slices, nc = settings_.clearance_slices;
+  for (const stumble::StepLengthFit& fit : fits_) {
+    for (double k : {0.0, 1.0}) {
+      TRIPRTD_THROW_UNLESS(
+          fit.catch_duration(k) > 0.0 && fit.after_duration(k) > 0.0,
+          "StepSafety: step length " << fit.step_length << " m has a non-positive fitted duration");
+    }
+    std::vector<SliceData> knee;
+    for (int i = 0; i < nk; ++i) {
+      knee.push_back(SliceOf(fit.joints[biped::kStanceKnee], static_cast<double>(i) / nk,
+                             static_cast<double>(i + 1) / nk));
+    }
+    knee_.push_back(std::move(knee));
+    std::vector<std::array<SliceData, biped::kNq>> foot;
+    const double span = settings_.clearance_end - stumble::kStumbleEnd;
+    for (int i = 0; i < nc; ++i) {
+      std::array<SliceData, biped::kNq> joints;
+      for (int j = 0; j < biped::kNq; ++j) {
+        joints[j] = SliceOf(fit.joints[j], stumble::kStumbleEnd + span * i / nc,
+                            stumble::kStumbleEnd + span * (i + 1) / nc);
+      }
+      foot.push_back(joints);
+    }
+    foot_.push_back(std::move(foot));
+  }
+}
+
+Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach::Subinterval& k_h,
+                                    const reach::Subinterval& k_p,
+                                    const SafetyRequest& request) const {
+  if (step < 0 || step >= static_cast<int>(fits_.size())) {
+    return Fail("step safety: step length index " + std::to_string(step) + " is not in [0, " +
+                std::to_string(fits_.size()) + ")");
+  }
+  if (!q0.allFinite()) return Fail("step safety: q0 is not finite");
+  for (const auto& [interval, name] : {std::pair{k_h, "K_h"}, std::pair{k_p, "K_p"}}) {
+    if (Result<void> ok = interval.Check(name); !ok) return Fail(ok.error().message);
+  }
+  if (request.obstacle_clearance && !has_obstacle()) {
+    return Fail(
+        "obstacle_clearance: the bundle's trip has no obstacle (its catch holds the foot by "
+        "torque), so there is no face to clear");
+  }
+  const stumble::StepLengthFit& fit = fits_[step];
+  SafetyRows out;
+  if (request.knee_limits) {
+    out.knee = true;
+    out.k_lo = k_p.lo;
+    out.k_hi = k_p.hi;
+    // dτ/dt per piece, largest over K̄h (the durations are affine in k_h).
+    const double rate[2] = {
+        stumble::kStumbleEnd / std::min(fit.catch_duration(k_h.lo), fit.catch_duration(k_h.hi)),
+        stumble::kStumbleEnd / std::min(fit.after_duration(k_h.lo), fit.after_duration(k_h.hi))};
+    const double q0_lo = std::min(q0[biped::kStanceKnee], fit.onset_state.q[biped::kStanceKnee]);
+    const double q0_hi = std::max(q0[biped::kStanceKnee], fit.onset_state.q[biped::kStanceKnee]);
+    const std::vector<SliceData>& slices = knee_[step];
+    for (int i = 0; i < static_cast<int>(slices.size()); ++i) {
+      const SliceData& s = slices[i];
+      const double rmax = limits_.rate_max / rate[s.piece];
+      bool cut = false;
+      // q ≤ q_max and q ≥ q_min over the slice, for k ≥ 0.
+      cut |= Cut(q0_hi + s.p.value + s.p.spread - limits_.q_max, s.q.value + s.q.spread, &out.k_lo,
+                 &out.k_hi);
+      cut |= Cut(limits_.q_min - (q0_lo + s.p.value - s.p.spread), -(s.q.value - s.q.spread),
+                 &out.k_lo, &out.k_hi);
+      // |dq/dτ| ≤ rate_max / (dτ/dt).
+      cut |= Cut(s.dp.value + s.dp.spread - rmax, s.dq.value + s.dq.spread, &out.k_lo, &out.k_hi);
+      cut |= Cut(-rmax - (s.dp.value - s.dp.spread), -(s.dq.value - s.dq.spread), &out.k_lo,
+                 &out.k_hi);
+      if (cut) out.knee_binding_slice = i;
+    }
+  }
+  if (!request.ground_clearance && !request.obstacle_clearance) return out;
+
+  const biped::Mat5& a = biped::BipedModel::LinkAngleMap();
+  const Eigen::Matrix<double, 1, biped::kNumLinks> c =
+      model_.PointCoefficients(biped::Point::kSwingFoot, true);
+  const biped::Vec2 toe = model_.Position(biped::Point::kSwingFoot, q0, true);
+  for (const std::array<SliceData, biped::kNq>& joints : foot_[step]) {
+    // Per joint: q̃ = a_j + b_j κ + ε_j, |ε_j| ≤ e_j, in κ_h (human) or κ_p (the knee).
+    biped::Vec5 centre, gain, e;
+    for (int j = 0; j < biped::kNq; ++j) {
+      const reach::Subinterval& k = j == biped::kStanceKnee ? k_p : k_h;
+      const SliceData& s = joints[j];
+      centre[j] = q0[j] + s.p.value + k.mid() * s.q.value;
+      gain[j] = k.radius() * s.q.value;
+      e[j] = s.p.spread + k.hi * s.q.spread;
+    }
+    // Link angles φ_l = α_l + βh κ_h + βp κ_p + Σ_j A_lj ε_j.
+    double y_poly[3] = {0, 0, 0}, x_poly[3] = {0, 0, 0};
+    double y_lin_h = 0, x_lin_h = 0;
+    biped::Vec5 y_lin_e = biped::Vec5::Zero(), x_lin_e = biped::Vec5::Zero();
+    Spread y_w, x_w;
+    for (int l = 0; l < biped::kNumLinks; ++l) {
+      double alpha = 0, bh = 0, bp = 0, el = 0;
+      for (int j = 0; j < biped::kNq; ++j) {
+        alpha += a(l, j) * centre[j];
+        (j == biped::kStanceKnee ? bp : bh) += a(l, j) * gain[j];
+        el += std::abs(a(l, j)) * e[j];
+      }
+      const double sn = std::sin(alpha), cs = std::cos(alpha);
+      // y = −c cos φ, x = c sin φ.
+      const LinkTerm yt{-c[l] * cs, c[l] * sn, c[l] * cs / 2, c[l]};
+      const LinkTerm xt{c[l] * sn, c[l] * cs, -c[l] * sn / 2, c[l]};
+      for (auto [t, poly, lin_h, lin_e, w] : {std::tuple{yt, y_poly, &y_lin_h, &y_lin_e, &y_w},
+                                              std::tuple{xt, x_poly, &x_lin_h, &x_lin_e, &x_w}}) {
+        poly[0] += t.u0;
+        poly[1] += t.u1 * bp;
+        poly[2] += t.u2 * bp * bp;
+        *lin_h += t.u1 * bh;
+        for (int j = 0; j < biped::kNq; ++j) (*lin_e)[j] += t.u1 * a(l, j);
+        w->AddBetween(0.0, t.u2 * bh * bh);  // κ_h² ∈ [0, 1]
+        w->AddSymmetric(2 * t.u2 * bh * bp);
+        w->AddSymmetric(2 * t.u2 * (std::abs(bh) + std::abs(bp)) * el);
+        w->AddBetween(0.0, t.u2 * el * el);  // ε² ∈ [0, e²]
+        const double d = std::abs(bh) + std::abs(bp) + el;
+        w->AddSymmetric(std::abs(t.w) * d * d * d / 6);
+      }
+    }
+    for (auto [lin_h, lin_e, w] :
+         {std::tuple{y_lin_h, &y_lin_e, &y_w}, std::tuple{x_lin_h, &x_lin_e, &x_w}}) {
+      w->AddSymmetric(lin_h);
+      for (int j = 0; j < biped::kNq; ++j) w->AddSymmetric((*lin_e)[j] * e[j]);
+    }
+    ClearanceSlice slice;
+    slice.tau_lo = joints[0].tau_lo;
+    slice.tau_hi = joints[0].tau_hi;
+    slice.lower = {y_poly[0] + y_w.lo, y_poly[1], y_poly[2]};
+    Spread x_range = x_w;
+    x_range.AddSymmetric(x_poly[1]);
+    x_range.AddBetween(0.0, x_poly[2]);
+    slice.x_lo = x_poly[0] + x_range.lo;
+    slice.x_hi = x_poly[0] + x_range.hi;
+    slice.over_obstacle =
+        request.obstacle_clearance && slice.x_hi > toe.x() + settings_.face_tolerance;
+    if (!request.ground_clearance && !slice.over_obstacle) continue;
+    slice.required = request.ground_clearance ? settings_.ground_clearance
+                                              : -std::numeric_limits<double>::infinity();
+    if (slice.over_obstacle) {
+      slice.required = std::max(slice.required, toe.y() + obstacle_heights_[step]);
+    }
+    out.clearance.push_back(slice);
+  }
+  return out;
+}
+
+}  // namespace triprtd::planner
