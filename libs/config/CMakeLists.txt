@@ -3,5 +3,5 @@
 triprtd_cc_library(NAME config
   SRCS src/config_node.cc src/biped_params.cc src/offline_config.cc
   DEPS triprtd::common triprtd::biped triprtd::gait triprtd::stumble triprtd::targetset
-       triprtd::tracking
+       triprtd::tracking triprtd::planner
   PRIVATE_DEPS yaml-cpp)

@@ -15,12 +15,14 @@ std::string Number(double v) {
 
 }  // namespace
 
-RoundSettings RoundOptions::Resolve() const {
+RoundSettings RoundOptions::Resolve(const planner::SafetyRequest& bundle_default) const {
   RoundSettings s;
   s.deadline_s = 1e-3 * deadline_ms;
   s.solver = solver == "ipopt" ? SOLVER_IPOPT : SOLVER_EXACT;
   s.cost = cost == "preferred" ? COST_PREFERRED : cost == "knee_work" ? COST_KNEE_WORK : COST_ZERO;
   s.preferred_kp = preferred_kp;
+  // The option's check has refused anything ParseSafetyRequest would.
+  s.safety = planner::ParseSafetyRequest(safety, bundle_default).value_or(bundle_default);
   return s;
 }
 
@@ -41,6 +43,9 @@ void AddRoundOptions(CLI::App& app, RoundOptions* o, bool with_cost) {
                  "k_p the preferred cost pulls toward, in [0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--safety", o->safety, planner::kSafetyRequestHelp)
+      ->capture_default_str()
+      ->check(SafetyRequestCheck());
 }
 
 std::string Malformation(const StumbleEvent& e) {
@@ -86,6 +91,9 @@ PlanRequest MakePlanRequest(const StumbleEvent& e, const HumanPrediction& p,
   r.preferred_kp(s.preferred_kp);
   r.deadline_s(s.deadline_s);
   r.solver(s.solver);
+  r.knee_limits(s.safety.knee_limits);
+  r.ground_clearance(s.safety.ground_clearance);
+  r.obstacle_clearance(s.safety.obstacle_clearance);
   return r;
 }
 

@@ -5,11 +5,13 @@
 /// launcher file states them once), and the PlanRequest those make — the worker plans from it,
 /// and it is still what a re-plan off the critical path sends.
 
+#include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "triprtd/idl/planning.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/idl/state.h"
 
 namespace triprtd::services {
@@ -20,6 +22,7 @@ struct RoundSettings {
   double preferred_kp = 0.5;  ///< [normalised], used with COST_PREFERRED
   double deadline_s = 0.075;  ///< the round's deadline from the StumbleEvent; the Ipopt budget [s]
   SolverKind solver = SOLVER_EXACT;
+  planner::SafetyRequest safety;  ///< the constraints over the whole step the workers certify
 };
 
 /// The flags behind RoundSettings, parsed into text and converted by Resolve.
@@ -28,10 +31,14 @@ struct RoundOptions {
   std::string solver = "exact";
   std::string cost = "zero";
   double preferred_kp = 0.5;
-  RoundSettings Resolve() const;
+  /// "auto" (every constraint the bundle has data for), "none", or a comma list of knee,
+  /// ground, obstacle.
+  std::string safety = "auto";
+  /// `bundle_default`: what "auto" means (planner::StepSafety::DefaultRequest).
+  RoundSettings Resolve(const planner::SafetyRequest& bundle_default = {}) const;
 };
-/// --deadline-ms and --solver always; --cost and --preferred-kp with `with_cost` (the workers;
-/// the arbiter compares the costs the results carry and needs no cost of its own).
+/// --deadline-ms and --solver always; --cost, --preferred-kp and --safety with `with_cost` (the
+/// workers; the arbiter compares the costs the results carry and needs no cost of its own).
 void AddRoundOptions(CLI::App& app, RoundOptions* options, bool with_cost);
 
 /// Empty if the event can start a round, else "field: why" (request_id 0, a non-finite
@@ -48,5 +55,13 @@ PlanRequest MakePlanRequest(const StumbleEvent& event, const HumanPrediction& pr
                             const RoundSettings& settings);
 
 const char* SolverName(SolverKind solver);
+
+/// CLI11 check of a --safety value (planner::ParseSafetyRequest's error, or empty).
+inline std::function<std::string(const std::string&)> SafetyRequestCheck() {
+  return [](const std::string& v) -> std::string {
+    const Result<planner::SafetyRequest> r = planner::ParseSafetyRequest(v, {});
+    return r ? std::string() : r.error().message;
+  };
+}
 
 }  // namespace triprtd::services

@@ -64,7 +64,8 @@ const gait::Gait& Bundle::GaitOf(int step) const {
   return gaits.at(static_cast<size_t>(planning->fits().at(static_cast<size_t>(step)).gait_index));
 }
 
-Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals) {
+Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals,
+                          const tracking::KneeEnvelope& knee_limits) {
   Bundle b;
   Result<config::OfflineConfig> config = config::LoadOfflineConfig(options.config);
   if (!config) return std::unexpected(config.error());
@@ -93,7 +94,26 @@ Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals) {
                   ", not in gaits.json");
     }
   }
+  if (Result<void> ok = b.planning->ConfigureSafety(
+          knee_limits, config::TripObstacles(b.config, b.planning->fits(), b.gaits));
+      !ok) {
+    return std::unexpected(ok.error());
+  }
   return b;
+}
+
+std::vector<CLI::Option*> AddKneeLimitOptions(CLI::App& app, tracking::KneeEnvelope* e) {
+  return {
+      app.add_option("--q-min", e->q_min, "Knee envelope: lowest knee angle (flexion) [rad]")
+          ->capture_default_str(),
+      app.add_option("--q-max", e->q_max,
+                     "Knee envelope: highest knee angle (hyperextension stop) [rad]")
+          ->capture_default_str(),
+      app.add_option("--rate-max", e->rate_max, "Knee envelope: largest |knee reference rate| [rad/s]")
+          ->capture_default_str(),
+      app.add_option("--torque-max", e->torque_max,
+                     "Knee envelope: torque limit, clamped to ±this [N·m]")
+          ->capture_default_str()};
 }
 
 int Refuse(const std::string& service, const std::string& message) {

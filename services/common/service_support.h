@@ -78,8 +78,15 @@ struct Bundle {
   const gait::Gait& GaitOf(int step) const;
 };
 /// Loads and verifies the config and the bundle (errors name the file). `subintervals` is the
-/// uniform K̄ grid of the reach table when the bundle has no reach.json.
-Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals = 10);
+/// uniform K̄ grid of the reach table when the bundle has no reach.json. The planning
+/// context's step safety gets `knee_limits` and the config scenario's obstacle.
+Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals = 10,
+                          const tracking::KneeEnvelope& knee_limits = {});
+
+/// --q-min, --q-max, --rate-max, --torque-max: the prosthetic knee's envelope, one set of
+/// flags for the knee tracker (which enforces it) and the planner workers (which certify
+/// plans inside it). Returns the options, to tell whether any was given.
+std::vector<CLI::Option*> AddKneeLimitOptions(CLI::App& app, tracking::KneeEnvelope* envelope);
 
 /// Prints "triprtd_<service>: <message>" to stderr and returns exit code 2 (refuse to start).
 int Refuse(const std::string& service, const std::string& message);

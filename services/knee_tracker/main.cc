@@ -23,21 +23,10 @@ int Run(int argc, char** argv) {
                  "(once per request; its later ticks do not wait)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
-  // The actuator's limits: a site sets its own prosthesis's (defaults: tracking::KneeEnvelope).
+  // The actuator's limits: a site sets its own prosthesis's (defaults: tracking::KneeEnvelope);
+  // the planner workers take the same flags.
   tracking::KneeEnvelope envelope;
-  std::vector<CLI::Option*> limits;
-  limits.push_back(app.add_option("--q-min", envelope.q_min,
-                                  "Safety envelope: lowest knee angle (flexion) [rad]")
-                       ->capture_default_str());
-  limits.push_back(app.add_option("--q-max", envelope.q_max,
-                                  "Safety envelope: highest knee angle (hyperextension stop) [rad]")
-                       ->capture_default_str());
-  limits.push_back(app.add_option("--rate-max", envelope.rate_max,
-                                  "Safety envelope: largest |knee reference rate| [rad/s]")
-                       ->capture_default_str());
-  limits.push_back(app.add_option("--torque-max", envelope.torque_max,
-                                  "Safety envelope: torque limit, clamped to ±this [N·m]")
-                       ->capture_default_str());
+  const std::vector<CLI::Option*> limits = services::AddKneeLimitOptions(app, &envelope);
   if (std::optional<int> rc = services::ParseArguments(app, argc, argv, "knee_tracker")) return *rc;
   std::optional<tracking::KneeEnvelope> override;  // only when a limit was given
   for (const CLI::Option* o : limits) {

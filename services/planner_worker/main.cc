@@ -12,6 +12,7 @@
 #include "planner_worker_service.h"
 #include "round_inputs.h"
 #include "service_support.h"
+#include "triprtd/common/check.h"
 
 namespace {
 
@@ -70,6 +71,8 @@ int Run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   services::AddRoundOptions(app, &round, /*with_cost=*/true);
+  tracking::KneeEnvelope knee_limits;  // the knee tracker's flags: plans certified inside them
+  services::AddKneeLimitOptions(app, &knee_limits);
   app.add_flag(
       "--messaging-only", settings.messaging_only,
       "Benchmark only: answer every round at once with PLAN_DEADLINE, planning nothing (the "
@@ -79,11 +82,16 @@ int Run(int argc, char** argv) {
   Result<online::KpOwnership> ownership = Resolve(own);
   if (!ownership) return services::Refuse(name, ownership.error().message);
   settings.ownership = *ownership;
-  settings.round = round.Resolve();
   if (options.instance.empty()) options.instance = InstanceName(settings.ownership);
   try {
-    Result<services::Bundle> bundle = services::LoadBundle(options, own.subintervals);
+    try {
+      knee_limits.Validate();
+    } catch (const ContractViolation& e) {
+      return services::Refuse(name, std::string("knee envelope: ") + e.what());
+    }
+    Result<services::Bundle> bundle = services::LoadBundle(options, own.subintervals, knee_limits);
     if (!bundle) return services::Refuse(name, bundle.error().message);
+    settings.round = round.Resolve(bundle->planning->safety().DefaultRequest());
     Result<services::ServiceRuntime> rt = services::StartService(options, name);
     if (!rt) return services::Refuse(name, rt.error().message);
     auto service = services::PlannerWorkerService::Create(*bundle->planning, *rt->participant,

@@ -23,6 +23,7 @@ online::PlanRequestData FromWire(const PlanRequest& r) {
   }
   d.preferred_kp = r.preferred_kp();
   d.deadline_s = r.deadline_s();
+  d.safety = {r.knee_limits(), r.ground_clearance(), r.obstacle_clearance()};
   switch (r.solver()) {
     case SOLVER_EXACT: d.solver = online::PlanRequestData::kExact; break;
     case SOLVER_IPOPT: d.solver = online::PlanRequestData::kIpopt; break;

@@ -46,6 +46,7 @@ void CompareWithInProcess(const biped::BipedModel& model,
   fits.reserve(steps.size());
   for (const auto& in : steps) fits.push_back(*in.fit);
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
+  const planner::StepSafety safety = experiment::MakeStepSafety(model, steps, settings);
   experiment::ExperimentSettings exact_only = settings;
   exact_only.ipopt = false;
   const auto note = [&](const std::string& m) {
@@ -57,7 +58,7 @@ void CompareWithInProcess(const biped::BipedModel& model,
     p.step = d.step;
     p.k_h_index = d.k_h_index;
     p.k_h = d.k_h;
-    experiment::PlanInProcess(reach, in, in.fit->onset_state.q, exact_only, &p);
+    experiment::PlanInProcess(reach, &safety, in, in.fit->onset_state.q, exact_only, &p);
     ++summary->decisions_compared;
     const double dk = d.feasible && p.feasible ? std::abs(d.k_p - p.k_p) : 0.0;
     summary->max_kp_difference = std::max(summary->max_kp_difference, dk);

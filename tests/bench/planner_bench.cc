@@ -14,6 +14,7 @@
 #include "support/allocation_counter.h"
 #include "support/biped_fixtures.h"
 #include "triprtd/planner/planner.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set_io.h"
 
@@ -25,6 +26,7 @@ struct Data {
   std::vector<stumble::StepLengthFit> fits;
   std::vector<targetset::TargetSet> targets;
   std::unique_ptr<reach::HeelStrikeReach> reach;
+  std::unique_ptr<StepSafety> safety;  // the tracker's envelope, and an obstacle of 3 cm
   Data() {
     const std::filesystem::path dir = testing::SourceDir() / "tests" / "fixtures";
     auto loaded_fits = stumble::LoadFits(dir / "fits_rabbit.json");
@@ -38,6 +40,9 @@ struct Data {
     fits = std::move(*loaded_fits);
     targets = std::move(*loaded_targets);
     reach = std::make_unique<reach::HeelStrikeReach>(model, fits);
+    // The default trip's obstacle: 3 cm above the toe, lifted for 0.07 s (≈ 0.1 step times).
+    safety = std::make_unique<StepSafety>(model, fits, tracking::KneeEnvelope{},
+                                          std::vector<ObstacleGeometry>(fits.size(), {0.03, 0.07}));
   }
 };
 const Data& D() {
@@ -51,8 +56,9 @@ void Percentiles(benchmark::State& state, std::vector<double>& micros) {
   state.counters["p99_us"] = micros[static_cast<size_t>(0.99 * (micros.size() - 1))];
 }
 
-// One subproblem, cycling over every step length, K̄h and K̄p.
-template <bool kIpopt>
+// One subproblem, cycling over every step length, K̄h and K̄p; kSafety: with the knee limits
+// and the foot's clearance (step_safety.h) certified too.
+template <bool kIpopt, bool kSafety = false>
 void BM_Subproblem(benchmark::State& state) {
   const Data& d = D();
   const ExactSolver exact;
@@ -68,7 +74,15 @@ void BM_Subproblem(benchmark::State& state) {
     const reach::HeelStrikeSet set =
         *d.reach->Compose(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
                           reach::UniformSubinterval(kp, 10));
-    const PlanResult plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver);
+    PlanResult plan;
+    if constexpr (kSafety) {
+      const SafetyRows rows =
+          *d.safety->Rows(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                          reach::UniformSubinterval(kp, 10), d.safety->DefaultRequest());
+      plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver, &rows);
+    } else {
+      plan = PlanSubproblem(set, d.targets[s].target, Cost::Zero(), solver);
+    }
     const auto end = std::chrono::steady_clock::now();
     allocations += testing::AllocationCount() - allocated;
     micros.push_back(std::chrono::duration<double, std::micro>(end - start).count());
@@ -85,10 +99,45 @@ BENCHMARK(BM_Subproblem<false>)
     ->Name("BM_Subproblem_Exact")
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(2.0);
+BENCHMARK(BM_Subproblem<false, true>)
+    ->Name("BM_Subproblem_ExactWithStepSafety")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_Subproblem<true>)
     ->Name("BM_Subproblem_Ipopt")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(300);
+BENCHMARK(BM_Subproblem<true, true>)
+    ->Name("BM_Subproblem_IpoptWithStepSafety")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(300);
+
+// The step-safety rows alone (knee limits over its slices, clearance over its slices), and
+// per slice.
+void BM_StepSafetyRows(benchmark::State& state) {
+  const Data& d = D();
+  std::vector<double> micros;
+  int i = 0;
+  for (auto _ : state) {
+    const int s = i % 10, kh = (i / 10) % 10, kp = (i / 100) % 10;
+    const auto start = std::chrono::steady_clock::now();
+    const Result<SafetyRows> rows =
+        d.safety->Rows(s, d.fits[s].onset_state.q, reach::UniformSubinterval(kh, 10),
+                       reach::UniformSubinterval(kp, 10), d.safety->DefaultRequest());
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
+    benchmark::DoNotOptimize(rows);
+    ++i;
+  }
+  Percentiles(state, micros);
+  const StepSafetySettings& st = d.safety->settings();
+  state.counters["knee_slices"] = st.knee_slices;
+  state.counters["clearance_slices"] = st.clearance_slices;
+  state.counters["median_ns_per_slice"] =
+      1e3 * state.counters["median_us"] / (st.knee_slices + st.clearance_slices);
+}
+BENCHMARK(BM_StepSafetyRows)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
 // The paper's way: for one K̄h, the 10 K̄p subproblems one after another.
 template <bool kIpopt>

@@ -216,6 +216,7 @@ std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle
   experiment::ExperimentSettings exact;
   exact.ipopt = false;
   exact.subintervals = workers;
+  exact.safety = bundle.planning->safety().DefaultRequest();  // the workers' --safety auto
   std::vector<InProcessDecision> out;
   for (int s = 0; s < static_cast<int>(fits.size()); ++s) {
     const experiment::StepLengthInputs in{
@@ -225,7 +226,8 @@ std::vector<InProcessDecision> InProcessDecisions(const services::Bundle& bundle
       r.step = s;
       r.k_h_index = ih;
       r.k_h = reach::UniformSubinterval(ih, workers);
-      experiment::PlanInProcess(bundle.planning->reach(), in, fits[s].onset_state.q, exact, &r);
+      experiment::PlanInProcess(bundle.planning->reach(), &bundle.planning->safety(), in,
+                                fits[s].onset_state.q, exact, &r);
       out.push_back({s, ih, r.feasible, r.k_p, r.feasible ? r.k_p_index : -1});
     }
   }
@@ -244,6 +246,7 @@ std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requ
   exact.ipopt = ipopt;
   exact.ipopt_settings.deadline = ipopt_deadline_s;
   exact.subintervals = workers;
+  exact.safety = bundle.planning->safety().DefaultRequest();
   std::vector<double> sequential;
   for (int i = 0; i < requests; ++i) {
     experiment::KhResult r;
@@ -251,8 +254,8 @@ std::vector<double> SequentialInProcess(const services::Bundle& bundle, int requ
     r.k_h_index = (i / steps) % workers;
     r.k_h = reach::UniformSubinterval(r.k_h_index, workers);
     const auto t0 = Clock::now();
-    experiment::PlanInProcess(bundle.planning->reach(), inputs[r.step], fits[r.step].onset_state.q,
-                              exact, &r);
+    experiment::PlanInProcess(bundle.planning->reach(), &bundle.planning->safety(), inputs[r.step],
+                              fits[r.step].onset_state.q, exact, &r);
     // With Ipopt the exact path runs beside it: its own sum is the one that counts.
     sequential.push_back(ipopt ? r.ipopt_total_us : Us(t0, Clock::now()));
     if (deadlines != nullptr) *deadlines += r.ipopt_deadlines;

@@ -37,6 +37,7 @@ struct DriverOptions {
   bool compare = false, real_time_only = false;
   std::vector<int> latencies;
   int plan_timeout_ms = 5000, tick_timeout_ms = 2000, discovery_s = 20;
+  std::string safety = "auto";  ///< what the workers certify (their --safety), for the comparison
 };
 
 void AddDriverOptions(CLI::App& app, DriverOptions* o) {
@@ -70,6 +71,7 @@ void AddDriverOptions(CLI::App& app, DriverOptions* o) {
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
   experiment::AddProtocolOptions(app, &o->settings, "0: none; simulated in this process");
+  experiment::AddSafetyOption(app, &o->safety);
   experiment::AddRobustnessOptions(app, &o->robustness);
   app.add_option("--plan-timeout-ms", o->plan_timeout_ms, "Wait for a round's KneeCommand [ms]")
       ->capture_default_str()
@@ -257,6 +259,12 @@ int main(int argc, char** argv) {
 
   Result<services::Bundle> bundle = services::LoadBundle(o.service);
   if (!bundle) return services::Refuse("simulator", bundle.error().message);
+  if (Result<void> ok =
+          experiment::ChooseSafety(bundle->config, bundle->planning->fits(), bundle->gaits,
+                                   o.safety, &o.settings);
+      !ok) {
+    return services::Refuse("simulator", ok.error().message);
+  }
   o.settings.trial = bundle->config.stumble_run;
   o.settings.trial.friction_utilisation = 1.0;  // trials are judged at the full μ, as in process
   o.link.trial = o.settings.trial;

@@ -35,6 +35,7 @@ struct Options {
               out_dir = "out/report";
   std::string scenario, plot_dir = TRIPRTD_PLOT_DIR;
   bool in_process = false, no_ipopt = false, no_plots = false;
+  std::string safety = "auto";
   experiment::ExperimentSettings settings;
   experiment::RobustnessOptions robustness;
 };
@@ -50,6 +51,7 @@ void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--out", o->out_dir, "Folder for report.json and report.md")
       ->capture_default_str();
   experiment::AddProtocolOptions(app, &o->settings, "0: none");
+  experiment::AddSafetyOption(app, &o->safety);
   experiment::AddRobustnessOptions(app, &o->robustness);
   app.add_option("--deadline", o->settings.ipopt_settings.deadline,
                  "Ipopt deadline per subproblem [s]")
@@ -212,6 +214,11 @@ int main(int argc, char** argv) {
     if (!in) return Refuse(in.error().message, 2);
     // Trials are judged at the full μ, under the scenario's contact physics.
     o.settings.trial.strict_contact = (*in)->config.stumble_run.strict_contact;
+    if (Result<void> ok = experiment::ChooseSafety((*in)->config, (*in)->fits, (*in)->gaits, o.safety,
+                                                   &o.settings);
+        !ok) {
+      return Refuse(ok.error().message, 2);
+    }
     return RunAndReport(o, **in);
   } catch (const std::exception& error) {
     return Refuse(error.what(), 1);

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "triprtd/config/offline_config.h"
 #include "triprtd/experiment/experiment.h"
 #include "triprtd/experiment/robustness.h"
 
@@ -25,6 +26,29 @@ inline void AddProtocolOptions(CLI::App& app, ExperimentSettings* s,
                  "k_p values of the oracle per K_h (" + oracle_note + ")")
       ->capture_default_str();
   app.add_option("--seed", s->seed, "Seed of the sampled k_h")->capture_default_str();
+}
+
+/// --safety: which constraints over the whole step the planner certifies (planner::
+/// ParseSafetyRequest; resolved by ChooseSafety once the config is loaded).
+inline void AddSafetyOption(CLI::App& app, std::string* choice) {
+  app.add_option("--safety", *choice, planner::kSafetyRequestHelp)->capture_default_str();
+}
+
+/// The scenario's obstacle (one height per step length, or none) and the --safety choice
+/// ("auto": every constraint the scenario has data for) into `settings`; fails naming --safety.
+inline Result<void> ChooseSafety(const config::OfflineConfig& config,
+                                 const std::vector<stumble::StepLengthFit>& fits,
+                                 const std::vector<gait::Gait>& gaits, const std::string& choice,
+                                 ExperimentSettings* settings) {
+  settings->obstacles = config::TripObstacles(config, fits, gaits);
+  Result<planner::SafetyRequest> request = planner::ParseSafetyRequest(
+      choice, {true, true, !settings->obstacles.empty()});
+  if (!request) return Fail("--safety: " + request.error().message);
+  if (request->obstacle_clearance && settings->obstacles.empty()) {
+    return Fail("--safety: obstacle asked, but the scenario's trip has no obstacle");
+  }
+  settings->safety = *request;
+  return {};
 }
 
 /// The robustness study's flags (robustness.h); `held_out` collects --held-out texts, parsed

@@ -59,7 +59,14 @@ nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettin
             {"audit_k_h", settings.audit_k_h},
             {"oracle_grid", settings.oracle_grid},
             {"ipopt_deadline_s", settings.ipopt_settings.deadline},
-            {"seed", settings.seed}}},
+            {"seed", settings.seed},
+            {"safety",
+             {{"knee_limits", settings.safety.knee_limits},
+              {"ground_clearance", settings.safety.ground_clearance},
+              {"obstacle_clearance", settings.safety.obstacle_clearance},
+              {"knee_slices", settings.step_safety.knee_slices},
+              {"clearance_slices", settings.step_safety.clearance_slices},
+              {"clearance_end_tau", settings.step_safety.clearance_end}}}}},
           {"feasible_k_h", t.feasible},
           {"k_h_subintervals", t.k_h},
           {"trials", t.trials},
@@ -85,6 +92,12 @@ nlohmann::json ReportJson(const ExperimentResult& result, const ExperimentSettin
              {{"median", t.landing.error_y.median},
               {"p99", t.landing.error_y.p99},
               {"max", t.landing.error_y.max}}}}},
+          {"step_safety",
+           {{"feasible_k_h_heel_strike_only", t.feasible_heel_strike_only},
+            {"subproblems", t.subproblems},
+            {"knee_limits_active", t.knee_active},
+            {"clearance_active", t.clearance_active},
+            {"envelope_refusals", t.envelope_refusals}}},
           {"oracle_feasible_k_h", t.oracle},
           {"certified_over_oracle", t.CertifiedOverOracle()},
           {"ipopt_outside_exact", t.ipopt_outside},
@@ -157,6 +170,28 @@ std::string ReportMarkdown(const ExperimentResult& result, const ExperimentSetti
                 "%d / %d | — |\n",
                 t.ipopt_outside, t.ipopt_missed, t.deadlines);
   md << line;
+  if (settings.safety.any()) {
+    md << "\nSafety over the whole step (in process; planner/step_safety.h: the knee inside the "
+          "tracker's envelope for every τ and k_h ∈ K̄h, the swing foot above the ground"
+       << (settings.safety.obstacle_clearance ? " and the obstacle's top" : "") << " over "
+       << settings.step_safety.clearance_slices << " τ-slices of [0.5, "
+       << settings.step_safety.clearance_end << "], the knee over "
+       << settings.step_safety.knee_slices << " of [0, 1]):\n\n| | |\n|---|---|\n";
+    std::snprintf(line, sizeof line,
+                  "| feasible K̄h with them / on the heel strike alone | %d / %d of %d |\n",
+                  t.feasible, t.feasible_heel_strike_only, t.k_h);
+    md << line;
+    std::snprintf(line, sizeof line,
+                  "| subproblems where the knee limits / the clearance removed k_p | %d / %d of %d "
+                  "|\n",
+                  t.knee_active, t.clearance_active, t.subproblems);
+    md << line;
+    std::snprintf(line, sizeof line,
+                  "| planned knees the tracker's envelope refused (as commanded, and anchored at "
+                  "the onset) | %d |\n",
+                  t.envelope_refusals);
+    md << line;
+  }
   md << "\nPlanning time (reach + X_C + solve), this machine:\n\n| | mean | median | p99 | max "
         "|\n|---|---|---|---|---|\n";
   for (const auto& [name, s] : {std::pair{"exact, per subproblem [µs]", t.exact_sub},

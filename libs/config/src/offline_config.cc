@@ -248,6 +248,22 @@ stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_len
   return ToeCatchFor(config, config.selected, step_length);
 }
 
+std::vector<planner::ObstacleGeometry> TripObstacles(const OfflineConfig& config,
+                                                     const std::vector<stumble::StepLengthFit>& fits,
+                                                     const std::vector<gait::Gait>& gaits) {
+  std::vector<planner::ObstacleGeometry> out;
+  for (const stumble::StepLengthFit& fit : fits) {
+    const stumble::ToeCatchConfig t = ToeCatchFor(config, fit.step_length);
+    if (t.catch_model != stumble::CatchModel::kObstacle) return {};
+    TRIPRTD_THROW_UNLESS(fit.gait_index >= 0 && fit.gait_index < static_cast<int>(gaits.size()),
+                         "TripObstacles: gait " << fit.gait_index << " of step length "
+                                                << fit.step_length << " m is not in the library");
+    out.push_back({t.obstacle_height_above_toe,
+                   t.lift_time_fraction * gaits[static_cast<size_t>(fit.gait_index)].step_time});
+  }
+  return out;
+}
+
 Result<OfflineConfig> WithScenario(const OfflineConfig& config, const std::string& name) {
   const auto it = config.scenarios.find(name);
   if (it == config.scenarios.end()) {

@@ -9,6 +9,7 @@
 #include "triprtd/biped/phase.h"
 #include "triprtd/common/check.h"
 #include "triprtd/common/rng.h"
+#include "triprtd/tracking/knee_trajectory.h"
 
 namespace triprtd::experiment {
 namespace {
@@ -73,16 +74,69 @@ Stats StatsOf(std::vector<double> v) {
   return s;
 }
 
+namespace {
+
+// Total length of a set of intervals.
+double Measure(const planner::FeasibleSet& intervals) {
+  double m = 0.0;
+  for (const auto& [lo, hi] : intervals) m += hi - lo;
+  return m;
+}
+
+// Which constraints over the whole step removed k_p the heel strike alone allowed, and
+// whether the heel strike alone is feasible.
+void CountActiveSafety(const reach::HeelStrikeSet& set, const targetset::ConvexPolygon& target,
+                       const planner::SafetyRows& rows, KhResult* r) {
+  const planner::ConstraintPolytope xc = planner::PontryaginDifference(target, set.buffer);
+  if (xc.empty()) return;
+  const double alone = Measure(planner::FeasibleIntervals(planner::Constraint(set, xc)));
+  r->feasible_heel_strike_only |= alone > 0.0;
+  planner::SafetyRows knee = rows, clearance = rows;
+  knee.clearance.clear();
+  clearance.knee = false;
+  r->knee_active += Measure(planner::FeasibleIntervals(planner::Constraint(set, xc, &knee))) < alone;
+  r->clearance_active +=
+      Measure(planner::FeasibleIntervals(planner::Constraint(set, xc, &clearance))) < alone;
+}
+
+// The trials' tracker envelope on the plan's knee, as the deployment's tracker admits a command
+// (from the fit's onset) and as it follows it (anchored at the onset q0): refusals, 0 or more.
+int EnvelopeRefusals(const StepLengthInputs& in, const biped::Vec5& q0, double k_h_model,
+                     double k_p) {
+  const tracking::KneeTrajectory command(*in.fit, k_h_model, k_p);
+  return !tracking::AdmitTrajectory(in.knee.envelope, command).has_value() +
+         !tracking::AdmitTrajectory(in.knee.envelope, command.AnchoredAt(q0)).has_value();
+}
+
+}  // namespace
+
 void ExperimentSettings::Validate() const {
   TRIPRTD_THROW_UNLESS(subintervals >= 1, "ExperimentSettings.subintervals must be >= 1");
   TRIPRTD_THROW_UNLESS(sampled_k_h >= 1, "ExperimentSettings.sampled_k_h must be >= 1");
   TRIPRTD_THROW_UNLESS(audit_k_h >= 2, "ExperimentSettings.audit_k_h must be >= 2 (both ends)");
   TRIPRTD_THROW_UNLESS(oracle_grid == 0 || oracle_grid >= 2,
                        "ExperimentSettings.oracle_grid must be 0 or >= 2");
+  TRIPRTD_THROW_UNLESS(!safety.obstacle_clearance || !obstacles.empty(),
+                       "ExperimentSettings.safety.obstacle_clearance needs obstacles (the "
+                       "trip's obstacle)");
+  step_safety.Validate();
 }
 
-void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in,
-                   const biped::Vec5& q0, const ExperimentSettings& settings, KhResult* r_out) {
+planner::StepSafety MakeStepSafety(const biped::BipedModel& model,
+                                   const std::vector<StepLengthInputs>& steps,
+                                   const ExperimentSettings& settings) {
+  std::vector<stumble::StepLengthFit> fits;
+  for (const StepLengthInputs& s : steps) fits.push_back(*s.fit);
+  return planner::StepSafety(model, fits,
+                             steps.empty() ? tracking::KneeEnvelope{} : steps.front().knee.envelope,
+                             settings.obstacles, settings.step_safety);
+}
+
+void PlanInProcess(const reach::HeelStrikeReach& reach, const planner::StepSafety* safety,
+                   const StepLengthInputs& in, const biped::Vec5& q0,
+                   const ExperimentSettings& settings, KhResult* r_out) {
+  TRIPRTD_THROW_UNLESS(safety || !settings.safety.any(),
+                       "PlanInProcess: the step-safety constraints are asked for but not given");
   KhResult& r = *r_out;
   const planner::ExactSolver exact;
   const planner::IpoptSolver ipopt(settings.ipopt_settings);
@@ -101,10 +155,16 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
     auto t0 = Clock::now();
     const reach::HeelStrikeSet set =
         ValueOrThrow(reach.Compose(s, q0, r.k_h, kp), "PlanInProcess: the reachable set");
-    const planner::PlanResult e =
-        planner::PlanSubproblem(set, in.target->target, planner::Cost::Zero(), exact);
+    std::optional<planner::SafetyRows> rows;
+    if (settings.safety.any()) {
+      rows = ValueOrThrow(safety->Rows(s, q0, r.k_h, kp, settings.safety),
+                          "PlanInProcess: the step-safety constraints");
+    }
+    const planner::PlanResult e = planner::PlanSubproblem(
+        set, in.target->target, planner::Cost::Zero(), exact, rows ? &*rows : nullptr);
     r.exact_us.push_back(MicrosSince(t0));
     r.exact_status.push_back(e.status);
+    if (rows) CountActiveSafety(set, in.target->target, *rows, &r);
     if (e.feasible() && !r.feasible) {
       r.feasible = true;
       r.k_p_index = ip;
@@ -115,14 +175,15 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
       t0 = Clock::now();
       const reach::HeelStrikeSet set2 =
           ValueOrThrow(reach.Compose(s, q0, r.k_h, kp), "PlanInProcess: the reachable set");
-      const planner::PlanResult i =
-          planner::PlanSubproblem(set2, in.target->target, planner::Cost::Zero(), ipopt);
+      const planner::PlanResult i = planner::PlanSubproblem(
+          set2, in.target->target, planner::Cost::Zero(), ipopt, rows ? &*rows : nullptr);
       r.ipopt_us.push_back(MicrosSince(t0));
       r.ipopt_status.push_back(i.status);
       r.ipopt_deadlines += i.status == planner::PlanStatus::kDeadline;
       if (i.feasible()) {
-        const planner::Constraint c(set,
-                                    planner::PontryaginDifference(in.target->target, set.buffer));
+        const planner::Constraint c(
+            set, planner::PontryaginDifference(in.target->target, set.buffer),
+            rows ? &*rows : nullptr);
         bool inside = false;
         for (const auto& [lo, hi] : planner::FeasibleIntervals(c))
           inside |= i.k_p >= lo && i.k_p <= hi;
@@ -132,6 +193,7 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& 
       }
     }
   }
+  if (r.feasible) r.envelope_refusals = EnvelopeRefusals(in, q0, r.k_h.mid(), r.k_p);
   r.exact_total_us = std::accumulate(r.exact_us.begin(), r.exact_us.end(), 0.0);
   r.ipopt_total_us = std::accumulate(r.ipopt_us.begin(), r.ipopt_us.end(), 0.0);
 }
@@ -150,6 +212,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
     fits.push_back(*s.fit);
   }
   const reach::HeelStrikeReach reach(model, fits, settings.subintervals);
+  const planner::StepSafety safety = MakeStepSafety(model, steps, settings);
   Rng rng = MakeRng(settings.seed, 0);
   const int n = settings.subintervals;
   ExperimentResult out;
@@ -193,7 +256,7 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
       if (backends.plan) {
         backends.plan(in, in.fit->onset_state, &r);
       } else {
-        PlanInProcess(reach, in, q0, settings, &r);
+        PlanInProcess(reach, &safety, in, q0, settings, &r);
       }
 
       // Sampled k_h (the paper's 3) with TRIP-RTD and the nominal knee, and the audit.
@@ -270,6 +333,11 @@ ExperimentSummary Summarise(const ExperimentResult& result) {
     t.ipopt_outside += r.ipopt_outside_exact;
     t.ipopt_missed += r.ipopt_missed;
     t.deadlines += r.ipopt_deadlines;
+    t.feasible_heel_strike_only += r.feasible_heel_strike_only;
+    t.knee_active += r.knee_active;
+    t.clearance_active += r.clearance_active;
+    t.subproblems += static_cast<int>(r.exact_status.size());
+    t.envelope_refusals += r.envelope_refusals;
     for (const Trial& tr : r.trials) {
       ++t.causes[tr.cause];
       if (tr.landing) {

@@ -21,7 +21,8 @@ class Runner {
       : model_(model),
         settings_(settings),
         backends_(backends),
-        reach_(model, FitsOf(steps), settings.subintervals) {
+        reach_(model, FitsOf(steps), settings.subintervals),
+        safety_(MakeStepSafety(model, steps, settings)) {
     settings_.ipopt = false;  // the study plans on the exact path only
   }
 
@@ -34,7 +35,7 @@ class Runner {
     if (backends_.plan) {
       backends_.plan(in, onset, &r);
     } else {
-      PlanInProcess(reach_, in, onset.q, settings_, &r);
+      PlanInProcess(reach_, &safety_, in, onset.q, settings_, &r);
     }
     return r;
   }
@@ -85,6 +86,7 @@ class Runner {
   ExperimentSettings settings_;
   const ExperimentBackends& backends_;
   reach::HeelStrikeReach reach_;
+  planner::StepSafety safety_;
 };
 
 bool Selected(const std::vector<int>& only, int i) {

@@ -47,6 +47,20 @@ PlanningContext::PlanningContext(const biped::BipedParams& params,
   TRIPRTD_THROW_UNLESS(mismatch.empty(), "PlanningContext: " << mismatch);
   reach_ = table ? std::make_unique<const reach::HeelStrikeReach>(*model_, fits_, std::move(*table))
                  : std::make_unique<const reach::HeelStrikeReach>(*model_, fits_, subintervals);
+  safety_ = std::make_unique<const planner::StepSafety>(*model_, fits_, tracking::KneeEnvelope{},
+                                                        std::vector<planner::ObstacleGeometry>{});
+}
+
+Result<void> PlanningContext::ConfigureSafety(const tracking::KneeEnvelope& limits,
+                                              std::vector<planner::ObstacleGeometry> obstacles,
+                                              const planner::StepSafetySettings& settings) {
+  try {
+    safety_ = std::make_unique<const planner::StepSafety>(*model_, fits_, limits,
+                                                          std::move(obstacles), settings);
+  } catch (const ContractViolation& error) {
+    return Fail(std::string("step safety: ") + error.what());
+  }
+  return {};
 }
 
 PlanningContext PlanningContext::FromParts(const biped::BipedParams& params,

@@ -129,6 +129,17 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request,
       out.detail = "empty target set";
       return finish(Clock::now());
     }
+    std::optional<planner::SafetyRows> safety;
+    if (request.safety.any()) {
+      Result<planner::SafetyRows> rows = context_.safety().Rows(request.step_length_index,
+                                                                request.q0, kh, kp_, request.safety);
+      if (!rows) {
+        out.status = planner::PlanStatus::kBadInput;
+        out.detail = rows.error().message;
+        return finish(Clock::now());
+      }
+      safety = std::move(*rows);
+    }
     planner::ConstraintPolytope xc = planner::PontryaginDifference(target, set->buffer);
     if (xc.empty()) {
       out.status = planner::PlanStatus::kEmptyConstraintSet;
@@ -136,7 +147,7 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request,
       out.constraint_us = MicrosBetween(t_reach, Clock::now());
       return finish(Clock::now());
     }
-    const planner::Constraint constraint(*set, std::move(xc));
+    const planner::Constraint constraint(*set, std::move(xc), safety ? &*safety : nullptr);
     const planner::FeasibleSet feasible = planner::FeasibleIntervals(constraint);
     out.feasible_set.assign(feasible.begin(), feasible.end());
     const planner::Cost cost = CostFor(request, context_);

@@ -22,13 +22,14 @@ StepSafety::Taylor RangeOf(const Monomials& c, double m, double r) {
   for (int k = 0; k <= kDegree; ++k) {
     for (int j = kDegree - 1; j >= k; --j) d[j] += m * d[j + 1];
   }
-  double spread = 0.0, rn = 1.0, scale = std::abs(d[0]);
-  for (int n = 1; n <= kDegree; ++n) {
+  double beyond_linear = 0.0, rn = r, scale = std::abs(d[0]) + std::abs(d[1]);
+  for (int n = 2; n <= kDegree; ++n) {
     rn *= r;
-    spread += std::abs(d[n]) * rn;
+    beyond_linear += std::abs(d[n]) * rn;
     scale += std::abs(d[n]);
   }
-  return {d[0], spread + kRoundingPad * (1.0 + scale)};
+  const double pad = kRoundingPad * (1.0 + scale);
+  return {d[0], std::abs(d[1]) * r + beyond_linear + pad, d[1] * r, beyond_linear + pad};
 }
 
 Monomials Derivative(const Monomials& c) {
@@ -97,6 +98,29 @@ struct Spread {
 
 }  // namespace
 
+Result<SafetyRequest> ParseSafetyRequest(const std::string& text,
+                                         const SafetyRequest& automatic) {
+  if (text == "auto") return automatic;
+  SafetyRequest out{false, false, false};
+  if (text == "none") return out;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    if (item == "knee") {
+      out.knee_limits = true;
+    } else if (item == "ground") {
+      out.ground_clearance = true;
+    } else if (item == "obstacle") {
+      out.obstacle_clearance = true;
+    } else {
+      return Fail("'" + item + "' is not one of auto, none, knee, ground, obstacle");
+    }
+    begin = end + 1;
+  }
+  return out;
+}
+
 void StepSafetySettings::Validate() const {
   TRIPRTD_THROW_UNLESS(knee_slices >= 2 && knee_slices <= kMaxSlices && knee_slices % 2 == 0,
                        "StepSafetySettings.knee_slices must be even and in [2, "
@@ -135,21 +159,24 @@ StepSafety::SliceData SliceOf(const stumble::JointVelocityFit& fit, double tau_l
 
 StepSafety::StepSafety(const biped::BipedModel& model,
                        const std::vector<stumble::StepLengthFit>& fits,
-                       const tracking::KneeEnvelope& limits, std::vector<double> obstacle_heights,
-                       StepSafetySettings settings)
+                       const tracking::KneeEnvelope& limits,
+                       std::vector<ObstacleGeometry> obstacles, StepSafetySettings settings)
     : model_(model),
       fits_(fits),
       limits_(limits),
-      obstacle_heights_(std::move(obstacle_heights)),
+      obstacles_(std::move(obstacles)),
       settings_(settings) {
   settings_.Validate();
   limits_.Validate();
-  TRIPRTD_THROW_UNLESS(obstacle_heights_.empty() || obstacle_heights_.size() == fits_.size(),
-                       "StepSafety: " << obstacle_heights_.size() << " obstacle heights for "
-                                      << fits_.size() << " step lengths");
-  for (double h : obstacle_heights_) {
-    TRIPRTD_THROW_UNLESS(std::isfinite(h) && h > 0.0,
-                         "StepSafety: obstacle height_above_toe must be > 0 m, got " << h);
+  TRIPRTD_THROW_UNLESS(obstacles_.empty() || obstacles_.size() == fits_.size(),
+                       "StepSafety: " << obstacles_.size() << " obstacles for " << fits_.size()
+                                      << " step lengths");
+  for (const ObstacleGeometry& o : obstacles_) {
+    TRIPRTD_THROW_UNLESS(std::isfinite(o.height_above_toe) && o.height_above_toe > 0.0,
+                         "StepSafety: obstacle height_above_toe must be > 0 m, got "
+                             << o.height_above_toe);
+    TRIPRTD_THROW_UNLESS(std::isfinite(o.lift_time) && o.lift_time >= 0.0,
+                         "StepSafety: obstacle lift_time must be >= 0 s, got " << o.lift_time);
   }
   const int nk = settings_.knee_slices, nc = settings_.clearance_slices;
   for (const stumble::StepLengthFit& fit : fits_) {
@@ -229,50 +256,69 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
   const Eigen::Matrix<double, 1, biped::kNumLinks> c =
       model_.PointCoefficients(biped::Point::kSwingFoot, true);
   const biped::Vec2 toe = model_.Position(biped::Point::kSwingFoot, q0, true);
+  // The lift ends lift_time after the release: τ = 0.5 + 0.5 lift_time / after_duration(k_h),
+  // latest at the shorter duration's end of K̄h.
+  const double lift_end =
+      has_obstacle()
+          ? stumble::kStumbleEnd +
+                stumble::kStumbleEnd * obstacles_[step].lift_time /
+                    std::min(fit.after_duration(k_h.lo), fit.after_duration(k_h.hi))
+          : 1.0;
   for (const std::array<SliceData, biped::kNq>& joints : foot_[step]) {
-    // Per joint: q̃ = a_j + b_j κ + ε_j, |ε_j| ≤ e_j, in κ_h (human) or κ_p (the knee).
-    biped::Vec5 centre, gain, e;
+    // Per joint: q̃ = a_j + b_j κ + g_j η + ε_j, |ε_j| ≤ e_j, with κ the joint's factor (κ_h for
+    // the human, κ_p for the knee) and η ∈ [−1, 1] the position in the slice, τ = m + r η
+    // (shared by every joint, so the motion within the slice keeps its direction).
+    biped::Vec5 centre, gain, slope, e;
     for (int j = 0; j < biped::kNq; ++j) {
       const reach::Subinterval& k = j == biped::kStanceKnee ? k_p : k_h;
       const SliceData& s = joints[j];
       centre[j] = q0[j] + s.p.value + k.mid() * s.q.value;
       gain[j] = k.radius() * s.q.value;
-      e[j] = s.p.spread + k.hi * s.q.spread;
+      slope[j] = s.p.slope + k.mid() * s.q.slope;
+      e[j] = s.p.beyond_linear + k.hi * s.q.beyond_linear + k.radius() * std::abs(s.q.slope);
     }
-    // Link angles φ_l = α_l + βh κ_h + βp κ_p + Σ_j A_lj ε_j.
+    // Link angles φ_l = α_l + βh κ_h + βp κ_p + βτ η + Σ_j A_lj ε_j.
     double y_poly[3] = {0, 0, 0}, x_poly[3] = {0, 0, 0};
-    double y_lin_h = 0, x_lin_h = 0;
+    double y_lin_h = 0, x_lin_h = 0, y_lin_t = 0, x_lin_t = 0;
     biped::Vec5 y_lin_e = biped::Vec5::Zero(), x_lin_e = biped::Vec5::Zero();
     Spread y_w, x_w;
     for (int l = 0; l < biped::kNumLinks; ++l) {
-      double alpha = 0, bh = 0, bp = 0, el = 0;
+      double alpha = 0, bh = 0, bp = 0, bt = 0, el = 0;
       for (int j = 0; j < biped::kNq; ++j) {
         alpha += a(l, j) * centre[j];
         (j == biped::kStanceKnee ? bp : bh) += a(l, j) * gain[j];
+        bt += a(l, j) * slope[j];
         el += std::abs(a(l, j)) * e[j];
       }
       const double sn = std::sin(alpha), cs = std::cos(alpha);
       // y = −c cos φ, x = c sin φ.
       const LinkTerm yt{-c[l] * cs, c[l] * sn, c[l] * cs / 2, c[l]};
       const LinkTerm xt{c[l] * sn, c[l] * cs, -c[l] * sn / 2, c[l]};
-      for (auto [t, poly, lin_h, lin_e, w] : {std::tuple{yt, y_poly, &y_lin_h, &y_lin_e, &y_w},
-                                              std::tuple{xt, x_poly, &x_lin_h, &x_lin_e, &x_w}}) {
+      for (auto [t, poly, lin_h, lin_t, lin_e, w] :
+           {std::tuple{yt, y_poly, &y_lin_h, &y_lin_t, &y_lin_e, &y_w},
+            std::tuple{xt, x_poly, &x_lin_h, &x_lin_t, &x_lin_e, &x_w}}) {
         poly[0] += t.u0;
         poly[1] += t.u1 * bp;
         poly[2] += t.u2 * bp * bp;
         *lin_h += t.u1 * bh;
+        *lin_t += t.u1 * bt;
         for (int j = 0; j < biped::kNq; ++j) (*lin_e)[j] += t.u1 * a(l, j);
-        w->AddBetween(0.0, t.u2 * bh * bh);  // κ_h² ∈ [0, 1]
-        w->AddSymmetric(2 * t.u2 * bh * bp);
-        w->AddSymmetric(2 * t.u2 * (std::abs(bh) + std::abs(bp)) * el);
-        w->AddBetween(0.0, t.u2 * el * el);  // ε² ∈ [0, e²]
-        const double d = std::abs(bh) + std::abs(bp) + el;
+        // u2 (δ² − βp² κp²): the squares in [0, 1]·β², the products symmetric.
+        w->AddBetween(0.0, t.u2 * bh * bh);
+        w->AddBetween(0.0, t.u2 * bt * bt);
+        w->AddBetween(0.0, t.u2 * el * el);
+        w->AddSymmetric(2 * t.u2 * (bh * bp));
+        w->AddSymmetric(2 * t.u2 * (bh * bt));
+        w->AddSymmetric(2 * t.u2 * (bp * bt));
+        w->AddSymmetric(2 * t.u2 * (std::abs(bh) + std::abs(bp) + std::abs(bt)) * el);
+        const double d = std::abs(bh) + std::abs(bp) + std::abs(bt) + el;
         w->AddSymmetric(std::abs(t.w) * d * d * d / 6);
       }
     }
-    for (auto [lin_h, lin_e, w] :
-         {std::tuple{y_lin_h, &y_lin_e, &y_w}, std::tuple{x_lin_h, &x_lin_e, &x_w}}) {
+    for (auto [lin_h, lin_t, lin_e, w] : {std::tuple{y_lin_h, y_lin_t, &y_lin_e, &y_w},
+                                          std::tuple{x_lin_h, x_lin_t, &x_lin_e, &x_w}}) {
       w->AddSymmetric(lin_h);
+      w->AddSymmetric(lin_t);
       for (int j = 0; j < biped::kNq; ++j) w->AddSymmetric((*lin_e)[j] * e[j]);
     }
     ClearanceSlice slice;
@@ -284,13 +330,16 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
     x_range.AddBetween(0.0, x_poly[2]);
     slice.x_lo = x_poly[0] + x_range.lo;
     slice.x_hi = x_poly[0] + x_range.hi;
-    slice.over_obstacle =
-        request.obstacle_clearance && slice.x_hi > toe.x() + settings_.face_tolerance;
+    // At the face's plane after the lift (until then the toe is on the face, held by it): the
+    // foot must be above its top there, so it crosses the face above it.
+    slice.over_obstacle = request.obstacle_clearance && slice.tau_lo >= lift_end &&
+                          slice.x_lo <= toe.x() + settings_.face_tolerance &&
+                          slice.x_hi >= toe.x() - settings_.face_tolerance;
     if (!request.ground_clearance && !slice.over_obstacle) continue;
     slice.required = request.ground_clearance ? settings_.ground_clearance
                                               : -std::numeric_limits<double>::infinity();
     if (slice.over_obstacle) {
-      slice.required = std::max(slice.required, toe.y() + obstacle_heights_[step]);
+      slice.required = std::max(slice.required, toe.y() + obstacles_[step].height_above_toe);
     }
     out.clearance.push_back(slice);
   }

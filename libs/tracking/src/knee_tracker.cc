@@ -28,7 +28,7 @@ KneeTracker::KneeTracker(const gait::Gait& gait, KneeGains gains, KneeEnvelope e
       "KneeGains must be finite and >= 0");
 }
 
-Result<void> KneeTracker::Admit(const KneeTrajectory& trajectory) const {
+Result<void> AdmitTrajectory(const KneeEnvelope& envelope_, const KneeTrajectory& trajectory) {
   constexpr int kPoints = 101;
   for (int i = 0; i < kPoints; ++i) {
     const double tau = static_cast<double>(i) / (kPoints - 1);

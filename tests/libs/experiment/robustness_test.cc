@@ -26,11 +26,12 @@ TEST_F(RobustnessTest, ThePlannerRefusesAnOnsetOutsideTheRegionAndPlansInside) {
   StepLengthInputs in;
   in.fit = &(*fits_)[4];
   in.target = &(*targets)[4];
+  const planner::StepSafety safety(model_, *fits_, in.knee.envelope, {});
   const auto plan = [&](const biped::Vec5& q0) {
     KhResult r;
     r.step = 4;
     r.k_h = reach::UniformSubinterval(5, 10);
-    PlanInProcess(reach, in, q0, settings, &r);
+    PlanInProcess(reach, &safety, in, q0, settings, &r);
     return r;
   };
   const KhResult inside = plan(in.fit->onset_state.q);

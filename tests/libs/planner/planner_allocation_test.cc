@@ -1,5 +1,5 @@
 // The hot path without the heap: composing X_R (reach::HeelStrikeReach::Compose) and solving
-// the subproblem on the exact path (PlanSubproblem with ExactSolver, every cost) allocate
+// the subproblem on the exact path (PlanSubproblem with ExactSolver, every cost, with and without the step-safety rows) allocate
 // nothing, counted by interposing malloc (tests/support/allocation_counter.h) over every step
 // length, K̄h and K̄p of the fixtures with perturbed onsets — feasible, infeasible and
 // empty-X_C outcomes alike.
@@ -14,6 +14,7 @@
 #include "support/biped_fixtures.h"
 #include "triprtd/common/rng.h"
 #include "triprtd/planner/planner.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/stumble/stumble_io.h"
 #include "triprtd/targetset/target_set_io.h"
 
@@ -37,6 +38,8 @@ TEST(PlannerAllocationTest, ComposeAndExactSolveAllocateNothing) {
   ASSERT_TRUE(targets) << targets.error().message;
   const biped::BipedModel model(biped::RabbitParams());
   const reach::HeelStrikeReach reach(model, *fits);
+  const StepSafety safety(model, *fits, tracking::KneeEnvelope{},
+                          std::vector<ObstacleGeometry>(fits->size(), {0.03, 0.07}));
   const std::array<Cost, 3> costs = {Cost::Zero(), Cost::Preferred(0.3),
                                      Cost::KneeWork((*fits)[0].joints[biped::kStanceKnee])};
   const ExactSolver solver;
@@ -64,7 +67,14 @@ TEST(PlannerAllocationTest, ComposeAndExactSolveAllocateNothing) {
         ADD_FAILURE() << set.error().message;
         continue;
       }
-      const PlanResult plan = PlanSubproblem(*set, target, cost, solver);
+      // Every other call with the constraints over the whole step.
+      const Result<SafetyRows> rows = safety.Rows(s, onset, kh, kp, safety.DefaultRequest());
+      if (!rows) {
+        ADD_FAILURE() << rows.error().message;
+        continue;
+      }
+      const PlanResult plan =
+          PlanSubproblem(*set, target, cost, solver, pair % 2 == 0 ? &*rows : nullptr);
       allocations += testing::AllocationCount() - before;
       ++statuses[static_cast<size_t>(plan.status)];
       ++calls;

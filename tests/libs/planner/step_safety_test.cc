@@ -27,7 +27,8 @@ class StepSafetyTest : public testing::RabbitFitsTest {
     return UniformVector<5>(rng, q0 - d, q0 + d);
   }
   StepSafety Safety(tracking::KneeEnvelope limits = {}) const {
-    return StepSafety(model_, *fits_, limits, std::vector<double>(fits_->size(), 0.03));
+    return StepSafety(model_, *fits_, limits,
+                      std::vector<ObstacleGeometry>(fits_->size(), {0.03, 0.07}));
   }
 };
 
@@ -214,9 +215,9 @@ TEST_F(StepSafetyTest, BadInputIsRefusedNamingIt) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW(StepSafety(model_, *fits_, {}, std::vector<double>(fits_->size(), -0.01)),
+  EXPECT_THROW(StepSafety(model_, *fits_, {}, std::vector<ObstacleGeometry>(fits_->size(), {-0.01, 0.07})),
                ContractViolation);
-  EXPECT_THROW(StepSafety(model_, *fits_, {}, {0.03}), ContractViolation);  // one for ten
+  EXPECT_THROW(StepSafety(model_, *fits_, {}, {{0.03, 0.07}}), ContractViolation);  // one for ten
   const StepSafety safety = Safety();
   const biped::Vec5 q0 = (*fits_)[0].onset_state.q;
   EXPECT_FALSE(safety.Rows(99, q0, {0, 0.1}, {0, 0.1}, {}));

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "triprtd/common/result.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/gait/gait_analysis.h"
 #include "triprtd/gait/gait_design.h"
 #include "triprtd/stumble/recovery_library.h"
@@ -66,6 +67,14 @@ struct OfflineConfig {
 stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_length);
 stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, const StumbleScenario& scenario,
                                     double step_length);
+/// The trip's obstacle at each step length (the planner's clearance of the face:
+/// planner/step_safety.h) — the face's height above the toe, and the lift's duration
+/// (lift_time_fraction of the gait's step time; `gaits` indexed by fit.gait_index); empty when
+/// the scenario's trip has no obstacle. Throws ContractViolation for a gait index outside
+/// `gaits`.
+std::vector<planner::ObstacleGeometry> TripObstacles(const OfflineConfig& config,
+                                                     const std::vector<stumble::StepLengthFit>& fits,
+                                                     const std::vector<gait::Gait>& gaits);
 /// The config with `name` as its scenario (the comparison of scenarios on the same gaits); the
 /// stumbles section's text (what the stages hash) records the choice. An error names the
 /// scenarios the config has.

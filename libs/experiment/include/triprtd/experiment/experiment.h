@@ -44,6 +44,13 @@ struct ExperimentSettings {
   /// trials for a recorded fixture. The sampled k_h of the rounds run are drawn as if the
   /// others were left out, so they differ from a full run's.
   std::vector<int> only_k_h;
+  /// The constraints over the whole step every subproblem certifies with the heel strike
+  /// (planner/step_safety.h; the knee limits are the trials' tracker envelope). The obstacle's
+  /// clearance needs `obstacles`; the default asks for it only where the caller gives
+  /// them (tools/experiment does, from the config's scenario).
+  planner::SafetyRequest safety{true, true, false};
+  std::vector<planner::ObstacleGeometry> obstacles;  ///< one per step length, or none
+  planner::StepSafetySettings step_safety;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
@@ -107,6 +114,15 @@ struct KhResult {
   std::string refusal;
   std::vector<Trial> trials;
   bool unsound = false;  ///< feasible, and some k_h fell with the planned knee applied on time
+  /// With the heel-strike constraint alone (no constraints over the whole step): some K̄p
+  /// feasible. In process only.
+  bool feasible_heel_strike_only = false;
+  /// Subproblems (of the K̄p) where a constraint over the whole step removed k_p the heel
+  /// strike alone allowed: the knee limits, the foot's clearance. In process only.
+  int knee_active = 0, clearance_active = 0;
+  /// The plan's knee refused by the trials' tracker envelope (KneeTracker::Admit, as
+  /// commanded and anchored at the onset): the planner certified it, so this must stay 0.
+  int envelope_refusals = 0;
   bool oracle_feasible = false;  ///< some grid k_p recovers every sampled k_h
 };
 
@@ -158,11 +174,20 @@ ExperimentResult RunExperiment(const biped::BipedModel& model,
                                const std::function<void(int, int)>& progress = {},
                                const ExperimentBackends& backends = {});
 
+/// The constraints over the whole step as RunExperiment plans with them: the knee limits of
+/// the trials' tracker envelope (the first step's: one per deployment), settings'
+/// obstacles and step_safety. `model` must outlive it.
+planner::StepSafety MakeStepSafety(const biped::BipedModel& model,
+                                   const std::vector<StepLengthInputs>& steps,
+                                   const ExperimentSettings& settings);
+
 /// The in-process planning of one K̄h (the default ExperimentBackends::plan), exposed so the
 /// deployment's decisions can be compared with it. A q0 outside the onset region is refused
-/// (r.refused, every subproblem kBadInput).
-void PlanInProcess(const reach::HeelStrikeReach& reach, const StepLengthInputs& in,
-                   const biped::Vec5& q0, const ExperimentSettings& settings, KhResult* r);
+/// (r.refused, every subproblem kBadInput). `safety` serves settings.safety (ContractViolation
+/// if it is asked for and null, or refuses the request).
+void PlanInProcess(const reach::HeelStrikeReach& reach, const planner::StepSafety* safety,
+                   const StepLengthInputs& in, const biped::Vec5& q0,
+                   const ExperimentSettings& settings, KhResult* r);
 
 /// Timing statistics for the reports (nearest-rank median and p99) [the values' unit].
 struct Stats {
@@ -193,6 +218,10 @@ struct ExperimentSummary {
   int audits = 0, audit_ok = 0;          ///< audit k_h: trials, successes
   int unsound = 0;                       ///< feasible K̄h with a fall with the planned knee
   int ipopt_outside = 0, ipopt_missed = 0, deadlines = 0;
+  /// The constraints over the whole step (in process): K̄h feasible on the heel strike alone,
+  /// subproblems where the knee limits / the clearance removed k_p, envelope refusals.
+  int feasible_heel_strike_only = 0, knee_active = 0, clearance_active = 0, subproblems = 0;
+  int envelope_refusals = 0;
   std::map<TrialCause, int> causes;                ///< every TRIP-RTD trial, sampled and audit
   Stats exact_sub, ipopt_sub, exact_kh, ipopt_kh;  ///< planning time [µs]
   LandingSummary landing;

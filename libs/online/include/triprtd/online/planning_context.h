@@ -14,8 +14,10 @@
 #include "triprtd/biped/model.h"
 #include "triprtd/biped/params.h"
 #include "triprtd/common/result.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/reach/heel_strike_set.h"
 #include "triprtd/stumble/stumble_fits.h"
+#include "triprtd/tracking/knee_tracker.h"
 #include "triprtd/targetset/target_set.h"
 
 namespace triprtd::online {
@@ -47,6 +49,14 @@ class PlanningContext {
   int step_lengths() const { return static_cast<int>(fits_.size()); }
   /// True when the reach table came from the bundle's reach.json.
   bool reach_from_bundle() const { return reach_from_bundle_; }
+  /// The constraints over the whole step (planner/step_safety.h): the tracker's default
+  /// envelope and no obstacle until ConfigureSafety says otherwise.
+  const planner::StepSafety& safety() const { return *safety_; }
+  /// The knee limits (the tracker's envelope) and the trip's obstacle, one per step length
+  /// or none. Fails naming the field for bad limits, obstacles or settings.
+  Result<void> ConfigureSafety(const tracking::KneeEnvelope& limits,
+                               std::vector<planner::ObstacleGeometry> obstacles,
+                               const planner::StepSafetySettings& settings = {});
 
  private:
   PlanningContext(const biped::BipedParams& params, std::vector<stumble::StepLengthFit> fits,
@@ -58,6 +68,7 @@ class PlanningContext {
   std::vector<stumble::StepLengthFit> fits_;
   std::vector<targetset::TargetSet> target_sets_;
   std::unique_ptr<const reach::HeelStrikeReach> reach_;
+  std::unique_ptr<const planner::StepSafety> safety_;
   bool reach_from_bundle_ = false;
 };
 

@@ -3,6 +3,7 @@
 /// plan requests for it. A request is the onset state q0, the step length and the predicted
 /// K̄h; the answer is the paper's subproblem (17) on (K̄h, K̄p):
 ///   X_R = reach.Compose(step, q0, K̄h, K̄p),  X_C = X_T ⊖ buffer,  c(k_p) < 0,
+/// with the request's step-safety constraints (the knee limits and the foot's clearance),
 /// solved by the exact feasible set or Ipopt, plus the exact feasible set itself and the time
 /// of each phase. The decision equals planner::PlanSubproblem's on the same inputs, bit for
 /// bit (it runs the same functions in the same order), so the distributed system and the
@@ -39,6 +40,10 @@ struct PlanRequestData {
   /// short; the arbiter enforces arrival by its own deadline.
   double deadline_s = 0.075;
   SolverKind solver = kExact;
+  /// The constraints over the whole step to certify with X_R ⊆ X_T (planner/step_safety.h).
+  /// The obstacle's only where the trip has one: the services set it from the wire, which
+  /// they fill from StepSafety::DefaultRequest unless told otherwise.
+  planner::SafetyRequest safety{true, true, false};
 };
 
 /// PlanResult as the library sees it.

@@ -21,11 +21,19 @@
 /// y = −Σ_l c_l cos φ_l by a second-order Taylor expansion in the deviations with a Lagrange
 /// remainder (|R| ≤ |δ|³/6) is y_poly(κ_p) + w, a quadratic in κ_p plus an interval. Each slice
 /// gives one row h − y_poly(κ_p) − w_lo < 0 [m] (h: the ground clearance, or the obstacle's
-/// top), appended to X_T's rows.
+/// top), appended to X_T's rows. The position within the slice is a third shared factor η
+/// (τ = m + r η) to first order, so the motion inside a slice keeps its direction through the
+/// chain; only the Taylor terms beyond it are independent.
+///
+/// The obstacle is a thin vertical face (biped/toe_obstacle.h): the foot may cross its plane
+/// only above its top. Until the lift ends (lift_time after the release, the latest over K̄h)
+/// the toe is on the face, held by it; after that every slice whose foot range reaches the
+/// face's plane must keep the foot above the top.
 ///
 /// The landing itself (the last part of the step, τ > clearance_end) is the heel-strike set's:
 /// the foot reaches the ground there by design.
 
+#include <string>
 #include <vector>
 
 #include <boost/container/static_vector.hpp>
@@ -61,6 +69,14 @@ struct SafetyRequest {
   bool any() const { return knee_limits || ground_clearance || obstacle_clearance; }
 };
 
+/// "auto" (→ `automatic`), "none", or a comma list of knee, ground, obstacle (the flags of the
+/// services and tools); fails naming the unknown item.
+Result<SafetyRequest> ParseSafetyRequest(const std::string& text, const SafetyRequest& automatic);
+inline constexpr const char* kSafetyRequestHelp =
+    "Constraints over the whole step certified with the heel strike: auto (every one the "
+    "bundle has data for), none, or a comma list of knee (the tracker's envelope), ground and "
+    "obstacle (the swing foot's clearance)";
+
 /// One clearance slice online: the enclosure of the foot's height, the height it must keep.
 struct ClearanceSlice {
   double tau_lo = 0, tau_hi = 0;
@@ -80,15 +96,21 @@ struct SafetyRows {
   bool knee_empty() const { return knee && !(k_lo <= k_hi); }
 };
 
+/// The trip's obstacle at one step length (stumble/toe_catch.h): a vertical face at the toe at
+/// onset, and the human's lift of the toe up it after the release.
+struct ObstacleGeometry {
+  double height_above_toe = 0;  ///< the face's top above the toe at onset [m], > 0
+  double lift_time = 0;         ///< the toe is on the face until this long after release [s]
+};
+
 class StepSafety {
  public:
-  /// Precomputes the slices' Taylor data from each step length's fit. The trip's obstacle, if
-  /// it has one: a face at the toe at onset whose top is `obstacle_heights[step]` above it [m]
-  /// (one per step length, > 0; empty: no obstacle). `model` must outlive this. Throws
-  /// ContractViolation for bad settings or limits (naming the field), obstacle heights that
-  /// are not one positive number per step length, or a non-positive fitted duration.
+  /// Precomputes the slices' Taylor data from each step length's fit. `obstacles`: the trip's
+  /// obstacle per step length (empty: none). `model` must outlive this. Throws
+  /// ContractViolation for bad settings or limits (naming the field), obstacles that are not
+  /// one per step length or have a bad field, or a non-positive fitted duration.
   StepSafety(const biped::BipedModel& model, const std::vector<stumble::StepLengthFit>& fits,
-             const tracking::KneeEnvelope& limits, std::vector<double> obstacle_heights,
+             const tracking::KneeEnvelope& limits, std::vector<ObstacleGeometry> obstacles,
              StepSafetySettings settings = {});
 
   /// The constraints for (K̄h, K̄p) at onset q0. The knee limits hold for the trajectory
@@ -101,13 +123,15 @@ class StepSafety {
 
   const tracking::KneeEnvelope& limits() const { return limits_; }
   const StepSafetySettings& settings() const { return settings_; }
-  bool has_obstacle() const { return !obstacle_heights_.empty(); }
+  bool has_obstacle() const { return !obstacles_.empty(); }
+  const std::vector<ObstacleGeometry>& obstacles() const { return obstacles_; }
   /// Every constraint this trip has data for.
   SafetyRequest DefaultRequest() const { return {true, true, has_obstacle()}; }
 
-  /// One position's Taylor data on a slice: f(τ) ∈ value ± spread for τ in the slice.
+  /// One position's Taylor data on a slice τ = m + r η, η ∈ [−1, 1]: f(τ) ∈ value ± spread,
+  /// and f(τ) ∈ value + slope η ± beyond_linear.
   struct Taylor {
-    double value = 0, spread = 0;
+    double value = 0, spread = 0, slope = 0, beyond_linear = 0;
   };
   /// Per slice, for one joint: P and Q of q̃ = P + k Q, and (knee only) P' and Q'.
   struct SliceData {
@@ -120,7 +144,7 @@ class StepSafety {
   const biped::BipedModel& model_;
   std::vector<stumble::StepLengthFit> fits_;
   tracking::KneeEnvelope limits_;
-  std::vector<double> obstacle_heights_;
+  std::vector<ObstacleGeometry> obstacles_;
   StepSafetySettings settings_;
   std::vector<std::vector<SliceData>> knee_;                          ///< [step][slice]
   std::vector<std::vector<std::array<SliceData, biped::kNq>>> foot_;  ///< [step][slice][joint]

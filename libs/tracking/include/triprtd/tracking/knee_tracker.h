@@ -32,6 +32,10 @@ struct KneeEnvelope {
   void Validate() const;
 };
 
+/// The envelope check of a commanded trajectory (KneeTracker::Admit): refuses, naming the limit
+/// and τ, a trajectory that leaves it on 101 points of τ at the trajectory's own time scale.
+Result<void> AdmitTrajectory(const KneeEnvelope& envelope, const KneeTrajectory& trajectory);
+
 struct KneeTorque {
   double torque = 0;       ///< [N·m]
   bool saturated = false;  ///< clamped to ±torque_max
@@ -44,7 +48,9 @@ class KneeTracker {
   KneeTracker(const gait::Gait& gait, KneeGains gains, KneeEnvelope envelope);
   /// Refuses, naming the limit and τ, a trajectory that leaves the envelope (checked on 101
   /// points of τ, at the trajectory's own time scale).
-  Result<void> Admit(const KneeTrajectory& trajectory) const;
+  Result<void> Admit(const KneeTrajectory& trajectory) const {
+    return AdmitTrajectory(envelope_, trajectory);
+  }
   KneeTorque Torque(const KneeTrajectory& trajectory, const biped::BipedState& x) const;
   const KneeEnvelope& envelope() const { return envelope_; }
 
