@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "triprtd/idl/planning.h"
-#include "triprtd/planner/step_safety.h"
 #include "triprtd/idl/state.h"
+#include "triprtd/planner/step_safety.h"
 
 namespace triprtd::services {
 
@@ -22,7 +22,9 @@ struct RoundSettings {
   double preferred_kp = 0.5;  ///< [normalised], used with COST_PREFERRED
   double deadline_s = 0.075;  ///< the round's deadline from the StumbleEvent; the Ipopt budget [s]
   SolverKind solver = SOLVER_EXACT;
-  planner::SafetyRequest safety;  ///< the constraints over the whole step the workers certify
+  /// The constraints over the whole step the workers certify; the obstacle's only where the
+  /// bundle has one (RoundOptions::Resolve with the bundle's StepSafety::DefaultRequest).
+  planner::SafetyRequest safety{true, true, false};
 };
 
 /// The flags behind RoundSettings, parsed into text and converted by Resolve.

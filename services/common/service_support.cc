@@ -103,17 +103,17 @@ Result<Bundle> LoadBundle(const ServiceOptions& options, int subintervals,
 }
 
 std::vector<CLI::Option*> AddKneeLimitOptions(CLI::App& app, tracking::KneeEnvelope* e) {
-  return {
-      app.add_option("--q-min", e->q_min, "Knee envelope: lowest knee angle (flexion) [rad]")
-          ->capture_default_str(),
-      app.add_option("--q-max", e->q_max,
-                     "Knee envelope: highest knee angle (hyperextension stop) [rad]")
-          ->capture_default_str(),
-      app.add_option("--rate-max", e->rate_max, "Knee envelope: largest |knee reference rate| [rad/s]")
-          ->capture_default_str(),
-      app.add_option("--torque-max", e->torque_max,
-                     "Knee envelope: torque limit, clamped to ±this [N·m]")
-          ->capture_default_str()};
+  return {app.add_option("--q-min", e->q_min, "Knee envelope: lowest knee angle (flexion) [rad]")
+              ->capture_default_str(),
+          app.add_option("--q-max", e->q_max,
+                         "Knee envelope: highest knee angle (hyperextension stop) [rad]")
+              ->capture_default_str(),
+          app.add_option("--rate-max", e->rate_max,
+                         "Knee envelope: largest |knee reference rate| [rad/s]")
+              ->capture_default_str(),
+          app.add_option("--torque-max", e->torque_max,
+                         "Knee envelope: torque limit, clamped to ±this [N·m]")
+              ->capture_default_str()};
 }
 
 int Refuse(const std::string& service, const std::string& message) {

@@ -103,15 +103,20 @@ void CompareWithInProcess(const biped::BipedModel& model,
           rit == link.rounds().end() || i >= static_cast<int>(rit->second.results.size())
               ? nullptr
               : &rit->second.results[i];
+      const reach::Subinterval kp = reach::UniformSubinterval(i, settings.subintervals);
       const reach::HeelStrikeSet set =
-          ValueOrThrow(reach.Compose(d.step, in.fit->onset_state.q, d.k_h,
-                                     reach::UniformSubinterval(i, settings.subintervals)),
+          ValueOrThrow(reach.Compose(d.step, in.fit->onset_state.q, d.k_h, kp),
                        "the in-process comparison's reachable set");
+      std::optional<planner::SafetyRows> rows;
+      if (settings.safety.any()) {
+        rows = ValueOrThrow(safety.Rows(d.step, in.fit->onset_state.q, d.k_h, kp, settings.safety),
+                            "the in-process comparison's step-safety constraints");
+      }
       std::vector<std::pair<double, double>> exact;
       planner::ConstraintPolytope xc = planner::PontryaginDifference(in.target->target, set.buffer);
       if (!xc.empty()) {
-        const planner::FeasibleSet feasible =
-            planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));
+        const planner::FeasibleSet feasible = planner::FeasibleIntervals(
+            planner::Constraint(set, std::move(xc), rows ? &*rows : nullptr));
         exact.assign(feasible.begin(), feasible.end());
       }
       bool same = wire && *wire && d.exact_status[i] == p.exact_status[i] &&

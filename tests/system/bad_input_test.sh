@@ -12,6 +12,8 @@
 #  3. The knee tracker's safety envelope, one limit at a time (tight --q-min/--q-max,
 #     --rate-max, --torque-max): a plannable recovery command is refused naming the angle or
 #     rate limit, or its torque is clamped to the limit and flagged; each with a Health error.
+#     Bad limits (and an unknown --safety item) are refused at start by the tracker and the
+#     planner workers alike, naming them.
 # Usage: bad_input_test.sh BUILD_DIR BUNDLE_DIR
 source "$(dirname "$0")/../support/cli_test_prelude.sh"
 build="$1"
@@ -134,6 +136,11 @@ run_target knee_tracker "step lengths" "commands (" "$tracker" --bundle "$bundle
 injector_args=()
 expect_refusal "$tracker" "safety envelope: KneeEnvelope: need q_min < q_max" --q-min 0.5 --q-max 0.1 --bundle "$bundle_dir/bundle" --config "$config"
 expect_refusal "$tracker" "safety envelope: KneeEnvelope.torque_max must be > 0" --torque-max -1 --bundle "$bundle_dir/bundle" --config "$config"
+# The workers certify plans inside the same envelope (the same flags): bad limits and an unknown
+# --safety item are refused at start naming them.
+expect_refusal "$worker" "knee envelope: KneeEnvelope: need q_min < q_max" --worker-id 0 --q-min 0.5 --q-max 0.1 --bundle "$bundle_dir/bundle" --config "$config"
+expect_refusal "$worker" "knee envelope: KneeEnvelope.rate_max must be > 0" --worker-id 0 --rate-max -1 --bundle "$bundle_dir/bundle" --config "$config"
+expect_refusal "$worker" "'bogus' is not one of auto, none, knee, ground, obstacle" --worker-id 0 --safety knee,bogus --bundle "$bundle_dir/bundle" --config "$config"
 run_target human_prediction "predictor" stopping "$prediction"
 run_target recorder serving stopping "$recorder" --out "$work/garbage.mcap" --stats-file "$work/garbage.json"
 # The recorder kept what came, as it came, in a complete file.

@@ -259,9 +259,8 @@ int main(int argc, char** argv) {
 
   Result<services::Bundle> bundle = services::LoadBundle(o.service);
   if (!bundle) return services::Refuse("simulator", bundle.error().message);
-  if (Result<void> ok =
-          experiment::ChooseSafety(bundle->config, bundle->planning->fits(), bundle->gaits,
-                                   o.safety, &o.settings);
+  if (Result<void> ok = experiment::ChooseSafety(bundle->config, bundle->planning->fits(),
+                                                 bundle->gaits, o.safety, &o.settings);
       !ok) {
     return services::Refuse("simulator", ok.error().message);
   }

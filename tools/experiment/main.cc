@@ -214,8 +214,8 @@ int main(int argc, char** argv) {
     if (!in) return Refuse(in.error().message, 2);
     // Trials are judged at the full μ, under the scenario's contact physics.
     o.settings.trial.strict_contact = (*in)->config.stumble_run.strict_contact;
-    if (Result<void> ok = experiment::ChooseSafety((*in)->config, (*in)->fits, (*in)->gaits, o.safety,
-                                                   &o.settings);
+    if (Result<void> ok = experiment::ChooseSafety((*in)->config, (*in)->fits, (*in)->gaits,
+                                                   o.safety, &o.settings);
         !ok) {
       return Refuse(ok.error().message, 2);
     }

@@ -41,8 +41,8 @@ inline Result<void> ChooseSafety(const config::OfflineConfig& config,
                                  const std::vector<gait::Gait>& gaits, const std::string& choice,
                                  ExperimentSettings* settings) {
   settings->obstacles = config::TripObstacles(config, fits, gaits);
-  Result<planner::SafetyRequest> request = planner::ParseSafetyRequest(
-      choice, {true, true, !settings->obstacles.empty()});
+  Result<planner::SafetyRequest> request =
+      planner::ParseSafetyRequest(choice, {true, true, !settings->obstacles.empty()});
   if (!request) return Fail("--safety: " + request.error().message);
   if (request->obstacle_clearance && settings->obstacles.empty()) {
     return Fail("--safety: obstacle asked, but the scenario's trip has no obstacle");

@@ -86,6 +86,8 @@ if [ "$kind" = in-process ]; then
   printf '\n\n' >> "$page"
   printf '### Fig. 2b: reachable sets X_R and where the trials land\n\n' >> "$page"
   figure "$report/plots/fig2b_reachable_sets.png" "Fig. 2b, X_R(k_p*; K_h) inside X_T"
+  printf '### Safety over the whole step: the swing foot above the ground and the obstacle\n\n' >> "$page"
+  figure "$report/plots/swing_clearance.png" "The swing foot's height reachable set over the step, with the ground and the obstacle"
   for who in trip_rtd nominal; do
     label=$([ "$who" = trip_rtd ] && echo "TRIP-RTD's knee" || echo "the nominal knee")
     printf '### Fig. 3: the trip with %s\n\n' "$label" >> "$page"

@@ -39,6 +39,64 @@ void Draw(bool data_written, const std::string& png, const std::string& vars,
   }
 }
 
+// The swing foot's height over the stumble step for the plan of `r`: the clearance slices'
+// reachable set at k_p*, the fitted trajectories of K̄h's ends and middle, the ground and the
+// obstacle's top (plots/swing_clearance.png).
+void DrawSwingClearance(const biped::BipedModel& model, const std::vector<StepLengthInputs>& steps,
+                        const KhResult& r, const ExperimentSettings& settings,
+                        const std::filesystem::path& plots, const std::filesystem::path& plot_dir) {
+  const StepLengthInputs& in = steps[r.step];
+  const planner::StepSafety safety = MakeStepSafety(model, steps, settings);
+  const reach::Subinterval kp = reach::UniformSubinterval(r.k_p_index, settings.subintervals);
+  const biped::Vec5& q0 = in.fit->onset_state.q;
+  planner::SafetyRequest request = settings.safety;
+  request.ground_clearance = true;  // the picture shows the set even where it is not asked
+  const planner::SafetyRows rows =
+      ValueOrThrow(safety.Rows(r.step, q0, r.k_h, kp, request), "the clearance plot's sets");
+  const double kappa = kp.Factor(r.k_p);
+  const auto at = [&](const std::array<double, 3>& c) {
+    return c[0] + (c[1] + c[2] * kappa) * kappa;
+  };
+  const std::string prefix = (plots / "swing_clearance").string();
+  std::ofstream sets(prefix + ".sets.csv"), paths(prefix + ".paths.csv");
+  sets << "tau_lo,tau_hi,lower,upper,required,over_obstacle\n";
+  for (const planner::ClearanceSlice& c : rows.clearance) {
+    sets << c.tau_lo << "," << c.tau_hi << "," << at(c.lower) << "," << at(c.upper) << ","
+         << (c.over_obstacle ? c.required : 0.0) << "," << c.over_obstacle << "\n";
+  }
+  paths << "tau,y_lo,y_mid,y_hi\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double tau = 0.5 + 0.5 * i / 200.0;
+    paths << tau;
+    for (double k_h : {r.k_h.lo, r.k_h.mid(), r.k_h.hi}) {
+      const biped::Vec5 q = q0 + in.fit->Offset(tau, k_h, r.k_p);
+      paths << "," << model.Position(biped::Point::kSwingFoot, q, true).y();
+    }
+    paths << "\n";
+  }
+  sets.close();
+  paths.close();
+  double top = 0.0;
+  if (!settings.obstacles.empty()) {
+    top = model.Position(biped::Point::kSwingFoot, q0, true).y() +
+          settings.obstacles[static_cast<size_t>(r.step)].height_above_toe;
+  }
+  char title[200];
+  std::snprintf(title, sizeof title,
+                "swing foot height, step length %.3f m, K_h [%.1f, %.1f], k_p* = %.3f "
+                "(%d slices of tau)",
+                r.step_length, r.k_h.lo, r.k_h.hi, r.k_p, static_cast<int>(rows.clearance.size()));
+  const std::filesystem::path png = plots / "swing_clearance.png";
+  const std::string vars = "dir=" + simulate::GnuplotQuote(ScriptDir(plot_dir)) +
+                           "; sets=" + simulate::GnuplotQuote(prefix + ".sets.csv") +
+                           "; paths=" + simulate::GnuplotQuote(prefix + ".paths.csv") +
+                           "; top=" + std::to_string(top) +
+                           "; has_obstacle=" + (settings.obstacles.empty() ? "0" : "1") +
+                           "; plottitle=" + simulate::GnuplotQuote(title) +
+                           "; outfile=" + simulate::GnuplotQuote(png.string());
+  Draw(sets && paths, png.filename().string(), vars, plot_dir, "swing_clearance.gp", plots);
+}
+
 }  // namespace
 
 void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengthInputs>& steps,
@@ -63,6 +121,8 @@ void MakeReportPlots(const biped::BipedModel& model, const std::vector<StepLengt
   const std::filesystem::path plots = dir / "plots";
   std::filesystem::create_directories(plots);
   const std::string scripts = ScriptDir(plot_dir);
+
+  DrawSwingClearance(model, steps, *pick, settings, plots, plot_dir);
 
   // Fig. 2b.
   std::vector<stumble::StepLengthFit> fits;

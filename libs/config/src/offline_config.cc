@@ -248,9 +248,9 @@ stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, double step_len
   return ToeCatchFor(config, config.selected, step_length);
 }
 
-std::vector<planner::ObstacleGeometry> TripObstacles(const OfflineConfig& config,
-                                                     const std::vector<stumble::StepLengthFit>& fits,
-                                                     const std::vector<gait::Gait>& gaits) {
+std::vector<planner::ObstacleGeometry> TripObstacles(
+    const OfflineConfig& config, const std::vector<stumble::StepLengthFit>& fits,
+    const std::vector<gait::Gait>& gaits) {
   std::vector<planner::ObstacleGeometry> out;
   for (const stumble::StepLengthFit& fit : fits) {
     const stumble::ToeCatchConfig t = ToeCatchFor(config, fit.step_length);

@@ -94,7 +94,8 @@ void CountActiveSafety(const reach::HeelStrikeSet& set, const targetset::ConvexP
   planner::SafetyRows knee = rows, clearance = rows;
   knee.clearance.clear();
   clearance.knee = false;
-  r->knee_active += Measure(planner::FeasibleIntervals(planner::Constraint(set, xc, &knee))) < alone;
+  r->knee_active +=
+      Measure(planner::FeasibleIntervals(planner::Constraint(set, xc, &knee))) < alone;
   r->clearance_active +=
       Measure(planner::FeasibleIntervals(planner::Constraint(set, xc, &clearance))) < alone;
 }
@@ -126,6 +127,7 @@ planner::StepSafety MakeStepSafety(const biped::BipedModel& model,
                                    const std::vector<StepLengthInputs>& steps,
                                    const ExperimentSettings& settings) {
   std::vector<stumble::StepLengthFit> fits;
+  fits.reserve(steps.size());
   for (const StepLengthInputs& s : steps) fits.push_back(*s.fit);
   return planner::StepSafety(model, fits,
                              steps.empty() ? tracking::KneeEnvelope{} : steps.front().knee.envelope,
@@ -181,9 +183,9 @@ void PlanInProcess(const reach::HeelStrikeReach& reach, const planner::StepSafet
       r.ipopt_status.push_back(i.status);
       r.ipopt_deadlines += i.status == planner::PlanStatus::kDeadline;
       if (i.feasible()) {
-        const planner::Constraint c(
-            set, planner::PontryaginDifference(in.target->target, set.buffer),
-            rows ? &*rows : nullptr);
+        const planner::Constraint c(set,
+                                    planner::PontryaginDifference(in.target->target, set.buffer),
+                                    rows ? &*rows : nullptr);
         bool inside = false;
         for (const auto& [lo, hi] : planner::FeasibleIntervals(c))
           inside |= i.k_p >= lo && i.k_p <= hi;

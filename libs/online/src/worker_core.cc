@@ -131,8 +131,8 @@ PlanResultData WorkerCore::Handle(const PlanRequestData& request,
     }
     std::optional<planner::SafetyRows> safety;
     if (request.safety.any()) {
-      Result<planner::SafetyRows> rows = context_.safety().Rows(request.step_length_index,
-                                                                request.q0, kh, kp_, request.safety);
+      Result<planner::SafetyRows> rows =
+          context_.safety().Rows(request.step_length_index, request.q0, kh, kp_, request.safety);
       if (!rows) {
         out.status = planner::PlanStatus::kBadInput;
         out.detail = rows.error().message;

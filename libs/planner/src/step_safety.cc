@@ -98,8 +98,7 @@ struct Spread {
 
 }  // namespace
 
-Result<SafetyRequest> ParseSafetyRequest(const std::string& text,
-                                         const SafetyRequest& automatic) {
+Result<SafetyRequest> ParseSafetyRequest(const std::string& text, const SafetyRequest& automatic) {
   if (text == "auto") return automatic;
   SafetyRequest out{false, false, false};
   if (text == "none") return out;
@@ -168,13 +167,13 @@ StepSafety::StepSafety(const biped::BipedModel& model,
       settings_(settings) {
   settings_.Validate();
   limits_.Validate();
-  TRIPRTD_THROW_UNLESS(obstacles_.empty() || obstacles_.size() == fits_.size(),
-                       "StepSafety: " << obstacles_.size() << " obstacles for " << fits_.size()
-                                      << " step lengths");
+  TRIPRTD_THROW_UNLESS(
+      obstacles_.empty() || obstacles_.size() == fits_.size(),
+      "StepSafety: " << obstacles_.size() << " obstacles for " << fits_.size() << " step lengths");
   for (const ObstacleGeometry& o : obstacles_) {
-    TRIPRTD_THROW_UNLESS(std::isfinite(o.height_above_toe) && o.height_above_toe > 0.0,
-                         "StepSafety: obstacle height_above_toe must be > 0 m, got "
-                             << o.height_above_toe);
+    TRIPRTD_THROW_UNLESS(
+        std::isfinite(o.height_above_toe) && o.height_above_toe > 0.0,
+        "StepSafety: obstacle height_above_toe must be > 0 m, got " << o.height_above_toe);
     TRIPRTD_THROW_UNLESS(std::isfinite(o.lift_time) && o.lift_time >= 0.0,
                          "StepSafety: obstacle lift_time must be >= 0 s, got " << o.lift_time);
   }
@@ -186,12 +185,14 @@ StepSafety::StepSafety(const biped::BipedModel& model,
           "StepSafety: step length " << fit.step_length << " m has a non-positive fitted duration");
     }
     std::vector<SliceData> knee;
+    knee.reserve(static_cast<size_t>(nk));
     for (int i = 0; i < nk; ++i) {
       knee.push_back(SliceOf(fit.joints[biped::kStanceKnee], static_cast<double>(i) / nk,
                              static_cast<double>(i + 1) / nk));
     }
     knee_.push_back(std::move(knee));
     std::vector<std::array<SliceData, biped::kNq>> foot;
+    foot.reserve(static_cast<size_t>(nc));
     const double span = settings_.clearance_end - stumble::kStumbleEnd;
     for (int i = 0; i < nc; ++i) {
       std::array<SliceData, biped::kNq> joints;
@@ -259,11 +260,10 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
   // The lift ends lift_time after the release: τ = 0.5 + 0.5 lift_time / after_duration(k_h),
   // latest at the shorter duration's end of K̄h.
   const double lift_end =
-      has_obstacle()
-          ? stumble::kStumbleEnd +
-                stumble::kStumbleEnd * obstacles_[step].lift_time /
-                    std::min(fit.after_duration(k_h.lo), fit.after_duration(k_h.hi))
-          : 1.0;
+      has_obstacle() ? stumble::kStumbleEnd +
+                           stumble::kStumbleEnd * obstacles_[step].lift_time /
+                               std::min(fit.after_duration(k_h.lo), fit.after_duration(k_h.hi))
+                     : 1.0;
   for (const std::array<SliceData, biped::kNq>& joints : foot_[step]) {
     // Per joint: q̃ = a_j + b_j κ + g_j η + ε_j, |ε_j| ≤ e_j, with κ the joint's factor (κ_h for
     // the human, κ_p for the knee) and η ∈ [−1, 1] the position in the slice, τ = m + r η
@@ -325,6 +325,7 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
     slice.tau_lo = joints[0].tau_lo;
     slice.tau_hi = joints[0].tau_hi;
     slice.lower = {y_poly[0] + y_w.lo, y_poly[1], y_poly[2]};
+    slice.upper = {y_poly[0] + y_w.hi, y_poly[1], y_poly[2]};
     Spread x_range = x_w;
     x_range.AddSymmetric(x_poly[1]);
     x_range.AddBetween(0.0, x_poly[2]);

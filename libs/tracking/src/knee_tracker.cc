@@ -28,7 +28,7 @@ KneeTracker::KneeTracker(const gait::Gait& gait, KneeGains gains, KneeEnvelope e
       "KneeGains must be finite and >= 0");
 }
 
-Result<void> AdmitTrajectory(const KneeEnvelope& envelope_, const KneeTrajectory& trajectory) {
+Result<void> AdmitTrajectory(const KneeEnvelope& envelope, const KneeTrajectory& trajectory) {
   constexpr int kPoints = 101;
   for (int i = 0; i < kPoints; ++i) {
     const double tau = static_cast<double>(i) / (kPoints - 1);
@@ -36,11 +36,11 @@ Result<void> AdmitTrajectory(const KneeEnvelope& envelope_, const KneeTrajectory
     std::ostringstream why;
     if (!std::isfinite(r.q) || !std::isfinite(r.rate)) {
       why << "knee reference not finite at tau " << tau;
-    } else if (r.q < envelope_.q_min || r.q > envelope_.q_max) {
-      why << "knee angle " << r.q << " rad at tau " << tau << " outside [" << envelope_.q_min
-          << ", " << envelope_.q_max << "]";
-    } else if (std::abs(r.rate) > envelope_.rate_max) {
-      why << "knee rate " << r.rate << " rad/s at tau " << tau << " beyond " << envelope_.rate_max;
+    } else if (r.q < envelope.q_min || r.q > envelope.q_max) {
+      why << "knee angle " << r.q << " rad at tau " << tau << " outside [" << envelope.q_min << ", "
+          << envelope.q_max << "]";
+    } else if (std::abs(r.rate) > envelope.rate_max) {
+      why << "knee rate " << r.rate << " rad/s at tau " << tau << " beyond " << envelope.rate_max;
     }
     if (!why.str().empty()) return Fail(why.str());
   }

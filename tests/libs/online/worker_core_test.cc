@@ -48,12 +48,17 @@ class OnlineWorkerCoreTest : public ::testing::Test {
     r.kh_hi = kh.hi;
     return r;
   }
+  // The request's constraints over the whole step, as the worker builds them.
+  planner::SafetyRows Rows(const PlanRequestData& r, const reach::Subinterval& kp) const {
+    return *context_.safety().Rows(r.step_length_index, r.q0, {r.kh_lo, r.kh_hi}, kp, r.safety);
+  }
   planner::PlanResult Reference(const PlanRequestData& r, const reach::Subinterval& kp,
                                 const planner::Cost& cost) const {
     const reach::HeelStrikeSet set =
         *experiment_reach_.Compose(r.step_length_index, r.q0, {r.kh_lo, r.kh_hi}, kp);
+    const planner::SafetyRows rows = Rows(r, kp);
     return planner::PlanSubproblem(set, context_.target(r.step_length_index), cost,
-                                   planner::ExactSolver());
+                                   planner::ExactSolver(), &rows);
   }
 };
 
@@ -117,7 +122,8 @@ TEST_F(OnlineWorkerCoreTest, FeasibleSetIsThePlannersExactSet) {
         EXPECT_TRUE(got.feasible_set.empty());
         continue;
       }
-      const auto want = planner::FeasibleIntervals(planner::Constraint(set, std::move(xc)));
+      const planner::SafetyRows rows = Rows(request, worker.kp());
+      const auto want = planner::FeasibleIntervals(planner::Constraint(set, std::move(xc), &rows));
       ASSERT_EQ(got.feasible_set.size(), want.size());
       for (size_t i = 0; i < want.size(); ++i) {
         EXPECT_TRUE(SameBits(got.feasible_set[i].first, want[i].first));
@@ -210,6 +216,45 @@ TEST_F(OnlineWorkerCoreTest, BadInputIsAStatusNamingTheField) {
   }
   // The unmodified request is fine.
   EXPECT_NE(worker.Handle(good).status, planner::PlanStatus::kBadInput);
+}
+
+// The constraints over the whole step: a constraint the bundle has no data for (the obstacle's,
+// on a context without one) is a bad-input status naming it; with the knee limits tightened the
+// answer changes, stays inside them and still equals the planner's.
+TEST_F(OnlineWorkerCoreTest, StepSafetyIsPartOfTheRequest) {
+  const WorkerCore worker(context_, 3, reach::UniformSubinterval(3, kSubintervals));
+  PlanRequestData request = Request(4, 5);
+  request.safety.obstacle_clearance = true;
+  const PlanResultData refused = worker.Handle(request);
+  EXPECT_EQ(refused.status, planner::PlanStatus::kBadInput);
+  EXPECT_NE(refused.detail.find("obstacle_clearance"), std::string::npos) << refused.detail;
+
+  PlanningContext tight = PlanningContext::FromParts(biped::RabbitParams(), testing::FixtureFits(),
+                                                     testing::FixtureTargetSets());
+  tracking::KneeEnvelope limits;
+  limits.rate_max = 1.0;  // far below the fits' knee rates: no k_p keeps it
+  ASSERT_TRUE(tight.ConfigureSafety(limits, {}));
+  int changed = 0;
+  for (int s = 0; s < context_.step_lengths(); ++s) {
+    for (int ip = 0; ip < kSubintervals; ++ip) {
+      const reach::Subinterval kp = reach::UniformSubinterval(ip, kSubintervals);
+      const WorkerCore loose_worker(context_, ip, kp), tight_worker(tight, ip, kp);
+      PlanRequestData r = Request(s, 5);
+      const PlanResultData with = tight_worker.Handle(r);
+      r.safety = {false, false, false};
+      const PlanResultData without = loose_worker.Handle(r);
+      changed += with.feasible() != without.feasible();
+      EXPECT_FALSE(with.feasible() && !without.feasible()) << Where(s, 5, ip);
+      for (const auto& [lo, hi] : with.feasible_set) {
+        const planner::SafetyRows rows = *tight.safety().Rows(
+            s, r.q0, {r.kh_lo, r.kh_hi}, kp, planner::SafetyRequest{true, false, false});
+        EXPECT_GE(lo, rows.k_lo - 1e-12) << Where(s, 5, ip);
+        EXPECT_LE(hi, rows.k_hi + 1e-12) << Where(s, 5, ip);
+      }
+    }
+  }
+  EXPECT_GT(changed, 0) << "the tightened knee limits never changed an answer";
+  EXPECT_FALSE(tight.ConfigureSafety(tracking::KneeEnvelope{.q_min = 1, .q_max = -1}, {}));
 }
 
 TEST_F(OnlineWorkerCoreTest, ConstructionRejectsBadConfiguration) {

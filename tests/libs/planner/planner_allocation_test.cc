@@ -1,8 +1,8 @@
 // The hot path without the heap: composing X_R (reach::HeelStrikeReach::Compose) and solving
-// the subproblem on the exact path (PlanSubproblem with ExactSolver, every cost, with and without the step-safety rows) allocate
-// nothing, counted by interposing malloc (tests/support/allocation_counter.h) over every step
-// length, K̄h and K̄p of the fixtures with perturbed onsets — feasible, infeasible and
-// empty-X_C outcomes alike.
+// the subproblem on the exact path (PlanSubproblem with ExactSolver, every cost, with and without
+// the step-safety rows) allocate nothing, counted by interposing malloc
+// (tests/support/allocation_counter.h) over every step length, K̄h and K̄p of the fixtures with
+// perturbed onsets — feasible, infeasible and empty-X_C outcomes alike.
 #include <gtest/gtest.h>
 
 #include <array>

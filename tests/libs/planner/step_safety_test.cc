@@ -83,7 +83,7 @@ TEST_F(StepSafetyTest, KneeWithinTheEnvelopeWhereverTheRowsAllow) {
           continue;
         }
         cut += rows->k_lo > kp.lo || rows->k_hi < kp.hi;
-        for (int n = 0; n < 20; ++n, ++samples) {
+        for (int n = 0; n < 110; ++n, ++samples) {
           const double k_h = UniformScalar(&rng, kh.lo, kh.hi);
           const double k_p = UniformScalar(&rng, rows->k_lo, rows->k_hi);
           // As the tracker admits a command (from the fit's onset) and as it follows it
@@ -100,7 +100,7 @@ TEST_F(StepSafetyTest, KneeWithinTheEnvelopeWhereverTheRowsAllow) {
       }
     }
   }
-  EXPECT_GE(samples, 10000);
+  EXPECT_GE(samples, 100000);  // each checked as commanded and as followed
   // The test means something only if the limits cut some K̄p and leave others whole.
   EXPECT_GT(cut + empty, 0);
   EXPECT_LT(empty, 1000);
@@ -108,7 +108,7 @@ TEST_F(StepSafetyTest, KneeWithinTheEnvelopeWhereverTheRowsAllow) {
 }
 
 // The clearance enclosure: the foot's true height (forward kinematics of the fitted
-// trajectory) lies above each slice's lower bound, and its x inside the slice's range.
+// trajectory) lies between each slice's bounds, and its x inside the slice's range.
 TEST_F(StepSafetyTest, FootHeightEnclosureHoldsForSampledPoints) {
   const StepSafety safety = Safety();
   Rng rng = MakeRng(13);
@@ -186,6 +186,38 @@ TEST_F(StepSafetyTest, ExactFeasibleSetRespectsTheSafetyRows) {
   EXPECT_EQ(mismatches, 0) << "of " << checked;
 }
 
+// Ipopt takes the same rows: its answers lie inside the knee bounds and the exact set.
+TEST_F(StepSafetyTest, IpoptAnswersRespectTheSafetyRows) {
+  tracking::KneeEnvelope limits;
+  limits.q_max = 0.3;
+  const StepSafety safety = Safety(limits);
+  const reach::HeelStrikeReach reach(model_, *fits_);
+  const IpoptSolver ipopt;
+  int feasible = 0;
+  for (int s = 0; s < static_cast<int>(fits_->size()); ++s) {
+    for (int ip = 0; ip < 10; ++ip) {
+      const Subinterval kh = UniformSubinterval(5, 10), kp = UniformSubinterval(ip, 10);
+      const biped::Vec5 q0 = (*fits_)[s].onset_state.q;
+      const reach::HeelStrikeSet set = *reach.Compose(s, q0, kh, kp);
+      const SafetyRows rows = *safety.Rows(s, q0, kh, kp, safety.DefaultRequest());
+      ConstraintPolytope loose;
+      loose.a.resize(4, 2);
+      loose.a << 1, 0, -1, 0, 0, 1, 0, -1;
+      loose.b = FacetValues::Constant(4, 100.0);
+      const Constraint c(set, loose, &rows);
+      const PlanResult plan = ipopt.Solve(c, Cost::Preferred(0.5));
+      const FeasibleSet exact = FeasibleIntervals(c);
+      EXPECT_EQ(plan.feasible(), !exact.empty()) << "step " << s << " K_p " << ip;
+      if (!plan.feasible()) continue;
+      ++feasible;
+      EXPECT_GE(plan.k_p, rows.k_lo);
+      EXPECT_LE(plan.k_p, rows.k_hi);
+      EXPECT_GT(c.Margin(plan.k_p), 0.0);
+    }
+  }
+  EXPECT_GT(feasible, 0);
+}
+
 TEST_F(StepSafetyTest, BadInputIsRefusedNamingIt) {
   tracking::KneeEnvelope inverted;
   inverted.q_min = 0.5;
@@ -215,8 +247,9 @@ TEST_F(StepSafetyTest, BadInputIsRefusedNamingIt) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW(StepSafety(model_, *fits_, {}, std::vector<ObstacleGeometry>(fits_->size(), {-0.01, 0.07})),
-               ContractViolation);
+  EXPECT_THROW(
+      StepSafety(model_, *fits_, {}, std::vector<ObstacleGeometry>(fits_->size(), {-0.01, 0.07})),
+      ContractViolation);
   EXPECT_THROW(StepSafety(model_, *fits_, {}, {{0.03, 0.07}}), ContractViolation);  // one for ten
   const StepSafety safety = Safety();
   const biped::Vec5 q0 = (*fits_)[0].onset_state.q;

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "triprtd/common/result.h"
-#include "triprtd/planner/step_safety.h"
 #include "triprtd/gait/gait_analysis.h"
 #include "triprtd/gait/gait_design.h"
+#include "triprtd/planner/step_safety.h"
 #include "triprtd/stumble/recovery_library.h"
 #include "triprtd/stumble/stumble_fits.h"
 #include "triprtd/targetset/target_set.h"
@@ -72,9 +72,9 @@ stumble::ToeCatchConfig ToeCatchFor(const OfflineConfig& config, const StumbleSc
 /// (lift_time_fraction of the gait's step time; `gaits` indexed by fit.gait_index); empty when
 /// the scenario's trip has no obstacle. Throws ContractViolation for a gait index outside
 /// `gaits`.
-std::vector<planner::ObstacleGeometry> TripObstacles(const OfflineConfig& config,
-                                                     const std::vector<stumble::StepLengthFit>& fits,
-                                                     const std::vector<gait::Gait>& gaits);
+std::vector<planner::ObstacleGeometry> TripObstacles(
+    const OfflineConfig& config, const std::vector<stumble::StepLengthFit>& fits,
+    const std::vector<gait::Gait>& gaits);
 /// The config with `name` as its scenario (the comparison of scenarios on the same gaits); the
 /// stumbles section's text (what the stages hash) records the choice. An error names the
 /// scenarios the config has.

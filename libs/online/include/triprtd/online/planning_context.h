@@ -17,8 +17,8 @@
 #include "triprtd/planner/step_safety.h"
 #include "triprtd/reach/heel_strike_set.h"
 #include "triprtd/stumble/stumble_fits.h"
-#include "triprtd/tracking/knee_tracker.h"
 #include "triprtd/targetset/target_set.h"
+#include "triprtd/tracking/knee_tracker.h"
 
 namespace triprtd::online {
 

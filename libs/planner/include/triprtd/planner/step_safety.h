@@ -82,8 +82,9 @@ struct ClearanceSlice {
   double tau_lo = 0, tau_hi = 0;
   double required = 0;         ///< [m]: the ground clearance, or the obstacle's top
   bool over_obstacle = false;  ///< the foot may be past the face here (and the obstacle asked)
-  /// y ≥ lower[0] + lower[1] κ_p + lower[2] κ_p² for every τ in the slice and k_h ∈ K̄h.
-  std::array<double, 3> lower{};
+  /// lower(κ_p) ≤ y ≤ upper(κ_p) (coefficients of 1, κ_p, κ_p²) for every τ in the slice and
+  /// k_h ∈ K̄h: the foot height's reachable set on the slice.
+  std::array<double, 3> lower{}, upper{};
   double x_lo = 0, x_hi = 0;  ///< the foot's horizontal range over the slice [m]
 };
 
