@@ -139,7 +139,8 @@ expect_refusal "$tracker" "safety envelope: KneeEnvelope.torque_max must be > 0"
 # The workers certify plans inside the same envelope (the same flags): bad limits and an unknown
 # --safety item are refused at start naming them.
 expect_refusal "$worker" "knee envelope: KneeEnvelope: need q_min < q_max" --worker-id 0 --q-min 0.5 --q-max 0.1 --bundle "$bundle_dir/bundle" --config "$config"
-expect_refusal "$worker" "knee envelope: KneeEnvelope.rate_max must be > 0" --worker-id 0 --rate-max -1 --bundle "$bundle_dir/bundle" --config "$config"
+expect_refusal "$worker" "knee envelope: KneeEnvelope.rate_max must be finite and > 0" --worker-id 0 --rate-max -1 --bundle "$bundle_dir/bundle" --config "$config"
+expect_refusal "$worker" "knee envelope: KneeEnvelope.q_max must be finite" --worker-id 0 --q-max inf --bundle "$bundle_dir/bundle" --config "$config"
 expect_refusal "$worker" "'bogus' is not one of auto, none, knee, ground, obstacle" --worker-id 0 --safety knee,bogus --bundle "$bundle_dir/bundle" --config "$config"
 run_target human_prediction "predictor" stopping "$prediction"
 run_target recorder serving stopping "$recorder" --out "$work/garbage.mcap" --stats-file "$work/garbage.json"

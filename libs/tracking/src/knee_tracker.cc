@@ -12,10 +12,12 @@
 namespace triprtd::tracking {
 
 void KneeEnvelope::Validate() const {
-  TRIPRTD_THROW_UNLESS(std::isfinite(q_min) && std::isfinite(q_max) && q_min < q_max,
+  TRIPRTD_THROW_UNLESS(std::isfinite(q_min), "KneeEnvelope.q_min must be finite, got " << q_min);
+  TRIPRTD_THROW_UNLESS(std::isfinite(q_max), "KneeEnvelope.q_max must be finite, got " << q_max);
+  TRIPRTD_THROW_UNLESS(q_min < q_max,
                        "KneeEnvelope: need q_min < q_max, got [" << q_min << ", " << q_max << "]");
   TRIPRTD_THROW_UNLESS(std::isfinite(rate_max) && rate_max > 0,
-                       "KneeEnvelope.rate_max must be > 0");
+                       "KneeEnvelope.rate_max must be finite and > 0, got " << rate_max);
   TRIPRTD_THROW_UNLESS(std::isfinite(torque_max) && torque_max > 0,
                        "KneeEnvelope.torque_max must be > 0");
 }
