@@ -19,6 +19,15 @@ namespace {
 using reach::Subinterval;
 using reach::UniformSubinterval;
 
+// A square X_C of side 200 m: the safety rows alone decide.
+ConstraintPolytope Everything() {
+  ConstraintPolytope loose;
+  loose.a.resize(4, 2);
+  loose.a << 1, 0, -1, 0, 0, 1, 0, -1;
+  loose.b = FacetValues::Constant(4, 100.0);
+  return loose;
+}
+
 class StepSafetyTest : public testing::RabbitFitsTest {
  protected:
   biped::Vec5 OnsetNear(int s, Rng* rng) const {
@@ -160,12 +169,7 @@ TEST_F(StepSafetyTest, ExactFeasibleSetRespectsTheSafetyRows) {
       const biped::Vec5 q0 = OnsetNear(s, &rng);
       const reach::HeelStrikeSet set = *reach.Compose(s, q0, kh, kp);
       const SafetyRows rows = *safety.Rows(s, q0, kh, kp, {});
-      // A polytope that holds everything: the safety rows alone decide.
-      ConstraintPolytope loose;
-      loose.a.resize(4, 2);
-      loose.a << 1, 0, -1, 0, 0, 1, 0, -1;
-      loose.b = FacetValues::Constant(4, 100.0);
-      const Constraint c(set, loose, &rows);
+      const Constraint c(set, Everything(), &rows);
       ASSERT_EQ(c.rows(), 4 + static_cast<int>(rows.clearance.size()));
       const FeasibleSet intervals = FeasibleIntervals(c);
       for (const auto& [lo, hi] : intervals) {
@@ -200,11 +204,7 @@ TEST_F(StepSafetyTest, IpoptAnswersRespectTheSafetyRows) {
       const biped::Vec5 q0 = (*fits_)[s].onset_state.q;
       const reach::HeelStrikeSet set = *reach.Compose(s, q0, kh, kp);
       const SafetyRows rows = *safety.Rows(s, q0, kh, kp, safety.DefaultRequest());
-      ConstraintPolytope loose;
-      loose.a.resize(4, 2);
-      loose.a << 1, 0, -1, 0, 0, 1, 0, -1;
-      loose.b = FacetValues::Constant(4, 100.0);
-      const Constraint c(set, loose, &rows);
+      const Constraint c(set, Everything(), &rows);
       const PlanResult plan = ipopt.Solve(c, Cost::Preferred(0.5));
       const FeasibleSet exact = FeasibleIntervals(c);
       EXPECT_EQ(plan.feasible(), !exact.empty()) << "step " << s << " K_p " << ip;

@@ -1,8 +1,8 @@
 #pragma once
 /// Safety over the whole stumble step (DESIGN.md §4), certified like X_R ⊆ X_T: the prosthetic
 /// knee inside the tracker's envelope for every τ ∈ [0, 1], and the swing foot above the ground
-/// (and above the obstacle's top once it may be past the face) from the release to the end of
-/// the step, for every k_h ∈ K̄h and the chosen k_p.
+/// (and above the obstacle's top wherever it may cross the face's plane) from the release to
+/// clearance_end, for every k_h ∈ K̄h and the chosen k_p.
 ///
 /// Continuous τ by slices: on a slice [m − r, m + r] every fitted position is a polynomial in τ
 /// (degree 5, the integral of eq. 9), so its Taylor expansion at m is exact and
@@ -15,9 +15,10 @@
 /// of them form one interval — the exact solver intersects its feasible set with it, Ipopt
 /// takes it as the variable's bounds.
 ///
-/// Clearance: on each slice a joint's angle is a + b κ + e (|e| bounded by the slice's
-/// remainder); the link angles φ = A(q0 + q̃) are sums of joint angles (a planar chain), so
-/// they are affine in (κ_h, κ_p) plus remainders, exactly; the foot's height
+/// Clearance: on each slice a joint's angle is a + b κ + g η + e — κ its parameter factor, η the
+/// position in the slice (below), |e| bounded by the Taylor terms beyond first order; the link
+/// angles φ = A(q0 + q̃) are sums of joint angles (a planar chain), so they are affine in
+/// (κ_h, κ_p, η) plus remainders, exactly; the foot's height
 /// y = −Σ_l c_l cos φ_l by a second-order Taylor expansion in the deviations with a Lagrange
 /// remainder (|R| ≤ |δ|³/6) is y_poly(κ_p) + w, a quadratic in κ_p plus an interval. Each slice
 /// gives one row h − y_poly(κ_p) − w_lo < 0 [m] (h: the ground clearance, or the obstacle's
@@ -53,8 +54,8 @@ struct StepSafetySettings {
   int clearance_slices = 24;      ///< over [0.5, clearance_end], 1..kMaxSlices
   double clearance_end = 0.95;    ///< last τ of the clearance, in (0.5, 1]
   double ground_clearance = 0.0;  ///< height the foot keeps above the ground [m], >= 0
-  /// The foot counts as past the face only beyond this [m] (>= 0): during the lift the toe is
-  /// at the face, and the fitted path there is only as exact as the fit.
+  /// The face's plane widened by this on each side [m] (>= 0) when telling whether a slice's
+  /// foot range may reach it (0: the plane itself; the range is already an enclosure).
   double face_tolerance = 0.0;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
@@ -81,7 +82,7 @@ inline constexpr const char* kSafetyRequestHelp =
 struct ClearanceSlice {
   double tau_lo = 0, tau_hi = 0;
   double required = 0;         ///< [m]: the ground clearance, or the obstacle's top
-  bool over_obstacle = false;  ///< the foot may be past the face here (and the obstacle asked)
+  bool over_obstacle = false;  ///< the foot may be at the face's plane here, after the lift
   /// lower(κ_p) ≤ y ≤ upper(κ_p) (coefficients of 1, κ_p, κ_p²) for every τ in the slice and
   /// k_h ∈ K̄h: the foot height's reachable set on the slice.
   std::array<double, 3> lower{}, upper{};
