@@ -24,7 +24,7 @@ struct RoundSettings {
   SolverKind solver = SOLVER_EXACT;
   /// The constraints over the whole step the workers certify; the obstacle's only where the
   /// bundle has one (RoundOptions::Resolve with the bundle's StepSafety::DefaultRequest).
-  planner::SafetyRequest safety{true, true, false};
+  planner::SafetyRequest safety;
 };
 
 /// The flags behind RoundSettings, parsed into text and converted by Resolve.

@@ -61,23 +61,19 @@ std::array<Monomials, 2> PieceMonomials(const stumble::JointVelocityFit& fit, in
   return pq;
 }
 
-// {k ≥ 0 : a + b k ≤ 0} ∩ [*lo, *hi]; returns true if it cut the interval.
-bool Cut(double a, double b, double* lo, double* hi) {
+// [*lo, *hi] ∩ {k ≥ 0 : a + b k ≤ 0} (lo > hi: empty).
+void Cut(double a, double b, double* lo, double* hi) {
   if (b > 0.0) {
-    const double bound = -a / b;
-    if (bound < *hi) return *hi = bound, true;
+    *hi = std::min(*hi, -a / b);
   } else if (b < 0.0) {
-    const double bound = -a / b;
-    if (bound > *lo) return *lo = bound, true;
+    *lo = std::max(*lo, -a / b);
   } else if (a > 0.0) {
     *lo = 1.0;
     *hi = 0.0;
-    return true;
   }
-  return false;
 }
 
-// A term of the foot's position: w·g(α + δ) with g = sin or cos, δ = βh κh + βp κp + ε,
+// A term of the foot's position: w·g(α + δ) with g = sin or cos, δ = βh κh + βp κp + βτ η + ε,
 // |ε| ≤ e, expanded to second order: u0 + u1 δ + u2 δ² + R, |R| ≤ |w| |δ|³/6.
 struct LinkTerm {
   double u0, u1, u2, w;
@@ -133,9 +129,6 @@ void StepSafetySettings::Validate() const {
   TRIPRTD_THROW_UNLESS(
       std::isfinite(ground_clearance) && ground_clearance >= 0.0,
       "StepSafetySettings.ground_clearance must be finite and >= 0 m, got " << ground_clearance);
-  TRIPRTD_THROW_UNLESS(
-      std::isfinite(face_tolerance) && face_tolerance >= 0.0,
-      "StepSafetySettings.face_tolerance must be finite and >= 0 m, got " << face_tolerance);
 }
 
 StepSafety::SliceData SliceOf(const stumble::JointVelocityFit& fit, double tau_lo, double tau_hi) {
@@ -234,21 +227,16 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
         stumble::kStumbleEnd / std::min(fit.after_duration(k_h.lo), fit.after_duration(k_h.hi))};
     const double q0_lo = std::min(q0[biped::kStanceKnee], fit.onset_state.q[biped::kStanceKnee]);
     const double q0_hi = std::max(q0[biped::kStanceKnee], fit.onset_state.q[biped::kStanceKnee]);
-    const std::vector<SliceData>& slices = knee_[step];
-    for (int i = 0; i < static_cast<int>(slices.size()); ++i) {
-      const SliceData& s = slices[i];
+    for (const SliceData& s : knee_[step]) {
       const double rmax = limits_.rate_max / rate[s.piece];
-      bool cut = false;
       // q ≤ q_max and q ≥ q_min over the slice, for k ≥ 0.
-      cut |= Cut(q0_hi + s.p.value + s.p.spread - limits_.q_max, s.q.value + s.q.spread, &out.k_lo,
-                 &out.k_hi);
-      cut |= Cut(limits_.q_min - (q0_lo + s.p.value - s.p.spread), -(s.q.value - s.q.spread),
-                 &out.k_lo, &out.k_hi);
+      Cut(q0_hi + s.p.value + s.p.spread - limits_.q_max, s.q.value + s.q.spread, &out.k_lo,
+          &out.k_hi);
+      Cut(limits_.q_min - (q0_lo + s.p.value - s.p.spread), -(s.q.value - s.q.spread), &out.k_lo,
+          &out.k_hi);
       // |dq/dτ| ≤ rate_max / (dτ/dt).
-      cut |= Cut(s.dp.value + s.dp.spread - rmax, s.dq.value + s.dq.spread, &out.k_lo, &out.k_hi);
-      cut |= Cut(-rmax - (s.dp.value - s.dp.spread), -(s.dq.value - s.dq.spread), &out.k_lo,
-                 &out.k_hi);
-      if (cut) out.knee_binding_slice = i;
+      Cut(s.dp.value + s.dp.spread - rmax, s.dq.value + s.dq.spread, &out.k_lo, &out.k_hi);
+      Cut(-rmax - (s.dp.value - s.dp.spread), -(s.dq.value - s.dq.spread), &out.k_lo, &out.k_hi);
     }
   }
   if (!request.ground_clearance && !request.obstacle_clearance) return out;
@@ -334,8 +322,7 @@ Result<SafetyRows> StepSafety::Rows(int step, const biped::Vec5& q0, const reach
     // At the face's plane after the lift (until then the toe is on the face, held by it): the
     // foot must be above its top there, so it crosses the face above it.
     slice.over_obstacle = request.obstacle_clearance && slice.tau_lo >= lift_end &&
-                          slice.x_lo <= toe.x() + settings_.face_tolerance &&
-                          slice.x_hi >= toe.x() - settings_.face_tolerance;
+                          slice.x_lo <= toe.x() && slice.x_hi >= toe.x();
     if (!request.ground_clearance && !slice.over_obstacle) continue;
     slice.required = request.ground_clearance ? settings_.ground_clearance
                                               : -std::numeric_limits<double>::infinity();

@@ -258,7 +258,7 @@ TEST_F(StepSafetyTest, BadInputIsRefusedNamingIt) {
   EXPECT_FALSE(safety.Rows(0, q0, {0.2, 0.1}, {0, 0.1}, {}));
   // The obstacle's clearance on a trip without an obstacle: refused naming the constraint.
   const StepSafety no_obstacle(model_, *fits_, {}, {});
-  const Result<SafetyRows> none = no_obstacle.Rows(0, q0, {0, 0.1}, {0, 0.1}, {});
+  const Result<SafetyRows> none = no_obstacle.Rows(0, q0, {0, 0.1}, {0, 0.1}, {true, true, true});
   ASSERT_FALSE(none);
   EXPECT_NE(none.error().message.find("obstacle_clearance"), std::string::npos);
   EXPECT_TRUE(no_obstacle.Rows(0, q0, {0, 0.1}, {0, 0.1}, no_obstacle.DefaultRequest()));

@@ -48,7 +48,7 @@ struct ExperimentSettings {
   /// (planner/step_safety.h; the knee limits are the trials' tracker envelope). The obstacle's
   /// clearance needs `obstacles`; the default asks for it only where the caller gives
   /// them (tools/experiment does, from the config's scenario).
-  planner::SafetyRequest safety{true, true, false};
+  planner::SafetyRequest safety;
   std::vector<planner::ObstacleGeometry> obstacles;  ///< one per step length, or none
   planner::StepSafetySettings step_safety;
   /// Throws ContractViolation naming the bad field.

@@ -43,7 +43,7 @@ struct PlanRequestData {
   /// The constraints over the whole step to certify with X_R ⊆ X_T (planner/step_safety.h).
   /// The obstacle's only where the trip has one: the services set it from the wire, which
   /// they fill from StepSafety::DefaultRequest unless told otherwise.
-  planner::SafetyRequest safety{true, true, false};
+  planner::SafetyRequest safety;
 };
 
 /// PlanResult as the library sees it.

@@ -54,19 +54,16 @@ struct StepSafetySettings {
   int clearance_slices = 24;      ///< over [0.5, clearance_end], 1..kMaxSlices
   double clearance_end = 0.95;    ///< last τ of the clearance, in (0.5, 1]
   double ground_clearance = 0.0;  ///< height the foot keeps above the ground [m], >= 0
-  /// The face's plane widened by this on each side [m] (>= 0) when telling whether a slice's
-  /// foot range may reach it (0: the plane itself; the range is already an enclosure).
-  double face_tolerance = 0.0;
   /// Throws ContractViolation naming the bad field.
   void Validate() const;
 };
 
-/// Which constraints a subproblem certifies (PlanRequest's flags, on by default; the obstacle
-/// only where the trip has one: StepSafety::DefaultRequest).
+/// Which constraints a subproblem certifies (PlanRequest's flags, on by default; the obstacle's
+/// only where the trip has one, which StepSafety::DefaultRequest knows).
 struct SafetyRequest {
   bool knee_limits = true;
   bool ground_clearance = true;
-  bool obstacle_clearance = true;
+  bool obstacle_clearance = false;
   bool any() const { return knee_limits || ground_clearance || obstacle_clearance; }
 };
 
@@ -91,9 +88,8 @@ struct ClearanceSlice {
 
 /// The constraints of one subproblem.
 struct SafetyRows {
-  bool knee = false;            ///< the knee limits apply
-  double k_lo = 0, k_hi = 1;    ///< k_p ∈ [k_lo, k_hi] ∩ K̄p meets them (empty if lo > hi)
-  int knee_binding_slice = -1;  ///< the slice that set k_lo or k_hi (-1: none cut K̄p)
+  bool knee = false;          ///< the knee limits apply
+  double k_lo = 0, k_hi = 1;  ///< k_p ∈ [k_lo, k_hi] ∩ K̄p meets them (empty if lo > hi)
   boost::container::static_vector<ClearanceSlice, kMaxSlices> clearance;
   bool knee_empty() const { return knee && !(k_lo <= k_hi); }
 };
